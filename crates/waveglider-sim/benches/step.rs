@@ -1,0 +1,80 @@
+//! Criterion benches of the physics step and its parts.
+//!
+//! `cargo bench -p waveglider-sim --bench step`. Inputs are fixed (the nominal case, 5 s in,
+//! so wings are moving and the hull is awash); setup is outside the timed region.
+
+use std::hint::black_box;
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use waveglider_sim::dynamics::{forward, mass_matrix, rnea};
+use waveglider_sim::kinematics::Kinematics;
+use waveglider_sim::loads::{self, Actuation};
+use waveglider_sim::sim::{DynamicsPath, velocity_of};
+use waveglider_sim::{Config, DEFAULT_DT, Simulator};
+
+fn warmed_up() -> Simulator {
+    let mut sim = Simulator::new(Config::default(), DEFAULT_DT).unwrap();
+    sim.step(5000).unwrap();
+    sim
+}
+
+fn benches(c: &mut Criterion) {
+    let sim = warmed_up();
+    c.bench_function("rk4_step_full_model", |b| {
+        b.iter_batched_ref(
+            || sim.clone(),
+            |s| s.step(1).unwrap(),
+            BatchSize::SmallInput,
+        )
+    });
+    let mut reference = sim.clone();
+    reference.set_dynamics_path(DynamicsPath::Algorithm1);
+    c.bench_function("rk4_step_algorithm1_reference", |b| {
+        b.iter_batched_ref(
+            || reference.clone(),
+            |s| s.step(1).unwrap(),
+            BatchSize::SmallInput,
+        )
+    });
+
+    let model = sim.model();
+    let s = *sim.state();
+    let kin = Kinematics::new(model, &s.position, &s.attitude, &s.joints);
+    let vel = velocity_of(&s);
+    let act = Actuation {
+        limits: s.limits,
+        thrust: s.thrust,
+    };
+    c.bench_function("kinematics", |b| {
+        b.iter(|| Kinematics::new(model, black_box(&s.position), &s.attitude, &s.joints))
+    });
+    c.bench_function("loads_all", |b| {
+        b.iter(|| loads::compute(model, black_box(&kin), &vel, &act, s.time, true))
+    });
+    c.bench_function("hydrostatics_closed_form", |b| {
+        b.iter(|| {
+            waveglider_sim::hull::ellipsoid_below_plane(
+                &model.hull.semi_axes,
+                black_box(&kin.down_in_body()),
+                0.1,
+            )
+        })
+    });
+    let l = loads::compute(model, &kin, &vel, &act, s.time, true);
+    c.bench_function("inverse_dynamics_rnea", |b| {
+        b.iter(|| forward::bias(model, black_box(&kin), &vel, &l))
+    });
+    c.bench_function("mass_matrix_composite_and_solve", |b| {
+        b.iter(|| mass_matrix::composite(model, black_box(&kin)).solve(&vel))
+    });
+    c.bench_function("mass_matrix_algorithm1", |b| {
+        b.iter(|| mass_matrix::algorithm1(model, black_box(&kin), &act, s.time))
+    });
+    let zero = waveglider_sim::loads::Generalized::zeros();
+    c.bench_function("rnea_no_loads", |b| {
+        b.iter(|| rnea::inverse_dynamics(model, black_box(&kin), &vel, &zero, None))
+    });
+}
+
+criterion_group!(step, benches);
+criterion_main!(step);

@@ -1,0 +1,46 @@
+//! Forward dynamics ζ̇ = M(q)⁻¹ (τ − τ_n) (paper eq. 11), with τ = 0: every force is a load.
+//!
+//! τ_n is one RNEA call at the actual velocity, zero acceleration, with all loads (the bias
+//! force). The fast path takes M from composite rigid bodies and solves by the arrow
+//! structure; the reference path is the paper's Algorithm 1 with a dense 8×8 Cholesky.
+
+use nalgebra::Cholesky;
+
+use crate::dynamics::mass_matrix::{self, Matrix8};
+use crate::dynamics::rnea::inverse_dynamics;
+use crate::kinematics::Kinematics;
+use crate::loads::{Actuation, Generalized, Loads};
+use crate::model::Model;
+
+/// The bias force τ_n: what the motion needs at zero acceleration.
+#[inline]
+pub fn bias(model: &Model, kin: &Kinematics, velocity: &Generalized, loads: &Loads) -> Generalized {
+    inverse_dynamics(model, kin, velocity, &Generalized::zeros(), Some(loads))
+}
+
+/// Accelerations by composite rigid bodies and the arrow solve. None if M is singular.
+#[inline]
+pub fn accelerations(
+    model: &Model,
+    kin: &Kinematics,
+    velocity: &Generalized,
+    loads: &Loads,
+) -> Option<Generalized> {
+    let tau_n = bias(model, kin, velocity, loads);
+    mass_matrix::composite(model, kin).solve(&(-tau_n))
+}
+
+/// Accelerations by the paper's Algorithm 1 (reference path). None if M is not positive
+/// definite.
+pub fn accelerations_algorithm1(
+    model: &Model,
+    kin: &Kinematics,
+    velocity: &Generalized,
+    loads: &Loads,
+    actuation: &Actuation,
+    time: f64,
+) -> Option<Generalized> {
+    let tau_n = bias(model, kin, velocity, loads);
+    let m: Matrix8 = mass_matrix::algorithm1(model, kin, actuation, time);
+    Cholesky::new(m).map(|c| c.solve(&(-tau_n)))
+}

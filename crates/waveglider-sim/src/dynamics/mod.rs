@@ -1,0 +1,7 @@
+//! Rigid multibody dynamics of the hull → wing₁, hull → wing₂ tree. One algorithm per file:
+//! [`rnea`] (inverse dynamics), [`mass_matrix`] (composite-rigid-body and Algorithm 1),
+//! [`forward`] (accelerations, fast path and the paper's reference path).
+
+pub mod forward;
+pub mod mass_matrix;
+pub mod rnea;

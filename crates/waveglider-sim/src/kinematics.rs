@@ -1,0 +1,79 @@
+//! Position-level kinematics: the rotation of the hull and the frames of the wings.
+//!
+//! Computed once per derivative evaluation and shared by the loads, the inverse dynamics and
+//! the mass matrix. Cost: one quaternion-to-matrix, two sin/cos pairs.
+
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+
+use crate::model::Model;
+use crate::spatial::Transform;
+
+/// Configuration-dependent frames.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kinematics {
+    /// Hull position, inertial (m).
+    pub position: Vector3<f64>,
+    /// R, body-to-inertial rotation.
+    pub rotation: Matrix3<f64>,
+    /// Each wing frame in the body frame.
+    pub wings: [Transform; 2],
+    /// (q₁, q₂), joint angles (rad).
+    pub joints: [f64; 2],
+}
+
+/// Rotation about +y by `angle` (rad): positive moves an aft point (−x) down (+z).
+#[inline]
+pub fn rotation_about_y(angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+impl Kinematics {
+    /// Frames for hull pose (`position`, `attitude`) and joint angles `joints`. The quaternion
+    /// need not be exactly unit (RK4 stages drift slightly); it is normalised here.
+    #[inline]
+    pub fn new(
+        model: &Model,
+        position: &Vector3<f64>,
+        attitude: &Quaternion<f64>,
+        joints: &[f64; 2],
+    ) -> Self {
+        let rotation = UnitQuaternion::new_normalize(*attitude)
+            .to_rotation_matrix()
+            .into_inner();
+        let wing = |i: usize| Transform {
+            rotation: rotation_about_y(joints[i]),
+            origin: model.wings[i].hinge,
+        };
+        Kinematics {
+            position: *position,
+            rotation,
+            wings: [wing(0), wing(1)],
+            joints: *joints,
+        }
+    }
+
+    /// A point given in wing `i`'s axes, in inertial coordinates.
+    #[inline]
+    pub fn wing_point_inertial(&self, i: usize, p: &Vector3<f64>) -> Vector3<f64> {
+        self.position + self.rotation * self.wings[i].point_to_parent(p)
+    }
+
+    /// Inertial "down" expressed in body axes, Rᵀ e_z.
+    #[inline]
+    pub fn down_in_body(&self) -> Vector3<f64> {
+        self.rotation.row(2).transpose()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positive_joint_angle_moves_the_trailing_edge_down() {
+        let r = rotation_about_y(0.3);
+        let trailing_edge = r * Vector3::new(-0.2, 0.0, 0.0);
+        assert!(trailing_edge.z > 0.0);
+    }
+}

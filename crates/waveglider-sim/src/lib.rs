@@ -1,0 +1,35 @@
+//! # waveglider-sim
+//!
+//! The physics of the WAVE wave glider (Di Vito et al., "Mathematical model for WAVE, an
+//! energy harvesting marine surface vehicle"): an ellipsoidal hull (6 DoF) with two hinged,
+//! passively flapping wings (2 DoF) in a regular Airy wave, with actuated joint stops and a
+//! stern propeller.
+//!
+//! Data flows one way: [`params`] → [`model`] → [`kinematics`] → [`loads`] → [`dynamics`] →
+//! [`integrate`] → [`sim`]. Parameters are immutable; [`state::State`] is plain data.
+//!
+//! ```
+//! use waveglider_sim::{params::Config, sim::{Simulator, DEFAULT_DT}};
+//! let mut sim = Simulator::new(Config::default(), DEFAULT_DT).unwrap();
+//! sim.step(100).unwrap();
+//! assert!((sim.state().time - 0.1).abs() < 1e-12);
+//! ```
+
+pub mod dynamics;
+pub mod error;
+pub mod foil;
+pub mod hull;
+pub mod integrate;
+pub mod kinematics;
+pub mod loads;
+pub mod model;
+pub mod ocean;
+pub mod params;
+pub mod sim;
+pub mod spatial;
+pub mod state;
+
+pub use error::{ConfigError, SimError};
+pub use params::{Config, Preset};
+pub use sim::{Command, DEFAULT_DT, Simulator};
+pub use state::State;

@@ -1,0 +1,204 @@
+//! Every force on the vehicle that is not inertia: hydrostatics, hull damping and added-mass
+//! Coriolis (relative velocity), foil lift and drag, joint friction, the stops, the propeller.
+//!
+//! These enter the Newton–Euler recursion as external wrenches (paper §IV). They depend on
+//! position and velocity only, never on acceleration. Cost: two wave samples plus one per
+//! wing, one closed-form hydrostatics, two foil evaluations.
+
+use nalgebra::{Vector3, Vector6};
+
+use crate::foil::FoilForce;
+use crate::hull::{self, Hydrostatics};
+use crate::kinematics::Kinematics;
+use crate::model::{JOINT_AXIS, JointModel, Model, PropellerModel};
+use crate::params::BuoyancyModel;
+use crate::spatial::{ang, cross_force, join, lin};
+
+/// Generalised velocity or acceleration: [ν (6, body), q̇₁, q̇₂].
+pub type Generalized = nalgebra::SVector<f64, 8>;
+
+/// The actuators' present values (not their commands).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Actuation {
+    /// Stop angles L₁, L₂ (rad).
+    pub limits: [f64; 2],
+    /// Propeller thrust (N).
+    pub thrust: f64,
+}
+
+/// External loads and the quantities they came from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Loads {
+    /// Wrench on the hull at the body origin, body axes, Fossen order.
+    pub hull: Vector6<f64>,
+    /// Wrench on each wing at its hinge, wing axes.
+    pub wings: [Vector6<f64>; 2],
+    /// Torque on each joint from friction and the stops (N m).
+    pub joints: [f64; 2],
+    /// Submerged volume and centre of buoyancy.
+    pub hydrostatics: Hydrostatics,
+    /// Wave height above the hull centre (m, NED).
+    pub surface_height: f64,
+    /// ν_r, hull twist relative to the water.
+    pub relative_twist: Vector6<f64>,
+    /// Foil forces of each wing.
+    pub foils: [FoilForce; 2],
+    /// Propeller electrical power (W).
+    pub propeller_power: f64,
+}
+
+/// Spatial velocity of wing `i` in its own axes: X_i ν + S q̇_i.
+#[inline]
+pub fn wing_velocity(kin: &Kinematics, velocity: &Generalized, i: usize) -> Vector6<f64> {
+    let twist = velocity.fixed_rows::<6>(0).into_owned();
+    let mut v = kin.wings[i].motion_to_child(&twist);
+    v[JOINT_AXIS] += velocity[6 + i];
+    v
+}
+
+/// All external loads at the given configuration and velocity. With `gravity` false, weight
+/// and buoyancy are left out (Algorithm 1's "g ← 0").
+pub fn compute(
+    model: &Model,
+    kin: &Kinematics,
+    velocity: &Generalized,
+    actuation: &Actuation,
+    time: f64,
+    gravity: bool,
+) -> Loads {
+    let wave_at_hull = model.wave.sample(&kin.position, time);
+    let down = kin.down_in_body();
+    let hydrostatics = match model.hull.buoyancy_model {
+        BuoyancyModel::Plane => hull::ellipsoid_below_plane(
+            &model.hull.semi_axes,
+            &down,
+            wave_at_hull.height - kin.position.z,
+        ),
+        BuoyancyModel::Strip => hull::ellipsoid_strips(
+            &model.hull.semi_axes,
+            &kin.rotation,
+            &kin.position,
+            &model.wave,
+            time,
+            model.hull.strip_slices,
+        ),
+    };
+    let wet_fraction = (hydrostatics.volume / model.hull.dry_volume).clamp(0.0, 1.0);
+
+    let twist = velocity.fixed_rows::<6>(0).into_owned();
+    let current_body = kin.rotation.transpose() * wave_at_hull.velocity;
+    let relative_twist = twist - join(&current_body, &Vector3::zeros());
+
+    let mut hull_wrench = hull::damping(
+        &model.hull.linear_damping,
+        &model.hull.quadratic_damping,
+        &relative_twist,
+        wet_fraction,
+    );
+    let added_momentum = model.hull.added_mass.component_mul(&relative_twist);
+    hull_wrench -= cross_force(&relative_twist, &added_momentum);
+    if gravity {
+        hull_wrench += weight_and_buoyancy(model, &down, &hydrostatics);
+    }
+    hull_wrench += propeller_wrench(&model.propeller, actuation.thrust);
+
+    let mut wings = [Vector6::zeros(); 2];
+    let mut foils = [FoilForce::default(); 2];
+    for i in 0..2 {
+        let (wrench, foil) = wing_load(model, kin, velocity, i, time);
+        wings[i] = wrench;
+        foils[i] = foil;
+    }
+    let joints = [0, 1].map(|i| {
+        joint_torque(
+            &model.joint,
+            velocity[6 + i],
+            actuation.limits[i],
+            kin.joints[i],
+        )
+    });
+
+    Loads {
+        hull: hull_wrench,
+        wings,
+        joints,
+        hydrostatics,
+        surface_height: wave_at_hull.height,
+        relative_twist,
+        foils,
+        propeller_power: propeller_power(
+            &model.propeller,
+            actuation.thrust,
+            relative_twist[0],
+            model.density,
+        ),
+    }
+}
+
+/// Weight m g at r_G and buoyancy ρ g V_sub at r_B, body axes.
+#[inline]
+fn weight_and_buoyancy(model: &Model, down: &Vector3<f64>, hydro: &Hydrostatics) -> Vector6<f64> {
+    let weight = down * (model.hull.mass * model.gravity);
+    let buoyancy = -down * (model.density * model.gravity * hydro.volume);
+    join(
+        &(weight + buoyancy),
+        &(model.hull.centre_of_gravity.cross(&weight) + hydro.centroid.cross(&buoyancy)),
+    )
+}
+
+/// Thrust T along +x_B at the propeller's position.
+#[inline]
+fn propeller_wrench(propeller: &PropellerModel, thrust: f64) -> Vector6<f64> {
+    let force = Vector3::new(thrust, 0.0, 0.0);
+    join(&force, &propeller.position.cross(&force))
+}
+
+/// Electrical power from actuator-disk theory: P = T (u_a + v_i)/η_p with
+/// v_i = ½(−u_a + √(u_a² + 2T/(ρ A))), u_a = max(0, surge speed through the water).
+#[inline]
+pub fn propeller_power(propeller: &PropellerModel, thrust: f64, surge: f64, density: f64) -> f64 {
+    if thrust <= 0.0 {
+        return 0.0;
+    }
+    let ua = surge.max(0.0);
+    let induced = 0.5 * (-ua + (ua * ua + 2.0 * thrust / (density * propeller.disk_area)).sqrt());
+    thrust * (ua + induced) / propeller.efficiency
+}
+
+/// Joint friction plus the stop spring–damper outside ±limit. The stop only pushes.
+#[inline]
+pub fn joint_torque(joint: &JointModel, rate: f64, limit: f64, angle: f64) -> f64 {
+    let friction = -joint.friction * rate;
+    let stop = if angle > limit {
+        (-joint.stop_stiffness * (angle - limit) - joint.stop_damping * rate).min(0.0)
+    } else if angle < -limit {
+        (-joint.stop_stiffness * (angle + limit) - joint.stop_damping * rate).max(0.0)
+    } else {
+        0.0
+    };
+    friction + stop
+}
+
+/// Lift and drag on wing `i` at its centre of pressure, as a wrench at the hinge (wing axes).
+#[inline]
+fn wing_load(
+    model: &Model,
+    kin: &Kinematics,
+    velocity: &Generalized,
+    i: usize,
+    time: f64,
+) -> (Vector6<f64>, FoilForce) {
+    let wing = &model.wings[i];
+    if wing.area == 0.0 {
+        return (Vector6::zeros(), FoilForce::default());
+    }
+    let v = wing_velocity(kin, velocity, i);
+    let r = wing.pressure_centre;
+    let point_velocity = lin(&v) + ang(&v).cross(&r);
+    let point = kin.wing_point_inertial(i, &r);
+    let water = model.wave.sample(&point, time).velocity;
+    let to_wing = kin.wings[i].rotation.transpose() * kin.rotation.transpose();
+    let relative = to_wing * water - point_velocity;
+    let foil = model.foil.force(&relative, wing.area, model.density);
+    (join(&foil.force, &r.cross(&foil.force)), foil)
+}

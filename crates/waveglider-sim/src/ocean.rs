@@ -1,0 +1,111 @@
+//! The regular (Airy) wave of the paper's §II-C.
+//!
+//! Surface (eq. 3, NED, z down): h(x, t) = −A cos(k x − ω_w t + φ₀).
+//! Particle velocity (eq. 5): ν_c = A ω_w e^{−k z} [cos θ, 0, −sin θ]ᵀ with θ = k x − ω_w t + φ₀.
+//! Above the mean level (z < 0) the exponent is clamped at z = 0 (the paper is silent there).
+//! Cost: one sin/cos pair and one exp per evaluation.
+
+use nalgebra::Vector3;
+
+use crate::params::{SeaParams, Wavenumber, WavenumberRule};
+
+/// A regular wave travelling toward +x (for k > 0), with its derived wavenumber.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wave {
+    /// A, amplitude (m).
+    pub amplitude: f64,
+    /// ω_w, angular frequency (rad/s).
+    pub frequency: f64,
+    /// k, wavenumber (rad/m).
+    pub wavenumber: f64,
+    /// φ₀, phase at x = 0, t = 0 (rad).
+    pub phase: f64,
+}
+
+/// The wave's state at one point and time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaveSample {
+    /// Surface height h (m, NED: negative is a crest above the mean level).
+    pub height: f64,
+    /// Water particle velocity at the point, inertial frame (m/s).
+    pub velocity: Vector3<f64>,
+}
+
+impl Wave {
+    /// The wave described by `sea`; k from dispersion (k = ω²/g) or as given.
+    pub fn new(sea: &SeaParams) -> Self {
+        let wavenumber = match sea.wavenumber_rad_m {
+            Wavenumber::Explicit(k) => k,
+            Wavenumber::Rule(WavenumberRule::Dispersion) => {
+                sea.frequency_rad_s * sea.frequency_rad_s / sea.gravity_m_s2
+            }
+        };
+        Wave {
+            amplitude: sea.amplitude_m,
+            frequency: sea.frequency_rad_s,
+            wavenumber,
+            phase: sea.phase_rad,
+        }
+    }
+
+    /// The phase θ = k x − ω_w t + φ₀ (rad).
+    #[inline]
+    pub fn phase_at(&self, x: f64, t: f64) -> f64 {
+        self.wavenumber * x - self.frequency * t + self.phase
+    }
+
+    /// Surface height h(x, t) (m, NED).
+    #[inline]
+    pub fn height(&self, x: f64, t: f64) -> f64 {
+        -self.amplitude * self.phase_at(x, t).cos()
+    }
+
+    /// Height above the point's x and the water velocity at the point `p` (inertial, NED).
+    #[inline]
+    pub fn sample(&self, p: &Vector3<f64>, t: f64) -> WaveSample {
+        let (s, c) = self.phase_at(p.x, t).sin_cos();
+        let decay = (-self.wavenumber * p.z.max(0.0)).exp();
+        let speed = self.amplitude * self.frequency * decay;
+        WaveSample {
+            height: -self.amplitude * c,
+            velocity: Vector3::new(speed * c, 0.0, -speed * s),
+        }
+    }
+
+    /// Wavelength λ = 2π/k (m); infinite for k = 0.
+    pub fn wavelength(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.wavenumber
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Config;
+
+    #[test]
+    fn dispersion_gives_deep_water_wavenumber() {
+        let mut sea = Config::calibrated().sea;
+        sea.wavenumber_rad_m = Wavenumber::Rule(WavenumberRule::Dispersion);
+        let w = Wave::new(&sea);
+        assert!((w.wavenumber - 2.5 * 2.5 / 9.81).abs() < 1e-12);
+    }
+
+    #[test]
+    fn velocity_is_the_time_derivative_of_the_surface_at_the_surface() {
+        // Linear kinematic surface condition: ∂h/∂t = vertical particle velocity at z = 0.
+        let w = Wave::new(&Config::calibrated().sea);
+        let (x, t, eps) = (1.3, 0.7, 1e-6);
+        let dh = (w.height(x, t + eps) - w.height(x, t - eps)) / (2.0 * eps);
+        let v = w.sample(&Vector3::new(x, 0.0, 0.0), t).velocity;
+        assert!((dh - v.z).abs() < 1e-8, "{dh} vs {}", v.z);
+    }
+
+    #[test]
+    fn velocity_decays_with_depth_and_is_clamped_above_the_mean_level() {
+        let w = Wave::new(&Config::calibrated().sea);
+        let at = |z| w.sample(&Vector3::new(0.0, 0.0, z), 0.0).velocity.norm();
+        assert!((at(1.0) / at(0.0) - (-0.6f64).exp()).abs() < 1e-12);
+        assert_eq!(at(-0.2), at(0.0));
+    }
+}

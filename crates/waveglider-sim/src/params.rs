@@ -1,0 +1,656 @@
+//! Parameters of the vehicle and the sea: plain serde data, validated once.
+//!
+//! Every field states its symbol, unit, default and source. SI units throughout, except angles
+//! at the user-facing edge, which are in degrees and say so in their name (`*_deg`). A
+//! [`Config`] is immutable during a rollout; [`crate::model::Model`] derives everything the
+//! physics needs from it once.
+//!
+//! Two named presets exist (see [`Preset`]):
+//! - `default`: the calibrated vehicle that reproduces the paper's case studies (reserve
+//!   buoyancy 2.0 kg, wings on a link 0.30 m below the hull axis; see [`HullParams`] and
+//!   [`WingParams`] for the reasoning);
+//! - `paper-literal`: the paper's numbers as printed (30 kg hull, ≈0.23 kg reserve,
+//!   inertia diag(0.08, 7.3, 7.3) kg m²).
+//!
+//! Overrides come as a TOML table (from a file or a Python dict) merged onto a preset; unknown
+//! keys, wrong types and out-of-range values are [`ConfigError`]s that name the field.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ConfigError;
+
+/// How the wavenumber k is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Wavenumber {
+    /// An explicit wavenumber k (rad/m). The paper's case studies keep k = 0.6 rad/m while
+    /// sweeping ω_w.
+    Explicit(f64),
+    /// Deep-water dispersion k = ω_w² / g (paper eq. 4). Written `"dispersion"`.
+    Rule(WavenumberRule),
+}
+
+/// Named wavenumber rules.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WavenumberRule {
+    /// k = ω_w² / g (deep water, paper eq. 4).
+    Dispersion,
+}
+
+/// How the hull's submerged volume is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BuoyancyModel {
+    /// The paper's model: the surface is a horizontal plane at the wave height above the hull
+    /// centre ("wave assumed locally constant"); exact closed-form ellipsoid/plane cut.
+    Plane,
+    /// Beyond the paper: the hull is sliced along x_B and each slice is cut by the wave height
+    /// at its own position (better when the hull is a sizeable fraction of a wavelength).
+    Strip,
+}
+
+/// The regular (Airy) wave and the water (paper §II-C).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeaParams {
+    /// A, wave amplitude (m). Default 0.25 (paper §IV nominal case).
+    pub amplitude_m: f64,
+    /// ω_w, wave angular frequency (rad/s). Default 2.5 (paper §IV nominal case).
+    pub frequency_rad_s: f64,
+    /// k, wavenumber (rad/m) or `"dispersion"`. Default 0.6 (paper §IV: λ ≈ 10 m).
+    pub wavenumber_rad_m: Wavenumber,
+    /// φ₀, wave phase at x = 0, t = 0 (rad): h = −A cos(k x − ω_w t + φ₀). Default 0 (paper).
+    pub phase_rad: f64,
+    /// ρ, water density (kg/m³). Default 1025 (sea water; MODEL.md §3).
+    pub density_kg_m3: f64,
+    /// g, gravitational acceleration (m/s²). Default 9.81 (paper §II-F).
+    pub gravity_m_s2: f64,
+}
+
+/// The hull: an ellipsoid with rigid-body and added mass, hydrostatics and damping
+/// (paper §II-D, II-F, II-G, III).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HullParams {
+    /// (a, b, c), ellipsoid semi-axes along x_B, y_B, z_B (m). Default [1.1, 0.08, 0.08]
+    /// (paper §III: "1.1 m along x and 8 cm along the other directions", read as semi-axes:
+    /// they reproduce the paper's I_yy = m(a²+c²)/5 = 7.3 kg m²).
+    pub semi_axes_m: [f64; 3],
+    /// Reserve buoyancy ρ V_dry − m (kg): the hull mass is derived from it. Default 2.0
+    /// (calibrated; MODEL.md calibration note). The paper's "≈0.3 kg" with a 30 kg hull is
+    /// 0.226 kg; with so little reserve the wings drag the hull under in the nominal sea and
+    /// the paper's trends are lost (see README, "Calibration").
+    pub reserve_buoyancy_kg: f64,
+    /// r_G, centre of gravity in the body frame (m). Default [0, 0, 0.05] (paper eq. 10).
+    pub centre_of_gravity_m: [f64; 3],
+    /// (I_xx, I_yy, I_zz) about the body origin (kg m²), or absent to derive the uniform
+    /// ellipsoid's m/5·(b²+c², a²+c², a²+b²) from the hull mass. Default: derived.
+    /// `paper-literal`: [0.08, 7.3, 7.3] (paper §III).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia_kg_m2: Option<[f64; 3]>,
+    /// M_A diagonal, added mass [X_u̇, Y_v̇, Z_ẇ, K_ṗ, M_q̇, N_ṙ] (kg, kg m²), taken positive.
+    /// Default [0.65, 28.76, 28.76, 0, 6.42, 6.42] (paper §III).
+    pub added_mass: [f64; 6],
+    /// D_l diagonal, linear damping (N s/m, N m s/rad). Default [2.5, 15, 15, 5, 10, 10]
+    /// (paper §III).
+    pub linear_damping: [f64; 6],
+    /// D_q diagonal, quadratic damping (N s²/m², N m s²/rad²). Default
+    /// [25, 325, 325, 10, 40, 40] (paper §III).
+    pub quadratic_damping: [f64; 6],
+    /// How the submerged volume is computed. Default `"plane"` (the paper's).
+    pub buoyancy_model: BuoyancyModel,
+    /// Number of slices of the `"strip"` buoyancy model (–). Default 40.
+    pub strip_slices: usize,
+}
+
+/// The two wings (paper §II-E, III). Wing 1 is at +y_B (starboard), wing 2 mirrored at −y_B.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WingParams {
+    /// c, chord (m). Default 0.20 (paper §III: 20 × 45 × 3 cm).
+    pub chord_m: f64,
+    /// Span (m). Default 0.45 (paper §III).
+    pub span_m: f64,
+    /// Thickness (m), used for the inertia only. Default 0.03 (paper §III).
+    pub thickness_m: f64,
+    /// Mass of one wing (kg). Default 3.0 (paper §III). Neutrally buoyant with centre of
+    /// gravity = centre of buoyancy: weight and buoyancy cancel (paper §III).
+    pub mass_kg: f64,
+    /// Factor on the planform area S = c × span used in the lift and drag only (–). Default 1.
+    /// The paper's wing-area sweep (×1, ×2, ×4) changes S in eqs. 7–8 and leaves the wing's
+    /// inertia alone ("their dynamics is not affected by the area", §IV-C).
+    pub area_factor: f64,
+    /// Hinge of wing 1 in the body frame, at mid-span (m); wing 2 mirrored in y. Default
+    /// [0, 0.305, 0.30]: lateral wings on a fixed, neutrally buoyant link 0.30 m below the
+    /// hull axis (calibrated; the paper's Fig. 1 is not available; see README).
+    pub hinge_m: [f64; 3],
+    /// Hinge position along the chord, as a fraction from the leading edge (–). Default 0
+    /// (hinge at the leading edge, so the wing trails the flow like a weathervane).
+    pub hinge_chord_fraction: f64,
+    /// Centre of pressure along the chord, as a fraction from the leading edge (–).
+    /// Default 0.25 (quarter chord, thin-aerofoil theory).
+    pub pressure_centre_chord_fraction: f64,
+}
+
+/// The hinge joints and their mechanical stops (paper §III; MODEL.md §4–5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointParams {
+    /// Viscous joint friction coefficient (N m s/rad): τ_f = −b q̇. Default 0.1 (paper §III).
+    pub friction_n_m_s_rad: f64,
+    /// L, the configured symmetric stop angle ±L (deg). Default 20 (paper §IV nominal).
+    pub limit_deg: f64,
+    /// Upper end of the commandable stop range [0, max] (deg). Default 70 (paper §III: "a range
+    /// typically smaller than ±70 deg").
+    pub limit_max_deg: f64,
+    /// Rate at which an actuated stop moves toward its command (deg/s). Default 60
+    /// (MODEL.md §5).
+    pub limit_rate_deg_s: f64,
+    /// k_s, stop spring stiffness outside the limit (N m/rad). Default 2000: penetration
+    /// stays below 1° in the nominal sea (the largest hydrodynamic hinge torque is ≈ 10 N m).
+    pub stop_stiffness_n_m_rad: f64,
+    /// c_s, stop damping, acting only while the wing penetrates the stop (N m s/rad).
+    /// Default 5 (about 0.3 of critical for the wing alone about its hinge). The stop never
+    /// pulls: its torque is clamped to push the wing back inside.
+    pub stop_damping_n_m_s_rad: f64,
+}
+
+/// The stern propeller (MODEL.md §5; not in the paper's passive runs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PropellerParams {
+    /// T_max, maximum thrust along +x_B (N). Default 2.0 (MODEL.md §5).
+    pub max_thrust_n: f64,
+    /// τ_T, first-order lag of the thrust toward its command (s). Default 0.3.
+    pub time_constant_s: f64,
+    /// Disk diameter for actuator-disk theory (m). Default 0.1 (MODEL.md §5).
+    pub disk_diameter_m: f64,
+    /// η_p, propulsive efficiency: electrical power = ideal power / η_p (–). Default 0.5.
+    pub efficiency: f64,
+    /// Point of application in the body frame (m). Default [−1.1, 0, 0] (the stern).
+    pub position_m: [f64; 3],
+}
+
+/// Everything that describes a simulated glider in its sea. Immutable during a rollout.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// The sea and the water.
+    pub sea: SeaParams,
+    /// The hull.
+    pub hull: HullParams,
+    /// The wings.
+    pub wing: WingParams,
+    /// The hinge joints and stops.
+    pub joint: JointParams,
+    /// The propeller.
+    pub propeller: PropellerParams,
+}
+
+/// The named presets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Preset {
+    /// The calibrated default (reproduces the paper's trends; MODEL.md §7).
+    Default,
+    /// The paper's numbers as printed.
+    PaperLiteral,
+}
+
+impl Preset {
+    /// All preset names, as accepted by [`Preset::from_name`].
+    pub const NAMES: [&'static str; 2] = ["default", "paper-literal"];
+
+    /// Looks a preset up by name.
+    pub fn from_name(name: &str) -> Result<Self, ConfigError> {
+        match name {
+            "default" => Ok(Preset::Default),
+            "paper-literal" => Ok(Preset::PaperLiteral),
+            other => Err(ConfigError::UnknownPreset {
+                name: other.to_string(),
+                known: Self::NAMES.join(", "),
+            }),
+        }
+    }
+
+    /// The preset's configuration.
+    pub fn config(self) -> Config {
+        match self {
+            Preset::Default => Config::calibrated(),
+            Preset::PaperLiteral => Config::paper_literal(),
+        }
+    }
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config::calibrated()
+    }
+}
+
+impl Config {
+    /// The calibrated default preset.
+    pub fn calibrated() -> Self {
+        Config {
+            sea: SeaParams {
+                amplitude_m: 0.25,
+                frequency_rad_s: 2.5,
+                wavenumber_rad_m: Wavenumber::Explicit(0.6),
+                phase_rad: 0.0,
+                density_kg_m3: 1025.0,
+                gravity_m_s2: 9.81,
+            },
+            hull: HullParams {
+                semi_axes_m: [1.1, 0.08, 0.08],
+                reserve_buoyancy_kg: 2.0,
+                centre_of_gravity_m: [0.0, 0.0, 0.05],
+                inertia_kg_m2: None,
+                added_mass: [0.65, 28.76, 28.76, 0.0, 6.42, 6.42],
+                linear_damping: [2.5, 15.0, 15.0, 5.0, 10.0, 10.0],
+                quadratic_damping: [25.0, 325.0, 325.0, 10.0, 40.0, 40.0],
+                buoyancy_model: BuoyancyModel::Plane,
+                strip_slices: 40,
+            },
+            wing: WingParams {
+                chord_m: 0.20,
+                span_m: 0.45,
+                thickness_m: 0.03,
+                mass_kg: 3.0,
+                area_factor: 1.0,
+                hinge_m: [0.0, 0.305, 0.30],
+                hinge_chord_fraction: 0.0,
+                pressure_centre_chord_fraction: 0.25,
+            },
+            joint: JointParams {
+                friction_n_m_s_rad: 0.1,
+                limit_deg: 20.0,
+                limit_max_deg: 70.0,
+                limit_rate_deg_s: 60.0,
+                stop_stiffness_n_m_rad: 2000.0,
+                stop_damping_n_m_s_rad: 5.0,
+            },
+            propeller: PropellerParams {
+                max_thrust_n: 2.0,
+                time_constant_s: 0.3,
+                disk_diameter_m: 0.1,
+                efficiency: 0.5,
+                position_m: [-1.1, 0.0, 0.0],
+            },
+        }
+    }
+
+    /// The paper's numbers as printed: a 30 kg hull (reserve buoyancy ρV − 30 ≈ 0.226 kg),
+    /// inertia diag(0.08, 7.3, 7.3) kg m², wings hinged just outboard of the hull at
+    /// (0, ±0.305, 0).
+    pub fn paper_literal() -> Self {
+        let mut c = Config::calibrated();
+        let [a, b, cc] = c.hull.semi_axes_m;
+        let dry_volume = 4.0 / 3.0 * std::f64::consts::PI * a * b * cc;
+        c.hull.reserve_buoyancy_kg = c.sea.density_kg_m3 * dry_volume - 30.0;
+        c.hull.inertia_kg_m2 = Some([0.08, 7.3, 7.3]);
+        c.wing.hinge_m = [0.0, 0.305, 0.0];
+        c
+    }
+
+    /// A preset with a TOML table of overrides merged onto it (nested tables merge key by key).
+    pub fn from_preset_with_overrides(
+        preset: Preset,
+        overrides: &toml::Table,
+    ) -> Result<Self, ConfigError> {
+        let mut base = toml::Table::try_from(preset.config()).map_err(|e| ConfigError::Parse {
+            message: e.to_string(),
+        })?;
+        merge_tables(&mut base, overrides, "")?;
+        Self::from_table(base)
+    }
+
+    /// Parses a TOML document. A top-level `preset = "name"` key selects the base preset
+    /// (default `"default"`); every other key overrides it.
+    pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
+        let mut table: toml::Table =
+            text.parse()
+                .map_err(|e: toml::de::Error| ConfigError::Parse {
+                    message: e.to_string(),
+                })?;
+        Self::from_overrides(&mut table)
+    }
+
+    /// Like [`Config::from_toml_str`] for an already parsed table: an optional `preset` key
+    /// picks the base, the rest overrides it.
+    pub fn from_overrides(table: &mut toml::Table) -> Result<Self, ConfigError> {
+        let preset = match table.remove("preset") {
+            None => Preset::Default,
+            Some(toml::Value::String(name)) => Preset::from_name(&name)?,
+            Some(other) => {
+                return Err(ConfigError::InvalidType {
+                    field: "preset".into(),
+                    expected: "a preset name string".into(),
+                    got: other.type_str().into(),
+                });
+            }
+        };
+        Self::from_preset_with_overrides(preset, table)
+    }
+
+    fn from_table(table: toml::Table) -> Result<Self, ConfigError> {
+        let value = toml::Value::Table(table);
+        let config: Config = serde_path_to_error::deserialize(value).map_err(|e| {
+            let field = e.path().to_string();
+            ConfigError::Parse {
+                message: format!("field `{field}`: {}", e.into_inner()),
+            }
+        })?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// The configuration as a TOML table (all effective values).
+    pub fn to_table(&self) -> toml::Table {
+        toml::Table::try_from(self).expect("a Config always serialises")
+    }
+
+    /// Checks every field against its documented range.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let s = &self.sea;
+        check("sea.amplitude_m", s.amplitude_m, 0.0, 1.0)?;
+        check("sea.frequency_rad_s", s.frequency_rad_s, 0.0, 4.0)?;
+        if s.frequency_rad_s == 0.0 && s.amplitude_m > 0.0 {
+            return Err(ConfigError::OutOfRange {
+                field: "sea.frequency_rad_s".into(),
+                value: 0.0,
+                range: "(0, 4] when sea.amplitude_m > 0".into(),
+            });
+        }
+        if let Wavenumber::Explicit(k) = s.wavenumber_rad_m {
+            check("sea.wavenumber_rad_m", k, 0.0, 10.0)?;
+        }
+        check("sea.phase_rad", s.phase_rad, -1e6, 1e6)?;
+        check_positive("sea.density_kg_m3", s.density_kg_m3, 1e4)?;
+        check("sea.gravity_m_s2", s.gravity_m_s2, 0.0, 100.0)?;
+
+        let h = &self.hull;
+        for (i, name) in ["a", "b", "c"].iter().enumerate() {
+            check_positive(
+                &format!("hull.semi_axes_m[{i}] ({name})"),
+                h.semi_axes_m[i],
+                100.0,
+            )?;
+        }
+        let dry_mass_capacity = s.density_kg_m3 * self.hull_dry_volume();
+        check(
+            "hull.reserve_buoyancy_kg",
+            h.reserve_buoyancy_kg,
+            -dry_mass_capacity,
+            dry_mass_capacity,
+        )?;
+        if dry_mass_capacity - h.reserve_buoyancy_kg <= 0.0 {
+            return Err(ConfigError::OutOfRange {
+                field: "hull.reserve_buoyancy_kg".into(),
+                value: h.reserve_buoyancy_kg,
+                range: format!("< ρ V_dry = {dry_mass_capacity:.4} kg (the hull mass must be > 0)"),
+            });
+        }
+        for i in 0..3 {
+            check(
+                &format!("hull.centre_of_gravity_m[{i}]"),
+                h.centre_of_gravity_m[i],
+                -h.semi_axes_m[i],
+                h.semi_axes_m[i],
+            )?;
+        }
+        if let Some(inertia) = h.inertia_kg_m2 {
+            for (i, v) in inertia.iter().enumerate() {
+                check_positive(&format!("hull.inertia_kg_m2[{i}]"), *v, 1e6)?;
+            }
+        }
+        for i in 0..6 {
+            check(&format!("hull.added_mass[{i}]"), h.added_mass[i], 0.0, 1e6)?;
+            check(
+                &format!("hull.linear_damping[{i}]"),
+                h.linear_damping[i],
+                0.0,
+                1e6,
+            )?;
+            check(
+                &format!("hull.quadratic_damping[{i}]"),
+                h.quadratic_damping[i],
+                0.0,
+                1e6,
+            )?;
+        }
+        if !(2..=10_000).contains(&h.strip_slices) {
+            return Err(ConfigError::OutOfRange {
+                field: "hull.strip_slices".into(),
+                value: h.strip_slices as f64,
+                range: "[2, 10000]".into(),
+            });
+        }
+
+        let w = &self.wing;
+        check_positive("wing.chord_m", w.chord_m, 10.0)?;
+        check_positive("wing.span_m", w.span_m, 10.0)?;
+        check_positive("wing.thickness_m", w.thickness_m, 10.0)?;
+        check_positive("wing.mass_kg", w.mass_kg, 1e4)?;
+        check("wing.area_factor", w.area_factor, 0.0, 100.0)?;
+        for i in 0..3 {
+            check(&format!("wing.hinge_m[{i}]"), w.hinge_m[i], -10.0, 10.0)?;
+        }
+        check(
+            "wing.hinge_chord_fraction",
+            w.hinge_chord_fraction,
+            0.0,
+            1.0,
+        )?;
+        check(
+            "wing.pressure_centre_chord_fraction",
+            w.pressure_centre_chord_fraction,
+            0.0,
+            1.0,
+        )?;
+
+        let j = &self.joint;
+        check("joint.friction_n_m_s_rad", j.friction_n_m_s_rad, 0.0, 1e4)?;
+        check("joint.limit_max_deg", j.limit_max_deg, 0.0, 90.0)?;
+        check("joint.limit_deg", j.limit_deg, 0.0, j.limit_max_deg)?;
+        check_positive("joint.limit_rate_deg_s", j.limit_rate_deg_s, 1e5)?;
+        check_positive(
+            "joint.stop_stiffness_n_m_rad",
+            j.stop_stiffness_n_m_rad,
+            1e7,
+        )?;
+        check(
+            "joint.stop_damping_n_m_s_rad",
+            j.stop_damping_n_m_s_rad,
+            0.0,
+            1e5,
+        )?;
+
+        let p = &self.propeller;
+        check("propeller.max_thrust_n", p.max_thrust_n, 0.0, 1e4)?;
+        check_positive("propeller.time_constant_s", p.time_constant_s, 1e3)?;
+        check_positive("propeller.disk_diameter_m", p.disk_diameter_m, 10.0)?;
+        check("propeller.efficiency", p.efficiency, 1e-3, 1.0)?;
+        for i in 0..3 {
+            check(
+                &format!("propeller.position_m[{i}]"),
+                p.position_m[i],
+                -10.0,
+                10.0,
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Dry volume of the hull ellipsoid, 4/3 π a b c (m³).
+    pub fn hull_dry_volume(&self) -> f64 {
+        let [a, b, c] = self.hull.semi_axes_m;
+        4.0 / 3.0 * std::f64::consts::PI * a * b * c
+    }
+
+    /// Hull mass m = ρ V_dry − reserve (kg).
+    pub fn hull_mass(&self) -> f64 {
+        self.sea.density_kg_m3 * self.hull_dry_volume() - self.hull.reserve_buoyancy_kg
+    }
+}
+
+fn check(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), ConfigError> {
+    if !value.is_finite() {
+        return Err(ConfigError::NotFinite {
+            field: field.into(),
+            value,
+        });
+    }
+    if value < lo || value > hi {
+        return Err(ConfigError::OutOfRange {
+            field: field.into(),
+            value,
+            range: format!("[{lo}, {hi}]"),
+        });
+    }
+    Ok(())
+}
+
+fn check_positive(field: &str, value: f64, hi: f64) -> Result<(), ConfigError> {
+    if !value.is_finite() {
+        return Err(ConfigError::NotFinite {
+            field: field.into(),
+            value,
+        });
+    }
+    if value <= 0.0 || value > hi {
+        return Err(ConfigError::OutOfRange {
+            field: field.into(),
+            value,
+            range: format!("(0, {hi}]"),
+        });
+    }
+    Ok(())
+}
+
+/// Merges `overrides` into `base`, table by table; a key absent from `base` is an error that
+/// names the full dotted path.
+fn merge_tables(
+    base: &mut toml::Table,
+    overrides: &toml::Table,
+    prefix: &str,
+) -> Result<(), ConfigError> {
+    for (key, value) in overrides {
+        let path = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        match (base.get_mut(key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge_tables(b, o, &path)?,
+            (Some(toml::Value::Table(_)), other) => {
+                return Err(ConfigError::InvalidType {
+                    field: path,
+                    expected: "a table".into(),
+                    got: other.type_str().into(),
+                });
+            }
+            (Some(slot), v) => *slot = coerce_like(slot, v.clone()),
+            (None, v) if is_optional_field(&path) => {
+                base.insert(key.clone(), v.clone());
+            }
+            (None, _) => {
+                let known = base.keys().cloned().collect::<Vec<_>>().join(", ");
+                return Err(ConfigError::UnknownField { field: path, known });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Optional fields that a preset may leave out of its table.
+fn is_optional_field(path: &str) -> bool {
+    path == "hull.inertia_kg_m2"
+}
+
+/// An integer written where the preset holds a float (a Python `20` for `limit_deg`) is taken
+/// as that float; everything else is left for serde to judge.
+fn coerce_like(slot: &toml::Value, value: toml::Value) -> toml::Value {
+    match (slot, value) {
+        (toml::Value::Float(_), toml::Value::Integer(i)) => toml::Value::Float(i as f64),
+        (toml::Value::Array(template), toml::Value::Array(items)) => {
+            let float_array = template.iter().all(|v| v.is_float());
+            toml::Value::Array(
+                items
+                    .into_iter()
+                    .map(|v| match v {
+                        toml::Value::Integer(i) if float_array => toml::Value::Float(i as f64),
+                        other => other,
+                    })
+                    .collect(),
+            )
+        }
+        (_, v) => v,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_validate() {
+        Config::calibrated().validate().unwrap();
+        Config::paper_literal().validate().unwrap();
+    }
+
+    #[test]
+    fn paper_literal_hull_is_thirty_kg() {
+        let c = Config::paper_literal();
+        assert!((c.hull_mass() - 30.0).abs() < 1e-9);
+        // The paper's "≈0.3 kg" of positive buoyancy is ρ V_dry − 30 = 0.226 kg.
+        assert!((c.hull.reserve_buoyancy_kg - 0.2262).abs() < 1e-3);
+    }
+
+    #[test]
+    fn unknown_key_names_the_path() {
+        let err = Config::from_toml_str("[wing]\nchrod_m = 0.3\n").unwrap_err();
+        let text = err.to_string();
+        assert!(text.contains("wing.chrod_m"), "{text}");
+        assert!(matches!(err, ConfigError::UnknownField { .. }));
+    }
+
+    #[test]
+    fn negative_mass_and_zero_chord_and_nan_name_the_field() {
+        let e = Config::from_toml_str("[wing]\nmass_kg = -1.0\n").unwrap_err();
+        assert!(matches!(&e, ConfigError::OutOfRange { field, .. } if field == "wing.mass_kg"));
+        let e = Config::from_toml_str("[wing]\nchord_m = 0.0\n").unwrap_err();
+        assert!(matches!(&e, ConfigError::OutOfRange { field, .. } if field == "wing.chord_m"));
+        let e = Config::from_toml_str("[sea]\namplitude_m = nan\n").unwrap_err();
+        assert!(matches!(&e, ConfigError::NotFinite { field, .. } if field == "sea.amplitude_m"));
+    }
+
+    #[test]
+    fn wrong_type_names_the_field() {
+        let e = Config::from_toml_str("[joint]\nlimit_deg = \"twenty\"\n").unwrap_err();
+        assert!(e.to_string().contains("joint.limit_deg"), "{e}");
+    }
+
+    #[test]
+    fn overrides_merge_and_integers_become_floats() {
+        let c = Config::from_toml_str(
+            "preset = \"paper-literal\"\n[joint]\nlimit_deg = 45\n[sea]\nwavenumber_rad_m = \"dispersion\"\n",
+        )
+        .unwrap();
+        assert_eq!(c.joint.limit_deg, 45.0);
+        assert_eq!(c.hull.inertia_kg_m2, Some([0.08, 7.3, 7.3]));
+        assert_eq!(
+            c.sea.wavenumber_rad_m,
+            Wavenumber::Rule(WavenumberRule::Dispersion)
+        );
+    }
+
+    #[test]
+    fn round_trips_through_toml() {
+        let c = Config::paper_literal();
+        let text = toml::to_string(&c).unwrap();
+        assert_eq!(
+            Config::from_toml_str(&format!("preset = \"default\"\n{text}")).unwrap(),
+            c
+        );
+    }
+}

@@ -1,0 +1,172 @@
+//! Spatial (6-D) vector algebra in Fossen's order: a motion vector is [v; ω] (linear, then
+//! angular), a force vector is [f; n] (force, then moment about the frame's origin).
+//!
+//! Only the few operations the dynamics needs; all fixed-size, no allocation.
+
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+
+/// Linear part of a spatial vector.
+#[inline]
+pub fn lin(x: &Vector6<f64>) -> Vector3<f64> {
+    Vector3::new(x[0], x[1], x[2])
+}
+
+/// Angular part of a spatial vector.
+#[inline]
+pub fn ang(x: &Vector6<f64>) -> Vector3<f64> {
+    Vector3::new(x[3], x[4], x[5])
+}
+
+/// Builds a spatial vector from its linear and angular parts.
+#[inline]
+pub fn join(l: &Vector3<f64>, a: &Vector3<f64>) -> Vector6<f64> {
+    Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z)
+}
+
+/// Motion cross product v ×ₘ m = [ω × m_v + v × m_ω; ω × m_ω].
+#[inline]
+pub fn cross_motion(v: &Vector6<f64>, m: &Vector6<f64>) -> Vector6<f64> {
+    let (vl, va) = (lin(v), ang(v));
+    let (ml, ma) = (lin(m), ang(m));
+    join(&(va.cross(&ml) + vl.cross(&ma)), &va.cross(&ma))
+}
+
+/// Force cross product v ×* f = [ω × f; ω × n + v × f]. For a body of spatial inertia I,
+/// v ×* (I v) is Fossen's C(ν)ν.
+#[inline]
+pub fn cross_force(v: &Vector6<f64>, f: &Vector6<f64>) -> Vector6<f64> {
+    let (vl, va) = (lin(v), ang(v));
+    let (fl, fa) = (lin(f), ang(f));
+    join(&va.cross(&fl), &(va.cross(&fa) + vl.cross(&fl)))
+}
+
+/// Skew-symmetric matrix S(r) with S(r) x = r × x.
+#[inline]
+pub fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
+}
+
+/// A child frame in its parent: `rotation` maps child axes to parent axes, `origin` is the
+/// child's origin in parent coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transform {
+    /// E, child-to-parent rotation.
+    pub rotation: Matrix3<f64>,
+    /// r, child origin in the parent frame (m).
+    pub origin: Vector3<f64>,
+}
+
+impl Transform {
+    /// A parent motion vector expressed in the child frame: [Eᵀ(v + ω × r); Eᵀ ω].
+    #[inline]
+    pub fn motion_to_child(&self, m: &Vector6<f64>) -> Vector6<f64> {
+        let w = ang(m);
+        let v = lin(m) + w.cross(&self.origin);
+        let et = self.rotation.transpose();
+        join(&(et * v), &(et * w))
+    }
+
+    /// A child force vector expressed in the parent frame: [E f; E n + r × E f].
+    #[inline]
+    pub fn force_to_parent(&self, f: &Vector6<f64>) -> Vector6<f64> {
+        let fp = self.rotation * lin(f);
+        let np = self.rotation * ang(f) + self.origin.cross(&fp);
+        join(&fp, &np)
+    }
+
+    /// A child point in parent coordinates.
+    #[inline]
+    pub fn point_to_parent(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.origin + self.rotation * p
+    }
+}
+
+/// A rigid body's inertia by mass, centre of mass and rotational inertia about the centre of
+/// mass, all in one frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidInertia {
+    /// m (kg).
+    pub mass: f64,
+    /// c, centre of mass (m).
+    pub com: Vector3<f64>,
+    /// I_c, rotational inertia about the centre of mass (kg m²).
+    pub inertia_com: Matrix3<f64>,
+}
+
+impl RigidInertia {
+    /// The 6×6 spatial inertia at the frame's origin:
+    /// [[m 1, −m S(c)], [m S(c), I_c − m S(c) S(c)]].
+    pub fn matrix(&self) -> Matrix6<f64> {
+        let s = skew(&self.com);
+        let m = self.mass;
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * m));
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-m * s));
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(m * s));
+        out.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(self.inertia_com - m * s * s));
+        out
+    }
+
+    /// The same body seen from the parent of `x`.
+    #[inline]
+    pub fn to_parent(&self, x: &Transform) -> RigidInertia {
+        RigidInertia {
+            mass: self.mass,
+            com: x.point_to_parent(&self.com),
+            inertia_com: x.rotation * self.inertia_com * x.rotation.transpose(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample_transform() -> Transform {
+        let (s, c) = 0.4f64.sin_cos();
+        Transform {
+            rotation: Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+            origin: Vector3::new(0.1, 0.3, 0.25),
+        }
+    }
+
+    #[test]
+    fn power_is_frame_invariant() {
+        // fᵀ v is the same in both frames when f and v are transformed consistently.
+        let x = sample_transform();
+        let v_parent = Vector6::new(0.3, -0.1, 0.2, 0.5, -0.7, 0.9);
+        let f_child = Vector6::new(1.0, 2.0, -3.0, 0.4, 0.5, -0.6);
+        let v_child = x.motion_to_child(&v_parent);
+        let f_parent = x.force_to_parent(&f_child);
+        assert!((f_child.dot(&v_child) - f_parent.dot(&v_parent)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn inertia_transform_matches_congruence() {
+        let x = sample_transform();
+        let body = RigidInertia {
+            mass: 3.0,
+            com: Vector3::new(-0.1, 0.0, 0.0),
+            inertia_com: Matrix3::from_diagonal(&Vector3::new(0.05, 0.01, 0.06)),
+        };
+        let v = Vector6::new(0.3, -0.1, 0.2, 0.5, -0.7, 0.9);
+        let direct = body.to_parent(&x).matrix() * v;
+        let via = x.force_to_parent(&(body.matrix() * x.motion_to_child(&v)));
+        assert!((direct - via).norm() < 1e-12);
+    }
+
+    #[test]
+    fn bias_force_does_no_work() {
+        let body = RigidInertia {
+            mass: 3.0,
+            com: Vector3::new(-0.1, 0.02, 0.03),
+            inertia_com: Matrix3::from_diagonal(&Vector3::new(0.05, 0.01, 0.06)),
+        };
+        let v = Vector6::new(0.3, -0.1, 0.2, 0.5, -0.7, 0.9);
+        let bias = cross_force(&v, &(body.matrix() * v));
+        assert!(bias.dot(&v).abs() < 1e-12);
+        assert!(cross_motion(&v, &v).norm() < 1e-15);
+    }
+}
