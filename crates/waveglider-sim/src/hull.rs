@@ -133,6 +133,20 @@ pub fn ellipsoid_strips(
     })
 }
 
+/// Submerged volume (m³) and centre of buoyancy (inertial NED, m) of an ellipsoid hull at
+/// `position` (NED) with body-to-inertial `rotation`, under a horizontal water plane at
+/// z = `surface_z`. The centre is the hull position when nothing is wet.
+pub fn pose_hydrostatics(
+    semi_axes: &Vector3<f64>,
+    position: &Vector3<f64>,
+    rotation: &Matrix3<f64>,
+    surface_z: f64,
+) -> (f64, Vector3<f64>) {
+    let down = rotation.row(2).transpose();
+    let h = ellipsoid_below_plane(semi_axes, &down, surface_z - position.z);
+    (h.volume, position + rotation * h.centroid)
+}
+
 /// Hull damping wrench (eq. 9), in the body frame, Fossen order [force; moment]:
 /// −α (D_l ν_r + D_q |ν_r| ν_r), α = V_sub / V_dry.
 #[inline]

@@ -25,6 +25,7 @@ pub mod loads;
 pub mod model;
 pub mod ocean;
 pub mod params;
+pub mod record;
 pub mod sim;
 pub mod spatial;
 pub mod state;

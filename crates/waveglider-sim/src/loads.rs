@@ -166,17 +166,51 @@ pub fn propeller_power(propeller: &PropellerModel, thrust: f64, surge: f64, dens
 }
 
 /// Joint friction plus the stop spring–damper outside ±limit. The stop only pushes.
+///
+/// The spring engages smoothly over the first `transition` of penetration δ (its stiffness
+/// ramps up as smoothstep(δ/w) = 3x² − 2x³), so the torque is C² in δ and RK4 keeps its order
+/// through a contact; past w it is −k (δ − w/2). The damping is weighted the same way.
 #[inline]
 pub fn joint_torque(joint: &JointModel, rate: f64, limit: f64, angle: f64) -> f64 {
     let friction = -joint.friction * rate;
-    let stop = if angle > limit {
-        (-joint.stop_stiffness * (angle - limit) - joint.stop_damping * rate).min(0.0)
-    } else if angle < -limit {
-        (-joint.stop_stiffness * (angle + limit) - joint.stop_damping * rate).max(0.0)
+    let over = angle.abs() - limit;
+    if over <= 0.0 {
+        return friction;
+    }
+    let side = angle.signum();
+    let (spring, engagement) = stop_ramp(over, joint.stop_transition);
+    let push = joint.stop_stiffness * spring + joint.stop_damping * engagement * rate * side;
+    friction - side * push.max(0.0)
+}
+
+/// (r(δ), r'(δ)) of the C² stop ramp: r = w (x³ − x⁴/2) for x = δ/w < 1, δ − w/2 beyond.
+#[inline]
+fn stop_ramp(over: f64, transition: f64) -> (f64, f64) {
+    if over >= transition {
+        return (over - 0.5 * transition, 1.0);
+    }
+    let x = over / transition;
+    (
+        transition * x * x * x * (1.0 - 0.5 * x),
+        x * x * (3.0 - 2.0 * x),
+    )
+}
+
+/// Elastic energy stored in a stop penetrated by δ (J): ∫ k r(δ) dδ.
+#[inline]
+pub fn stop_energy(joint: &JointModel, limit: f64, angle: f64) -> f64 {
+    let over = angle.abs() - limit;
+    if over <= 0.0 {
+        return 0.0;
+    }
+    let w = joint.stop_transition;
+    let k = joint.stop_stiffness;
+    if over >= w {
+        k * (0.025 * w * w + 0.5 * (over - 0.5 * w) * (over - 0.5 * w))
     } else {
-        0.0
-    };
-    friction + stop
+        let x = over / w;
+        k * w * w * (0.25 * x.powi(4) - 0.1 * x.powi(5))
+    }
 }
 
 /// Lift and drag on wing `i` at its centre of pressure, as a wrench at the hinge (wing axes).

@@ -71,6 +71,8 @@ pub struct JointModel {
     pub stop_stiffness: f64,
     /// Stop damping (N m s/rad).
     pub stop_damping: f64,
+    /// Penetration over which the stop engages smoothly (rad).
+    pub stop_transition: f64,
 }
 
 /// Propeller quantities.
@@ -125,6 +127,7 @@ impl Model {
             limit_rate: j.limit_rate_deg_s.to_radians(),
             stop_stiffness: j.stop_stiffness_n_m_rad,
             stop_damping: j.stop_damping_n_m_s_rad,
+            stop_transition: j.stop_transition_deg.to_radians(),
         };
         let p = &config.propeller;
         let propeller = PropellerModel {

@@ -154,6 +154,9 @@ pub struct JointParams {
     /// Default 5 (about 0.3 of critical for the wing alone about its hinge). The stop never
     /// pulls: its torque is clamped to push the wing back inside.
     pub stop_damping_n_m_s_rad: f64,
+    /// w, penetration over which the stop's stiffness ramps from 0 to k_s (deg). Default 0.5:
+    /// a C² onset keeps RK4 fourth-order through contacts; past w the spring is linear.
+    pub stop_transition_deg: f64,
 }
 
 /// The stern propeller (MODEL.md §5; not in the paper's passive runs).
@@ -268,6 +271,7 @@ impl Config {
                 limit_rate_deg_s: 60.0,
                 stop_stiffness_n_m_rad: 2000.0,
                 stop_damping_n_m_s_rad: 5.0,
+                stop_transition_deg: 0.5,
             },
             propeller: PropellerParams {
                 max_thrust_n: 2.0,

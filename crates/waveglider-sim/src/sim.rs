@@ -94,6 +94,11 @@ impl Simulator {
         self.command
     }
 
+    /// The forward-dynamics path in use.
+    pub fn dynamics_path(&self) -> DynamicsPath {
+        self.path
+    }
+
     /// Chooses the forward-dynamics path.
     pub fn set_dynamics_path(&mut self, path: DynamicsPath) {
         self.path = path;
@@ -113,6 +118,17 @@ impl Simulator {
             });
         }
         self.state = state;
+        Ok(())
+    }
+
+    /// Starts over from `state`, with the commands back at the configured stop angle and zero
+    /// thrust.
+    pub fn reset(&mut self, state: State) -> Result<(), SimError> {
+        self.set_state(state)?;
+        self.command = Command {
+            limits: [self.model.joint.limit; 2],
+            thrust: 0.0,
+        };
         Ok(())
     }
 
@@ -182,7 +198,7 @@ impl Simulator {
 
     /// Total mechanical energy (J): ½ ζᵀ M ζ (added mass included) + ρ g V_sub (z_B − h)
     /// (buoyancy potential of the plane at the local surface height h) − m g z_G (weight) +
-    /// ½ k_s δ² for each stop penetrated by δ. Conserved in calm water without dissipation.
+    /// the elastic energy of each penetrated stop. Conserved in calm water without dissipation.
     pub fn energy(&self) -> f64 {
         let s = &self.state;
         let (kin, l) = self.loads();
@@ -197,10 +213,7 @@ impl Simulator {
         let centre_of_gravity = s.position + kin.rotation * m.hull.centre_of_gravity;
         let weight = -m.hull.mass * m.gravity * centre_of_gravity.z;
         let stops: f64 = (0..2)
-            .map(|i| {
-                let over = (s.joints[i].abs() - s.limits[i]).max(0.0);
-                0.5 * m.joint.stop_stiffness * over * over
-            })
+            .map(|i| loads::stop_energy(&m.joint, s.limits[i], s.joints[i]))
             .sum();
         kinetic + buoyancy + weight + stops
     }

@@ -1,0 +1,246 @@
+//! `waveglider.Simulator`: the core simulator with numpy outputs, the GIL released while it
+//! steps.
+
+use std::f64::consts::PI;
+
+use nalgebra::{Quaternion, Vector3, Vector6};
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use waveglider_sim::record::{self, COLUMNS};
+use waveglider_sim::sim::DynamicsPath;
+use waveglider_sim::{Command, DEFAULT_DT, Simulator, State};
+
+use crate::config::{config_from_py, table_to_py};
+use crate::errors::{config_error, invalid_input, sim_error};
+
+/// The WAVE glider simulator (see `waveglider/_core.pyi` for the documentation).
+#[pyclass(name = "Simulator", module = "waveglider._core")]
+pub struct PySimulator {
+    inner: Simulator,
+}
+
+fn finite<const N: usize>(name: &str, v: [f64; N]) -> PyResult<[f64; N]> {
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        return Err(invalid_input(format!(
+            "{name}[{i}] must be finite, got {}",
+            v[i]
+        )));
+    }
+    Ok(v)
+}
+
+impl PySimulator {
+    fn command_for(&self, thrust: f64, limits: Option<[f64; 2]>) -> Command {
+        Command {
+            limits: limits.unwrap_or(self.inner.command().limits),
+            thrust,
+        }
+    }
+}
+
+fn get<T: for<'a, 'py> FromPyObject<'a, 'py>>(d: &Bound<'_, PyDict>, key: &str) -> PyResult<T> {
+    let item = d
+        .get_item(key)?
+        .ok_or_else(|| invalid_input(format!("state: missing key `{key}`")))?;
+    item.extract::<T>().map_err(|_| {
+        invalid_input(format!(
+            "state[`{key}`]: cannot convert a {} to the expected type",
+            item.get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_default()
+        ))
+    })
+}
+
+#[pymethods]
+impl PySimulator {
+    #[new]
+    #[pyo3(signature = (config=None, dt=DEFAULT_DT))]
+    fn new(config: Option<&Bound<'_, PyAny>>, dt: f64) -> PyResult<Self> {
+        let cfg = config_from_py(config)?;
+        let inner = Simulator::new(cfg, dt).map_err(config_error)?;
+        Ok(PySimulator { inner })
+    }
+
+    #[pyo3(signature = (position=(0.0, 0.0, 0.05), rpy=(0.0, 0.0, PI), joints=(0.0, 0.0), velocity=None, time=0.0))]
+    fn reset(
+        &mut self,
+        position: (f64, f64, f64),
+        rpy: (f64, f64, f64),
+        joints: (f64, f64),
+        velocity: Option<[f64; 8]>,
+        time: f64,
+    ) -> PyResult<()> {
+        let p = finite("position", [position.0, position.1, position.2])?;
+        let a = finite("rpy", [rpy.0, rpy.1, rpy.2])?;
+        let j = finite("joints", [joints.0, joints.1])?;
+        let v = finite("velocity", velocity.unwrap_or([0.0; 8]))?;
+        let t = finite("time", [time])?[0];
+        let mut state = State::at_rest(Vector3::from(p), a, j, self.inner.model().joint.limit);
+        state.time = t;
+        state.twist = Vector6::from_row_slice(&v[..6]);
+        state.joint_rates = [v[6], v[7]];
+        self.inner.reset(state).map_err(sim_error)
+    }
+
+    #[pyo3(signature = (n=1, thrust=0.0, limits=None))]
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        n: usize,
+        thrust: f64,
+        limits: Option<[f64; 2]>,
+    ) -> PyResult<()> {
+        let command = self.command_for(thrust, limits);
+        self.inner.set_command(command).map_err(sim_error)?;
+        let inner = &mut self.inner;
+        py.detach(|| inner.step(n)).map_err(sim_error)
+    }
+
+    #[pyo3(signature = (duration, sample_every=0.01, thrust=0.0, limits=None))]
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        duration: f64,
+        sample_every: f64,
+        thrust: f64,
+        limits: Option<[f64; 2]>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let command = self.command_for(thrust, limits);
+        let inner = &mut self.inner;
+        let traj = py
+            .detach(|| record::run(inner, duration, sample_every, command))
+            .map_err(sim_error)?;
+        let out = PyDict::new(py);
+        for (name, column) in COLUMNS.iter().zip(traj.columns) {
+            out.set_item(*name, PyArray1::from_vec(py, column))?;
+        }
+        Ok(out)
+    }
+
+    #[getter]
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.inner.state();
+        let c = self.inner.command();
+        let d = PyDict::new(py);
+        let q = &s.attitude;
+        d.set_item("time", s.time)?;
+        d.set_item("position", (s.position.x, s.position.y, s.position.z))?;
+        d.set_item("attitude_wxyz", (q.w, q.i, q.j, q.k))?;
+        d.set_item("rpy", s.rpy().to_vec())?;
+        d.set_item("joints", s.joints.to_vec())?;
+        d.set_item("twist", s.twist.iter().copied().collect::<Vec<_>>())?;
+        d.set_item("joint_rates", s.joint_rates.to_vec())?;
+        d.set_item("limits", s.limits.to_vec())?;
+        d.set_item("thrust", s.thrust)?;
+        d.set_item("propeller_energy", s.propeller_energy)?;
+        d.set_item("command_limits", c.limits.to_vec())?;
+        d.set_item("command_thrust", c.thrust)?;
+        Ok(d)
+    }
+
+    fn set_state(&mut self, state: &Bound<'_, PyDict>) -> PyResult<()> {
+        let position: [f64; 3] = get(state, "position")?;
+        let q: [f64; 4] = get(state, "attitude_wxyz")?;
+        let twist: [f64; 6] = get(state, "twist")?;
+        let s = State {
+            time: get(state, "time")?,
+            position: Vector3::from(position),
+            attitude: Quaternion::new(q[0], q[1], q[2], q[3]),
+            joints: get(state, "joints")?,
+            twist: Vector6::from_row_slice(&twist),
+            joint_rates: get(state, "joint_rates")?,
+            limits: get(state, "limits")?,
+            thrust: get(state, "thrust")?,
+            propeller_energy: get(state, "propeller_energy")?,
+        };
+        let norm = s.attitude.norm();
+        if (norm - 1.0).abs() > 1e-6 {
+            return Err(invalid_input(format!(
+                "state[`attitude_wxyz`] must be a unit quaternion, got norm {norm}"
+            )));
+        }
+        let command = Command {
+            limits: get(state, "command_limits")?,
+            thrust: get(state, "command_thrust")?,
+        };
+        self.inner.set_state(s).map_err(sim_error)?;
+        self.inner.set_command(command).map_err(sim_error)
+    }
+
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.state().time
+    }
+
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.inner.dt()
+    }
+
+    #[getter]
+    fn dynamics(&self) -> &'static str {
+        match self.inner.dynamics_path() {
+            DynamicsPath::Fast => "fast",
+            DynamicsPath::Algorithm1 => "algorithm1",
+        }
+    }
+
+    #[setter]
+    fn set_dynamics(&mut self, path: &str) -> PyResult<()> {
+        let p = match path {
+            "fast" => DynamicsPath::Fast,
+            "algorithm1" => DynamicsPath::Algorithm1,
+            other => {
+                return Err(invalid_input(format!(
+                    "dynamics: expected 'fast' or 'algorithm1', got {other:?}"
+                )));
+            }
+        };
+        self.inner.set_dynamics_path(p);
+        Ok(())
+    }
+
+    fn energy(&self) -> f64 {
+        self.inner.energy()
+    }
+
+    fn momentum(&self) -> ([f64; 3], [f64; 3]) {
+        let (l, a) = self.inner.momentum();
+        ([l.x, l.y, l.z], [a.x, a.y, a.z])
+    }
+
+    fn mass_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let m = self.inner.mass_matrix();
+        let rows: Vec<Vec<f64>> = (0..8)
+            .map(|i| (0..8).map(|j| m[(i, j)]).collect())
+            .collect();
+        PyArray2::from_vec2(py, &rows).map_err(|e| invalid_input(e.to_string()))
+    }
+
+    #[getter]
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        table_to_py(py, &self.inner.model().config.to_table())
+    }
+
+    #[getter]
+    fn rpy(&self) -> (f64, f64, f64) {
+        let [r, p, y] = self.inner.state().rpy();
+        (r, p, y)
+    }
+
+    fn __repr__(&self) -> String {
+        let s = self.inner.state();
+
+        format!(
+            "Simulator(t={:.3} s, position=({:.3}, {:.3}, {:.3}) m, dt={} s)",
+            s.time,
+            s.position.x,
+            s.position.y,
+            s.position.z,
+            self.inner.dt()
+        )
+    }
+}

@@ -1,0 +1,36 @@
+"""waveglider: the WAVE wave glider as a simulator and a reinforcement-learning environment.
+
+The physics (an 8-DoF hull-and-wings model in a regular wave) is Rust; this package is the
+Python front door.
+
+>>> import waveglider
+>>> sim = waveglider.Simulator()          # the calibrated default preset
+>>> log = sim.run(2.0)                     # dict of numpy arrays
+>>> float(log["t"][-1])
+2.0
+"""
+
+from __future__ import annotations
+
+from waveglider._core import DEFAULT_DT, Simulator, __version__, hydrostatics, preset_names
+from waveglider._core import resolve_config as _resolve_config
+from waveglider.errors import ConfigError, DivergedError, InvalidInputError, WaveGliderError
+
+
+def resolve_config(config=None) -> dict:
+    """The effective, validated parameters for a ``config`` argument (preset, path or dict)."""
+    return _resolve_config(config)
+
+
+__all__ = [
+    "DEFAULT_DT",
+    "Simulator",
+    "hydrostatics",
+    "preset_names",
+    "resolve_config",
+    "ConfigError",
+    "DivergedError",
+    "InvalidInputError",
+    "WaveGliderError",
+    "__version__",
+]
