@@ -24,13 +24,13 @@ def resolve_config(config=None) -> dict:
 
 __all__ = [
     "DEFAULT_DT",
-    "Simulator",
-    "hydrostatics",
-    "preset_names",
-    "resolve_config",
     "ConfigError",
     "DivergedError",
     "InvalidInputError",
+    "Simulator",
     "WaveGliderError",
     "__version__",
+    "hydrostatics",
+    "preset_names",
+    "resolve_config",
 ]

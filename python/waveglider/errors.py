@@ -26,4 +26,4 @@ class DivergedError(WaveGliderError, RuntimeError):
     """The integration produced a non-finite state; the simulator keeps its last finite state."""
 
 
-__all__ = ["WaveGliderError", "ConfigError", "InvalidInputError", "DivergedError"]
+__all__ = ["ConfigError", "DivergedError", "InvalidInputError", "WaveGliderError"]

@@ -41,29 +41,58 @@ fn main() {
         .map(|d| d.parse().expect("duration"))
         .unwrap_or(30.0);
     let base = Config::from_toml_str(&overrides).expect("valid overrides");
+    let quiet = std::env::var("SWEEP_QUIET").is_ok();
     let report = |name: &str, c: Config| {
         let (vx, depth, wet) = mean_vx(&c, duration);
-        println!("{name:<24} mean_vx {vx:+.4} m/s   depth {depth:.3} m   wet {wet:.3}");
+        if !quiet {
+            println!("{name:<24} mean_vx {vx:+.4} m/s   depth {depth:.3} m   wet {wet:.3}");
+        }
+        vx
     };
-    report("nominal", base.clone());
-    for l in [20.0, 30.0, 45.0, 60.0] {
-        let mut c = base.clone();
-        c.joint.limit_deg = l;
-        report(&format!("joint_limit {l}"), c);
-    }
-    for f in [1.0, 2.0, 4.0] {
-        let mut c = base.clone();
-        c.wing.area_factor = f;
-        report(&format!("area x{f}"), c);
-    }
-    for w in [1.5, 2.0, 2.5, 3.0] {
-        let mut c = base.clone();
-        c.sea.frequency_rad_s = w;
-        report(&format!("omega {w}"), c);
-    }
-    for a in [0.15, 0.20, 0.25, 0.30] {
-        let mut c = base.clone();
-        c.sea.amplitude_m = a;
-        report(&format!("amplitude {a}"), c);
-    }
+    let nominal = report("nominal", base.clone());
+    let sweep = |values: &[f64], set: &dyn Fn(&mut Config, f64), label: &str| {
+        values
+            .iter()
+            .map(|v| {
+                let mut c = base.clone();
+                set(&mut c, *v);
+                report(&format!("{label} {v}"), c)
+            })
+            .collect::<Vec<_>>()
+    };
+    let lim = sweep(
+        &[20.0, 30.0, 45.0, 60.0],
+        &|c, v| c.joint.limit_deg = v,
+        "joint_limit",
+    );
+    let area = sweep(&[1.0, 2.0, 4.0], &|c, v| c.wing.area_factor = v, "area x");
+    let freq = sweep(
+        &[1.5, 2.0, 2.5, 3.0],
+        &|c, v| c.sea.frequency_rad_s = v,
+        "omega",
+    );
+    let amp = sweep(
+        &[0.15, 0.20, 0.25, 0.30],
+        &|c, v| c.sea.amplitude_m = v,
+        "amplitude",
+    );
+    let best = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    let trends = [
+        (-0.20..=-0.05).contains(&nominal),
+        lim[0] < 0.0,
+        lim[1] < 0.0,
+        lim[2] > 0.0,
+        lim[3] > 0.0,
+        area[1] < area[0],
+        area[1] - area[2] < area[0] - area[1],
+        freq[0] > best(&freq[1..3]),
+        freq[3] > best(&freq[1..3]),
+        amp[0] > best(&amp[1..3]),
+        amp[3] > best(&amp[1..3]),
+    ];
+    let met = trends.iter().filter(|t| **t).count();
+    println!(
+        "trends {met}/11 {:?} nominal {nominal:+.4} lim {lim:+.3?} area {area:+.3?} freq {freq:+.3?} amp {amp:+.3?}",
+        trends.map(|t| t as u8)
+    );
 }

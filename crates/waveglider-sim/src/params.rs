@@ -7,7 +7,7 @@
 //!
 //! Two named presets exist (see [`Preset`]):
 //! - `default`: the calibrated vehicle that reproduces the paper's case studies (reserve
-//!   buoyancy 2.0 kg, wings on a link 0.30 m below the hull axis; see [`HullParams`] and
+//!   buoyancy 2.0 kg, wings on a link 0.35 m below the hull axis; see [`HullParams`] and
 //!   [`WingParams`] for the reasoning);
 //! - `paper-literal`: the paper's numbers as printed (30 kg hull, ≈0.23 kg reserve,
 //!   inertia diag(0.08, 7.3, 7.3) kg m²).
@@ -122,8 +122,8 @@ pub struct WingParams {
     /// inertia alone ("their dynamics is not affected by the area", §IV-C).
     pub area_factor: f64,
     /// Hinge of wing 1 in the body frame, at mid-span (m); wing 2 mirrored in y. Default
-    /// [0, 0.305, 0.30]: lateral wings on a fixed, neutrally buoyant link 0.30 m below the
-    /// hull axis (calibrated; the paper's Fig. 1 is not available; see README).
+    /// [0, 0.305, 0.35]: lateral wings on a fixed, neutrally buoyant link 0.35 m below the
+    /// hull axis (calibrated; the paper's Fig. 1 is not available; see README, "Calibration").
     pub hinge_m: [f64; 3],
     /// Hinge position along the chord, as a fraction from the leading edge (–). Default 0
     /// (hinge at the leading edge, so the wing trails the flow like a weathervane).
@@ -151,8 +151,9 @@ pub struct JointParams {
     /// stays below 1° in the nominal sea (the largest hydrodynamic hinge torque is ≈ 10 N m).
     pub stop_stiffness_n_m_rad: f64,
     /// c_s, stop damping, acting only while the wing penetrates the stop (N m s/rad).
-    /// Default 5 (about 0.3 of critical for the wing alone about its hinge). The stop never
-    /// pulls: its torque is clamped to push the wing back inside.
+    /// Default 20 (about critical, 2√(k_s I) ≈ 18, for the wing alone about its hinge: the wing
+    /// lands on the stop without bouncing, like a rubber stop). The stop never pulls: its
+    /// torque is clamped to push the wing back inside.
     pub stop_damping_n_m_s_rad: f64,
     /// w, penetration over which the stop's stiffness ramps from 0 to k_s (deg). Default 0.5:
     /// a C² onset keeps RK4 fourth-order through contacts; past w the spring is linear.
@@ -260,7 +261,7 @@ impl Config {
                 thickness_m: 0.03,
                 mass_kg: 3.0,
                 area_factor: 1.0,
-                hinge_m: [0.0, 0.305, 0.30],
+                hinge_m: [0.0, 0.305, 0.35],
                 hinge_chord_fraction: 0.0,
                 pressure_centre_chord_fraction: 0.25,
             },
@@ -270,7 +271,7 @@ impl Config {
                 limit_max_deg: 70.0,
                 limit_rate_deg_s: 60.0,
                 stop_stiffness_n_m_rad: 2000.0,
-                stop_damping_n_m_s_rad: 5.0,
+                stop_damping_n_m_s_rad: 20.0,
                 stop_transition_deg: 0.5,
             },
             propeller: PropellerParams {

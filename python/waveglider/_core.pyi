@@ -1,0 +1,121 @@
+"""Typed stubs of the compiled core ``waveglider._core`` (the user-facing documentation)."""
+
+import os
+from typing import Any, TypeAlias
+
+import numpy as np
+import numpy.typing as npt
+
+DEFAULT_DT: float
+"""Default physics step (s): 0.001."""
+
+__version__: str
+
+ConfigLike: TypeAlias = dict[str, Any] | str | os.PathLike[str] | None
+
+class Simulator:
+    """The WAVE glider: an ellipsoidal hull (6 DoF) with two hinged wings (2 DoF) in a
+    regular Airy wave, integrated by RK4 with quaternion attitude.
+
+    Args:
+        config: ``None`` for the calibrated ``"default"`` preset; a preset name
+            (``"default"``, ``"paper-literal"``); a path to a TOML file (an optional top-level
+            ``preset = "..."`` key picks the base, every other key overrides it); or a dict of
+            overrides in the same nested shape, e.g. ``{"joint": {"limit_deg": 30}}``.
+        dt: physics step (s), in (0, 0.05]. Default 0.001.
+
+    Raises:
+        waveglider.ConfigError: unknown key, wrong type, NaN or out-of-range value; the
+            message names the field (``wing.chord_m``).
+
+    A new simulator is at the paper's initial state: position (0, 0, 0.05) m NED, roll/pitch/
+    yaw (0, 0, 180°), wings at 0, at rest, stops at the configured limit, no thrust.
+    """
+
+    def __init__(self, config: ConfigLike = None, dt: float = 0.001) -> None: ...
+    def reset(
+        self,
+        position: tuple[float, float, float] = (0.0, 0.0, 0.05),
+        rpy: tuple[float, float, float] = (0.0, 0.0, 3.141592653589793),
+        joints: tuple[float, float] = (0.0, 0.0),
+        velocity: tuple[float, ...] | None = None,
+        time: float = 0.0,
+    ) -> None:
+        """Starts over at a pose: position (m, NED), rpy (rad, ZYX), joint angles (rad),
+        velocity = [u, v, w, p, q, r, dq1, dq2] (body twist m/s and rad/s, joint rates rad/s;
+        None for rest), time (s). Commands return to the configured limits and zero thrust."""
+    def step(
+        self, n: int = 1, thrust: float = 0.0, limits: tuple[float, float] | None = None
+    ) -> None:
+        """Advances ``n`` physics steps with thrust command ``thrust`` (N, in [0, T_max]) and
+        stop-angle commands ``limits`` = (L1, L2) (rad, in [0, limit_max]; None keeps the
+        current ones). The stops move toward their commands at the configured rate and the
+        thrust lags its command. Releases the GIL.
+
+        Raises:
+            waveglider.InvalidInputError: a non-finite or out-of-range command.
+            waveglider.DivergedError: the state became non-finite; the last finite one is kept.
+        """
+    def run(
+        self,
+        duration: float,
+        sample_every: float = 0.01,
+        thrust: float = 0.0,
+        limits: tuple[float, float] | None = None,
+    ) -> dict[str, npt.NDArray[np.float64]]:
+        """Runs ``duration`` seconds and returns samples at the start and every
+        ``sample_every`` seconds. Keys (SI units, angles in rad): t; x, y, z (NED position);
+        roll, pitch, yaw (ZYX, yaw unwrapped); vx, vy, vz (inertial velocity); u, v, w, p,
+        q, r (body twist); q1, q2, dq1, dq2 (wing angles and rates); lift1, lift2 (signed,
+        N), drag1, drag2 (N); aoa1, aoa2 (angle of attack); submerged_fraction (V_sub/V_dry);
+        wave_height (surface z above the hull, NED); depth (hull z minus surface z); limit1,
+        limit2 (stop angles); thrust (N); propeller_power (W); propeller_energy (J);
+        energy (J, as :meth:`energy`)."""
+    @property
+    def state(self) -> dict[str, Any]:
+        """The full state as plain data: time, position, attitude_wxyz, rpy (informative),
+        joints, twist, joint_rates, limits, thrust, propeller_energy, command_limits,
+        command_thrust. ``set_state(sim.state)`` then ``step`` reproduces bitwise."""
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Restores a state produced by :attr:`state` (``rpy`` is ignored)."""
+    @property
+    def time(self) -> float:
+        """Simulation time (s)."""
+    @property
+    def dt(self) -> float:
+        """Physics step (s)."""
+    @property
+    def rpy(self) -> tuple[float, float, float]:
+        """Roll, pitch, yaw (rad, ZYX)."""
+    @property
+    def dynamics(self) -> str:
+        """Forward-dynamics path: ``"fast"`` (composite rigid bodies, default) or
+        ``"algorithm1"`` (the paper's Algorithm 1, the reference). Settable."""
+    @dynamics.setter
+    def dynamics(self, path: str) -> None: ...
+    def energy(self) -> float:
+        """Total mechanical energy (J): ½ζᵀMζ (added mass included) + buoyancy potential
+        ρ g V_sub (z_B − h) − m g z_G + elastic energy in the stops."""
+    def momentum(self) -> tuple[list[float], list[float]]:
+        """(linear kg m/s, angular about the inertial origin kg m²/s), inertial frame."""
+    def mass_matrix(self) -> npt.NDArray[np.float64]:
+        """M(q), 8×8, in the coordinates [u v w p q r dq1 dq2]."""
+    @property
+    def config(self) -> dict[str, Any]:
+        """The effective parameters (sections sea, hull, wing, joint, propeller)."""
+
+def hydrostatics(
+    position: tuple[float, float, float],
+    rpy: tuple[float, float, float],
+    surface_z: float,
+    config: ConfigLike = None,
+) -> tuple[float, tuple[float, float, float]]:
+    """Submerged volume (m³) and centre of buoyancy (m, NED) of the hull at ``position``
+    (NED) and ``rpy`` (rad, ZYX) under a horizontal water plane at z = ``surface_z``; exact
+    ellipsoid/plane cut."""
+
+def preset_names() -> list[str]:
+    """Names of the built-in presets."""
+
+def resolve_config(config: ConfigLike = None) -> dict[str, Any]:
+    """The effective, validated parameters for a ``config`` argument."""

@@ -1,0 +1,131 @@
+"""The ``waveglider`` command line.
+
+    waveglider cases [--case NAME|all]... [--duration S] [--out DIR]
+                     [--preset NAME | --config PATH.toml] [--dt S] [--no-progress]
+    waveglider --version
+
+Exit codes: 0 success, 1 simulation failure, 2 bad arguments or configuration.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import waveglider
+from waveglider.cases import CASE_NAMES, NOMINAL, figure_path, run_cases
+
+
+def positive_float(text: str) -> float:
+    """An argparse type: a finite number greater than zero."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not 0.0 < value < float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The top-level parser, one subcommand per task."""
+    parser = argparse.ArgumentParser(
+        prog="waveglider", description="Simulator of the WAVE wave glider."
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {waveglider.__version__}")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    _add_cases_command(commands)
+    return parser
+
+
+def _add_cases_command(commands: argparse._SubParsersAction) -> None:
+    cases = commands.add_parser(
+        "cases",
+        help="run the paper's case studies (nominal run and parameter sweeps)",
+        description="Run the paper's case studies; write CSV logs, PNG figures and summary.json.",
+    )
+    cases.add_argument(
+        "--case",
+        action="append",
+        choices=[*CASE_NAMES, "all"],
+        metavar="NAME",
+        help=f"case to run, repeatable: {', '.join(CASE_NAMES)} or all (default: all)",
+    )
+    cases.add_argument(
+        "--duration", type=positive_float, default=30.0, help="seconds per run (default: 30)"
+    )
+    cases.add_argument(
+        "--out", type=Path, default=Path("cases-out"), help="output directory (default: cases-out)"
+    )
+    base = cases.add_mutually_exclusive_group()
+    base.add_argument(
+        "--preset", choices=waveglider.preset_names(), help="base preset (default: default)"
+    )
+    base.add_argument("--config", type=Path, metavar="PATH", help="base config TOML file")
+    cases.add_argument(
+        "--dt",
+        type=positive_float,
+        default=waveglider.DEFAULT_DT,
+        help=f"integration step in s (default: {waveglider.DEFAULT_DT:g})",
+    )
+    cases.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    cases.set_defaults(handler=_run_cases_command)
+
+
+def format_summary(summary: Mapping[str, Any]) -> str:
+    """The summary as a table: case, value, mean_vx (m/s); the nominal row adds the distance."""
+    rows = [("case", "value", "mean_vx (m/s)", "")]
+    for case, results in summary.items():
+        if case == "meta":
+            continue
+        if case == NOMINAL:
+            note = f"distance {results['distance_m']:+.3f} m"
+            rows.append((case, "-", f"{results['mean_vx']:+.4f}", note))
+        else:
+            rows.extend((case, key, f"{vx:+.4f}", "") for key, vx in results.items())
+    widths = [max(len(row[i]) for row in rows) for i in range(3)]
+    return "\n".join(
+        f"{case:<{widths[0]}}  {value:>{widths[1]}}  {vx:>{widths[2]}}  {note}".rstrip()
+        for case, value, vx, note in rows
+    )
+
+
+def _written_files(out_dir: Path, summary: Mapping[str, Any]) -> str:
+    figures = ", ".join(figure_path(out_dir, case).name for case in summary if case != "meta")
+    return (
+        f"wrote {out_dir / 'summary.json'}, CSV logs in {out_dir / 'csv'}, "
+        f"figures in {out_dir}: {figures}"
+    )
+
+
+def _run_cases_command(args: argparse.Namespace) -> int:
+    try:
+        summary = run_cases(
+            args.case or ["all"],
+            duration=args.duration,
+            out_dir=args.out,
+            base_config=args.config or args.preset,
+            progress=not args.no_progress,
+            dt=args.dt,
+        )
+    except waveglider.ConfigError as err:
+        print(f"waveglider: config error: {err}", file=sys.stderr)
+        return 2
+    except waveglider.WaveGliderError as err:
+        print(f"waveglider: simulation failed: {err}", file=sys.stderr)
+        return 1
+    print(format_summary(summary))
+    print(_written_files(args.out, summary))
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Runs the command line with ``argv`` (default: ``sys.argv[1:]``); returns the exit code.
+
+    Bad arguments exit through argparse with code 2.
+    """
+    args = build_parser().parse_args(argv)
+    return args.handler(args)

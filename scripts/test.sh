@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Every test: Rust (format, lints, unit and integration tests, benches compile) and Python.
+# Usage: bash scripts/test.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+echo "== cargo fmt / clippy"
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets --release -- -D warnings
+echo "== cargo test (release: the physics tests integrate minutes of simulated time)"
+cargo test --release
+cargo bench --no-run -p waveglider-sim
+echo "== python set-up"
+bash scripts/setup.sh test
+# shellcheck disable=SC1091
+. .venv/bin/activate
+echo "== ruff"
+ruff check python tests
+ruff format --check python tests
+echo "== pytest"
+python -m pytest -q
