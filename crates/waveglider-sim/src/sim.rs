@@ -10,7 +10,8 @@ use crate::integrate::rk4;
 use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized, Loads};
 use crate::model::Model;
-use crate::params::Config;
+use crate::ocean::Wave;
+use crate::params::{Config, SeaParams};
 use crate::state::State;
 
 /// Default physics step (s): resolves the stop contacts and the foil stall (MODEL.md §6).
@@ -102,6 +103,24 @@ impl Simulator {
     /// Chooses the forward-dynamics path.
     pub fn set_dynamics_path(&mut self, path: DynamicsPath) {
         self.path = path;
+    }
+
+    /// Replaces the sea (amplitude, frequency, wavenumber, phase), validated like a config.
+    /// A change of water density or gravity rebuilds the model (the hull mass derives from
+    /// them); otherwise only the wave is replaced.
+    pub fn set_sea(&mut self, sea: SeaParams) -> Result<(), ConfigError> {
+        let mut config = self.model.config.clone();
+        let same_water = config.sea.density_kg_m3 == sea.density_kg_m3
+            && config.sea.gravity_m_s2 == sea.gravity_m_s2;
+        config.sea = sea;
+        if same_water {
+            config.validate()?;
+            self.model.wave = Wave::new(&sea);
+            self.model.config = config;
+        } else {
+            self.model = Model::new(config)?;
+        }
+        Ok(())
     }
 
     /// Replaces the state (after checking it is finite). A later `step` is bitwise what it

@@ -1,0 +1,101 @@
+//! The action map: a ∈ [−1, 1]ⁿ (float32) onto the physical commands.
+//!
+//! Wing i's stop angle L_i = (a_i + 1)/2 · L_max (L_max = `joint.limit_max_deg`, 70° by
+//! default); thrust T = (a₃ + 1)/2 · T_max (`propeller.max_thrust_n`, 2 N). Finite values
+//! outside [−1, 1] are clipped; NaN and ±inf are errors.
+
+use waveglider_sim::Command;
+use waveglider_sim::model::Model;
+
+use crate::error::EnvError;
+
+/// Checks length and finiteness. `offset` is added to the index in error messages (the
+/// action's position in a flat batch).
+pub fn validate(action: &[f32], expected: usize, offset: usize) -> Result<(), EnvError> {
+    if action.len() != expected {
+        return Err(EnvError::ActionShape {
+            expected,
+            got: action.len(),
+        });
+    }
+    match action.iter().position(|a| !a.is_finite()) {
+        Some(i) => Err(EnvError::NonFiniteAction {
+            index: offset + i,
+            value: action[i],
+        }),
+        None => Ok(()),
+    }
+}
+
+/// [−1, 1] → [0, 1], clipping.
+#[inline]
+fn unit(a: f32) -> f64 {
+    ((f64::from(a).clamp(-1.0, 1.0)) + 1.0) * 0.5
+}
+
+/// The simulator command for a validated action (propeller off when the action has 2 entries).
+#[inline]
+pub fn to_command(model: &Model, action: &[f32]) -> Command {
+    let limit_max = model.joint.limit_max;
+    let thrust = action
+        .get(2)
+        .map_or(0.0, |a| unit(*a) * model.propeller.max_thrust);
+    Command {
+        limits: [unit(action[0]) * limit_max, unit(action[1]) * limit_max],
+        thrust,
+    }
+}
+
+/// The action that would command `command` (inverse of [`to_command`], for baselines).
+pub fn from_command(model: &Model, command: &Command, with_propeller: bool) -> Vec<f32> {
+    let to_action = |x: f64, max: f64| {
+        if max > 0.0 {
+            (2.0 * x / max - 1.0) as f32
+        } else {
+            -1.0
+        }
+    };
+    let mut a = vec![
+        to_action(command.limits[0], model.joint.limit_max),
+        to_action(command.limits[1], model.joint.limit_max),
+    ];
+    if with_propeller {
+        a.push(to_action(command.thrust, model.propeller.max_thrust));
+    }
+    a
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use waveglider_sim::Config;
+
+    #[test]
+    fn map_is_linear_clipped_and_invertible() {
+        let model = Model::new(Config::default()).unwrap();
+        let c = to_command(&model, &[-1.0, 1.0, 0.0]);
+        assert_eq!(c.limits[0], 0.0);
+        assert!((c.limits[1] - 70f64.to_radians()).abs() < 1e-12);
+        assert!((c.thrust - 1.0).abs() < 1e-12);
+        assert_eq!(
+            to_command(&model, &[5.0, -7.0, 3.0]),
+            to_command(&model, &[1.0, -1.0, 1.0])
+        );
+        let back = from_command(&model, &c, true);
+        assert_eq!(to_command(&model, &back), c);
+        assert_eq!(to_command(&model, &[0.0, 0.0]).thrust, 0.0);
+    }
+
+    #[test]
+    fn bad_actions_name_shape_and_index() {
+        assert_eq!(
+            validate(&[0.0, 0.0], 3, 0),
+            Err(EnvError::ActionShape {
+                expected: 3,
+                got: 2
+            })
+        );
+        let e = validate(&[0.0, f32::NAN, 0.0], 3, 6).unwrap_err();
+        assert!(matches!(e, EnvError::NonFiniteAction { index: 7, .. }));
+    }
+}

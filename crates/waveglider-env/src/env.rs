@@ -1,0 +1,301 @@
+//! One WaveGlider environment: a simulator, a seeded RNG and the episode's bookkeeping.
+
+use std::f64::consts::{PI, TAU};
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+use waveglider_sim::params::SeaParams;
+use waveglider_sim::{Command, Simulator, State};
+
+use crate::action;
+use crate::config::{AMPLITUDE_VALID_M, EnvConfig, FREQUENCY_VALID_RAD_S};
+use crate::episode::{self, Termination};
+use crate::error::EnvError;
+use crate::observation::{self, OBS_DIM};
+
+/// The sea of one episode.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SeaState {
+    /// A (m).
+    pub amplitude: f64,
+    /// ω_w (rad/s).
+    pub frequency: f64,
+    /// φ₀ (rad).
+    pub phase: f64,
+}
+
+/// Values that fix the sea for the next episode instead of drawing them.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ResetOptions {
+    /// A (m), within [0, 1].
+    pub amplitude: Option<f64>,
+    /// ω_w (rad/s), within [0.5, 4].
+    pub frequency: Option<f64>,
+    /// φ₀ (rad), any finite value.
+    pub phase: Option<f64>,
+}
+
+/// What one env step produced (besides the observation).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepInfo {
+    /// The reward.
+    pub reward: f64,
+    /// Displacement against the wave direction during the step (m).
+    pub progress_m: f64,
+    /// Propeller electrical energy during the step (J).
+    pub energy_j: f64,
+    /// The episode ended in a terminal state.
+    pub terminated: bool,
+    /// The episode hit its length limit.
+    pub truncated: bool,
+    /// Why it terminated.
+    pub termination: Termination,
+    /// Env steps since the reset.
+    pub elapsed_steps: u32,
+}
+
+/// A saved environment: restore it with [`Env::set_state`] for a bitwise-identical future.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvState {
+    /// The simulator's state.
+    pub sim: State,
+    /// The simulator's command.
+    pub command: Command,
+    /// The RNG.
+    pub rng: Pcg64,
+    /// The episode's sea.
+    pub sea: SeaState,
+    /// Env steps since the reset.
+    pub elapsed_steps: u32,
+    /// Whether the env is between a reset and the end of its episode.
+    pub ready: bool,
+}
+
+/// One environment.
+#[derive(Debug, Clone)]
+pub struct Env {
+    config: Arc<EnvConfig>,
+    sim: Simulator,
+    rng: Pcg64,
+    sea: SeaState,
+    elapsed_steps: u32,
+    ready: bool,
+    substeps: usize,
+}
+
+/// A uniform draw in [lo, hi) from 53 random bits (a fixed, documented conversion).
+#[inline]
+fn uniform(rng: &mut Pcg64, lo: f64, hi: f64) -> f64 {
+    let unit = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+    lo + (hi - lo) * unit
+}
+
+fn check_option(name: &'static str, value: f64, range: [f64; 2]) -> Result<f64, EnvError> {
+    if value.is_finite() && value >= range[0] && value <= range[1] {
+        Ok(value)
+    } else {
+        Err(EnvError::ResetOption {
+            name,
+            value,
+            range: format!("[{}, {}]", range[0], range[1]),
+        })
+    }
+}
+
+impl Env {
+    /// A new environment (seeded with 0 until the first seeded reset).
+    pub fn new(config: Arc<EnvConfig>) -> Result<Self, EnvError> {
+        config.validate()?;
+        let sim = Simulator::new(config.vehicle.clone(), config.physics_dt)?;
+        Ok(Env {
+            substeps: config.substeps(),
+            sim,
+            config,
+            rng: Pcg64::seed_from_u64(0),
+            sea: SeaState::default(),
+            elapsed_steps: 0,
+            ready: false,
+        })
+    }
+
+    /// The task configuration.
+    pub fn config(&self) -> &EnvConfig {
+        &self.config
+    }
+
+    /// The simulator.
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+
+    /// The current episode's sea.
+    pub fn sea(&self) -> SeaState {
+        self.sea
+    }
+
+    /// Env steps since the last reset.
+    pub fn elapsed_steps(&self) -> u32 {
+        self.elapsed_steps
+    }
+
+    /// Whether the env can be stepped (reset and not yet at the end of its episode).
+    pub fn is_ready(&self) -> bool {
+        self.ready
+    }
+
+    /// Starts an episode: reseeds if `seed` is given, draws (or takes from `options`) the sea
+    /// and the start noise, and writes the first observation into `obs`.
+    ///
+    /// The draws, always in this order from the env's RNG: A, ω_w, φ₀, start z, start yaw,
+    /// joint 1, joint 2.
+    pub fn reset(
+        &mut self,
+        seed: Option<u64>,
+        options: &ResetOptions,
+        obs: &mut [f32],
+    ) -> Result<(), EnvError> {
+        let amplitude = options
+            .amplitude
+            .map(|a| check_option("amplitude", a, AMPLITUDE_VALID_M))
+            .transpose()?;
+        let frequency = options
+            .frequency
+            .map(|w| check_option("frequency", w, FREQUENCY_VALID_RAD_S))
+            .transpose()?;
+        let phase = options
+            .phase
+            .map(|p| check_option("phase", p, [-1e6, 1e6]))
+            .transpose()?;
+        if let Some(s) = seed {
+            self.rng = Pcg64::seed_from_u64(s);
+        }
+        let c = &self.config;
+        let rng = &mut self.rng;
+        let drawn_a = uniform(rng, c.amplitude_range_m[0], c.amplitude_range_m[1]);
+        let drawn_w = uniform(rng, c.frequency_range_rad_s[0], c.frequency_range_rad_s[1]);
+        let drawn_phase = uniform(rng, 0.0, TAU);
+        let dz = uniform(rng, -1.0, 1.0) * c.start_noise_z_m;
+        let dyaw = uniform(rng, -1.0, 1.0) * c.start_noise_yaw_deg.to_radians();
+        let joint_noise = c.start_noise_joint_deg.to_radians();
+        let q1 = uniform(rng, -1.0, 1.0) * joint_noise;
+        let q2 = uniform(rng, -1.0, 1.0) * joint_noise;
+        self.sea = SeaState {
+            amplitude: amplitude.unwrap_or(drawn_a),
+            frequency: frequency.unwrap_or(drawn_w),
+            phase: phase.unwrap_or(drawn_phase),
+        };
+        let base = &c.vehicle.sea;
+        self.sim.set_sea(SeaParams {
+            amplitude_m: self.sea.amplitude,
+            frequency_rad_s: self.sea.frequency,
+            wavenumber_rad_m: c.wavenumber_rad_m,
+            phase_rad: self.sea.phase,
+            density_kg_m3: base.density_kg_m3,
+            gravity_m_s2: base.gravity_m_s2,
+        })?;
+        let limit = self.sim.model().joint.limit;
+        let start = State::at_rest(
+            Vector3::new(0.0, 0.0, 0.05 + dz),
+            [0.0, 0.0, PI + dyaw],
+            [q1, q2],
+            limit,
+        );
+        self.sim
+            .reset(start)
+            .map_err(|e| EnvError::InvalidState(e.to_string()))?;
+        self.elapsed_steps = 0;
+        self.ready = true;
+        observation::write(&self.sim, obs);
+        Ok(())
+    }
+
+    /// Applies `action` for one control period and writes the next observation into `obs`.
+    pub fn step(&mut self, action: &[f32], obs: &mut [f32]) -> Result<StepInfo, EnvError> {
+        if !self.ready {
+            return Err(EnvError::NotReset);
+        }
+        action::validate(action, self.config.action_dim(), 0)?;
+        Ok(self.step_validated(action, obs))
+    }
+
+    /// [`Env::step`] for an action already validated (length and finiteness).
+    #[inline]
+    pub(crate) fn step_validated(&mut self, action: &[f32], obs: &mut [f32]) -> StepInfo {
+        let command = action::to_command(self.sim.model(), action);
+        let before = *self.sim.state();
+        let mut termination = match self
+            .sim
+            .set_command(command)
+            .and_then(|()| self.sim.step(self.substeps))
+        {
+            Ok(()) => Termination::None,
+            Err(_) => Termination::Diverged,
+        };
+        if termination == Termination::None {
+            termination = episode::check(&self.config, &self.sim);
+        }
+        let after = self.sim.state();
+        let progress_m = -(after.position.x - before.position.x);
+        let energy_j = after.propeller_energy - before.propeller_energy;
+        self.elapsed_steps += 1;
+        let terminated = termination != Termination::None;
+        let truncated = !terminated && self.elapsed_steps >= self.config.max_episode_steps;
+        self.ready = !(terminated || truncated);
+        observation::write(&self.sim, obs);
+        StepInfo {
+            reward: episode::reward(&self.config, progress_m, energy_j),
+            progress_m,
+            energy_j,
+            terminated,
+            truncated,
+            termination,
+            elapsed_steps: self.elapsed_steps,
+        }
+    }
+
+    /// The observation of the current state.
+    pub fn observe(&self, obs: &mut [f32]) {
+        observation::write(&self.sim, obs);
+    }
+
+    /// A fresh observation buffer.
+    pub fn observation_buffer() -> [f32; OBS_DIM] {
+        [0.0; OBS_DIM]
+    }
+
+    /// Everything needed to continue bitwise identically.
+    pub fn state(&self) -> EnvState {
+        EnvState {
+            sim: *self.sim.state(),
+            command: self.sim.command(),
+            rng: self.rng.clone(),
+            sea: self.sea,
+            elapsed_steps: self.elapsed_steps,
+            ready: self.ready,
+        }
+    }
+
+    /// Restores a saved state.
+    pub fn set_state(&mut self, state: &EnvState) -> Result<(), EnvError> {
+        let base = &self.config.vehicle.sea;
+        self.sim.set_sea(SeaParams {
+            amplitude_m: state.sea.amplitude,
+            frequency_rad_s: state.sea.frequency,
+            wavenumber_rad_m: self.config.wavenumber_rad_m,
+            phase_rad: state.sea.phase,
+            density_kg_m3: base.density_kg_m3,
+            gravity_m_s2: base.gravity_m_s2,
+        })?;
+        self.sim
+            .set_state(state.sim)
+            .and_then(|()| self.sim.set_command(state.command))
+            .map_err(|e| EnvError::InvalidState(e.to_string()))?;
+        self.rng = state.rng.clone();
+        self.sea = state.sea;
+        self.elapsed_steps = state.elapsed_steps;
+        self.ready = state.ready;
+        Ok(())
+    }
+}

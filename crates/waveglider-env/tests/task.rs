@@ -1,0 +1,265 @@
+//! The task's contracts: seeding, reset options, reward bookkeeping, episode end, and the
+//! batch's autoreset and bitwise determinism across threads and splits.
+
+use std::sync::Arc;
+
+use waveglider_env::batch::{AutoresetMode, Batch};
+use waveglider_env::env::{Env, ResetOptions};
+use waveglider_env::observation::OBS_DIM;
+use waveglider_env::{EnvConfig, EnvError};
+
+fn short_config(steps: u32) -> EnvConfig {
+    EnvConfig {
+        max_episode_steps: steps,
+        ..EnvConfig::default()
+    }
+}
+
+/// A deterministic, varied action for env `i` at step `t`.
+fn action(i: usize, t: usize) -> [f32; 3] {
+    let x = (i * 31 + t * 17) as f32;
+    [(x * 0.37).sin(), (x * 0.23).cos(), (x * 0.11).sin()]
+}
+
+fn bits(v: &[f32]) -> Vec<u32> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn same_seed_same_episode_other_seed_other_sea() {
+    let run = |seed| {
+        let mut env = Env::new(Arc::new(short_config(8))).unwrap();
+        let mut obs = [0.0f32; OBS_DIM];
+        env.reset(Some(seed), &ResetOptions::default(), &mut obs)
+            .unwrap();
+        let mut trace = bits(&obs);
+        for t in 0..8 {
+            let info = env.step(&action(0, t), &mut obs).unwrap();
+            trace.extend(bits(&obs));
+            trace.push(info.reward.to_bits() as u32);
+        }
+        (trace, env.sea())
+    };
+    assert_eq!(run(3), run(3));
+    assert_ne!(run(3).1, run(4).1);
+}
+
+#[test]
+fn reset_options_fix_the_sea_and_are_validated() {
+    let mut env = Env::new(Arc::new(EnvConfig::default())).unwrap();
+    let mut obs = [0.0f32; OBS_DIM];
+    let opts = ResetOptions {
+        amplitude: Some(0.2),
+        frequency: Some(2.0),
+        phase: Some(1.0),
+    };
+    env.reset(Some(1), &opts, &mut obs).unwrap();
+    let sea = env.sea();
+    assert_eq!((sea.amplitude, sea.frequency, sea.phase), (0.2, 2.0, 1.0));
+    assert_eq!(obs[20], 0.2);
+    assert_eq!(obs[21], 2.0);
+    let k = env.simulator().model().wave.wavenumber;
+    assert!((k - 4.0 / 9.81).abs() < 1e-12, "dispersion: {k}");
+    let bad = ResetOptions {
+        amplitude: Some(1.5),
+        ..ResetOptions::default()
+    };
+    assert!(matches!(
+        env.reset(None, &bad, &mut obs),
+        Err(EnvError::ResetOption {
+            name: "amplitude",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn reward_is_progress_minus_priced_energy_and_progress_is_displacement() {
+    let mut env = Env::new(Arc::new(EnvConfig::default())).unwrap();
+    let mut obs = [0.0f32; OBS_DIM];
+    env.reset(Some(5), &ResetOptions::default(), &mut obs)
+        .unwrap();
+    let x0 = env.simulator().state().position.x;
+    let mut total = 0.0;
+    for t in 0..20 {
+        let before = env.simulator().state().position.x;
+        let info = env.step(&action(1, t), &mut obs).unwrap();
+        let after = env.simulator().state().position.x;
+        assert_eq!(info.progress_m, -(after - before));
+        let w = env.config().energy_weight;
+        assert!((info.reward - (info.progress_m - w * info.energy_j)).abs() < 1e-15);
+        assert!(info.energy_j >= 0.0);
+        total += info.progress_m;
+    }
+    let x1 = env.simulator().state().position.x;
+    assert!((total + (x1 - x0)).abs() < 1e-12);
+}
+
+#[test]
+fn episode_truncates_at_its_length_and_must_be_reset() {
+    let mut env = Env::new(Arc::new(short_config(3))).unwrap();
+    let mut obs = [0.0f32; OBS_DIM];
+    assert_eq!(env.step(&[0.0; 3], &mut obs), Err(EnvError::NotReset));
+    env.reset(Some(0), &ResetOptions::default(), &mut obs)
+        .unwrap();
+    let flags: Vec<_> = (0..3)
+        .map(|t| {
+            let i = env.step(&action(2, t), &mut obs).unwrap();
+            (i.terminated, i.truncated, i.elapsed_steps)
+        })
+        .collect();
+    assert_eq!(
+        flags,
+        vec![(false, false, 1), (false, false, 2), (false, true, 3)]
+    );
+    assert_eq!(env.step(&[0.0; 3], &mut obs), Err(EnvError::NotReset));
+}
+
+#[test]
+fn wings_only_variant_takes_two_actions_and_never_thrusts() {
+    let config = EnvConfig {
+        propeller: false,
+        ..EnvConfig::default()
+    };
+    let mut env = Env::new(Arc::new(config)).unwrap();
+    let mut obs = [0.0f32; OBS_DIM];
+    env.reset(Some(0), &ResetOptions::default(), &mut obs)
+        .unwrap();
+    assert!(matches!(
+        env.step(&[0.0; 3], &mut obs),
+        Err(EnvError::ActionShape {
+            expected: 2,
+            got: 3
+        })
+    ));
+    let info = env.step(&[1.0, 1.0], &mut obs).unwrap();
+    assert_eq!(info.energy_j, 0.0);
+    assert_eq!(obs[17], 0.0);
+}
+
+/// Runs a batch for `steps` steps and returns every output, bit for bit.
+fn batch_trace(n: usize, threads: usize, mode: AutoresetMode, seed: u64, steps: usize) -> Vec<u64> {
+    let mut b = Batch::new(short_config(5), n, threads, mode).unwrap();
+    b.reset(Some(seed), &ResetOptions::default(), None).unwrap();
+    let mut out: Vec<u64> = bits(b.observations()).into_iter().map(u64::from).collect();
+    for t in 0..steps {
+        let actions: Vec<f32> = (0..n).flat_map(|i| action(i, t)).collect();
+        b.step(&actions).unwrap();
+        out.extend(bits(b.observations()).into_iter().map(u64::from));
+        for s in b.slots() {
+            out.push(s.info.reward.to_bits());
+            out.push(u64::from(s.info.terminated) | u64::from(s.info.truncated) << 1);
+        }
+    }
+    out
+}
+
+#[test]
+fn batch_is_bitwise_identical_for_any_thread_count() {
+    for mode in [AutoresetMode::NextStep, AutoresetMode::SameStep] {
+        let one = batch_trace(6, 1, mode, 11, 12);
+        assert_eq!(one, batch_trace(6, 2, mode, 11, 12));
+        assert_eq!(one, batch_trace(6, 8, mode, 11, 12));
+    }
+}
+
+#[test]
+fn batch_rows_equal_single_envs_seeded_seed_plus_i() {
+    // Splitting a batch changes nothing: env i of a batch seeded s is a single env seeded s+i.
+    let mut b = Batch::new(short_config(5), 4, 2, AutoresetMode::SameStep).unwrap();
+    b.reset(Some(100), &ResetOptions::default(), None).unwrap();
+    let mut singles: Vec<Env> = (0..4)
+        .map(|_| Env::new(Arc::new(short_config(5))).unwrap())
+        .collect();
+    let mut obs = vec![[0.0f32; OBS_DIM]; 4];
+    for (i, e) in singles.iter_mut().enumerate() {
+        e.reset(Some(100 + i as u64), &ResetOptions::default(), &mut obs[i])
+            .unwrap();
+    }
+    for t in 0..11 {
+        let actions: Vec<f32> = (0..4).flat_map(|i| action(i, t)).collect();
+        b.step(&actions).unwrap();
+        for i in 0..4 {
+            let info = singles[i].step(&action(i, t), &mut obs[i]).unwrap();
+            let slot = b.slots()[i];
+            assert_eq!(slot.info.reward.to_bits(), info.reward.to_bits());
+            assert_eq!(slot.has_final, info.truncated || info.terminated);
+            if slot.has_final {
+                let row = &b.final_observations()[i * OBS_DIM..(i + 1) * OBS_DIM];
+                assert_eq!(bits(row), bits(&obs[i]), "final obs of env {i}");
+                singles[i]
+                    .reset(None, &ResetOptions::default(), &mut obs[i])
+                    .unwrap();
+            }
+            let row = &b.observations()[i * OBS_DIM..(i + 1) * OBS_DIM];
+            assert_eq!(bits(row), bits(&obs[i]), "env {i} step {t}");
+        }
+    }
+}
+
+#[test]
+fn next_step_autoreset_resets_on_the_following_step() {
+    let mut b = Batch::new(short_config(2), 2, 1, AutoresetMode::NextStep).unwrap();
+    b.reset(Some(0), &ResetOptions::default(), None).unwrap();
+    let actions = [0.0f32; 6];
+    b.step(&actions).unwrap();
+    b.step(&actions).unwrap();
+    assert!(b.slots().iter().all(|s| s.info.truncated));
+    b.step(&actions).unwrap();
+    for s in b.slots() {
+        assert!(s.was_reset);
+        assert_eq!(s.info.reward, 0.0);
+        assert!(!s.info.terminated && !s.info.truncated);
+    }
+    assert!(
+        b.envs()
+            .iter()
+            .all(|e| e.elapsed_steps() == 0 && e.is_ready())
+    );
+    b.step(&actions).unwrap();
+    assert!(
+        b.slots()
+            .iter()
+            .all(|s| !s.was_reset && s.info.elapsed_steps == 1)
+    );
+}
+
+#[test]
+fn batch_rejects_bad_actions_before_moving() {
+    let mut b = Batch::new(short_config(5), 2, 1, AutoresetMode::NextStep).unwrap();
+    b.reset(Some(0), &ResetOptions::default(), None).unwrap();
+    let before = b.observations().to_vec();
+    let mut actions = [0.0f32; 6];
+    actions[4] = f32::NAN;
+    assert!(matches!(
+        b.step(&actions),
+        Err(EnvError::NonFiniteAction { index: 4, .. })
+    ));
+    assert!(matches!(
+        b.step(&actions[..5]),
+        Err(EnvError::ActionShape {
+            expected: 6,
+            got: 5
+        })
+    ));
+    assert_eq!(b.observations(), &before[..]);
+}
+
+#[test]
+fn state_round_trip_is_bitwise() {
+    let mut env = Env::new(Arc::new(EnvConfig::default())).unwrap();
+    let mut obs = [0.0f32; OBS_DIM];
+    env.reset(Some(9), &ResetOptions::default(), &mut obs)
+        .unwrap();
+    env.step(&action(0, 0), &mut obs).unwrap();
+    let saved = env.state();
+    let mut a = [0.0f32; OBS_DIM];
+    let first = env.step(&action(0, 1), &mut a).unwrap();
+    let mut other = Env::new(Arc::new(EnvConfig::default())).unwrap();
+    other.set_state(&saved).unwrap();
+    let mut b = [0.0f32; OBS_DIM];
+    let second = other.step(&action(0, 1), &mut b).unwrap();
+    assert_eq!(first, second);
+    assert_eq!(bits(&a), bits(&b));
+    assert_eq!(env.state(), other.state());
+}
