@@ -14,7 +14,30 @@ from __future__ import annotations
 
 from waveglider._core import DEFAULT_DT, Simulator, __version__, hydrostatics, preset_names
 from waveglider._core import resolve_config as _resolve_config
-from waveglider.errors import ConfigError, DivergedError, InvalidInputError, WaveGliderError
+from waveglider.errors import (
+    ConfigError,
+    DivergedError,
+    InvalidInputError,
+    ResetNeededError,
+    WaveGliderError,
+)
+from waveglider.registration import register_envs
+
+
+def __getattr__(name: str):
+    # The environment classes import gymnasium; load them on first use.
+    if name == "WaveGliderEnv":
+        from waveglider.env import WaveGliderEnv
+
+        return WaveGliderEnv
+    if name == "WaveGliderVectorEnv":
+        from waveglider.vector import WaveGliderVectorEnv
+
+        return WaveGliderVectorEnv
+    raise AttributeError(f"module 'waveglider' has no attribute {name!r}")
+
+
+register_envs()
 
 
 def resolve_config(config=None) -> dict:
@@ -27,8 +50,11 @@ __all__ = [
     "ConfigError",
     "DivergedError",
     "InvalidInputError",
+    "ResetNeededError",
     "Simulator",
+    "WaveGliderEnv",
     "WaveGliderError",
+    "WaveGliderVectorEnv",
     "__version__",
     "hydrostatics",
     "preset_names",

@@ -26,4 +26,14 @@ class DivergedError(WaveGliderError, RuntimeError):
     """The integration produced a non-finite state; the simulator keeps its last finite state."""
 
 
-__all__ = ["ConfigError", "DivergedError", "InvalidInputError", "WaveGliderError"]
+class ResetNeededError(WaveGliderError, RuntimeError):
+    """An environment stepped before its first reset, after its episode ended, or closed."""
+
+
+__all__ = [
+    "ConfigError",
+    "DivergedError",
+    "InvalidInputError",
+    "ResetNeededError",
+    "WaveGliderError",
+]

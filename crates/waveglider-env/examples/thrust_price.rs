@@ -15,14 +15,14 @@ fn main() {
         frequency: Some(2.5),
         phase: Some(0.0),
     };
-    println!("thrust_N  progress_m  energy_J  mean_speed_m_s  power_W");
+    println!("thrust_N  progress_m  energy_J  mean_speed_m_s  power_W  return");
     for thrust in [0.0, 0.25, 0.5, 1.0, 1.5, 2.0] {
         let mut config = EnvConfig::default();
-        if std::env::var("NO_NOISE").is_ok() {
-            config.start_noise_yaw_deg = 0.0;
-            config.start_noise_joint_deg = 0.0;
-            config.start_noise_z_m = 0.0;
-        }
+        // Heading straight into the waves (the paper's symmetric start): with start noise the
+        // fixed-limit glider turns toward beam seas within the episode.
+        config.start_noise_yaw_deg = 0.0;
+        config.start_noise_joint_deg = 0.0;
+        config.start_noise_z_m = 0.0;
         let mut env = Env::new(Arc::new(config)).unwrap();
         let mut obs = [0.0f32; OBS_DIM];
         env.reset(Some(0), &options, &mut obs).unwrap();
@@ -38,13 +38,10 @@ fn main() {
             }
         }
         println!(
-            "{thrust:8.2}  {progress:10.3}  {energy:8.2}  {:14.4}  {:7.3}",
+            "{thrust:8.2}  {progress:10.3}  {energy:8.2}  {:14.4}  {:7.3}  {:6.3}",
             progress / 60.0,
-            energy / 60.0
-        );
-        eprintln!(
-            "final yaw {:.1} deg",
-            env.simulator().state().rpy()[2].to_degrees()
+            energy / 60.0,
+            progress - env.config().energy_weight * energy
         );
     }
 }

@@ -53,7 +53,7 @@ pub struct Batch {
 
 impl Batch {
     /// `num_envs` environments of `config`, stepped on `num_threads` threads (0: rayon's
-    /// default, one per core).
+    /// default, one per core). Until seeded, env i draws from the stream of seed i.
     pub fn new(
         config: EnvConfig,
         num_envs: usize,
@@ -65,8 +65,12 @@ impl Batch {
         }
         let config = Arc::new(config);
         let envs = (0..num_envs)
-            .map(|_| Env::new(Arc::clone(&config)))
-            .collect::<Result<Vec<_>, _>>()?;
+            .map(|i| {
+                let mut env = Env::new(Arc::clone(&config))?;
+                env.seed(i as u64);
+                Ok(env)
+            })
+            .collect::<Result<Vec<_>, EnvError>>()?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(num_threads)
             .build()

@@ -120,6 +120,11 @@ impl Env {
         })
     }
 
+    /// Reseeds the RNG; the next unseeded reset draws from the new stream.
+    pub fn seed(&mut self, seed: u64) {
+        self.rng = Pcg64::seed_from_u64(seed);
+    }
+
     /// The task configuration.
     pub fn config(&self) -> &EnvConfig {
         &self.config
@@ -169,7 +174,7 @@ impl Env {
             .map(|p| check_option("phase", p, [-1e6, 1e6]))
             .transpose()?;
         if let Some(s) = seed {
-            self.rng = Pcg64::seed_from_u64(s);
+            self.seed(s);
         }
         let c = &self.config;
         let rng = &mut self.rng;

@@ -16,6 +16,11 @@ fn raise(py: Python<'_>, class_name: &str, message: String) -> PyErr {
     }
 }
 
+/// `waveglider.errors.<class_name>(message)` as a `PyErr`.
+pub fn raise_class(class_name: &str, message: String) -> PyErr {
+    Python::attach(|py| raise(py, class_name, message))
+}
+
 /// A configuration error as `waveglider.ConfigError` (a `ValueError`).
 pub fn config_error(err: ConfigError) -> PyErr {
     Python::attach(|py| raise(py, "ConfigError", err.to_string()))

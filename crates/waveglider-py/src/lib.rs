@@ -2,6 +2,7 @@
 //! lives in `waveglider-sim`; one binding file per core module.
 
 mod config;
+mod env;
 mod errors;
 mod hydrostatics;
 mod simulator;
@@ -12,6 +13,8 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulator::PySimulator>()?;
+    m.add_class::<env::PyEnv>()?;
+    m.add_class::<env::PyBatch>()?;
     m.add_function(wrap_pyfunction!(hydrostatics::hydrostatics, m)?)?;
     m.add_function(wrap_pyfunction!(config::preset_names, m)?)?;
     m.add_function(wrap_pyfunction!(config::resolve_config, m)?)?;

@@ -1,0 +1,356 @@
+//! `waveglider._core.Env` and `waveglider._core.Batch`: the task and the batch with numpy
+//! buffers; the GIL is released while the physics runs. The Gymnasium and SB3 classes in
+//! Python wrap these.
+
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use waveglider_env::batch::{AutoresetMode, Batch};
+use waveglider_env::env::{Env, ResetOptions, StepInfo};
+use waveglider_env::observation::{self, OBS_DIM};
+use waveglider_env::{EnvConfig, EnvError};
+
+use crate::config::{config_from_py, dict_to_table};
+use crate::errors::{config_error, invalid_input, raise_class};
+
+/// Maps a task error onto the package's exception classes.
+pub fn env_error(err: EnvError) -> PyErr {
+    match err {
+        EnvError::Config(c) => config_error(c),
+        EnvError::NotReset => raise_class("ResetNeededError", err.to_string()),
+        other => invalid_input(other.to_string()),
+    }
+}
+
+fn task_config(
+    task: Option<&Bound<'_, PyDict>>,
+    vehicle: Option<&Bound<'_, PyAny>>,
+) -> PyResult<EnvConfig> {
+    let vehicle = config_from_py(vehicle)?;
+    let table = match task {
+        Some(d) => dict_to_table(d, "")?,
+        None => toml::Table::new(),
+    };
+    EnvConfig::from_table(table, vehicle).map_err(config_error)
+}
+
+fn reset_options(
+    amplitude: Option<f64>,
+    frequency: Option<f64>,
+    phase: Option<f64>,
+) -> ResetOptions {
+    ResetOptions {
+        amplitude,
+        frequency,
+        phase,
+    }
+}
+
+fn info_dict<'py>(py: Python<'py>, info: &StepInfo, weight: f64) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("progress_m", info.progress_m)?;
+    d.set_item("energy_j", info.energy_j)?;
+    d.set_item("reward_progress", info.progress_m)?;
+    d.set_item("reward_energy", -weight * info.energy_j)?;
+    d.set_item("termination", info.termination.as_str())?;
+    d.set_item("elapsed_steps", info.elapsed_steps)?;
+    Ok(d)
+}
+
+/// (low, high) observation bounds of a vehicle.
+fn bounds<'py>(
+    py: Python<'py>,
+    config: &EnvConfig,
+) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
+    let (low, high) = observation::bounds(config.vehicle.propeller.max_thrust_n);
+    (
+        PyArray1::from_slice(py, &low),
+        PyArray1::from_slice(py, &high),
+    )
+}
+
+/// One WaveGlider environment (the Rust task; see `waveglider.WaveGliderEnv`).
+#[pyclass(name = "Env", module = "waveglider._core")]
+pub struct PyEnv {
+    inner: Env,
+    obs: [f32; OBS_DIM],
+}
+
+#[pymethods]
+impl PyEnv {
+    #[new]
+    #[pyo3(signature = (task=None, vehicle=None))]
+    fn new(task: Option<&Bound<'_, PyDict>>, vehicle: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let config = task_config(task, vehicle)?;
+        let inner = Env::new(std::sync::Arc::new(config)).map_err(env_error)?;
+        Ok(PyEnv {
+            inner,
+            obs: [0.0; OBS_DIM],
+        })
+    }
+
+    #[pyo3(signature = (seed=None, amplitude=None, frequency=None, phase=None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+        amplitude: Option<f64>,
+        frequency: Option<f64>,
+        phase: Option<f64>,
+    ) -> PyResult<(Bound<'py, PyArray1<f32>>, Bound<'py, PyDict>)> {
+        let options = reset_options(amplitude, frequency, phase);
+        self.inner
+            .reset(seed, &options, &mut self.obs)
+            .map_err(env_error)?;
+        let sea = self.inner.sea();
+        let info = PyDict::new(py);
+        info.set_item("amplitude_m", sea.amplitude)?;
+        info.set_item("frequency_rad_s", sea.frequency)?;
+        info.set_item("phase_rad", sea.phase)?;
+        info.set_item(
+            "wavenumber_rad_m",
+            self.inner.simulator().model().wave.wavenumber,
+        )?;
+        Ok((PyArray1::from_slice(py, &self.obs), info))
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: PyReadonlyArray1<'py, f32>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f32>>,
+        f64,
+        bool,
+        bool,
+        Bound<'py, PyDict>,
+    )> {
+        let action = action
+            .as_slice()
+            .map_err(|_| invalid_input("action must be a contiguous array".into()))?
+            .to_vec();
+        let (inner, obs) = (&mut self.inner, &mut self.obs);
+        let info = py.detach(|| inner.step(&action, obs)).map_err(env_error)?;
+        let weight = self.inner.config().energy_weight;
+        Ok((
+            PyArray1::from_slice(py, &self.obs),
+            info.reward,
+            info.terminated,
+            info.truncated,
+            info_dict(py, &info, weight)?,
+        ))
+    }
+
+    /// (low, high) observation bounds.
+    fn observation_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
+        bounds(py, self.inner.config())
+    }
+
+    #[getter]
+    fn action_dim(&self) -> usize {
+        self.inner.config().action_dim()
+    }
+
+    #[getter]
+    fn energy_weight(&self) -> f64 {
+        self.inner.config().energy_weight
+    }
+
+    /// The pose and sea, for rendering: a dict of floats and tuples.
+    fn snapshot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let sim = self.inner.simulator();
+        let s = sim.state();
+        let m = sim.model();
+        let d = PyDict::new(py);
+        d.set_item("time", s.time)?;
+        d.set_item("position", (s.position.x, s.position.y, s.position.z))?;
+        d.set_item("rpy", s.rpy().to_vec())?;
+        d.set_item("joints", s.joints.to_vec())?;
+        d.set_item("limits", s.limits.to_vec())?;
+        d.set_item("thrust", s.thrust)?;
+        d.set_item("amplitude", m.wave.amplitude)?;
+        d.set_item("frequency", m.wave.frequency)?;
+        d.set_item("wavenumber", m.wave.wavenumber)?;
+        d.set_item("phase", m.wave.phase)?;
+        d.set_item(
+            "semi_axes",
+            m.hull.semi_axes.iter().copied().collect::<Vec<_>>(),
+        )?;
+        d.set_item(
+            "hinge",
+            m.wings[0].hinge.iter().copied().collect::<Vec<_>>(),
+        )?;
+        d.set_item("chord", m.config.wing.chord_m)?;
+        d.set_item("hinge_chord_fraction", m.config.wing.hinge_chord_fraction)?;
+        d.set_item("elapsed_steps", self.inner.elapsed_steps())?;
+        Ok(d)
+    }
+}
+
+/// A batch of environments stepped in parallel (see `waveglider.WaveGliderVectorEnv`).
+#[pyclass(name = "Batch", module = "waveglider._core")]
+pub struct PyBatch {
+    inner: Batch,
+    energy_weight: f64,
+}
+
+#[pymethods]
+impl PyBatch {
+    #[new]
+    #[pyo3(signature = (num_envs, num_threads=0, same_step=false, task=None, vehicle=None))]
+    fn new(
+        num_envs: usize,
+        num_threads: usize,
+        same_step: bool,
+        task: Option<&Bound<'_, PyDict>>,
+        vehicle: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        if num_envs == 0 {
+            return Err(invalid_input("num_envs must be at least 1, got 0".into()));
+        }
+        let config = task_config(task, vehicle)?;
+        let energy_weight = config.energy_weight;
+        let mode = if same_step {
+            AutoresetMode::SameStep
+        } else {
+            AutoresetMode::NextStep
+        };
+        let inner = Batch::new(config, num_envs, num_threads, mode).map_err(env_error)?;
+        Ok(PyBatch {
+            inner,
+            energy_weight,
+        })
+    }
+
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.inner.len()
+    }
+
+    #[getter]
+    fn num_threads(&self) -> usize {
+        self.inner.num_threads()
+    }
+
+    #[getter]
+    fn action_dim(&self) -> usize {
+        self.inner.action_dim()
+    }
+
+    #[getter]
+    fn energy_weight(&self) -> f64 {
+        self.energy_weight
+    }
+
+    /// (low, high) observation bounds of one env.
+    fn observation_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
+        bounds(py, self.inner.envs()[0].config())
+    }
+
+    /// Resets the envs (those where `mask` is true, or all); env i gets seed + i.
+    #[pyo3(signature = (seed=None, amplitude=None, frequency=None, phase=None, mask=None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+        amplitude: Option<f64>,
+        frequency: Option<f64>,
+        phase: Option<f64>,
+        mask: Option<Vec<bool>>,
+    ) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
+        let options = reset_options(amplitude, frequency, phase);
+        let inner = &mut self.inner;
+        py.detach(|| inner.reset(seed, &options, mask.as_deref()))
+            .map_err(env_error)?;
+        let n = self.inner.len();
+        let sea = self.inner.envs().iter().map(|e| e.sea());
+        let info = PyDict::new(py);
+        info.set_item(
+            "amplitude_m",
+            PyArray1::from_iter(py, sea.clone().map(|s| s.amplitude)),
+        )?;
+        info.set_item(
+            "frequency_rad_s",
+            PyArray1::from_iter(py, sea.clone().map(|s| s.frequency)),
+        )?;
+        info.set_item("phase_rad", PyArray1::from_iter(py, sea.map(|s| s.phase)))?;
+        Ok((observations(py, self.inner.observations(), n)?, info))
+    }
+
+    /// Steps all envs. Returns (obs, rewards, terminated, truncated, arrays) where arrays is a
+    /// dict of per-env numpy arrays.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f32>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyDict>,
+    )> {
+        let n = self.inner.len();
+        let actions = actions
+            .as_slice()
+            .map_err(|_| invalid_input("actions must be a contiguous array".into()))?
+            .to_vec();
+        let inner = &mut self.inner;
+        py.detach(|| inner.step(&actions)).map_err(env_error)?;
+        let slots = self.inner.slots();
+        let w = self.energy_weight;
+        let arrays = PyDict::new(py);
+        let column = |f: &dyn Fn(&StepInfo) -> f64| {
+            PyArray1::from_iter(py, slots.iter().map(|s| f(&s.info)))
+        };
+        arrays.set_item("progress_m", column(&|i| i.progress_m))?;
+        arrays.set_item("energy_j", column(&|i| i.energy_j))?;
+        arrays.set_item("reward_progress", column(&|i| i.progress_m))?;
+        arrays.set_item("reward_energy", column(&|i| -w * i.energy_j))?;
+        arrays.set_item(
+            "termination_code",
+            PyArray1::from_iter(py, slots.iter().map(|s| s.info.termination.code())),
+        )?;
+        arrays.set_item(
+            "elapsed_steps",
+            PyArray1::from_iter(py, slots.iter().map(|s| i64::from(s.info.elapsed_steps))),
+        )?;
+        arrays.set_item(
+            "was_reset",
+            PyArray1::from_iter(py, slots.iter().map(|s| s.was_reset)),
+        )?;
+        let has_final = PyArray1::from_iter(py, slots.iter().map(|s| s.has_final));
+        arrays.set_item("has_final", has_final)?;
+        if slots.iter().any(|s| s.has_final) {
+            arrays.set_item(
+                "final_obs",
+                observations(py, self.inner.final_observations(), n)?,
+            )?;
+        }
+        Ok((
+            observations(py, self.inner.observations(), n)?,
+            PyArray1::from_iter(py, slots.iter().map(|s| s.info.reward)),
+            PyArray1::from_iter(py, slots.iter().map(|s| s.info.terminated)),
+            PyArray1::from_iter(py, slots.iter().map(|s| s.info.truncated)),
+            arrays,
+        ))
+    }
+}
+
+fn observations<'py>(
+    py: Python<'py>,
+    flat: &[f32],
+    n: usize,
+) -> PyResult<Bound<'py, PyArray2<f32>>> {
+    PyArray1::from_slice(py, flat)
+        .reshape([n, OBS_DIM])
+        .map_err(|e| invalid_input(e.to_string()))
+}

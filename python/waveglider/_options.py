@@ -1,0 +1,67 @@
+"""Argument handling shared by the environment classes: task keyword arguments, reset
+options and seeds, checked before they reach the Rust core."""
+
+from __future__ import annotations
+
+import numbers
+from typing import Any
+
+from waveglider.errors import InvalidInputError
+
+RESET_OPTIONS = ("amplitude", "frequency", "phase")
+"""The keys ``reset(options=...)`` accepts: the episode's A (m), ω (rad/s) and φ₀ (rad)."""
+
+_INTEGER_ARGUMENTS = {"max_episode_steps"}
+_BOOL_ARGUMENTS = {"propeller"}
+_RANGE_ARGUMENTS = {"amplitude_range_m", "frequency_range_rad_s"}
+
+
+def _number(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InvalidInputError(f"{name} must be a number, got {value!r}")
+    return float(value)
+
+
+def task_kwargs(**kwargs: Any) -> dict[str, Any]:
+    """The task's keyword arguments as the Rust core's fields (types checked here, ranges in
+    the core, which names the field on error)."""
+    task: dict[str, Any] = {}
+    for name, value in kwargs.items():
+        if name in _INTEGER_ARGUMENTS:
+            if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
+                raise InvalidInputError(f"{name} must be a positive integer, got {value!r}")
+            task[name] = int(value)
+        elif name in _BOOL_ARGUMENTS:
+            task[name] = bool(value)
+        elif name in _RANGE_ARGUMENTS:
+            try:
+                low, high = value
+            except (TypeError, ValueError):
+                raise InvalidInputError(
+                    f"{name} must be a (low, high) pair, got {value!r}"
+                ) from None
+            task[name] = [_number(f"{name}[0]", low), _number(f"{name}[1]", high)]
+        elif name == "wavenumber_rad_m":
+            task[name] = value if value == "dispersion" else _number(name, value)
+        else:
+            task[name] = _number(name, value)
+    return task
+
+
+def reset_kwargs(options: dict[str, Any] | None) -> dict[str, float]:
+    """``reset(options=...)`` as keyword arguments of the core's ``reset``."""
+    if not options:
+        return {}
+    unknown = set(options) - set(RESET_OPTIONS)
+    if unknown:
+        raise InvalidInputError(
+            f"unknown reset option(s) {sorted(unknown)}; expected some of {list(RESET_OPTIONS)}"
+        )
+    return {key: _number(f"options[{key!r}]", value) for key, value in options.items()}
+
+
+def check_seed(seed: Any) -> int:
+    """A seed as the core takes it: an integer in [0, 2**64)."""
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or not 0 <= seed < 2**64:
+        raise InvalidInputError(f"seed must be an integer in [0, 2**64), got {seed!r}")
+    return int(seed)

@@ -1,0 +1,146 @@
+"""Frames of the glider for ``render_mode="rgb_array"`` and ``"human"``: a side view (x–z)
+with the wave surface and a top view (x–y), drawn with matplotlib's Agg backend."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Ellipse
+
+FRAME_SIZE_PX = (640, 480)
+VIEW_HALF_WIDTH_M = 4.0
+
+
+def _rotation(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """Body-to-inertial rotation, ZYX convention."""
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
+def _hull_outline(snap: dict[str, Any], rotation: np.ndarray) -> np.ndarray:
+    """Points of the hull's x–z (body) outline, in inertial coordinates."""
+    a, _, c = snap["semi_axes"]
+    t = np.linspace(0.0, 2.0 * math.pi, 60)
+    body = np.stack([a * np.cos(t), np.zeros_like(t), c * np.sin(t)])
+    return np.asarray(snap["position"])[:, None] + rotation @ body
+
+
+def _wing_segments(snap: dict[str, Any], rotation: np.ndarray) -> list[np.ndarray]:
+    """Leading and trailing edge of each wing (inertial), and the hinge link."""
+    chord = snap["chord"]
+    lead = snap["hinge_chord_fraction"] * chord
+    hx, hy, hz = snap["hinge"]
+    position = np.asarray(snap["position"])
+    segments = []
+    for side, q in zip((1.0, -1.0), snap["joints"], strict=True):
+        hinge = np.array([hx, side * hy, hz])
+        edge = np.array([math.cos(q), 0.0, -math.sin(q)])
+        points = np.stack([hinge + lead * edge, hinge - (chord - lead) * edge])
+        segments.append(position + points @ rotation.T)
+    return segments
+
+
+class Renderer:
+    """Draws snapshots of ``waveglider._core.Env`` into RGB arrays."""
+
+    def __init__(self) -> None:
+        width, height = FRAME_SIZE_PX
+        self._figure = Figure(figsize=(width / 100, height / 100), dpi=100)
+        self._canvas = FigureCanvasAgg(self._figure)
+        self._window = None
+
+    def frame(self, snap: dict[str, Any]) -> np.ndarray:
+        """An (H, W, 3) uint8 image of the glider and the sea."""
+        fig = self._figure
+        fig.clear()
+        side, top = fig.subplots(2, 1, height_ratios=(3, 2))
+        rotation = _rotation(*snap["rpy"])
+        x0 = snap["position"][0]
+        self._draw_side(side, snap, rotation, x0)
+        self._draw_top(top, snap, rotation, x0)
+        roll, pitch, yaw = (math.degrees(v) for v in snap["rpy"])
+        fig.suptitle(
+            f"t = {snap['time']:.2f} s   A = {snap['amplitude']:.2f} m   "
+            f"ω = {snap['frequency']:.2f} rad/s   pitch {pitch:+.1f}°   yaw {yaw:.0f}°   "
+            f"L = {math.degrees(snap['limits'][0]):.0f}°/{math.degrees(snap['limits'][1]):.0f}°"
+            f"   T = {snap['thrust']:.2f} N",
+            fontsize=8,
+        )
+        fig.tight_layout()
+        self._canvas.draw()
+        return np.asarray(self._canvas.buffer_rgba())[..., :3].copy()
+
+    @staticmethod
+    def _draw_side(ax, snap: dict[str, Any], rotation: np.ndarray, x0: float) -> None:
+        xs = np.linspace(x0 - VIEW_HALF_WIDTH_M, x0 + VIEW_HALF_WIDTH_M, 200)
+        theta = snap["wavenumber"] * xs - snap["frequency"] * snap["time"] + snap["phase"]
+        surface = -snap["amplitude"] * np.cos(theta)
+        ax.fill_between(xs, surface, 2.0, color="#9ecae1")
+        ax.plot(xs, surface, color="#3182bd", lw=1.5)
+        hull = _hull_outline(snap, rotation)
+        ax.fill(hull[0], hull[2], color="#fdae6b", ec="#e6550d", lw=1.0)
+        for segment in _wing_segments(snap, rotation):
+            ax.plot(segment[:, 0], segment[:, 2], color="#31a354", lw=3)
+        hinge = np.asarray(snap["position"]) + rotation @ np.array([snap["hinge"][0], 0.0, 0.0])
+        link = np.asarray(snap["position"]) + rotation @ np.array(
+            [snap["hinge"][0], 0.0, snap["hinge"][2]]
+        )
+        ax.plot([hinge[0], link[0]], [hinge[2], link[2]], color="0.4", lw=1)
+        ax.set_xlim(xs[0], xs[-1])
+        ax.set_ylim(1.0, -0.8)  # NED: down is positive, drawn downward
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)", fontsize=7)
+        ax.set_ylabel("z (m, down)", fontsize=7)
+        ax.tick_params(labelsize=6)
+        ax.set_title("side view (waves travel →)", fontsize=8)
+
+    @staticmethod
+    def _draw_top(ax, snap: dict[str, Any], rotation: np.ndarray, x0: float) -> None:
+        a, b, _ = snap["semi_axes"]
+        x, y, _ = snap["position"]
+        yaw = math.degrees(snap["rpy"][2])
+        ax.add_patch(Ellipse((x, y), 2 * a, 2 * b, angle=yaw, color="#fdae6b", ec="#e6550d"))
+        for segment in _wing_segments(snap, rotation):
+            ax.plot(segment[:, 0], segment[:, 1], color="#31a354", lw=3)
+        ax.set_xlim(x0 - VIEW_HALF_WIDTH_M, x0 + VIEW_HALF_WIDTH_M)
+        ax.set_ylim(y - 1.2, y + 1.2)
+        ax.set_aspect("equal")
+        ax.invert_yaxis()  # NED: east (y) drawn downward so the view is seen from above
+        ax.set_xlabel("x (m, north)", fontsize=7)
+        ax.set_ylabel("y (m, east)", fontsize=7)
+        ax.tick_params(labelsize=6)
+        ax.set_title("top view", fontsize=8)
+
+    def show(self, frame: np.ndarray) -> None:
+        """Shows a frame in a matplotlib window (``render_mode="human"``)."""
+        import matplotlib.pyplot as plt
+
+        if self._window is None:
+            plt.ion()
+            fig, ax = plt.subplots(figsize=(6.4, 4.8))
+            ax.axis("off")
+            self._window = (fig, ax.imshow(frame))
+        else:
+            self._window[1].set_data(frame)
+        self._window[0].canvas.draw_idle()
+        plt.pause(0.001)
+
+    def close(self) -> None:
+        """Closes the window, if any."""
+        if self._window is not None:
+            import matplotlib.pyplot as plt
+
+            plt.close(self._window[0])
+            self._window = None

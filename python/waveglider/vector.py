@@ -1,0 +1,215 @@
+"""``WaveGliderVectorEnv``: N gliders stepped in parallel in Rust (rayon), as a Gymnasium
+``VectorEnv``. ``gymnasium.make_vec("WaveGlider-v0", num_envs=64)`` returns one."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode
+from gymnasium.vector.utils import batch_space
+
+from waveglider import _core
+from waveglider._options import check_seed, reset_kwargs, task_kwargs
+from waveglider.errors import InvalidInputError, ResetNeededError
+
+TERMINATION_NAMES = ("", "diverged", "capsized", "sank")
+"""``infos["termination_code"]`` indexes this tuple."""
+
+STEP_INFO_KEYS = (
+    "progress_m",
+    "energy_j",
+    "reward_progress",
+    "reward_energy",
+    "termination_code",
+    "elapsed_steps",
+)
+
+
+class WaveGliderVectorEnv(gym.vector.VectorEnv):
+    """``num_envs`` independent ``WaveGliderEnv`` s in one Rust batch.
+
+    Spaces, rewards and episodes are those of :class:`waveglider.WaveGliderEnv`. The batch
+    steps in parallel on ``num_threads`` threads with the GIL released; results are bitwise
+    identical for any thread count. Env i of a batch reset with ``seed=s`` behaves exactly as a
+    single ``WaveGliderEnv`` reset with ``seed=s + i``.
+
+    Autoreset (``metadata["autoreset_mode"]``) happens in Rust:
+
+    - ``NEXT_STEP`` (default): the step after an episode ends resets that env; its action is
+      ignored, its reward is 0 and its flags are false.
+    - ``SAME_STEP``: the env resets in the step that ended its episode; the returned
+      observation starts the new episode, ``infos["final_obs"]`` (an object array) holds the
+      last observation of the old one and ``infos["final_info"]`` its step info, each with a
+      ``_``-prefixed mask.
+
+    Infos are a dict of arrays, each with a ``_key`` mask: ``progress_m``, ``energy_j``,
+    ``reward_progress``, ``reward_energy`` (the last two add up to the reward),
+    ``termination_code`` (index into :data:`TERMINATION_NAMES`) and ``elapsed_steps``.
+    Episodes are truncated by the env after ``max_episode_steps``.
+
+    Args:
+        num_envs: number of environments (≥ 1).
+        num_threads: threads of the batch; None uses one per core.
+        autoreset_mode: ``AutoresetMode.NEXT_STEP`` or ``SAME_STEP`` (or their strings).
+        max_episode_steps: episode length (steps).
+        render_mode: only None is supported (render single envs instead).
+        **task: the remaining arguments of :class:`waveglider.WaveGliderEnv`
+            (``energy_weight``, ``amplitude_range_m``, ``vehicle``, ...).
+    """
+
+    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        *,
+        num_threads: int | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+        max_episode_steps: int = 240,
+        render_mode: str | None = None,
+        vehicle: Any = None,
+        **task: Any,
+    ) -> None:
+        if render_mode is not None:
+            raise InvalidInputError(
+                f"WaveGliderVectorEnv does not render; render_mode must be None, "
+                f"got {render_mode!r}"
+            )
+        try:
+            mode = AutoresetMode(autoreset_mode)
+        except ValueError:
+            raise InvalidInputError(
+                f"autoreset_mode must be NEXT_STEP or SAME_STEP, got {autoreset_mode!r}"
+            ) from None
+        if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
+            raise InvalidInputError(f"autoreset_mode {mode} is not supported")
+        if num_threads is not None and (
+            isinstance(num_threads, bool) or not isinstance(num_threads, int) or num_threads < 1
+        ):
+            raise InvalidInputError(f"num_threads must be a positive integer, got {num_threads!r}")
+        self._batch = _core.Batch(
+            int(num_envs),
+            num_threads or 0,
+            mode == AutoresetMode.SAME_STEP,
+            task_kwargs(max_episode_steps=max_episode_steps, **task),
+            vehicle,
+        )
+        self.num_envs = self._batch.num_envs
+        self.render_mode = None
+        self.metadata = {**self.metadata, "autoreset_mode": mode}
+        low, high = self._batch.observation_bounds()
+        self.single_observation_space = spaces.Box(low, high, dtype=np.float32)
+        self.single_action_space = spaces.Box(
+            -1.0, 1.0, (self._batch.action_dim,), dtype=np.float32
+        )
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._all = np.ones(self.num_envs, dtype=bool)
+        self._seeded = False
+        self._reset_done = False
+        self._closed_env = False
+
+    @property
+    def num_threads(self) -> int:
+        """Threads the batch steps on."""
+        return self._batch.num_threads
+
+    def reset(
+        self,
+        *,
+        seed: int | list[int | None] | None = None,
+        options: dict[str, Any] | None = None,
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Resets all envs (or those in ``options["reset_mask"]``); env i gets ``seed + i``."""
+        self._check_open()
+        options = dict(options or {})
+        mask = options.pop("reset_mask", None)
+        if mask is not None:
+            mask = np.asarray(mask)
+            if mask.shape != (self.num_envs,) or mask.dtype != np.bool_:
+                raise InvalidInputError(
+                    f"options['reset_mask'] must be a bool array of shape ({self.num_envs},), "
+                    f"got {mask.dtype} {mask.shape}"
+                )
+            mask = mask.tolist()
+        if isinstance(seed, list | tuple):
+            seed = self._base_seed(seed)
+        if seed is not None:
+            rust_seed = check_seed(seed)
+        elif not self._seeded:
+            rust_seed = int(np.random.SeedSequence().generate_state(1, np.uint64)[0])
+        else:
+            rust_seed = None
+        obs, info = self._batch.reset(rust_seed, mask=mask, **reset_kwargs(options))
+        self._seeded = True
+        self._reset_done = True
+        for key in list(info):
+            info[f"_{key}"] = self._all
+        return obs, info
+
+    def _base_seed(self, seeds: list[int | None] | tuple[int | None, ...]) -> int | None:
+        if len(seeds) != self.num_envs:
+            raise InvalidInputError(
+                f"seed list must have {self.num_envs} entries, got {len(seeds)}"
+            )
+        if all(s is None for s in seeds):
+            return None
+        base = seeds[0]
+        if base is None or any(s != base + i for i, s in enumerate(seeds)):
+            raise InvalidInputError(
+                "a seed list must be consecutive integers [s, s + 1, ...]; pass seed=s instead"
+            )
+        return base
+
+    def step(
+        self, actions: Any
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        """Steps every env with its row of ``actions`` (shape (num_envs, action_dim))."""
+        self._check_open()
+        if not self._reset_done:
+            raise ResetNeededError("call reset() before step()")
+        obs, rewards, terminated, truncated, arrays = self._batch.step(self._as_actions(actions))
+        return obs, rewards, terminated, truncated, self._infos(arrays)
+
+    def _infos(self, arrays: dict[str, np.ndarray]) -> dict[str, Any]:
+        live = ~arrays["was_reset"]
+        infos: dict[str, Any] = {}
+        for key in STEP_INFO_KEYS:
+            infos[key] = arrays[key]
+            infos[f"_{key}"] = live
+        has_final = arrays["has_final"]
+        if has_final.any():
+            final_obs = np.full(self.num_envs, None, dtype=object)
+            for i in np.flatnonzero(has_final):
+                final_obs[i] = arrays["final_obs"][i]
+            infos["final_obs"] = final_obs
+            infos["_final_obs"] = has_final
+            infos["final_info"] = {
+                **{key: arrays[key] for key in STEP_INFO_KEYS},
+                **{f"_{key}": has_final for key in STEP_INFO_KEYS},
+            }
+            infos["_final_info"] = has_final
+        return infos
+
+    def _as_actions(self, actions: Any) -> np.ndarray:
+        array = np.asarray(actions)
+        if array.dtype.kind not in "fiu":
+            raise InvalidInputError(
+                f"expected real-valued actions, got dtype {array.dtype} (shape {array.shape})"
+            )
+        if array.shape != self.action_space.shape:
+            raise InvalidInputError(
+                f"expected actions of shape {self.action_space.shape}, got {array.shape}"
+            )
+        return np.ascontiguousarray(array, dtype=np.float32)
+
+    def close_extras(self, **kwargs: Any) -> None:
+        """Marks the batch closed; stepping afterwards raises ``ResetNeededError``."""
+        self._closed_env = True
+
+    def _check_open(self) -> None:
+        if self._closed_env:
+            raise ResetNeededError("the environment is closed; create a new one")
