@@ -70,7 +70,7 @@ class Renderer:
         x0 = snap["position"][0]
         self._draw_side(side, snap, rotation, x0)
         self._draw_top(top, snap, rotation, x0)
-        roll, pitch, yaw = (math.degrees(v) for v in snap["rpy"])
+        _, pitch, yaw = (math.degrees(v) for v in snap["rpy"])
         fig.suptitle(
             f"t = {snap['time']:.2f} s   A = {snap['amplitude']:.2f} m   "
             f"ω = {snap['frequency']:.2f} rad/s   pitch {pitch:+.1f}°   yaw {yaw:.0f}°   "
