@@ -235,13 +235,10 @@ class WaveGliderEnv(gym.Env):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Starts an episode; ``seed`` reseeds the env, ``options`` may fix the sea."""
         self._check_open()
+        rust_seed = None if seed is None else check_seed(seed)
         super().reset(seed=seed)
-        if seed is not None:
-            rust_seed = check_seed(seed)
-        elif not self._seeded:
+        if rust_seed is None and not self._seeded:
             rust_seed = int(self.np_random.integers(0, 2**63))
-        else:
-            rust_seed = None
         obs, info = self._core.reset(rust_seed, **reset_kwargs(options))
         self._seeded = True
         if self.render_mode == "human":

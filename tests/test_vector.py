@@ -1,0 +1,209 @@
+"""WaveGliderVectorEnv and the SB3 WaveGliderVecEnv: the same trajectories as single envs,
+bit for bit, on 1 and 2 threads; Gymnasium's autoreset contracts; SB3 training."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.vector import AutoresetMode
+
+from waveglider import InvalidInputError, ResetNeededError
+from waveglider.env import WaveGliderEnv
+from waveglider.vector import TERMINATION_NAMES, WaveGliderVectorEnv
+
+N, STEPS, EPISODE, SEED = 3, 11, 4, 21
+
+
+def scripted_actions(n: int, steps: int) -> np.ndarray:
+    rng = np.random.default_rng(0)
+    return rng.uniform(-1.2, 1.2, size=(steps, n, 3)).astype(np.float32)
+
+
+def single_env_rollouts(actions: np.ndarray) -> list[list[tuple]]:
+    """Per env: (obs, reward, terminated, truncated) of every step, resetting (unseeded,
+    continuing the env's RNG) right after an episode ends, as SAME_STEP does."""
+    out = []
+    for i in range(actions.shape[1]):
+        env = WaveGliderEnv(max_episode_steps=EPISODE)
+        env.reset(seed=SEED + i)
+        rows = []
+        for t in range(actions.shape[0]):
+            obs, reward, terminated, truncated, _ = env.step(actions[t, i])
+            final = obs
+            if terminated or truncated:
+                obs, _ = env.reset()
+            rows.append((obs.tobytes(), reward, terminated, truncated, final.tobytes()))
+        out.append(rows)
+    return out
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_same_step_vector_env_equals_single_envs_bitwise(threads):
+    actions = scripted_actions(N, STEPS)
+    expected = single_env_rollouts(actions)
+    venv = WaveGliderVectorEnv(
+        N, num_threads=threads, autoreset_mode="SameStep", max_episode_steps=EPISODE
+    )
+    assert venv.num_threads == threads
+    venv.reset(seed=SEED)
+    for t in range(STEPS):
+        obs, rewards, terminated, truncated, infos = venv.step(actions[t])
+        for i in range(N):
+            want_obs, want_r, want_te, want_tr, want_final = expected[i][t]
+            assert obs[i].tobytes() == want_obs
+            assert rewards[i] == want_r and terminated[i] == want_te and truncated[i] == want_tr
+            if want_te or want_tr:
+                assert infos["_final_obs"][i]
+                assert infos["final_obs"][i].tobytes() == want_final
+                assert infos["final_info"]["_progress_m"][i]
+            elif "final_obs" in infos:
+                assert infos["final_obs"][i] is None and not infos["_final_obs"][i]
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_sb3_vec_env_equals_single_envs_bitwise(threads):
+    pytest.importorskip("stable_baselines3")
+    from waveglider.sb3 import WaveGliderVecEnv
+
+    actions = scripted_actions(N, STEPS)
+    expected = single_env_rollouts(actions)
+    venv = WaveGliderVecEnv(N, num_threads=threads, max_episode_steps=EPISODE)
+    venv.seed(SEED)
+    venv.reset()
+    for t in range(STEPS):
+        obs, rewards, dones, infos = venv.step(actions[t])
+        assert rewards.dtype == np.float32
+        for i in range(N):
+            want_obs, want_r, want_te, want_tr, want_final = expected[i][t]
+            assert obs[i].tobytes() == want_obs
+            assert rewards[i] == np.float32(want_r)
+            assert dones[i] == (want_te or want_tr)
+            if dones[i]:
+                assert infos[i]["terminal_observation"].tobytes() == want_final
+                assert infos[i]["TimeLimit.truncated"] == (want_tr and not want_te)
+            else:
+                assert infos[i] == {}
+
+
+def test_next_step_autoreset_contract():
+    actions = scripted_actions(N, STEPS)
+    expected = single_env_rollouts(actions)
+    venv = gym.make_vec("WaveGlider-v0", num_envs=N, max_episode_steps=EPISODE)
+    assert isinstance(venv, WaveGliderVectorEnv)
+    assert venv.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    venv.reset(seed=SEED)
+    # With NEXT_STEP the reset takes one extra step: after EPISODE steps the envs are done,
+    # the next step returns the reset observation with reward 0 and both flags false.
+    t_single = 0
+    for t in range(STEPS + STEPS // EPISODE):
+        obs, rewards, terminated, truncated, infos = venv.step(actions[min(t_single, STEPS - 1)])
+        if t > 0 and (t % (EPISODE + 1)) == EPISODE:
+            assert np.all(rewards == 0) and not terminated.any() and not truncated.any()
+            assert not infos["_progress_m"].any()
+            for i in range(N):
+                assert obs[i].tobytes() == expected[i][t_single - 1][0]  # the reset obs
+            continue
+        for i in range(N):
+            want_obs, want_r, want_te, want_tr, want_final = expected[i][t_single]
+            assert rewards[i] == want_r and truncated[i] == want_tr
+            assert obs[i].tobytes() == (want_final if want_tr else want_obs)
+        t_single += 1
+        if t_single == STEPS:
+            break
+
+
+def test_vector_infos_are_dicts_of_arrays_that_add_up():
+    venv = WaveGliderVectorEnv(4, max_episode_steps=3)
+    venv.reset(seed=0)
+    obs, rewards, terminated, truncated, infos = venv.step(np.zeros((4, 3), np.float32))
+    assert obs.dtype == np.float32 and obs.shape == (4, 22)
+    assert rewards.dtype == np.float64
+    np.testing.assert_array_equal(infos["reward_progress"] + infos["reward_energy"], rewards)
+    assert infos["termination_code"].dtype == np.uint8
+    assert TERMINATION_NAMES[0] == ""
+    assert all(isinstance(v, np.ndarray) for v in infos.values())
+
+
+def test_env_truncates_episodes_itself():
+    venv = WaveGliderVectorEnv(2, max_episode_steps=2)
+    venv.reset(seed=0)
+    venv.step(np.zeros((2, 3)))
+    *_, truncated, infos = venv.step(np.zeros((2, 3)))
+    assert truncated.all()
+    np.testing.assert_array_equal(infos["elapsed_steps"], [2, 2])
+
+
+def test_reset_mask_resets_only_selected_envs():
+    venv = WaveGliderVectorEnv(3, max_episode_steps=10)
+    obs0, _ = venv.reset(seed=0)
+    obs1, _, _, _, _ = venv.step(np.zeros((3, 3), np.float32))
+    obs2, info = venv.reset(seed=0, options={"reset_mask": np.array([True, False, True])})
+    assert obs2[0].tobytes() == obs0[0].tobytes() and obs2[2].tobytes() == obs0[2].tobytes()
+    assert obs2[1].tobytes() == obs1[1].tobytes()
+
+
+def test_vector_bad_input():
+    venv = WaveGliderVectorEnv(2)
+    with pytest.raises(ResetNeededError):
+        venv.step(np.zeros((2, 3), np.float32))
+    venv.reset(seed=0)
+    with pytest.raises(InvalidInputError, match=r"shape \(2, 3\), got \(3, 2\)"):
+        venv.step(np.zeros((3, 2), np.float32))
+    bad = np.zeros((2, 3), np.float32)
+    bad[1, 2] = np.nan
+    with pytest.raises(InvalidInputError, match=r"action\[5\]"):
+        venv.step(bad)
+    with pytest.raises(InvalidInputError, match="dtype"):
+        venv.step(np.full((2, 3), "x"))
+    with pytest.raises(InvalidInputError, match="num_threads"):
+        WaveGliderVectorEnv(2, num_threads=0)
+    with pytest.raises(InvalidInputError, match="autoreset_mode"):
+        WaveGliderVectorEnv(2, autoreset_mode="sometimes")
+    venv.close()
+    with pytest.raises(ResetNeededError, match="closed"):
+        venv.step(np.zeros((2, 3), np.float32))
+
+
+def test_sb3_vec_env_protocol():
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+    from waveglider.sb3 import WaveGliderVecEnv
+
+    venv = WaveGliderVecEnv(2, seed=3, max_episode_steps=2, propeller=False)
+    assert venv.action_space.shape == (2,)
+    assert venv.get_attr("render_mode") == [None, None]
+    assert venv.get_attr("max_episode_steps", indices=[1]) == [2]
+    assert venv.env_is_wrapped(gym.Wrapper) == [False, False]
+    with pytest.raises(AttributeError):
+        venv.set_attr("energy_weight", 1.0)
+    venv.set_options({"amplitude": 0.2})
+    venv.reset()
+    assert [info["amplitude_m"] for info in venv.reset_infos] == [0.2, 0.2]
+    wrapped = VecNormalize(VecMonitor(venv))
+    wrapped.reset()
+    for _ in range(2):
+        _, _, dones, infos = wrapped.step(np.zeros((2, 2), np.float32))
+    assert dones.all()
+    assert all("episode" in info and "terminal_observation" in info for info in infos)
+
+
+@pytest.mark.parametrize("normalize", [False, True])
+def test_sb3_ppo_smoke_run(tmp_path, normalize):
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+    from waveglider.sb3 import WaveGliderVecEnv
+
+    venv = VecMonitor(WaveGliderVecEnv(4, seed=0, max_episode_steps=40))
+    if normalize:
+        venv = VecNormalize(venv)
+    model = PPO("MlpPolicy", venv, n_steps=128, batch_size=128, n_epochs=2, seed=0, device="cpu")
+    model.learn(total_timesteps=2048)
+    model.save(tmp_path / "ppo")
+    loaded = PPO.load(tmp_path / "ppo", device="cpu")
+    obs = venv.reset()
+    action, _ = loaded.predict(obs, deterministic=True)
+    assert action.shape == (4, 3) and np.all(np.abs(action) <= 1.0)
