@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 import waveglider
 from waveglider import cases
 from waveglider.cli import main

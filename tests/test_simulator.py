@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 import waveglider
 from waveglider import ConfigError, InvalidInputError, Simulator
 

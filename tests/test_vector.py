@@ -105,7 +105,7 @@ def test_next_step_autoreset_contract():
                 assert obs[i].tobytes() == expected[i][t_single - 1][0]  # the reset obs
             continue
         for i in range(N):
-            want_obs, want_r, want_te, want_tr, want_final = expected[i][t_single]
+            want_obs, want_r, _, want_tr, want_final = expected[i][t_single]
             assert rewards[i] == want_r and truncated[i] == want_tr
             assert obs[i].tobytes() == (want_final if want_tr else want_obs)
         t_single += 1
@@ -116,7 +116,7 @@ def test_next_step_autoreset_contract():
 def test_vector_infos_are_dicts_of_arrays_that_add_up():
     venv = WaveGliderVectorEnv(4, max_episode_steps=3)
     venv.reset(seed=0)
-    obs, rewards, terminated, truncated, infos = venv.step(np.zeros((4, 3), np.float32))
+    obs, rewards, _, _, infos = venv.step(np.zeros((4, 3), np.float32))
     assert obs.dtype == np.float32 and obs.shape == (4, 22)
     assert rewards.dtype == np.float64
     np.testing.assert_array_equal(infos["reward_progress"] + infos["reward_energy"], rewards)
@@ -138,7 +138,7 @@ def test_reset_mask_resets_only_selected_envs():
     venv = WaveGliderVectorEnv(3, max_episode_steps=10)
     obs0, _ = venv.reset(seed=0)
     obs1, _, _, _, _ = venv.step(np.zeros((3, 3), np.float32))
-    obs2, info = venv.reset(seed=0, options={"reset_mask": np.array([True, False, True])})
+    obs2, _ = venv.reset(seed=0, options={"reset_mask": np.array([True, False, True])})
     assert obs2[0].tobytes() == obs0[0].tobytes() and obs2[2].tobytes() == obs0[2].tobytes()
     assert obs2[1].tobytes() == obs1[1].tobytes()
 

@@ -17,12 +17,14 @@ fn main() {
     };
     println!("thrust_N  progress_m  energy_J  mean_speed_m_s  power_W  return");
     for thrust in [0.0, 0.25, 0.5, 1.0, 1.5, 2.0] {
-        let mut config = EnvConfig::default();
         // Heading straight into the waves (the paper's symmetric start): with start noise the
         // fixed-limit glider turns toward beam seas within the episode.
-        config.start_noise_yaw_deg = 0.0;
-        config.start_noise_joint_deg = 0.0;
-        config.start_noise_z_m = 0.0;
+        let config = EnvConfig {
+            start_noise_yaw_deg: 0.0,
+            start_noise_joint_deg: 0.0,
+            start_noise_z_m: 0.0,
+            ..EnvConfig::default()
+        };
         let mut env = Env::new(Arc::new(config)).unwrap();
         let mut obs = [0.0f32; OBS_DIM];
         env.reset(Some(0), &options, &mut obs).unwrap();
