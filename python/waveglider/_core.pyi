@@ -119,3 +119,81 @@ def preset_names() -> list[str]:
 
 def resolve_config(config: ConfigLike = None) -> dict[str, Any]:
     """The effective, validated parameters for a ``config`` argument."""
+
+class Env:
+    """One environment of the Rust task (wrapped by ``waveglider.WaveGliderEnv``).
+
+    Args:
+        task: task parameters by their field names (``control_dt``, ``energy_weight``,
+            ``amplitude_range_m``, ...; see ``WaveGliderEnv``).
+        vehicle: the vehicle config, as for :class:`Simulator`.
+    """
+
+    def __init__(self, task: dict[str, Any] | None = None, vehicle: ConfigLike = None) -> None: ...
+    def reset(
+        self,
+        seed: int | None = None,
+        amplitude: float | None = None,
+        frequency: float | None = None,
+        phase: float | None = None,
+    ) -> tuple[npt.NDArray[np.float32], dict[str, float]]:
+        """Starts an episode (reseeded when ``seed`` is given); returns (obs, sea info)."""
+    def step(
+        self, action: npt.NDArray[np.float32]
+    ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        """One control period; releases the GIL. Raises ``InvalidInputError`` for a wrong
+        length or a non-finite entry, ``ResetNeededError`` when not reset."""
+    def observation_bounds(self) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]:
+        """(low, high) of the observation."""
+    @property
+    def action_dim(self) -> int: ...
+    @property
+    def energy_weight(self) -> float: ...
+    def snapshot(self) -> dict[str, Any]:
+        """Pose, wings, stops, thrust, sea and geometry, for rendering."""
+
+class Batch:
+    """``num_envs`` environments stepped in parallel on ``num_threads`` threads (0: one per
+    core), autoreset in Rust (``same_step``: in the step that ends an episode; otherwise on
+    the next step). Env i is seeded ``seed + i``."""
+
+    def __init__(
+        self,
+        num_envs: int,
+        num_threads: int = 0,
+        same_step: bool = False,
+        task: dict[str, Any] | None = None,
+        vehicle: ConfigLike = None,
+    ) -> None: ...
+    @property
+    def num_envs(self) -> int: ...
+    @property
+    def num_threads(self) -> int: ...
+    @property
+    def action_dim(self) -> int: ...
+    @property
+    def energy_weight(self) -> float: ...
+    def observation_bounds(self) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]: ...
+    def reset(
+        self,
+        seed: int | None = None,
+        amplitude: float | None = None,
+        frequency: float | None = None,
+        phase: float | None = None,
+        mask: list[bool] | None = None,
+    ) -> tuple[npt.NDArray[np.float32], dict[str, npt.NDArray[np.float64]]]:
+        """Resets the envs selected by ``mask`` (all by default); returns (obs (N, 22), sea)."""
+    def step(
+        self, actions: npt.NDArray[np.float32]
+    ) -> tuple[
+        npt.NDArray[np.float32],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+        dict[str, npt.NDArray[Any]],
+    ]:
+        """Steps every env with its row of ``actions`` (N, action_dim); releases the GIL.
+        Returns (obs, rewards, terminated, truncated, arrays) where arrays holds
+        ``progress_m``, ``energy_j``, ``reward_progress``, ``reward_energy``,
+        ``termination_code``, ``elapsed_steps``, ``was_reset``, ``has_final`` and, when some
+        episode ended in a same-step batch, ``final_obs`` (N, 22)."""
