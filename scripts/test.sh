@@ -14,7 +14,7 @@ bash scripts/setup.sh test
 # shellcheck disable=SC1091
 . .venv/bin/activate
 echo "== ruff"
-ruff check python tests bench
-ruff format --check python tests bench
+ruff check python tests bench train
+ruff format --check python tests bench train
 echo "== pytest"
 python -m pytest -q

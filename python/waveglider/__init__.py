@@ -17,6 +17,7 @@ from waveglider._core import resolve_config as _resolve_config
 from waveglider.errors import (
     ConfigError,
     DivergedError,
+    InternalError,
     InvalidInputError,
     ResetNeededError,
     WaveGliderError,
@@ -49,6 +50,7 @@ __all__ = [
     "DEFAULT_DT",
     "ConfigError",
     "DivergedError",
+    "InternalError",
     "InvalidInputError",
     "ResetNeededError",
     "Simulator",

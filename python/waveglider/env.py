@@ -222,6 +222,7 @@ class WaveGliderEnv(gym.Env):
         )
         self._vehicle = vehicle
         self._core = _core.Env(self._task, vehicle)
+        self._args = {"render_mode": render_mode, "task": self._task, "vehicle": vehicle}
         low, high = self._core.observation_bounds()
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (self._core.action_dim,), dtype=np.float32)
@@ -274,6 +275,40 @@ class WaveGliderEnv(gym.Env):
             self._renderer.close()
             self._renderer = None
         self._closed = True
+
+    def get_state(self) -> dict[str, Any]:
+        """The full state as plain data: simulator, random stream (seed and draws), sea and
+        episode counters. ``set_state`` restores it; stepping on is bitwise identical."""
+        return self._core.get_state()
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Restores a state from :meth:`get_state`."""
+        self._check_open()
+        self._core.set_state(state)
+        self._seeded = True
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Pickle, cloudpickle and deepcopy (SubprocVecEnv, Ray) go through plain data.
+        return {
+            "args": self._args,
+            "core_state": self._core.get_state(),
+            "np_random": self._np_random,
+            "np_random_seed": getattr(self, "_np_random_seed", None),
+            "seeded": self._seeded,
+            "closed": self._closed,
+        }
+
+    def __setstate__(self, data: dict[str, Any]) -> None:
+        args = data["args"]
+        task = dict(args["task"])
+        task["amplitude_range_m"] = tuple(task["amplitude_range_m"])
+        task["frequency_range_rad_s"] = tuple(task["frequency_range_rad_s"])
+        self.__init__(args["render_mode"], vehicle=args["vehicle"], **task)
+        self._core.set_state(data["core_state"])
+        self._np_random = data["np_random"]
+        self._np_random_seed = data["np_random_seed"]
+        self._seeded = data["seeded"]
+        self._closed = data["closed"]
 
     def _check_open(self) -> None:
         if self._closed:

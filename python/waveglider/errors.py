@@ -26,6 +26,11 @@ class DivergedError(WaveGliderError, RuntimeError):
     """The integration produced a non-finite state; the simulator keeps its last finite state."""
 
 
+class InternalError(WaveGliderError, RuntimeError):
+    """A bug: the Rust core panicked. The panic was caught at the boundary; discard the object
+    that raised it and please report the message."""
+
+
 class ResetNeededError(WaveGliderError, RuntimeError):
     """An environment stepped before its first reset, after its episode ended, or closed."""
 

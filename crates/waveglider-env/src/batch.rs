@@ -18,6 +18,9 @@ use crate::env::{Env, ResetOptions, StepInfo};
 use crate::error::EnvError;
 use crate::observation::OBS_DIM;
 
+/// Most environments in one batch.
+pub const MAX_ENVS: usize = 1 << 20;
+
 /// When a finished env is reset.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum AutoresetMode {
@@ -60,8 +63,10 @@ impl Batch {
         num_threads: usize,
         mode: AutoresetMode,
     ) -> Result<Self, EnvError> {
-        if num_envs == 0 {
-            return Err(EnvError::InvalidState("num_envs must be at least 1".into()));
+        if !(1..=MAX_ENVS).contains(&num_envs) {
+            return Err(EnvError::InvalidState(format!(
+                "num_envs must be in [1, {MAX_ENVS}], got {num_envs}"
+            )));
         }
         let config = Arc::new(config);
         let envs = (0..num_envs)

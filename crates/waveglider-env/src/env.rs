@@ -4,8 +4,6 @@ use std::f64::consts::{PI, TAU};
 use std::sync::Arc;
 
 use nalgebra::Vector3;
-use rand::{Rng, SeedableRng};
-use rand_pcg::Pcg64;
 use waveglider_sim::params::SeaParams;
 use waveglider_sim::{Command, Simulator, State};
 
@@ -14,6 +12,7 @@ use crate::config::{AMPLITUDE_VALID_M, EnvConfig, FREQUENCY_VALID_RAD_S};
 use crate::episode::{self, Termination};
 use crate::error::EnvError;
 use crate::observation::{self, OBS_DIM};
+use crate::rng::{Stream, StreamPosition};
 
 /// The sea of one episode.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -63,8 +62,8 @@ pub struct EnvState {
     pub sim: State,
     /// The simulator's command.
     pub command: Command,
-    /// The RNG.
-    pub rng: Pcg64,
+    /// The random stream's position.
+    pub rng: StreamPosition,
     /// The episode's sea.
     pub sea: SeaState,
     /// Env steps since the reset.
@@ -78,18 +77,11 @@ pub struct EnvState {
 pub struct Env {
     config: Arc<EnvConfig>,
     sim: Simulator,
-    rng: Pcg64,
+    rng: Stream,
     sea: SeaState,
     elapsed_steps: u32,
     ready: bool,
     substeps: usize,
-}
-
-/// A uniform draw in [lo, hi) from 53 random bits (a fixed, documented conversion).
-#[inline]
-fn uniform(rng: &mut Pcg64, lo: f64, hi: f64) -> f64 {
-    let unit = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-    lo + (hi - lo) * unit
 }
 
 fn check_option(name: &'static str, value: f64, range: [f64; 2]) -> Result<f64, EnvError> {
@@ -113,7 +105,7 @@ impl Env {
             substeps: config.substeps(),
             sim,
             config,
-            rng: Pcg64::seed_from_u64(0),
+            rng: Stream::new(0),
             sea: SeaState::default(),
             elapsed_steps: 0,
             ready: false,
@@ -122,7 +114,7 @@ impl Env {
 
     /// Reseeds the RNG; the next unseeded reset draws from the new stream.
     pub fn seed(&mut self, seed: u64) {
-        self.rng = Pcg64::seed_from_u64(seed);
+        self.rng = Stream::new(seed);
     }
 
     /// The task configuration.
@@ -178,14 +170,14 @@ impl Env {
         }
         let c = &self.config;
         let rng = &mut self.rng;
-        let drawn_a = uniform(rng, c.amplitude_range_m[0], c.amplitude_range_m[1]);
-        let drawn_w = uniform(rng, c.frequency_range_rad_s[0], c.frequency_range_rad_s[1]);
-        let drawn_phase = uniform(rng, 0.0, TAU);
-        let dz = uniform(rng, -1.0, 1.0) * c.start_noise_z_m;
-        let dyaw = uniform(rng, -1.0, 1.0) * c.start_noise_yaw_deg.to_radians();
+        let drawn_a = rng.uniform(c.amplitude_range_m[0], c.amplitude_range_m[1]);
+        let drawn_w = rng.uniform(c.frequency_range_rad_s[0], c.frequency_range_rad_s[1]);
+        let drawn_phase = rng.uniform(0.0, TAU);
+        let dz = rng.uniform(-1.0, 1.0) * c.start_noise_z_m;
+        let dyaw = rng.uniform(-1.0, 1.0) * c.start_noise_yaw_deg.to_radians();
         let joint_noise = c.start_noise_joint_deg.to_radians();
-        let q1 = uniform(rng, -1.0, 1.0) * joint_noise;
-        let q2 = uniform(rng, -1.0, 1.0) * joint_noise;
+        let q1 = rng.uniform(-1.0, 1.0) * joint_noise;
+        let q2 = rng.uniform(-1.0, 1.0) * joint_noise;
         self.sea = SeaState {
             amplitude: amplitude.unwrap_or(drawn_a),
             frequency: frequency.unwrap_or(drawn_w),
@@ -275,7 +267,7 @@ impl Env {
         EnvState {
             sim: *self.sim.state(),
             command: self.sim.command(),
-            rng: self.rng.clone(),
+            rng: self.rng.position(),
             sea: self.sea,
             elapsed_steps: self.elapsed_steps,
             ready: self.ready,
@@ -297,7 +289,7 @@ impl Env {
             .set_state(state.sim)
             .and_then(|()| self.sim.set_command(state.command))
             .map_err(|e| EnvError::InvalidState(e.to_string()))?;
-        self.rng = state.rng.clone();
+        self.rng = Stream::at(state.rng);
         self.sea = state.sea;
         self.elapsed_steps = state.elapsed_steps;
         self.ready = state.ready;

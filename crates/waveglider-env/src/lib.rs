@@ -21,6 +21,7 @@ pub mod env;
 pub mod episode;
 pub mod error;
 pub mod observation;
+pub mod rng;
 
 pub use config::EnvConfig;
 pub use error::EnvError;

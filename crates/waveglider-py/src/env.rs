@@ -11,7 +11,8 @@ use waveglider_env::observation::{self, OBS_DIM};
 use waveglider_env::{EnvConfig, EnvError};
 
 use crate::config::{config_from_py, dict_to_table};
-use crate::errors::{config_error, invalid_input, raise_class};
+use crate::errors::{catch, config_error, invalid_input, raise_class};
+use crate::state::{env_state_from_dict, env_state_to_dict};
 
 /// Maps a task error onto the package's exception classes.
 pub fn env_error(err: EnvError) -> PyErr {
@@ -131,7 +132,9 @@ impl PyEnv {
             .map_err(|_| invalid_input("action must be a contiguous array".into()))?
             .to_vec();
         let (inner, obs) = (&mut self.inner, &mut self.obs);
-        let info = py.detach(|| inner.step(&action, obs)).map_err(env_error)?;
+        let info = py
+            .detach(|| catch(|| inner.step(&action, obs)))?
+            .map_err(env_error)?;
         let weight = self.inner.config().energy_weight;
         Ok((
             PyArray1::from_slice(py, &self.obs),
@@ -158,6 +161,25 @@ impl PyEnv {
     #[getter]
     fn energy_weight(&self) -> f64 {
         self.inner.config().energy_weight
+    }
+
+    /// The full state (simulator, random stream, sea, episode) as plain data.
+    fn get_state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        env_state_to_dict(py, &self.inner.state())
+    }
+
+    /// Restores a state from `get_state`; stepping on is bitwise what it would have been.
+    fn set_state(&mut self, state: &Bound<'_, PyDict>) -> PyResult<()> {
+        let s = env_state_from_dict(state)?;
+        self.inner.set_state(&s).map_err(env_error)?;
+        self.inner.observe(&mut self.obs);
+        Ok(())
+    }
+
+    /// The current observation.
+    fn observe<'py>(&mut self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        self.inner.observe(&mut self.obs);
+        PyArray1::from_slice(py, &self.obs)
     }
 
     /// The pose and sea, for rendering: a dict of floats and tuples.
@@ -209,9 +231,6 @@ impl PyBatch {
         task: Option<&Bound<'_, PyDict>>,
         vehicle: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        if num_envs == 0 {
-            return Err(invalid_input("num_envs must be at least 1, got 0".into()));
-        }
         let config = task_config(task, vehicle)?;
         let energy_weight = config.energy_weight;
         let mode = if same_step {
@@ -267,7 +286,7 @@ impl PyBatch {
     ) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
         let options = reset_options(amplitude, frequency, phase);
         let inner = &mut self.inner;
-        py.detach(|| inner.reset(seed, &options, mask.as_deref()))
+        py.detach(|| catch(|| inner.reset(seed, &options, mask.as_deref())))?
             .map_err(env_error)?;
         let n = self.inner.len();
         let sea = self.inner.envs().iter().map(|e| e.sea());
@@ -304,7 +323,8 @@ impl PyBatch {
             .map_err(|_| invalid_input("actions must be a contiguous array".into()))?
             .to_vec();
         let inner = &mut self.inner;
-        py.detach(|| inner.step(&actions)).map_err(env_error)?;
+        py.detach(|| catch(|| inner.step(&actions)))?
+            .map_err(env_error)?;
         let slots = self.inner.slots();
         let w = self.energy_weight;
         let arrays = PyDict::new(py);

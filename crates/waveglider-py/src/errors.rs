@@ -40,3 +40,25 @@ pub fn sim_error(err: SimError) -> PyErr {
 pub fn invalid_input(message: String) -> PyErr {
     Python::attach(|py| raise(py, "InvalidInputError", message))
 }
+
+/// Runs `f`, turning a Rust panic into `waveglider.InternalError` instead of letting it reach
+/// the interpreter. The object that panicked should be discarded.
+pub fn catch<T>(f: impl FnOnce() -> T) -> PyResult<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|payload| {
+        let message = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        raise_class(
+            "InternalError",
+            format!("internal error in the Rust core (please report it): {message}"),
+        )
+    })
+}
+
+/// Panics inside [`catch`], for the tests of the panic boundary.
+#[pyfunction]
+pub fn _panic_for_tests() -> PyResult<()> {
+    catch(|| panic!("deliberate panic for the tests"))
+}

@@ -6,6 +6,7 @@ mod env;
 mod errors;
 mod hydrostatics;
 mod simulator;
+mod state;
 
 use pyo3::prelude::*;
 
@@ -17,6 +18,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<env::PyBatch>()?;
     m.add_function(wrap_pyfunction!(hydrostatics::hydrostatics, m)?)?;
     m.add_function(wrap_pyfunction!(config::preset_names, m)?)?;
+    m.add_function(wrap_pyfunction!(errors::_panic_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(config::resolve_config, m)?)?;
     m.add("DEFAULT_DT", waveglider_sim::DEFAULT_DT)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -3,7 +3,7 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{Quaternion, Vector3, Vector6};
+use nalgebra::{Vector3, Vector6};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -12,7 +12,8 @@ use waveglider_sim::sim::DynamicsPath;
 use waveglider_sim::{Command, DEFAULT_DT, Simulator, State};
 
 use crate::config::{config_from_py, table_to_py};
-use crate::errors::{config_error, invalid_input, sim_error};
+use crate::errors::{catch, config_error, invalid_input, sim_error};
+use crate::state::{sim_state_from_dict, sim_state_to_dict};
 
 /// The WAVE glider simulator (see `waveglider/_core.pyi` for the documentation).
 #[pyclass(name = "Simulator", module = "waveglider._core")]
@@ -37,21 +38,6 @@ impl PySimulator {
             thrust,
         }
     }
-}
-
-fn get<T: for<'a, 'py> FromPyObject<'a, 'py>>(d: &Bound<'_, PyDict>, key: &str) -> PyResult<T> {
-    let item = d
-        .get_item(key)?
-        .ok_or_else(|| invalid_input(format!("state: missing key `{key}`")))?;
-    item.extract::<T>().map_err(|_| {
-        invalid_input(format!(
-            "state[`{key}`]: cannot convert a {} to the expected type",
-            item.get_type()
-                .name()
-                .map(|n| n.to_string())
-                .unwrap_or_default()
-        ))
-    })
 }
 
 #[pymethods]
@@ -96,7 +82,7 @@ impl PySimulator {
         let command = self.command_for(thrust, limits);
         self.inner.set_command(command).map_err(sim_error)?;
         let inner = &mut self.inner;
-        py.detach(|| inner.step(n)).map_err(sim_error)
+        py.detach(|| catch(|| inner.step(n)))?.map_err(sim_error)
     }
 
     #[pyo3(signature = (duration, sample_every=0.01, thrust=0.0, limits=None))]
@@ -111,7 +97,7 @@ impl PySimulator {
         let command = self.command_for(thrust, limits);
         let inner = &mut self.inner;
         let traj = py
-            .detach(|| record::run(inner, duration, sample_every, command))
+            .detach(|| catch(|| record::run(inner, duration, sample_every, command)))?
             .map_err(sim_error)?;
         let out = PyDict::new(py);
         for (name, column) in COLUMNS.iter().zip(traj.columns) {
@@ -122,50 +108,11 @@ impl PySimulator {
 
     #[getter]
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = self.inner.state();
-        let c = self.inner.command();
-        let d = PyDict::new(py);
-        let q = &s.attitude;
-        d.set_item("time", s.time)?;
-        d.set_item("position", (s.position.x, s.position.y, s.position.z))?;
-        d.set_item("attitude_wxyz", (q.w, q.i, q.j, q.k))?;
-        d.set_item("rpy", s.rpy().to_vec())?;
-        d.set_item("joints", s.joints.to_vec())?;
-        d.set_item("twist", s.twist.iter().copied().collect::<Vec<_>>())?;
-        d.set_item("joint_rates", s.joint_rates.to_vec())?;
-        d.set_item("limits", s.limits.to_vec())?;
-        d.set_item("thrust", s.thrust)?;
-        d.set_item("propeller_energy", s.propeller_energy)?;
-        d.set_item("command_limits", c.limits.to_vec())?;
-        d.set_item("command_thrust", c.thrust)?;
-        Ok(d)
+        sim_state_to_dict(py, self.inner.state(), &self.inner.command())
     }
 
     fn set_state(&mut self, state: &Bound<'_, PyDict>) -> PyResult<()> {
-        let position: [f64; 3] = get(state, "position")?;
-        let q: [f64; 4] = get(state, "attitude_wxyz")?;
-        let twist: [f64; 6] = get(state, "twist")?;
-        let s = State {
-            time: get(state, "time")?,
-            position: Vector3::from(position),
-            attitude: Quaternion::new(q[0], q[1], q[2], q[3]),
-            joints: get(state, "joints")?,
-            twist: Vector6::from_row_slice(&twist),
-            joint_rates: get(state, "joint_rates")?,
-            limits: get(state, "limits")?,
-            thrust: get(state, "thrust")?,
-            propeller_energy: get(state, "propeller_energy")?,
-        };
-        let norm = s.attitude.norm();
-        if (norm - 1.0).abs() > 1e-6 {
-            return Err(invalid_input(format!(
-                "state[`attitude_wxyz`] must be a unit quaternion, got norm {norm}"
-            )));
-        }
-        let command = Command {
-            limits: get(state, "command_limits")?,
-            thrust: get(state, "command_thrust")?,
-        };
+        let (s, command) = sim_state_from_dict(state)?;
         self.inner.set_state(s).map_err(sim_error)?;
         self.inner.set_command(command).map_err(sim_error)
     }

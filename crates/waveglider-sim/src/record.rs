@@ -137,6 +137,9 @@ fn wrap(angle: f64) -> f64 {
     (angle + PI).rem_euclid(2.0 * PI) - PI
 }
 
+/// Most samples one [`run`] keeps (35 columns of 8 bytes each: about 2.8 GB).
+pub const MAX_SAMPLES: usize = 10_000_000;
+
 /// Runs `sim` for `duration` seconds under `command`, sampling the state at t₀ and every
 /// `sample_every` seconds (rounded to whole physics steps, at least one).
 pub fn run(
@@ -154,10 +157,18 @@ pub fn run(
             });
         }
     }
-    sim.set_command(command)?;
     let dt = sim.dt();
     let total = (duration / dt).round() as usize;
     let stride = ((sample_every / dt).round() as usize).max(1);
+    let samples = total / stride + 1;
+    if samples > MAX_SAMPLES {
+        return Err(SimError::OutOfRange {
+            name: "samples (duration / sample_every)".into(),
+            value: samples as f64,
+            range: format!("[1, {MAX_SAMPLES}]; sample less often or run in pieces"),
+        });
+    }
+    sim.set_command(command)?;
     let mut out = Trajectory::with_capacity(total / stride + 1);
     out.push(sim);
     let mut done = 0;

@@ -1,0 +1,118 @@
+//! Simulator and environment states as plain Python dicts, and back.
+
+use nalgebra::{Quaternion, Vector3, Vector6};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use waveglider_env::env::{EnvState, SeaState};
+use waveglider_env::rng::StreamPosition;
+use waveglider_sim::{Command, State};
+
+use crate::errors::invalid_input;
+
+/// `d[key]` converted, or an `InvalidInputError` naming the key.
+pub fn get<T: for<'a, 'py> FromPyObject<'a, 'py>>(d: &Bound<'_, PyDict>, key: &str) -> PyResult<T> {
+    let item = d
+        .get_item(key)?
+        .ok_or_else(|| invalid_input(format!("state: missing key `{key}`")))?;
+    item.extract::<T>().map_err(|_| {
+        invalid_input(format!(
+            "state[`{key}`]: cannot convert a {} to the expected type",
+            item.get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_default()
+        ))
+    })
+}
+
+/// A simulator state and command as a dict.
+pub fn sim_state_to_dict<'py>(
+    py: Python<'py>,
+    s: &State,
+    c: &Command,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let q = &s.attitude;
+    d.set_item("time", s.time)?;
+    d.set_item("position", (s.position.x, s.position.y, s.position.z))?;
+    d.set_item("attitude_wxyz", (q.w, q.i, q.j, q.k))?;
+    d.set_item("rpy", s.rpy().to_vec())?;
+    d.set_item("joints", s.joints.to_vec())?;
+    d.set_item("twist", s.twist.iter().copied().collect::<Vec<_>>())?;
+    d.set_item("joint_rates", s.joint_rates.to_vec())?;
+    d.set_item("limits", s.limits.to_vec())?;
+    d.set_item("thrust", s.thrust)?;
+    d.set_item("propeller_energy", s.propeller_energy)?;
+    d.set_item("command_limits", c.limits.to_vec())?;
+    d.set_item("command_thrust", c.thrust)?;
+    Ok(d)
+}
+
+/// A simulator state and command from a dict made by [`sim_state_to_dict`] (`rpy` ignored).
+pub fn sim_state_from_dict(d: &Bound<'_, PyDict>) -> PyResult<(State, Command)> {
+    let position: [f64; 3] = get(d, "position")?;
+    let q: [f64; 4] = get(d, "attitude_wxyz")?;
+    let twist: [f64; 6] = get(d, "twist")?;
+    let s = State {
+        time: get(d, "time")?,
+        position: Vector3::from(position),
+        attitude: Quaternion::new(q[0], q[1], q[2], q[3]),
+        joints: get(d, "joints")?,
+        twist: Vector6::from_row_slice(&twist),
+        joint_rates: get(d, "joint_rates")?,
+        limits: get(d, "limits")?,
+        thrust: get(d, "thrust")?,
+        propeller_energy: get(d, "propeller_energy")?,
+    };
+    let norm = s.attitude.norm();
+    if !((norm - 1.0).abs() <= 1e-6) {
+        return Err(invalid_input(format!(
+            "state[`attitude_wxyz`] must be a unit quaternion, got norm {norm}"
+        )));
+    }
+    let command = Command {
+        limits: get(d, "command_limits")?,
+        thrust: get(d, "command_thrust")?,
+    };
+    Ok((s, command))
+}
+
+/// An environment state as a dict: the simulator's, plus the random stream, the sea and the
+/// episode's bookkeeping.
+pub fn env_state_to_dict<'py>(py: Python<'py>, s: &EnvState) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("sim", sim_state_to_dict(py, &s.sim, &s.command)?)?;
+    d.set_item("rng_seed", s.rng.seed)?;
+    d.set_item("rng_draws", s.rng.draws)?;
+    d.set_item("sea", (s.sea.amplitude, s.sea.frequency, s.sea.phase))?;
+    d.set_item("elapsed_steps", s.elapsed_steps)?;
+    d.set_item("ready", s.ready)?;
+    Ok(d)
+}
+
+/// An environment state from a dict made by [`env_state_to_dict`].
+pub fn env_state_from_dict(d: &Bound<'_, PyDict>) -> PyResult<EnvState> {
+    let sim = d
+        .get_item("sim")?
+        .ok_or_else(|| invalid_input("state: missing key `sim`".into()))?;
+    let sim = sim
+        .cast::<PyDict>()
+        .map_err(|_| invalid_input("state[`sim`] must be a dict".into()))?;
+    let (sim, command) = sim_state_from_dict(sim)?;
+    let (amplitude, frequency, phase): (f64, f64, f64) = get(d, "sea")?;
+    Ok(EnvState {
+        sim,
+        command,
+        rng: StreamPosition {
+            seed: get(d, "rng_seed")?,
+            draws: get(d, "rng_draws")?,
+        },
+        sea: SeaState {
+            amplitude,
+            frequency,
+            phase,
+        },
+        elapsed_steps: get(d, "elapsed_steps")?,
+        ready: get(d, "ready")?,
+    })
+}

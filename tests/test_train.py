@@ -1,0 +1,124 @@
+"""The training scripts and the evaluation harness."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import waveglider
+
+pytest.importorskip("stable_baselines3")
+
+from train import evaluate as evaluate_module
+from train.config import TrainConfig, load
+from train.harness import (
+    constant_policy,
+    evaluate,
+    held_out_sea_states,
+    limit_action,
+    mean_ci95,
+    summarize,
+    thrust_action,
+)
+from train.train import train
+
+
+def test_short_training_saves_reloads_and_evaluates_deterministically(tmp_path):
+    config = TrainConfig(
+        timesteps=2048,
+        num_envs=4,
+        eval_freq=1024,
+        checkpoint_freq=1024,
+        out=str(tmp_path),
+        progress=False,
+        hyperparameters={"n_steps": 128, "batch_size": 128, "n_epochs": 2},
+    )
+    run_dir = train(config)
+    for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "evaluations.npz"):
+        assert (run_dir / name).exists(), name
+    assert list((run_dir / "checkpoints").glob("*.zip"))
+    policy = evaluate_module.load_policy(run_dir)
+    seas = held_out_sea_states(2)
+    first = summarize(evaluate(policy, seas, 1, propeller=False, max_episode_steps=20))
+    again = summarize(
+        evaluate(
+            evaluate_module.load_policy(run_dir), seas, 1, propeller=False, max_episode_steps=20
+        )
+    )
+    assert first == again
+
+
+def test_harness_equals_the_simulators_own_rollout():
+    # One episode of a fixed 30° policy, without start noise: the harness's progress is the
+    # simulator's displacement over the same 60 s in the same sea.
+    noise_off = {"start_noise_z_m": 0.0, "start_noise_yaw_deg": 0.0, "start_noise_joint_deg": 0.0}
+    seas = held_out_sea_states(1)
+    action = [limit_action(30.0), limit_action(30.0), thrust_action(0.5)]
+    (episode,) = evaluate(constant_policy(action), seas, 1, propeller=True, **noise_off)
+    sim = waveglider.Simulator(
+        {
+            "sea": {
+                "amplitude_m": episode.amplitude_m,
+                "frequency_rad_s": episode.frequency_rad_s,
+                "phase_rad": episode.phase_rad,
+                "wavenumber_rad_m": "dispersion",
+            }
+        }
+    )
+    limits = tuple((float(np.float32(a)) + 1.0) * 0.5 * math.radians(70.0) for a in action[:2])
+    thrust = (float(np.float32(action[2])) + 1.0) * 0.5 * 2.0
+    x0 = sim.state["position"][0]
+    sim.step(60_000, thrust=thrust, limits=limits)
+    assert episode.progress_m == pytest.approx(-(sim.state["position"][0] - x0), abs=1e-9)
+    assert episode.energy_j == pytest.approx(sim.state["propeller_energy"], rel=1e-9)
+    assert episode.speed_m_s == pytest.approx(episode.progress_m / 60.0)
+
+
+def test_mean_ci95():
+    mean, (lo, hi) = mean_ci95([1.0, 2.0, 3.0, 4.0])
+    assert mean == 2.5
+    assert hi - mean == pytest.approx(1.96 * np.std([1, 2, 3, 4], ddof=1) / 2)
+    assert lo == pytest.approx(2 * mean - hi)
+
+
+def test_held_out_sea_states_are_fixed_and_in_range():
+    seas = held_out_sea_states()
+    assert seas == held_out_sea_states()
+    assert all(
+        0.15 <= s["amplitude_m"] <= 0.30 and 1.5 <= s["frequency_rad_s"] <= 3.0 for s in seas
+    )
+
+
+def test_config_from_yaml_and_flags(tmp_path):
+    path = tmp_path / "run.yaml"
+    path.write_text("algo: sac\ntimesteps: 1000\npropeller: true\n")
+    config = load(["--config", str(path), "--timesteps", "500"])
+    assert (config.algo, config.timesteps, config.propeller) == ("sac", 500, True)
+    assert config.run_name == "sac_propeller"
+    path.write_text("timestep: 1\n")
+    with pytest.raises(SystemExit, match="unknown keys"):
+        load(["--config", str(path)])
+
+
+def test_committed_summary_has_the_documented_shape():
+    from pathlib import Path
+
+    summary_path = Path(__file__).parents[1] / "train" / "results" / "summary.json"
+    if not summary_path.exists():
+        pytest.skip("no committed results yet")
+    summary = json.loads(summary_path.read_text())
+    for name in (
+        "ppo_wings",
+        "ppo_propeller",
+        "paper_fixed_20deg",
+        "best_fixed",
+        "best_fixed_per_sea",
+        "propeller_only",
+    ):
+        entry = summary["policies"][name]
+        assert {"mean_speed_m_s", "ci95", "energy_j"} <= set(entry)
+    assert "limit_deg" in summary["policies"]["best_fixed"]
+    assert summary["episodes_per_sea"] >= 1 and summary["sea_states"]

@@ -1,0 +1,115 @@
+"""Training configuration: defaults, YAML files and command-line flags, in that order."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+
+@dataclass
+class TrainConfig:
+    """Everything one training run depends on."""
+
+    algo: str = "ppo"
+    """``ppo`` (default) or ``sac``."""
+    propeller: bool = False
+    """Train on ``WaveGlider-v0`` (True) or ``WaveGliderWings-v0`` (False)."""
+    timesteps: int = 400_000
+    """Environment steps of training."""
+    num_envs: int = 16
+    """Environments in the batch (PPO; SAC uses 4)."""
+    seed: int = 0
+    """Seed of the model and of the training environments."""
+    env_threads: int = 2
+    """Threads of the Rust batch."""
+    torch_threads: int = 1
+    """Torch intra-op threads (the small MLP gains nothing from more on 2 cores)."""
+    eval_freq: int = 50_000
+    """Evaluate every this many environment steps (0: never)."""
+    checkpoint_freq: int = 100_000
+    """Save a checkpoint every this many environment steps (0: never)."""
+    out: str = "train-out"
+    """Folder for the model, checkpoints, TensorBoard logs and evaluations."""
+    name: str = ""
+    """Run name (default: ``<algo>_wings`` or ``<algo>_propeller``)."""
+    progress: bool = True
+    """Show a progress bar."""
+    hyperparameters: dict[str, Any] = field(default_factory=dict)
+    """Overrides of the algorithm's hyperparameters (SB3 keyword arguments)."""
+
+    @property
+    def run_name(self) -> str:
+        return self.name or f"{self.algo}_{'propeller' if self.propeller else 'wings'}"
+
+    @property
+    def run_dir(self) -> Path:
+        return Path(self.out) / self.run_name
+
+
+PPO_DEFAULTS: dict[str, Any] = {
+    "n_steps": 256,
+    "batch_size": 512,
+    "n_epochs": 10,
+    "learning_rate": 3e-4,
+    "gamma": 0.99,
+    "gae_lambda": 0.95,
+    "clip_range": 0.2,
+    "ent_coef": 0.0,
+    "policy_kwargs": {"net_arch": [64, 64]},
+}
+
+SAC_DEFAULTS: dict[str, Any] = {
+    "learning_rate": 3e-4,
+    "buffer_size": 200_000,
+    "batch_size": 256,
+    "gamma": 0.99,
+    "train_freq": 4,
+    "gradient_steps": 1,
+    "learning_starts": 5_000,
+    "policy_kwargs": {"net_arch": [64, 64]},
+}
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(description="Train an SB3 agent on WaveGlider.")
+    p.add_argument("--config", help="YAML file with TrainConfig fields")
+    p.add_argument("--algo", choices=["ppo", "sac"])
+    p.add_argument("--propeller", action=argparse.BooleanOptionalAction, default=None)
+    p.add_argument("--timesteps", type=int)
+    p.add_argument("--num-envs", type=int)
+    p.add_argument("--seed", type=int)
+    p.add_argument("--env-threads", type=int)
+    p.add_argument("--torch-threads", type=int)
+    p.add_argument("--eval-freq", type=int)
+    p.add_argument("--checkpoint-freq", type=int)
+    p.add_argument("--out")
+    p.add_argument("--name")
+    p.add_argument("--no-progress", dest="progress", action="store_false", default=None)
+    return p
+
+
+def load(argv: list[str] | None = None) -> TrainConfig:
+    """Defaults, then the YAML file, then the flags."""
+    args = parser().parse_args(argv)
+    values: dict[str, Any] = {}
+    if args.config:
+        with open(args.config) as f:
+            values.update(yaml.safe_load(f) or {})
+    known = {f.name for f in dataclasses.fields(TrainConfig)}
+    unknown = set(values) - known
+    if unknown:
+        raise SystemExit(
+            f"unknown keys in {args.config}: {sorted(unknown)}; known: {sorted(known)}"
+        )
+    for key, value in vars(args).items():
+        if key != "config" and value is not None:
+            values[key] = value
+    config = TrainConfig(**values)
+    if config.timesteps <= 0 or config.num_envs <= 0:
+        raise SystemExit("--timesteps and --num-envs must be positive")
+    return config

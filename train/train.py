@@ -1,0 +1,144 @@
+"""Trains one agent (PPO by default, or SAC) on the native SB3 VecEnv.
+
+    python -m train.train [--algo ppo|sac] [--propeller] [--timesteps N] [--config run.yaml]
+
+Writes ``<out>/<run>/``: ``model.zip``, ``vecnormalize.pkl`` (observation and reward
+normalisation), ``config.yaml``, ``checkpoints/``, ``tensorboard/`` and the evaluation
+callback's ``evaluations.npz``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from pathlib import Path
+
+import yaml
+
+from train.config import PPO_DEFAULTS, SAC_DEFAULTS, TrainConfig, load
+
+
+def configure_threads(torch_threads: int) -> None:
+    """One torch thread by default: on 2 cores the env batch takes the other."""
+    os.environ.setdefault("OMP_NUM_THREADS", str(torch_threads))
+    import torch
+
+    torch.set_num_threads(torch_threads)
+
+
+def make_venv(config: TrainConfig, seed: int, num_envs: int):
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+    from waveglider.sb3 import WaveGliderVecEnv
+
+    venv = WaveGliderVecEnv(
+        num_envs, num_threads=config.env_threads, seed=seed, propeller=config.propeller
+    )
+    return VecNormalize(VecMonitor(venv), norm_obs=True, norm_reward=True, gamma=0.99)
+
+
+def build_model(config: TrainConfig, venv):
+    from stable_baselines3 import PPO, SAC
+
+    tensorboard = None
+    try:
+        import tensorboard as _  # noqa: F401
+
+        tensorboard = str(config.run_dir / "tensorboard")
+    except ImportError:
+        pass
+    if config.algo == "ppo":
+        kwargs = {**PPO_DEFAULTS, **config.hyperparameters}
+        return PPO(
+            "MlpPolicy",
+            venv,
+            seed=config.seed,
+            device="cpu",
+            tensorboard_log=tensorboard,
+            verbose=0,
+            **kwargs,
+        )
+    kwargs = {**SAC_DEFAULTS, **config.hyperparameters}
+    return SAC(
+        "MlpPolicy",
+        venv,
+        seed=config.seed,
+        device="cpu",
+        tensorboard_log=tensorboard,
+        verbose=0,
+        **kwargs,
+    )
+
+
+def callbacks(config: TrainConfig, venv):
+    from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    result = []
+    per_call = venv.num_envs
+    if config.checkpoint_freq > 0:
+        result.append(
+            CheckpointCallback(
+                save_freq=max(1, config.checkpoint_freq // per_call),
+                save_path=str(config.run_dir / "checkpoints"),
+                name_prefix="model",
+                save_vecnormalize=True,
+            )
+        )
+    if config.eval_freq > 0:
+        eval_env = make_venv(config, seed=config.seed + 10_000, num_envs=4)
+        assert isinstance(eval_env, VecNormalize)
+        eval_env.training = False
+        eval_env.norm_reward = False
+        result.append(
+            EvalCallback(
+                eval_env,
+                n_eval_episodes=4,
+                eval_freq=max(1, config.eval_freq // per_call),
+                log_path=str(config.run_dir),
+                best_model_save_path=None,
+                deterministic=True,
+                verbose=0,
+            )
+        )
+    return result
+
+
+def sync_eval_normalization(callbacks_list, venv) -> None:
+    """The evaluation env uses the training env's running observation statistics."""
+    from stable_baselines3.common.callbacks import EvalCallback
+
+    for cb in callbacks_list:
+        if isinstance(cb, EvalCallback):
+            cb.eval_env.obs_rms = venv.obs_rms
+
+
+def train(config: TrainConfig) -> Path:
+    """Trains, saves and returns the run folder."""
+    configure_threads(config.torch_threads)
+    num_envs = config.num_envs if config.algo == "ppo" else min(config.num_envs, 4)
+    venv = make_venv(config, seed=config.seed, num_envs=num_envs)
+    model = build_model(config, venv)
+    cbs = callbacks(config, venv)
+    sync_eval_normalization(cbs, venv)
+    config.run_dir.mkdir(parents=True, exist_ok=True)
+    with open(config.run_dir / "config.yaml", "w") as f:
+        yaml.safe_dump(dataclasses.asdict(config), f, sort_keys=True)
+    model.learn(
+        total_timesteps=config.timesteps,
+        callback=cbs,
+        progress_bar=config.progress,
+        tb_log_name=config.run_name,
+    )
+    model.save(config.run_dir / "model.zip")
+    venv.save(str(config.run_dir / "vecnormalize.pkl"))
+    return config.run_dir
+
+
+def main(argv: list[str] | None = None) -> None:
+    run_dir = train(load(argv))
+    print(f"saved {run_dir / 'model.zip'} and {run_dir / 'vecnormalize.pkl'}")
+
+
+if __name__ == "__main__":
+    main()
