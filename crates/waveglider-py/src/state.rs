@@ -65,7 +65,8 @@ pub fn sim_state_from_dict(d: &Bound<'_, PyDict>) -> PyResult<(State, Command)> 
         propeller_energy: get(d, "propeller_energy")?,
     };
     let norm = s.attitude.norm();
-    if !((norm - 1.0).abs() <= 1e-6) {
+    let unit = (norm - 1.0).abs() <= 1e-6; // false for NaN too
+    if !unit {
         return Err(invalid_input(format!(
             "state[`attitude_wxyz`] must be a unit quaternion, got norm {norm}"
         )));
