@@ -8,7 +8,7 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --release -- -D warnings
 echo "== cargo test (release: the physics tests integrate minutes of simulated time)"
 cargo test --release
-cargo bench --no-run -p waveglider-sim
+cargo bench --no-run -p waveglider-sim -p waveglider-env
 echo "== python set-up"
 bash scripts/setup.sh test
 # shellcheck disable=SC1091

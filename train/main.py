@@ -3,24 +3,25 @@ the held-out sea states, print the table.
 
     python -m train.main [--long] [--out DIR]
 
-Default budget (about 12 minutes on a 2-core machine): PPO, wings only, 300 000 steps and
-PPO with the propeller, 200 000 steps. ``--long`` trains 2 000 000 and 1 000 000 steps.
-Models, logs and the evaluation go to ``DIR`` (default ``train-out``); the committed models in
-``train/results`` are left alone unless ``--out train/results`` is given.
+Default budget (about 13 minutes on a 2-core machine, ~2 000 env steps/s while training, plus
+1.5 minutes of evaluation): PPO, wings only, 1 000 000 steps, and PPO with the propeller,
+600 000 steps. ``--long`` trains 4 000 000 and 2 000 000 steps (about 50 minutes).
+Models, logs and the evaluation (``summary.json``, plots) go to ``DIR`` (default
+``train-out``); the committed models in ``train/results`` are left alone unless
+``--out train/results`` is given.
 """
 
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from train import evaluate
 from train.config import TrainConfig
 from train.train import train
 
 BUDGETS = {
-    "default": {"ppo_wings": 300_000, "ppo_propeller": 200_000},
-    "long": {"ppo_wings": 2_000_000, "ppo_propeller": 1_000_000},
+    "default": {"ppo_wings": 1_000_000, "ppo_propeller": 600_000},
+    "long": {"ppo_wings": 4_000_000, "ppo_propeller": 2_000_000},
 }
 
 
@@ -42,7 +43,7 @@ def main(argv: list[str] | None = None) -> None:
         )
         print(f"training {run}: {timesteps:,} steps")
         train(config)
-    evaluate.main(["--out", str(Path(args.out) / "evaluation"), "--models", args.out])
+    evaluate.main(["--out", args.out, "--models", args.out])
 
 
 if __name__ == "__main__":

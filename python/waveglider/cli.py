@@ -38,7 +38,31 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"%(prog)s {waveglider.__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     _add_cases_command(commands)
+    _add_bench_command(commands)
     return parser
+
+
+def _add_bench_command(commands: argparse._SubParsersAction) -> None:
+    bench = commands.add_parser(
+        "bench",
+        help="measure simulator and environment throughput",
+        description="Physics steps/s, env steps/s of the single, vector and SB3 envs, the "
+        "Python share of a batched step and (--ppo) the env share of PPO training.",
+    )
+    bench.add_argument("--quick", action="store_true", help="fewer steps and repeats")
+    bench.add_argument("--json", help="also write the results to this JSON file")
+    bench.add_argument("--ppo", action="store_true", help="also time an SB3 PPO run")
+    bench.set_defaults(handler=_run_bench_command)
+
+
+def _run_bench_command(args: argparse.Namespace) -> int:
+    from waveglider import bench
+
+    argv = ["--quick"] if args.quick else []
+    argv += ["--json", args.json] if args.json else []
+    argv += ["--ppo"] if args.ppo else []
+    bench.main(argv)
+    return 0
 
 
 def _add_cases_command(commands: argparse._SubParsersAction) -> None:

@@ -43,6 +43,9 @@ pub struct Loads {
     pub relative_twist: Vector6<f64>,
     /// Foil forces of each wing.
     pub foils: [FoilForce; 2],
+    /// Spatial velocity of each wing in its own axes (X_i ν + S q̇_i), reused by the
+    /// inverse dynamics at the same velocity.
+    pub wing_velocities: [Vector6<f64>; 2],
     /// Propeller electrical power (W).
     pub propeller_power: f64,
 }
@@ -102,10 +105,11 @@ pub fn compute(
     }
     hull_wrench += propeller_wrench(&model.propeller, actuation.thrust);
 
+    let wing_velocities = [0, 1].map(|i| wing_velocity(kin, velocity, i));
     let mut wings = [Vector6::zeros(); 2];
     let mut foils = [FoilForce::default(); 2];
     for i in 0..2 {
-        let (wrench, foil) = wing_load(model, kin, velocity, i, time);
+        let (wrench, foil) = wing_load(model, kin, &wing_velocities[i], i, time);
         wings[i] = wrench;
         foils[i] = foil;
     }
@@ -126,6 +130,7 @@ pub fn compute(
         surface_height: wave_at_hull.height,
         relative_twist,
         foils,
+        wing_velocities,
         propeller_power: propeller_power(
             &model.propeller,
             actuation.thrust,
@@ -218,7 +223,7 @@ pub fn stop_energy(joint: &JointModel, limit: f64, angle: f64) -> f64 {
 fn wing_load(
     model: &Model,
     kin: &Kinematics,
-    velocity: &Generalized,
+    v: &Vector6<f64>,
     i: usize,
     time: f64,
 ) -> (Vector6<f64>, FoilForce) {
@@ -226,9 +231,8 @@ fn wing_load(
     if wing.area == 0.0 {
         return (Vector6::zeros(), FoilForce::default());
     }
-    let v = wing_velocity(kin, velocity, i);
     let r = wing.pressure_centre;
-    let point_velocity = lin(&v) + ang(&v).cross(&r);
+    let point_velocity = lin(v) + ang(v).cross(&r);
     let point = kin.wing_point_inertial(i, &r);
     let water = model.wave.sample(&point, time).velocity;
     let to_wing = kin.wings[i].rotation.transpose() * kin.rotation.transpose();

@@ -7,14 +7,25 @@
 use nalgebra::Cholesky;
 
 use crate::dynamics::mass_matrix::{self, Matrix8};
-use crate::dynamics::rnea::inverse_dynamics;
+use crate::dynamics::rnea::{self, inverse_dynamics};
 use crate::kinematics::Kinematics;
 use crate::loads::{Actuation, Generalized, Loads};
 use crate::model::Model;
 
-/// The bias force τ_n: what the motion needs at zero acceleration.
+/// The bias force τ_n: what the motion needs at zero acceleration (`loads` computed at
+/// `velocity`).
 #[inline]
 pub fn bias(model: &Model, kin: &Kinematics, velocity: &Generalized, loads: &Loads) -> Generalized {
+    rnea::bias(model, kin, velocity, loads)
+}
+
+/// τ_n by the general inverse dynamics, as the paper's Algorithm 1 computes it.
+pub fn bias_reference(
+    model: &Model,
+    kin: &Kinematics,
+    velocity: &Generalized,
+    loads: &Loads,
+) -> Generalized {
     inverse_dynamics(model, kin, velocity, &Generalized::zeros(), Some(loads))
 }
 
@@ -40,7 +51,7 @@ pub fn accelerations_algorithm1(
     actuation: &Actuation,
     time: f64,
 ) -> Option<Generalized> {
-    let tau_n = bias(model, kin, velocity, loads);
+    let tau_n = bias_reference(model, kin, velocity, loads);
     let m: Matrix8 = mass_matrix::algorithm1(model, kin, actuation, time);
     Cholesky::new(m).map(|c| c.solve(&(-tau_n)))
 }

@@ -7,7 +7,8 @@
 //! velocity relative to the water and is an external load (see [`crate::loads`]).
 //! Returns the generalised force [f₀ (6); τ₁; τ₂] the motion would need; the vehicle has no
 //! actuators on these coordinates, so forward dynamics solves for the motion that makes it 0.
-//! Cost: about 300 flops.
+//! Cost: about 300 flops; [`bias`], the zero-acceleration case every derivative evaluation
+//! needs, skips the acceleration terms and reuses the wing velocities of the loads.
 
 use nalgebra::Vector6;
 
@@ -50,6 +51,30 @@ pub fn inverse_dynamics(
         }
         out[6 + i] = f[JOINT_AXIS] - tau;
         hull_force += x.force_to_parent(&f);
+    }
+    out.fixed_rows_mut::<6>(0).copy_from(&hull_force);
+    out
+}
+
+/// τ_n: the inverse dynamics at zero acceleration, with `loads` computed at the same
+/// `velocity` (their wing velocities are reused). Equal to
+/// `inverse_dynamics(model, kin, velocity, &0, Some(loads))` without its multiplications by
+/// the zero acceleration.
+#[inline]
+pub fn bias(model: &Model, kin: &Kinematics, velocity: &Generalized, loads: &Loads) -> Generalized {
+    let twist = velocity.fixed_rows::<6>(0).into_owned();
+    let hull = &model.hull;
+    let mut hull_force = cross_force(&twist, &(hull.rigid_inertia * twist)) - loads.hull;
+    let mut out = Generalized::zeros();
+    for i in 0..2 {
+        let v = &loads.wing_velocities[i];
+        let mut joint_rate = Vector6::zeros();
+        joint_rate[JOINT_AXIS] = velocity[6 + i];
+        let a = cross_motion(v, &joint_rate);
+        let inertia = &model.wings[i].inertia;
+        let f = inertia * a + cross_force(v, &(inertia * v)) - loads.wings[i];
+        out[6 + i] = f[JOINT_AXIS] - loads.joints[i];
+        hull_force += kin.wings[i].force_to_parent(&f);
     }
     out.fixed_rows_mut::<6>(0).copy_from(&hull_force);
     out

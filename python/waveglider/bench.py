@@ -1,0 +1,226 @@
+"""Throughput of the simulator and the environments, as a table and JSON.
+
+    waveglider bench [--quick] [--json out.json] [--ppo]
+    python bench/throughput.py ...   (the same)
+
+Measures, on this machine:
+- physics steps/s through ``Simulator.step(n)``;
+- env steps/s of a single env through ``gymnasium.make``;
+- env steps/s of ``WaveGliderVectorEnv`` for several batch sizes and thread counts;
+- env steps/s of the SB3 ``WaveGliderVecEnv`` (when stable-baselines3 is installed);
+- the Python-side share of a batched step (wrapper time over the Rust batch's own time);
+- with ``--ppo``, the environment's share of the wall time of an SB3 PPO run on the native
+  VecEnv.
+
+Every figure is the best of several repeats of a fixed number of steps (seeded, random
+actions drawn before timing).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import time
+from collections.abc import Callable
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import waveglider
+from waveglider import _core
+from waveglider.vector import WaveGliderVectorEnv
+
+
+def best_time(run: Callable[[], None], repeats: int) -> float:
+    """The fastest of ``repeats`` runs, in seconds."""
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        run()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def physics_steps_per_s(steps: int, repeats: int) -> float:
+    sim = waveglider.Simulator()
+    sim.step(1000)
+    return steps / best_time(lambda: sim.step(steps), repeats)
+
+
+def single_env_steps_per_s(steps: int, repeats: int) -> float:
+    env = gym.make("WaveGlider-v0")
+    env.reset(seed=0)
+    actions = np.random.default_rng(0).uniform(-1, 1, (steps, 3)).astype(np.float32)
+
+    def run() -> None:
+        for a in actions:
+            _, _, terminated, truncated, _ = env.step(a)
+            if terminated or truncated:
+                env.reset()
+
+    return steps / best_time(run, repeats)
+
+
+def vector_env_steps_per_s(num_envs: int, threads: int, steps: int, repeats: int) -> float:
+    venv = WaveGliderVectorEnv(num_envs, num_threads=threads)
+    venv.reset(seed=0)
+    actions = np.random.default_rng(0).uniform(-1, 1, (steps, num_envs, 3)).astype(np.float32)
+
+    def run() -> None:
+        for a in actions:
+            venv.step(a)
+
+    return num_envs * steps / best_time(run, repeats)
+
+
+def python_share(num_envs: int, threads: int, steps: int, repeats: int) -> float:
+    """1 − (Rust batch step time) / (WaveGliderVectorEnv.step time), same work."""
+    venv = WaveGliderVectorEnv(num_envs, num_threads=threads)
+    venv.reset(seed=0)
+    batch = _core.Batch(num_envs, threads)
+    batch.reset(0)
+    actions = np.random.default_rng(0).uniform(-1, 1, (steps, num_envs, 3)).astype(np.float32)
+
+    def wrapped() -> None:
+        for a in actions:
+            venv.step(a)
+
+    def core() -> None:
+        for a in actions:
+            batch.step(a)
+
+    full, inner = best_time(wrapped, repeats), best_time(core, repeats)
+    return max(0.0, 1.0 - inner / full)
+
+
+def sb3_steps_per_s(num_envs: int, threads: int, steps: int, repeats: int) -> float | None:
+    try:
+        from waveglider.sb3 import WaveGliderVecEnv
+    except ImportError:
+        return None
+    venv = WaveGliderVecEnv(num_envs, num_threads=threads, seed=0)
+    venv.reset()
+    actions = np.random.default_rng(0).uniform(-1, 1, (steps, num_envs, 3)).astype(np.float32)
+
+    def run() -> None:
+        for a in actions:
+            venv.step(a)
+
+    return num_envs * steps / best_time(run, repeats)
+
+
+def ppo_env_share(timesteps: int) -> float | None:
+    """Share of an SB3 PPO run's wall time spent inside the environment (step and reset)."""
+    try:
+        from stable_baselines3 import PPO
+        from stable_baselines3.common.vec_env import VecEnvWrapper
+
+        from waveglider.sb3 import WaveGliderVecEnv
+    except ImportError:
+        return None
+
+    class Timed(VecEnvWrapper):
+        def __init__(self, venv) -> None:
+            super().__init__(venv)
+            self.seconds = 0.0
+
+        def reset(self):
+            start = time.perf_counter()
+            obs = self.venv.reset()
+            self.seconds += time.perf_counter() - start
+            return obs
+
+        def step_wait(self):
+            start = time.perf_counter()
+            out = self.venv.step_wait()
+            self.seconds += time.perf_counter() - start
+            return out
+
+    import torch
+
+    torch.set_num_threads(1)
+    venv = Timed(WaveGliderVecEnv(16, num_threads=2, seed=0))
+    model = PPO("MlpPolicy", venv, n_steps=256, batch_size=512, seed=0, device="cpu")
+    start = time.perf_counter()
+    model.learn(total_timesteps=timesteps)
+    return venv.seconds / (time.perf_counter() - start)
+
+
+def machine() -> dict[str, Any]:
+    return {
+        "cpu_count": os.cpu_count(),
+        "processor": platform.processor() or platform.machine(),
+        "python": platform.python_version(),
+        "waveglider": waveglider.__version__,
+    }
+
+
+def main(argv: list[str] | None = None) -> dict[str, Any]:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer steps and repeats")
+    parser.add_argument("--json", help="write the results to this file")
+    parser.add_argument("--ppo", action="store_true", help="also time an SB3 PPO run")
+    args = parser.parse_args(argv)
+    scale = 0.2 if args.quick else 1.0
+    repeats = 2 if args.quick else 3
+    env_steps = max(20, int(200 * scale))
+    results: dict[str, Any] = {"machine": machine(), "physics_dt_s": waveglider.DEFAULT_DT}
+    rows: list[tuple[str, str]] = []
+
+    phys = physics_steps_per_s(int(20_000 * scale), repeats)
+    results["physics_steps_per_s"] = phys
+    rows.append(("Simulator.step (physics steps/s)", f"{phys:,.0f}  ({1e6 / phys:.2f} µs/step)"))
+
+    single = single_env_steps_per_s(env_steps, repeats)
+    results["single_env_steps_per_s"] = single
+    rows.append(("gymnasium.make single env (env steps/s)", f"{single:,.0f}"))
+
+    results["vector_env_steps_per_s"] = {}
+    for n in (1, 16, 256, 1024):
+        for threads in (1, 2):
+            steps = max(2, int(env_steps * 16 / max(n, 16)))
+            rate = vector_env_steps_per_s(n, threads, steps, repeats)
+            results["vector_env_steps_per_s"][f"n{n}_t{threads}"] = rate
+            rows.append((f"WaveGliderVectorEnv N={n} threads={threads}", f"{rate:,.0f}"))
+
+    share = python_share(256, 2, max(3, int(env_steps / 16)), repeats)
+    results["python_share_n256_t2"] = share
+    rows.append(("Python share of a batched step (N=256, 2 threads)", f"{100 * share:.1f} %"))
+
+    results["sb3_vecenv_steps_per_s"] = {}
+    for n in (1, 16, 256, 1024):
+        for threads in (1, 2):
+            steps = max(2, int(env_steps * 16 / max(n, 16)))
+            rate = sb3_steps_per_s(n, threads, steps, repeats)
+            results["sb3_vecenv_steps_per_s"][f"n{n}_t{threads}"] = rate
+            label = "n/a (stable-baselines3 not installed)" if rate is None else f"{rate:,.0f}"
+            rows.append((f"SB3 WaveGliderVecEnv N={n} threads={threads}", label))
+
+    if args.ppo:
+        share = ppo_env_share(int(20_480 * scale))
+        results["ppo_env_share"] = share
+        rows.append(
+            (
+                "env share of SB3 PPO wall time (N=16, 2 threads)",
+                "n/a" if share is None else f"{100 * share:.0f} %",
+            )
+        )
+
+    width = max(len(name) for name, _ in rows)
+    print(
+        f"waveglider {waveglider.__version__}, {os.cpu_count()} cores, physics dt 1 ms, "
+        "one env step = 250 physics steps"
+    )
+    for name, value in rows:
+        print(f"{name:<{width}}  {value}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(results, f, indent=2)
+    return results
+
+
+if __name__ == "__main__":
+    main()
