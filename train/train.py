@@ -47,26 +47,15 @@ def build_model(config: TrainConfig, venv):
         tensorboard = str(config.run_dir / "tensorboard")
     except ImportError:
         pass
-    if config.algo == "ppo":
-        kwargs = {**PPO_DEFAULTS, **config.hyperparameters}
-        return PPO(
-            "MlpPolicy",
-            venv,
-            seed=config.seed,
-            device="cpu",
-            tensorboard_log=tensorboard,
-            verbose=0,
-            **kwargs,
-        )
-    kwargs = {**SAC_DEFAULTS, **config.hyperparameters}
-    return SAC(
+    algo, defaults = {"ppo": (PPO, PPO_DEFAULTS), "sac": (SAC, SAC_DEFAULTS)}[config.algo]
+    return algo(
         "MlpPolicy",
         venv,
         seed=config.seed,
         device="cpu",
         tensorboard_log=tensorboard,
         verbose=0,
-        **kwargs,
+        **{**defaults, **config.hyperparameters},
     )
 
 

@@ -120,6 +120,9 @@ def preset_names() -> list[str]:
 def resolve_config(config: ConfigLike = None) -> dict[str, Any]:
     """The effective, validated parameters for a ``config`` argument."""
 
+def _panic_for_tests() -> None:
+    """Panics in Rust inside the binding's guard: raises ``waveglider.InternalError``."""
+
 class Env:
     """One environment of the Rust task (wrapped by ``waveglider.WaveGliderEnv``).
 
@@ -151,6 +154,13 @@ class Env:
     def energy_weight(self) -> float: ...
     def snapshot(self) -> dict[str, Any]:
         """Pose, wings, stops, thrust, sea and geometry, for rendering."""
+    def get_state(self) -> dict[str, Any]:
+        """The full state as plain data: ``sim`` (as ``Simulator.state``), ``rng_seed``,
+        ``rng_draws``, ``sea`` (A, ω, φ₀), ``elapsed_steps``, ``ready``."""
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Restores a state from :meth:`get_state`; stepping on is bitwise identical."""
+    def observe(self) -> npt.NDArray[np.float32]:
+        """The observation of the current state."""
 
 class Batch:
     """``num_envs`` environments stepped in parallel on ``num_threads`` threads (0: one per

@@ -6,6 +6,8 @@ from __future__ import annotations
 import numbers
 from typing import Any
 
+import numpy as np
+
 from waveglider.errors import InvalidInputError
 
 RESET_OPTIONS = ("amplitude", "frequency", "phase")
@@ -65,3 +67,16 @@ def check_seed(seed: Any) -> int:
     if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or not 0 <= seed < 2**64:
         raise InvalidInputError(f"seed must be an integer in [0, 2**64), got {seed!r}")
     return int(seed)
+
+
+def as_actions(actions: Any, shape: tuple[int, ...]) -> np.ndarray:
+    """``actions`` as a contiguous float32 array of ``shape``; a non-numeric dtype or another
+    shape is an ``InvalidInputError`` that names both (values are checked in Rust)."""
+    array = np.asarray(actions)
+    if array.dtype.kind not in "fiu":
+        raise InvalidInputError(
+            f"expected real-valued actions, got dtype {array.dtype} (shape {array.shape})"
+        )
+    if array.shape != tuple(shape):
+        raise InvalidInputError(f"expected actions of shape {tuple(shape)}, got {array.shape}")
+    return np.ascontiguousarray(array, dtype=np.float32)

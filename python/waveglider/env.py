@@ -10,7 +10,7 @@ import numpy as np
 from gymnasium import spaces
 
 from waveglider import _core
-from waveglider._options import check_seed, reset_kwargs, task_kwargs
+from waveglider._options import as_actions, check_seed, reset_kwargs, task_kwargs
 from waveglider.errors import InvalidInputError, ResetNeededError
 
 OBSERVATION_NAMES = [
@@ -249,7 +249,9 @@ class WaveGliderEnv(gym.Env):
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """One control period (``control_dt`` seconds) under ``action``."""
         self._check_open()
-        obs, reward, terminated, truncated, info = self._core.step(self._as_action(action))
+        obs, reward, terminated, truncated, info = self._core.step(
+            as_actions(action, self.action_space.shape)
+        )
         if self.render_mode == "human":
             self.render()
         return obs, reward, terminated, truncated, info
@@ -313,18 +315,6 @@ class WaveGliderEnv(gym.Env):
     def _check_open(self) -> None:
         if self._closed:
             raise ResetNeededError("the environment is closed; create a new one")
-
-    def _as_action(self, action: Any) -> np.ndarray:
-        array = np.asarray(action)
-        if array.dtype.kind not in "fiu":
-            raise InvalidInputError(
-                f"expected a real-valued action, got dtype {array.dtype} (shape {array.shape})"
-            )
-        if array.shape != self.action_space.shape:
-            raise InvalidInputError(
-                f"expected an action of shape {self.action_space.shape}, got {array.shape}"
-            )
-        return np.ascontiguousarray(array, dtype=np.float32)
 
 
 def stop_angle_action(limit_deg: float, limit_max_deg: float = 70.0) -> float:

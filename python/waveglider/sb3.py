@@ -25,7 +25,7 @@ from stable_baselines3.common.vec_env.base_vec_env import (
 )
 
 from waveglider import _core
-from waveglider._options import check_seed, reset_kwargs, task_kwargs
+from waveglider._options import as_actions, check_seed, reset_kwargs, task_kwargs
 from waveglider.errors import InvalidInputError
 from waveglider.vector import TERMINATION_NAMES
 
@@ -118,13 +118,7 @@ class WaveGliderVecEnv(VecEnv):
 
     def step_async(self, actions: np.ndarray) -> None:
         """Stores ``actions`` (shape (num_envs, action_dim)) for :meth:`step_wait`."""
-        array = np.asarray(actions)
-        expected = (self.num_envs, *self.action_space.shape)
-        if array.dtype.kind not in "fiu":
-            raise InvalidInputError(f"expected real-valued actions, got dtype {array.dtype}")
-        if array.shape != expected:
-            raise InvalidInputError(f"expected actions of shape {expected}, got {array.shape}")
-        self._actions = np.ascontiguousarray(array, dtype=np.float32)
+        self._actions = as_actions(actions, (self.num_envs, *self.action_space.shape))
 
     def step_wait(self) -> VecEnvStepReturn:
         """Steps every env; episodes that end are reset in the same step."""

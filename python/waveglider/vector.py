@@ -12,7 +12,7 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from waveglider import _core
-from waveglider._options import check_seed, reset_kwargs, task_kwargs
+from waveglider._options import as_actions, check_seed, reset_kwargs, task_kwargs
 from waveglider.errors import InvalidInputError, ResetNeededError
 
 TERMINATION_NAMES = ("", "diverged", "capsized", "sank")
@@ -174,7 +174,9 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         self._check_open()
         if not self._reset_done:
             raise ResetNeededError("call reset() before step()")
-        obs, rewards, terminated, truncated, arrays = self._batch.step(self._as_actions(actions))
+        obs, rewards, terminated, truncated, arrays = self._batch.step(
+            as_actions(actions, self.action_space.shape)
+        )
         return obs, rewards, terminated, truncated, self._infos(arrays)
 
     def _infos(self, arrays: dict[str, np.ndarray]) -> dict[str, Any]:
@@ -196,18 +198,6 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             }
             infos["_final_info"] = has_final
         return infos
-
-    def _as_actions(self, actions: Any) -> np.ndarray:
-        array = np.asarray(actions)
-        if array.dtype.kind not in "fiu":
-            raise InvalidInputError(
-                f"expected real-valued actions, got dtype {array.dtype} (shape {array.shape})"
-            )
-        if array.shape != self.action_space.shape:
-            raise InvalidInputError(
-                f"expected actions of shape {self.action_space.shape}, got {array.shape}"
-            )
-        return np.ascontiguousarray(array, dtype=np.float32)
 
     def close_extras(self, **kwargs: Any) -> None:
         """Marks the batch closed; stepping afterwards raises ``ResetNeededError``."""
