@@ -1,0 +1,13 @@
+algo: ppo
+checkpoint_freq: 100000
+env_threads: 2
+eval_freq: 50000
+hyperparameters: {}
+name: ''
+num_envs: 16
+out: train/results
+progress: false
+propeller: true
+seed: 0
+timesteps: 600000
+torch_threads: 1
