@@ -10,6 +10,7 @@ callback's ``evaluations.npz``.
 from __future__ import annotations
 
 import dataclasses
+import importlib.util
 import os
 from pathlib import Path
 
@@ -40,13 +41,9 @@ def make_venv(config: TrainConfig, seed: int, num_envs: int):
 def build_model(config: TrainConfig, venv):
     from stable_baselines3 import PPO, SAC
 
-    tensorboard = None
-    try:
-        import tensorboard as _  # noqa: F401
-
-        tensorboard = str(config.run_dir / "tensorboard")
-    except ImportError:
-        pass
+    # TensorBoard logs when the package is installed (the `train` extra has it).
+    has_tensorboard = importlib.util.find_spec("tensorboard") is not None
+    tensorboard = str(config.run_dir / "tensorboard") if has_tensorboard else None
     algo, defaults = {"ppo": (PPO, PPO_DEFAULTS), "sac": (SAC, SAC_DEFAULTS)}[config.algo]
     return algo(
         "MlpPolicy",
