@@ -61,6 +61,14 @@ fn benches(c: &mut Criterion) {
         })
     });
     let l = loads::compute(model, &kin, &vel, &act, s.time, true);
+    let relative = nalgebra::Vector3::new(-0.4, 0.05, 0.3);
+    c.bench_function("wing_foil_force", |b| {
+        b.iter(|| {
+            model
+                .foil
+                .force(black_box(&relative), model.wings[0].area, model.density)
+        })
+    });
     c.bench_function("inverse_dynamics_rnea", |b| {
         b.iter(|| forward::bias(model, black_box(&kin), &vel, &l))
     });
