@@ -149,6 +149,25 @@ def ppo_env_share(timesteps: int) -> float | None:
     return venv.seconds / (time.perf_counter() - start)
 
 
+def batch_sweep(
+    measure: Callable[[int, int, int, int], float | None],
+    label: str,
+    env_steps: int,
+    repeats: int,
+    rows: list[tuple[str, str]],
+) -> dict[str, float | None]:
+    """``measure`` at N = 1, 16, 256, 1024 on 1 and 2 threads; appends table rows."""
+    rates: dict[str, float | None] = {}
+    for n in (1, 16, 256, 1024):
+        for threads in (1, 2):
+            steps = max(2, int(env_steps * 16 / max(n, 16)))
+            rate = measure(n, threads, steps, repeats)
+            rates[f"n{n}_t{threads}"] = rate
+            text = "n/a (stable-baselines3 not installed)" if rate is None else f"{rate:,.0f}"
+            rows.append((f"{label} N={n} threads={threads}", text))
+    return rates
+
+
 def machine() -> dict[str, Any]:
     return {
         "cpu_count": os.cpu_count(),
@@ -178,26 +197,17 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     results["single_env_steps_per_s"] = single
     rows.append(("gymnasium.make single env (env steps/s)", f"{single:,.0f}"))
 
-    results["vector_env_steps_per_s"] = {}
-    for n in (1, 16, 256, 1024):
-        for threads in (1, 2):
-            steps = max(2, int(env_steps * 16 / max(n, 16)))
-            rate = vector_env_steps_per_s(n, threads, steps, repeats)
-            results["vector_env_steps_per_s"][f"n{n}_t{threads}"] = rate
-            rows.append((f"WaveGliderVectorEnv N={n} threads={threads}", f"{rate:,.0f}"))
+    results["vector_env_steps_per_s"] = batch_sweep(
+        vector_env_steps_per_s, "WaveGliderVectorEnv", env_steps, repeats, rows
+    )
 
     share = python_share(256, 2, max(3, int(env_steps / 16)), repeats)
     results["python_share_n256_t2"] = share
     rows.append(("Python share of a batched step (N=256, 2 threads)", f"{100 * share:.1f} %"))
 
-    results["sb3_vecenv_steps_per_s"] = {}
-    for n in (1, 16, 256, 1024):
-        for threads in (1, 2):
-            steps = max(2, int(env_steps * 16 / max(n, 16)))
-            rate = sb3_steps_per_s(n, threads, steps, repeats)
-            results["sb3_vecenv_steps_per_s"][f"n{n}_t{threads}"] = rate
-            label = "n/a (stable-baselines3 not installed)" if rate is None else f"{rate:,.0f}"
-            rows.append((f"SB3 WaveGliderVecEnv N={n} threads={threads}", label))
+    results["sb3_vecenv_steps_per_s"] = batch_sweep(
+        sb3_steps_per_s, "SB3 WaveGliderVecEnv", env_steps, repeats, rows
+    )
 
     if args.ppo:
         share = ppo_env_share(int(20_480 * scale))
