@@ -57,10 +57,32 @@ impl CoefficientTable {
     /// The coefficient at |α| = `alpha_abs` radians, 0 ≤ α ≤ π, linearly interpolated.
     #[inline]
     pub fn at_abs(&self, alpha_abs: f64) -> f64 {
+        self.at(GridPoint::of(alpha_abs))
+    }
+
+    #[inline]
+    fn at(&self, p: GridPoint) -> f64 {
+        self.values[p.index] + p.fraction * (self.values[p.index + 1] - self.values[p.index])
+    }
+}
+
+/// Where |α| falls on the 1° grid: the cell and the fraction across it (shared by the lift
+/// and drag lookups).
+#[derive(Debug, Clone, Copy)]
+struct GridPoint {
+    index: usize,
+    fraction: f64,
+}
+
+impl GridPoint {
+    #[inline]
+    fn of(alpha_abs: f64) -> Self {
         let deg = alpha_abs.to_degrees().clamp(0.0, 180.0);
-        let i = (deg as usize).min(179);
-        let frac = deg - i as f64;
-        self.values[i] + frac * (self.values[i + 1] - self.values[i])
+        let index = (deg as usize).min(179);
+        GridPoint {
+            index,
+            fraction: deg - index as f64,
+        }
     }
 }
 
@@ -107,9 +129,9 @@ impl Foil {
     /// (C_L, C_D) at a signed angle of attack α ∈ (−π, π] (rad).
     #[inline]
     pub fn coefficients(&self, alpha: f64) -> (f64, f64) {
-        let a = alpha.abs();
-        let cl = self.lift.at_abs(a);
-        (if alpha < 0.0 { -cl } else { cl }, self.drag.at_abs(a))
+        let p = GridPoint::of(alpha.abs());
+        let cl = self.lift.at(p);
+        (if alpha < 0.0 { -cl } else { cl }, self.drag.at(p))
     }
 
     /// Force of the water flowing at `relative_velocity` (wing axes; spanwise part ignored)

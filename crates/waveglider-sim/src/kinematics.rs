@@ -19,13 +19,21 @@ pub struct Kinematics {
     pub wings: [Transform; 2],
     /// (q₁, q₂), joint angles (rad).
     pub joints: [f64; 2],
+    /// (sin q_i, cos q_i), shared by everything that rotates about a joint axis.
+    pub joint_sin_cos: [(f64, f64); 2],
 }
 
 /// Rotation about +y by `angle` (rad): positive moves an aft point (−x) down (+z).
 #[inline]
 pub fn rotation_about_y(angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+    rotation_about_y_from(s, c)
+}
+
+/// Rotation about +y with the given sine and cosine.
+#[inline]
+pub fn rotation_about_y_from(sin: f64, cos: f64) -> Matrix3<f64> {
+    Matrix3::new(cos, 0.0, sin, 0.0, 1.0, 0.0, -sin, 0.0, cos)
 }
 
 impl Kinematics {
@@ -41,8 +49,9 @@ impl Kinematics {
         let rotation = UnitQuaternion::new_normalize(*attitude)
             .to_rotation_matrix()
             .into_inner();
+        let joint_sin_cos = [joints[0].sin_cos(), joints[1].sin_cos()];
         let wing = |i: usize| Transform {
-            rotation: rotation_about_y(joints[i]),
+            rotation: rotation_about_y_from(joint_sin_cos[i].0, joint_sin_cos[i].1),
             origin: model.wings[i].hinge,
         };
         Kinematics {
@@ -50,6 +59,7 @@ impl Kinematics {
             rotation,
             wings: [wing(0), wing(1)],
             joints: *joints,
+            joint_sin_cos,
         }
     }
 

@@ -89,7 +89,7 @@ pub fn compute(
     let wet_fraction = (hydrostatics.volume / model.hull.dry_volume).clamp(0.0, 1.0);
 
     let twist = velocity.fixed_rows::<6>(0).into_owned();
-    let current_body = kin.rotation.transpose() * wave_at_hull.velocity;
+    let current_body = kin.rotation.tr_mul(&wave_at_hull.velocity);
     let relative_twist = twist - join(&current_body, &Vector3::zeros());
 
     let mut hull_wrench = hull::damping(
@@ -105,22 +105,23 @@ pub fn compute(
     }
     hull_wrench += propeller_wrench(&model.propeller, actuation.thrust);
 
-    let wing_velocities = [0, 1].map(|i| wing_velocity(kin, velocity, i));
-    let mut wings = [Vector6::zeros(); 2];
-    let mut foils = [FoilForce::default(); 2];
-    for i in 0..2 {
-        let (wrench, foil) = wing_load(model, kin, &wing_velocities[i], i, time);
-        wings[i] = wrench;
-        foils[i] = foil;
-    }
-    let joints = [0, 1].map(|i| {
+    // Written out per wing rather than by `[0, 1].map(..)`, which the optimiser does not
+    // flatten (it cost about 500 instructions per call).
+    let wing_velocities = [
+        wing_velocity(kin, velocity, 0),
+        wing_velocity(kin, velocity, 1),
+    ];
+    let (wing_1, foil_1) = wing_load(model, kin, &wing_velocities[0], 0, time);
+    let (wing_2, foil_2) = wing_load(model, kin, &wing_velocities[1], 1, time);
+    let joint = |i: usize| {
         joint_torque(
             &model.joint,
             velocity[6 + i],
             actuation.limits[i],
             kin.joints[i],
         )
-    });
+    };
+    let (wings, foils, joints) = ([wing_1, wing_2], [foil_1, foil_2], [joint(0), joint(1)]);
 
     Loads {
         hull: hull_wrench,
@@ -235,8 +236,8 @@ fn wing_load(
     let point_velocity = lin(v) + ang(v).cross(&r);
     let point = kin.wing_point_inertial(i, &r);
     let water = model.wave.sample(&point, time).velocity;
-    let to_wing = kin.wings[i].rotation.transpose() * kin.rotation.transpose();
-    let relative = to_wing * water - point_velocity;
+    let water_in_body = kin.rotation.tr_mul(&water);
+    let relative = kin.wings[i].rotation.tr_mul(&water_in_body) - point_velocity;
     let foil = model.foil.force(&relative, wing.area, model.density);
     (join(&foil.force, &r.cross(&foil.force)), foil)
 }

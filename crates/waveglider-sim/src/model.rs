@@ -30,6 +30,9 @@ pub struct HullModel {
     pub added_mass: Vector6<f64>,
     /// M_RB + M_A: the hull's inertia against acceleration.
     pub total_inertia: Matrix6<f64>,
+    /// The part of the vehicle's composite inertia at the body origin that does not depend on
+    /// the joint angles: M_RB + M_A plus both wings' masses in the linear block.
+    pub fixed_vehicle_inertia: Matrix6<f64>,
     /// D_l diagonal.
     pub linear_damping: Vector6<f64>,
     /// D_q diagonal.
@@ -50,6 +53,8 @@ pub struct WingModel {
     pub body: RigidInertia,
     /// Its 6×6 spatial inertia at the hinge, wing axes.
     pub inertia: Matrix6<f64>,
+    /// I S, the column of that inertia along the joint axis (its momentum per unit joint rate).
+    pub joint_axis_inertia: Vector6<f64>,
     /// Centre of pressure in wing axes (m).
     pub pressure_centre: Vector3<f64>,
     /// S used by the foil forces (m²).
@@ -117,8 +122,13 @@ impl Model {
     /// Validates `config` and derives the model.
     pub fn new(config: Config) -> Result<Self, ConfigError> {
         config.validate()?;
-        let hull = hull_model(&config);
+        let mut hull = hull_model(&config);
         let wings = [wing_model(&config, 1.0), wing_model(&config, -1.0)];
+        for wing in &wings {
+            for k in 0..3 {
+                hull.fixed_vehicle_inertia[(k, k)] += wing.body.mass;
+            }
+        }
         let j = &config.joint;
         let joint = JointModel {
             friction: j.friction_n_m_s_rad,
@@ -181,6 +191,7 @@ fn hull_model(config: &Config) -> HullModel {
         rigid_inertia: rigid,
         added_mass,
         total_inertia: rigid + Matrix6::from_diagonal(&added_mass),
+        fixed_vehicle_inertia: rigid + Matrix6::from_diagonal(&added_mass),
         linear_damping: Vector6::from_row_slice(&h.linear_damping),
         quadratic_damping: Vector6::from_row_slice(&h.quadratic_damping),
         buoyancy_model: h.buoyancy_model,
@@ -213,6 +224,7 @@ fn wing_model(config: &Config, side: f64) -> WingModel {
         hinge: Vector3::new(w.hinge_m[0], side * w.hinge_m[1], w.hinge_m[2]),
         body,
         inertia: body.matrix(),
+        joint_axis_inertia: body.matrix().column(JOINT_AXIS).into_owned(),
         pressure_centre,
         area: w.area_factor * c * span,
     }

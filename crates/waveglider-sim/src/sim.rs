@@ -182,11 +182,12 @@ impl Simulator {
     /// The state one physics step after `state` under the current command.
     fn advanced(&self, state: &State) -> Option<State> {
         let dt = self.dt;
-        let limits = [0, 1].map(|i| {
+        let limit = |i: usize| {
             let cmd = self.command.limits[i];
             let max_move = self.model.joint.limit_rate * dt;
             state.limits[i] + (cmd - state.limits[i]).clamp(-max_move, max_move)
-        });
+        };
+        let limits = [limit(0), limit(1)];
         let y = pack(state);
         let (model, thrust_cmd, path) = (&self.model, self.command.thrust, self.path);
         let y1 = rk4(state.time, &y, dt, |t, y| {

@@ -109,6 +109,57 @@ impl RigidInertia {
         out
     }
 
+    /// I v for a motion vector v = [v; ω], without forming the 6×6 matrix:
+    /// [p; I_c ω + c × p] with p = m (v + ω × c). About 40 flops instead of 66.
+    #[inline]
+    pub fn apply(&self, v: &Vector6<f64>) -> Vector6<f64> {
+        let w = ang(v);
+        let p = (lin(v) + w.cross(&self.com)) * self.mass;
+        join(&p, &(self.inertia_com * w + self.com.cross(&p)))
+    }
+
+    /// The rotational block of the spatial inertia at the frame's origin,
+    /// I_c − m S(c) S(c) = I_c + m (|c|² 1 − c cᵀ).
+    #[inline]
+    pub fn rotational_at_origin(&self) -> Matrix3<f64> {
+        let c = &self.com;
+        let mut out = self.inertia_com - c * c.transpose() * self.mass;
+        let trace_part = self.mass * c.norm_squared();
+        for k in 0..3 {
+            out[(k, k)] += trace_part;
+        }
+        out
+    }
+
+    /// The same body seen from a parent frame in which this body's frame sits at `origin`,
+    /// rotated about +y by the angle with the given sine and cosine. Equal to
+    /// [`RigidInertia::to_parent`] for that transform, with the rotation's zeros skipped:
+    /// about 40 flops instead of 120.
+    #[inline]
+    pub fn rotated_about_y(&self, sin: f64, cos: f64, origin: &Vector3<f64>) -> RigidInertia {
+        let (s, c) = (sin, cos);
+        let (p, j) = (&self.com, &self.inertia_com);
+        let com = Vector3::new(
+            origin.x + c * p.x + s * p.z,
+            origin.y + p.y,
+            origin.z - s * p.x + c * p.z,
+        );
+        // Rows of E J, E = [[c, 0, s], [0, 1, 0], [−s, 0, c]].
+        let r0 = j.row(0) * c + j.row(2) * s;
+        let r2 = j.row(2) * c - j.row(0) * s;
+        let m00 = c * r0[0] + s * r0[2];
+        let m01 = r0[1];
+        let m02 = c * r0[2] - s * r0[0];
+        let m11 = j[(1, 1)];
+        let m12 = c * j[(1, 2)] - s * j[(1, 0)];
+        let m22 = c * r2[2] - s * r2[0];
+        RigidInertia {
+            mass: self.mass,
+            com,
+            inertia_com: Matrix3::new(m00, m01, m02, m01, m11, m12, m02, m12, m22),
+        }
+    }
+
     /// The same body seen from the parent of `x`.
     #[inline]
     pub fn to_parent(&self, x: &Transform) -> RigidInertia {
@@ -155,6 +206,34 @@ mod tests {
         let direct = body.to_parent(&x).matrix() * v;
         let via = x.force_to_parent(&(body.matrix() * x.motion_to_child(&v)));
         assert!((direct - via).norm() < 1e-12);
+    }
+
+    #[test]
+    fn structured_products_match_the_matrix() {
+        let body = RigidInertia {
+            mass: 3.0,
+            com: Vector3::new(-0.1, 0.02, 0.03),
+            inertia_com: Matrix3::new(0.05, 0.001, -0.002, 0.001, 0.01, 0.003, -0.002, 0.003, 0.06),
+        };
+        let v = Vector6::new(0.3, -0.1, 0.2, 0.5, -0.7, 0.9);
+        assert!((body.apply(&v) - body.matrix() * v).norm() < 1e-15);
+        let block = body.matrix().fixed_view::<3, 3>(3, 3).into_owned();
+        assert!((body.rotational_at_origin() - block).norm() < 1e-15);
+    }
+
+    #[test]
+    fn rotation_about_y_matches_the_general_transform() {
+        let body = RigidInertia {
+            mass: 3.0,
+            com: Vector3::new(-0.1, 0.02, 0.03),
+            inertia_com: Matrix3::new(0.05, 0.001, -0.002, 0.001, 0.01, 0.003, -0.002, 0.003, 0.06),
+        };
+        let x = sample_transform();
+        let (s, c) = 0.4f64.sin_cos();
+        let fast = body.rotated_about_y(s, c, &x.origin);
+        let general = body.to_parent(&x);
+        assert!((fast.com - general.com).norm() < 1e-15);
+        assert!((fast.inertia_com - general.inertia_com).norm() < 1e-15);
     }
 
     #[test]

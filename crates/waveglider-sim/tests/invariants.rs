@@ -215,10 +215,12 @@ fn mass_matrix_is_symmetric_positive_definite_and_algorithm1_agrees() {
                 forward::accelerations_algorithm1(&model, &kin, &v, &l, &act, s.time).unwrap();
             let rel = (a_fast - a_ref).norm() / (1.0 + a_ref.norm());
             assert!(rel < 1e-10, "accelerations differ by {rel:e}");
-            // The specialised zero-acceleration RNEA is the general one, to the last bit.
+            // The specialised zero-acceleration RNEA (structured wing inertias) is the general
+            // one to rounding.
             let fast_bias = forward::bias(&model, &kin, &v, &l);
             let reference_bias = forward::bias_reference(&model, &kin, &v, &l);
-            assert_eq!(fast_bias, reference_bias);
+            let rel = (fast_bias - reference_bias).norm() / (1.0 + reference_bias.norm());
+            assert!(rel < 1e-13, "bias forces differ by {rel:e}");
         }
     }
 }

@@ -4,18 +4,20 @@
 //! arrow shape: M = [[I_c, F₁, F₂], [F₁ᵀ, d₁, 0], [F₂ᵀ, 0, d₂]] with I_c = M_RB + M_A + Σ I_iᴮ
 //! (each wing's inertia moved to the body origin), F_i = X_iᵀ I_i S (the wing's inertia along
 //! its joint axis seen at the hull), d_i = Sᵀ I_i S. The wings never couple to each other.
-//! Solving M a = b by the Schur complement on the 2×2 diagonal block costs one 6×6 Cholesky.
+//! Solving M a = b by the Schur complement on the 2×2 diagonal block costs one 6×6 LDLᵀ.
 //!
 //! **Algorithm 1 (the paper's reference path).** Column i is the inverse dynamics at zero
 //! velocity with unit acceleration e_i, minus the same at zero acceleration, with gravity off:
 //! only the acceleration-dependent terms remain. Eight RNEA calls and one more.
 
-use nalgebra::{Cholesky, Matrix6, SMatrix, Vector6};
+use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
+use crate::dynamics::ldlt::solve_spd6;
 use crate::dynamics::rnea::inverse_dynamics;
 use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized};
 use crate::model::{JOINT_AXIS, Model};
+use crate::spatial::skew;
 
 /// The dense 8×8 mass matrix.
 pub type Matrix8 = SMatrix<f64, 8, 8>;
@@ -31,18 +33,32 @@ pub struct ArrowMassMatrix {
     pub joint: [f64; 2],
 }
 
-/// M(q) by composite rigid bodies.
+/// M(q) by composite rigid bodies. The configuration-independent part of I_c (the hull's
+/// M_RB + M_A and the wings' masses) is precomputed; per call only each wing's first moment
+/// m c and rotational inertia about the body origin are moved into the hull frame.
+#[inline]
 pub fn composite(model: &Model, kin: &Kinematics) -> ArrowMassMatrix {
-    let mut hull = model.hull.total_inertia;
+    let mut first_moment = Vector3::zeros();
+    let mut rotational = Matrix3::zeros();
     let mut coupling = [Vector6::zeros(); 2];
     let mut joint = [0.0; 2];
     for i in 0..2 {
         let wing = &model.wings[i];
-        hull += wing.body.to_parent(&kin.wings[i]).matrix();
-        let along_axis = wing.inertia.column(JOINT_AXIS).into_owned();
-        coupling[i] = kin.wings[i].force_to_parent(&along_axis);
-        joint[i] = wing.inertia[(JOINT_AXIS, JOINT_AXIS)];
+        let (sin, cos) = kin.joint_sin_cos[i];
+        let body = wing.body.rotated_about_y(sin, cos, &wing.hinge);
+        first_moment += body.com * body.mass;
+        rotational += body.rotational_at_origin();
+        coupling[i] = kin.wings[i].force_to_parent(&wing.joint_axis_inertia);
+        joint[i] = wing.joint_axis_inertia[JOINT_AXIS];
     }
+    let mut hull = model.hull.fixed_vehicle_inertia;
+    let s = skew(&first_moment);
+    let mut upper = hull.fixed_view_mut::<3, 3>(0, 3);
+    upper -= s;
+    let mut lower = hull.fixed_view_mut::<3, 3>(3, 0);
+    lower += s;
+    let mut angular = hull.fixed_view_mut::<3, 3>(3, 3);
+    angular += rotational;
     ArrowMassMatrix {
         hull,
         coupling,
@@ -73,20 +89,27 @@ impl ArrowMassMatrix {
         let mut rhs = b.fixed_rows::<6>(0).into_owned();
         for i in 0..2 {
             let f = &self.coupling[i];
-            let inv = 1.0 / self.joint[i];
-            schur -= f * f.transpose() * inv;
-            rhs -= f * (b[6 + i] * inv);
+            let scaled = f / self.joint[i];
+            subtract_lower_outer_product(&mut schur, &scaled, f);
+            rhs.axpy(-b[6 + i], &scaled, 1.0);
         }
-        let hull_acc = Cholesky::new_unchecked(schur).solve(&rhs);
-        if !hull_acc.iter().all(|v| v.is_finite()) {
-            return None;
-        }
+        let hull_acc = solve_spd6(&schur, &rhs)?;
         let mut x = Generalized::zeros();
         x.fixed_rows_mut::<6>(0).copy_from(&hull_acc);
         for i in 0..2 {
             x[6 + i] = (b[6 + i] - self.coupling[i].dot(&hull_acc)) / self.joint[i];
         }
         Some(x)
+    }
+}
+
+/// a ← a − u vᵀ on the lower triangle only (all the LDLᵀ solve reads).
+#[inline]
+fn subtract_lower_outer_product(a: &mut Matrix6<f64>, u: &Vector6<f64>, v: &Vector6<f64>) {
+    for col in 0..6 {
+        for row in col..6 {
+            a[(row, col)] -= u[row] * v[col];
+        }
     }
 }
 

@@ -59,7 +59,8 @@ pub fn inverse_dynamics(
 /// τ_n: the inverse dynamics at zero acceleration, with `loads` computed at the same
 /// `velocity` (their wing velocities are reused). Equal to
 /// `inverse_dynamics(model, kin, velocity, &0, Some(loads))` without its multiplications by
-/// the zero acceleration.
+/// the zero acceleration; the wing inertias are applied in their structured form
+/// ([`crate::spatial::RigidInertia::apply`]) where the reference uses the 6×6 matrices.
 #[inline]
 pub fn bias(model: &Model, kin: &Kinematics, velocity: &Generalized, loads: &Loads) -> Generalized {
     let twist = velocity.fixed_rows::<6>(0).into_owned();
@@ -71,8 +72,8 @@ pub fn bias(model: &Model, kin: &Kinematics, velocity: &Generalized, loads: &Loa
         let mut joint_rate = Vector6::zeros();
         joint_rate[JOINT_AXIS] = velocity[6 + i];
         let a = cross_motion(v, &joint_rate);
-        let inertia = &model.wings[i].inertia;
-        let f = inertia * a + cross_force(v, &(inertia * v)) - loads.wings[i];
+        let body = &model.wings[i].body;
+        let f = body.apply(&a) + cross_force(v, &body.apply(v)) - loads.wings[i];
         out[6 + i] = f[JOINT_AXIS] - loads.joints[i];
         hull_force += kin.wings[i].force_to_parent(&f);
     }
