@@ -143,6 +143,48 @@ def test_reset_mask_resets_only_selected_envs():
     assert obs2[1].tobytes() == obs1[1].tobytes()
 
 
+@pytest.mark.parametrize("mode", ["NextStep", "SameStep"])
+def test_in_place_observations_equal_copied_ones_bitwise(mode):
+    actions = scripted_actions(N, STEPS)
+    copied = WaveGliderVectorEnv(N, autoreset_mode=mode, max_episode_steps=EPISODE)
+    in_place = WaveGliderVectorEnv(N, autoreset_mode=mode, max_episode_steps=EPISODE, copy=False)
+    want, _ = copied.reset(seed=SEED)
+    got, _ = in_place.reset(seed=SEED)
+    buffer = got
+    assert got.tobytes() == want.tobytes()
+    for t in range(STEPS):
+        want, want_r, _, _, want_info = copied.step(actions[t])
+        got, got_r, _, _, got_info = in_place.step(actions[t])
+        assert got is buffer, "copy=False returns the one buffer written in place"
+        assert got.tobytes() == want.tobytes() and got_r.tobytes() == want_r.tobytes()
+        assert ("final_obs" in got_info) == ("final_obs" in want_info)
+    # A masked reset refreshes only its rows of the buffer; the others keep the last step.
+    before = buffer.copy()
+    mask = np.array([False, True, False])
+    want, _ = copied.reset(seed=5, options={"reset_mask": mask})
+    got, _ = in_place.reset(seed=5, options={"reset_mask": mask})
+    assert got is buffer and got.tobytes() == want.tobytes()
+    assert got[0].tobytes() == before[0].tobytes()
+
+
+def test_batch_rejects_a_bad_observation_buffer():
+    from waveglider import _core
+
+    batch = _core.Batch(2, 1)
+    batch.reset(0)
+    actions = np.zeros((2, 3), np.float32)
+    with pytest.raises(InvalidInputError, match=r"obs_out must have shape \(2, 22\)"):
+        batch.step(actions, np.zeros((3, 22), np.float32))
+    with pytest.raises(InvalidInputError, match="obs_out must be a float32"):
+        batch.step(actions, np.zeros((2, 22), np.float64))
+    with pytest.raises(InvalidInputError, match="C-contiguous"):
+        batch.step(actions, np.zeros((22, 2), np.float32).T)
+    with pytest.raises(InvalidInputError, match="actions must be a C-contiguous"):
+        batch.step(np.zeros((3, 2), np.float32).T)
+    with pytest.raises(InvalidInputError, match="copy must be"):
+        WaveGliderVectorEnv(2, copy="no")
+
+
 def test_vector_bad_input():
     venv = WaveGliderVectorEnv(2)
     with pytest.raises(ResetNeededError):

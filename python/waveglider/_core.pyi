@@ -194,7 +194,9 @@ class Batch:
     ) -> tuple[npt.NDArray[np.float32], dict[str, npt.NDArray[np.float64]]]:
         """Resets the envs selected by ``mask`` (all by default); returns (obs (N, 22), sea)."""
     def step(
-        self, actions: npt.NDArray[np.float32]
+        self,
+        actions: npt.NDArray[np.float32],
+        obs_out: npt.NDArray[np.float32] | None = None,
     ) -> tuple[
         npt.NDArray[np.float32],
         npt.NDArray[np.float64],
@@ -206,4 +208,8 @@ class Batch:
         Returns (obs, rewards, terminated, truncated, arrays) where arrays holds
         ``progress_m``, ``energy_j``, ``reward_progress``, ``reward_energy``,
         ``termination_code``, ``elapsed_steps``, ``was_reset``, ``has_final`` and, when some
-        episode ended in a same-step batch, ``final_obs`` (N, 22)."""
+        episode ended in a same-step batch, ``final_obs`` (N, 22).
+
+        The actions are read in place from their array. With ``obs_out`` (writable,
+        C-contiguous float32, shape (N, 22)) the worker threads write the observations
+        straight into it and it is returned as ``obs``; otherwise ``obs`` is a new array."""

@@ -55,6 +55,11 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         num_threads: threads of the batch; None uses one per core.
         autoreset_mode: ``AutoresetMode.NEXT_STEP`` or ``SAME_STEP`` (or their strings).
         max_episode_steps: episode length (steps).
+        copy: if True (default, Gymnasium's convention), every ``reset`` and ``step`` returns a
+            new observation array. If False, the worker threads write the observations in
+            place into one buffer owned by the env and the same array is returned each time:
+            no allocation per step, but the next ``step`` or ``reset`` overwrites it (copy
+            what you keep).
         render_mode: only None is supported (render single envs instead).
         **task: the remaining arguments of :class:`waveglider.WaveGliderEnv`
             (``energy_weight``, ``amplitude_range_m``, ``vehicle``, ...).
@@ -72,6 +77,7 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         num_threads: int | None = None,
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         max_episode_steps: int = 240,
+        copy: bool = True,
         render_mode: str | None = None,
         vehicle: Any = None,
         **task: Any,
@@ -89,6 +95,8 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             ) from None
         if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
             raise InvalidInputError(f"autoreset_mode {mode} is not supported")
+        if not isinstance(copy, bool):
+            raise InvalidInputError(f"copy must be True or False, got {copy!r}")
         if num_threads is not None and (
             isinstance(num_threads, bool) or not isinstance(num_threads, int) or num_threads < 1
         ):
@@ -110,6 +118,10 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         )
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.copy = copy
+        self._obs_buffer = (
+            None if copy else np.zeros(self.observation_space.shape, dtype=np.float32)
+        )
         self._all = np.ones(self.num_envs, dtype=bool)
         self._seeded = False
         self._reset_done = False
@@ -147,6 +159,11 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         else:
             rust_seed = None
         obs, info = self._batch.reset(rust_seed, mask=mask, **reset_kwargs(options))
+        if self._obs_buffer is not None:
+            # The batch's own rows are stale after in-place steps: take the reset rows only.
+            rows = slice(None) if mask is None else np.asarray(mask, dtype=bool)
+            self._obs_buffer[rows] = obs[rows]
+            obs = self._obs_buffer
         self._seeded = True
         self._reset_done = True
         for key in list(info):
@@ -175,7 +192,7 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         if not self._reset_done:
             raise ResetNeededError("call reset() before step()")
         obs, rewards, terminated, truncated, arrays = self._batch.step(
-            as_actions(actions, self.action_space.shape)
+            as_actions(actions, self.action_space.shape), self._obs_buffer
         )
         return obs, rewards, terminated, truncated, self._infos(arrays)
 

@@ -175,9 +175,28 @@ impl Batch {
     }
 
     /// Steps every env with its row of `actions` (N × action_dim, row-major, float32).
-    /// All actions are checked first: a bad one is an error and nothing moves.
+    /// All actions are checked first: a bad one is an error and nothing moves. The
+    /// observations land in [`Batch::observations`].
     pub fn step(&mut self, actions: &[f32]) -> Result<(), EnvError> {
+        let mut observations = std::mem::take(&mut self.observations);
+        let result = self.step_into(actions, &mut observations);
+        self.observations = observations;
+        result
+    }
+
+    /// [`Batch::step`], writing the observations (N × [`OBS_DIM`], row-major) into the
+    /// caller's buffer instead of the batch's own: the worker threads write each env's row
+    /// straight into it (e.g. a numpy array's memory), and [`Batch::observations`] is left as
+    /// it was. On an error nothing moves and `observations` is untouched.
+    pub fn step_into(&mut self, actions: &[f32], observations: &mut [f32]) -> Result<(), EnvError> {
         let n = self.envs.len();
+        if observations.len() != n * OBS_DIM {
+            return Err(EnvError::InvalidState(format!(
+                "the observation buffer must hold {} values ({n} × {OBS_DIM}), got {}",
+                n * OBS_DIM,
+                observations.len()
+            )));
+        }
         let a = self.action_dim;
         if actions.len() != n * a {
             return Err(EnvError::ActionShape {
@@ -198,7 +217,7 @@ impl Batch {
         let (mode, chunk) = (self.mode, self.min_chunk);
         let (envs, obs, fin, slots) = (
             &mut self.envs,
-            &mut self.observations,
+            observations,
             &mut self.final_observations,
             &mut self.slots,
         );

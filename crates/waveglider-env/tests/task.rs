@@ -263,3 +263,31 @@ fn state_round_trip_is_bitwise() {
     assert_eq!(bits(&a), bits(&b));
     assert_eq!(env.state(), other.state());
 }
+
+#[test]
+fn step_into_a_caller_buffer_is_step_bit_for_bit() {
+    for mode in [AutoresetMode::NextStep, AutoresetMode::SameStep] {
+        let mut own = Batch::new(short_config(3), 3, 2, mode).unwrap();
+        let mut into = Batch::new(short_config(3), 3, 2, mode).unwrap();
+        own.reset(Some(9), &ResetOptions::default(), None).unwrap();
+        into.reset(Some(9), &ResetOptions::default(), None).unwrap();
+        let mut buffer = vec![0.0f32; 3 * OBS_DIM];
+        for t in 0..8 {
+            let actions: Vec<f32> = (0..3).flat_map(|i| action(i, t)).collect();
+            own.step(&actions).unwrap();
+            into.step_into(&actions, &mut buffer).unwrap();
+            assert_eq!(bits(own.observations()), bits(&buffer), "{mode:?} step {t}");
+            assert_eq!(own.slots(), into.slots());
+            assert_eq!(
+                bits(own.final_observations()),
+                bits(into.final_observations())
+            );
+        }
+        let mut short = vec![0.0f32; 2 * OBS_DIM];
+        let actions = vec![0.0f32; 9];
+        assert!(matches!(
+            into.step_into(&actions, &mut short),
+            Err(EnvError::InvalidState(_))
+        ));
+    }
+}

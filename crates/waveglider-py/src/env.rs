@@ -2,7 +2,9 @@
 //! buffers; the GIL is released while the physics runs. The Gymnasium and SB3 classes in
 //! Python wrap these.
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use waveglider_env::batch::{AutoresetMode, Batch};
@@ -304,12 +306,17 @@ impl PyBatch {
     }
 
     /// Steps all envs. Returns (obs, rewards, terminated, truncated, arrays) where arrays is a
-    /// dict of per-env numpy arrays.
+    /// dict of per-env numpy arrays. The actions are read in place from the numpy array. With
+    /// `obs_out` (a writable C-contiguous float32 array of shape (num_envs, OBS_DIM)), the
+    /// worker threads write the observations straight into it and it is returned as `obs`;
+    /// otherwise `obs` is a new array.
     #[allow(clippy::type_complexity)]
+    #[pyo3(signature = (actions, obs_out=None))]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         actions: PyReadonlyArray2<'py, f32>,
+        obs_out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(
         Bound<'py, PyArray2<f32>>,
         Bound<'py, PyArray1<f64>>,
@@ -318,13 +325,34 @@ impl PyBatch {
         Bound<'py, PyDict>,
     )> {
         let n = self.inner.len();
+        // `as_slice` also accepts Fortran order, whose memory is not row-major.
+        if !actions.is_c_contiguous() {
+            return Err(invalid_input("actions must be a C-contiguous array".into()));
+        }
         let actions = actions
             .as_slice()
-            .map_err(|_| invalid_input("actions must be a contiguous array".into()))?
-            .to_vec();
+            .map_err(|_| invalid_input("actions must be a C-contiguous array".into()))?;
         let inner = &mut self.inner;
-        py.detach(|| catch(|| inner.step(&actions)))?
-            .map_err(env_error)?;
+        let obs = match obs_out {
+            Some(out) => {
+                let out = observation_buffer(out, n)?;
+                let mut view = out.try_readwrite().map_err(|e| {
+                    invalid_input(format!("obs_out must be writable and unshared: {e}"))
+                })?;
+                let buffer = view
+                    .as_slice_mut()
+                    .map_err(|_| invalid_input("obs_out must be a C-contiguous array".into()))?;
+                py.detach(|| catch(|| inner.step_into(actions, buffer)))?
+                    .map_err(env_error)?;
+                drop(view);
+                out
+            }
+            None => {
+                py.detach(|| catch(|| inner.step(actions)))?
+                    .map_err(env_error)?;
+                observations(py, self.inner.observations(), n)?
+            }
+        };
         let slots = self.inner.slots();
         let w = self.energy_weight;
         let arrays = PyDict::new(py);
@@ -356,13 +384,36 @@ impl PyBatch {
             )?;
         }
         Ok((
-            observations(py, self.inner.observations(), n)?,
+            obs,
             PyArray1::from_iter(py, slots.iter().map(|s| s.info.reward)),
             PyArray1::from_iter(py, slots.iter().map(|s| s.info.terminated)),
             PyArray1::from_iter(py, slots.iter().map(|s| s.info.truncated)),
             arrays,
         ))
     }
+}
+
+/// `out` as a float32 array of shape (n, OBS_DIM), or an error naming `obs_out`.
+fn observation_buffer<'py>(
+    out: &Bound<'py, PyAny>,
+    n: usize,
+) -> PyResult<Bound<'py, PyArray2<f32>>> {
+    let array = out.cast::<PyArray2<f32>>().map_err(|_| {
+        invalid_input(format!(
+            "obs_out must be a float32 numpy array of shape ({n}, {OBS_DIM}), got {}",
+            out.repr().map(|r| r.to_string()).unwrap_or_default()
+        ))
+    })?;
+    let shape = array.shape();
+    if shape != [n, OBS_DIM] {
+        return Err(invalid_input(format!(
+            "obs_out must have shape ({n}, {OBS_DIM}), got {shape:?}"
+        )));
+    }
+    if !array.is_c_contiguous() {
+        return Err(invalid_input("obs_out must be a C-contiguous array".into()));
+    }
+    Ok(array.clone())
 }
 
 fn observations<'py>(

@@ -154,8 +154,9 @@ impl Simulator {
     /// Sets the stop-angle commands (rad) and thrust command (N), validated.
     pub fn set_command(&mut self, command: Command) -> Result<(), SimError> {
         let max = self.model.joint.limit_max;
-        for (i, l) in command.limits.iter().enumerate() {
-            check_range(&format!("limits[{i}]"), *l, 0.0, max)?;
+        // Static names: a valid command allocates nothing (this runs every control step).
+        for (name, l) in ["limits[0]", "limits[1]"].iter().zip(command.limits) {
+            check_range(name, l, 0.0, max)?;
         }
         check_range(
             "thrust",

@@ -1,0 +1,87 @@
+//! The hot path allocates nothing: a physics step, an env step and a batch step on one
+//! thread make zero heap allocations (counted by a global allocator, per thread).
+//!
+//! The counting allocator is the one place in the workspace that needs `unsafe`: a
+//! `GlobalAlloc` cannot be written without it. Everything else stays `deny(unsafe_code)`.
+#![allow(unsafe_code)]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::Arc;
+
+use waveglider_env::EnvConfig;
+use waveglider_env::batch::{AutoresetMode, Batch};
+use waveglider_env::env::{Env, ResetOptions};
+use waveglider_env::observation::OBS_DIM;
+use waveglider_sim::{Config, DEFAULT_DT, Simulator};
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+/// Heap allocations made by `f` on this thread.
+fn allocations(f: impl FnOnce()) -> u64 {
+    let before = ALLOCATIONS.with(Cell::get);
+    f();
+    ALLOCATIONS.with(Cell::get) - before
+}
+
+#[test]
+fn physics_env_and_batch_steps_do_not_allocate() {
+    let mut sim = Simulator::new(Config::default(), DEFAULT_DT).unwrap();
+    sim.step(10).unwrap();
+    assert_eq!(
+        allocations(|| sim.step(2_000).unwrap()),
+        0,
+        "Simulator::step"
+    );
+
+    let mut env = Env::new(Arc::new(EnvConfig::default())).unwrap();
+    let mut obs = [0.0f32; OBS_DIM];
+    env.reset(Some(3), &ResetOptions::default(), &mut obs)
+        .unwrap();
+    let action = [0.3f32, -0.2, 0.5];
+    env.step(&action, &mut obs).unwrap();
+    let count = allocations(|| {
+        for _ in 0..20 {
+            env.step(&action, &mut obs).unwrap();
+        }
+    });
+    assert_eq!(count, 0, "Env::step");
+
+    // The pool's worker runs the envs; the counter is per thread, so this counts the calling
+    // thread's share (argument checks, dispatch, the wait). The workers run `Env::step`,
+    // checked above.
+    let mut batch = Batch::new(EnvConfig::default(), 4, 1, AutoresetMode::SameStep).unwrap();
+    batch
+        .reset(Some(1), &ResetOptions::default(), None)
+        .unwrap();
+    let actions = [0.1f32; 12];
+    let mut buffer = vec![0.0f32; 4 * OBS_DIM];
+    batch.step_into(&actions, &mut buffer).unwrap();
+    let count = allocations(|| {
+        for _ in 0..10 {
+            batch.step_into(&actions, &mut buffer).unwrap();
+        }
+    });
+    assert_eq!(count, 0, "Batch::step_into on the calling thread");
+}
