@@ -72,8 +72,11 @@ fn benches(c: &mut Criterion) {
     c.bench_function("inverse_dynamics_rnea", |b| {
         b.iter(|| forward::bias(model, black_box(&kin), &vel, &l))
     });
-    c.bench_function("mass_matrix_composite_and_solve", |b| {
-        b.iter(|| mass_matrix::composite(model, black_box(&kin)).solve(&vel))
+    c.bench_function("mass_matrix_structured_solve", |b| {
+        b.iter(|| mass_matrix::solve(model, black_box(&kin), &vel))
+    });
+    c.bench_function("mass_matrix_composite_dense", |b| {
+        b.iter(|| mass_matrix::composite(model, black_box(&kin)).to_dense())
     });
     c.bench_function("mass_matrix_algorithm1", |b| {
         b.iter(|| mass_matrix::algorithm1(model, black_box(&kin), &act, s.time))

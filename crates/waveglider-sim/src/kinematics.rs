@@ -7,6 +7,7 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 use crate::model::Model;
 use crate::spatial::Transform;
+use crate::trig::sin_cos;
 
 /// Configuration-dependent frames.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,7 +50,7 @@ impl Kinematics {
         let rotation = UnitQuaternion::new_normalize(*attitude)
             .to_rotation_matrix()
             .into_inner();
-        let joint_sin_cos = [joints[0].sin_cos(), joints[1].sin_cos()];
+        let joint_sin_cos = [sin_cos(joints[0]), sin_cos(joints[1])];
         let wing = |i: usize| Transform {
             rotation: rotation_about_y_from(joint_sin_cos[i].0, joint_sin_cos[i].1),
             origin: model.wings[i].hinge,

@@ -6,7 +6,8 @@
 //! stern propeller.
 //!
 //! Data flows one way: [`params`] → [`model`] → [`kinematics`] → [`loads`] → [`dynamics`] →
-//! [`integrate`] → [`sim`]. Parameters are immutable; [`state::State`] is plain data.
+//! [`integrate`] → [`sim`]. Parameters are immutable; [`state::State`] is plain data. [`trig`]
+//! is the hot path's own sin/cos (portable bits, no library call).
 //!
 //! ```
 //! use waveglider_sim::{params::Config, sim::{Simulator, DEFAULT_DT}};
@@ -29,6 +30,7 @@ pub mod record;
 pub mod sim;
 pub mod spatial;
 pub mod state;
+pub mod trig;
 
 pub use error::{ConfigError, SimError};
 pub use params::{Config, Preset};

@@ -8,7 +8,7 @@ use crate::error::ConfigError;
 use crate::foil::Foil;
 use crate::ocean::Wave;
 use crate::params::{BuoyancyModel, Config};
-use crate::spatial::{RigidInertia, skew};
+use crate::spatial::{RigidInertia, Transform, skew};
 
 /// Index of the joint axis (+y of the wing frame) in a Fossen-order spatial vector.
 pub const JOINT_AXIS: usize = 4;
@@ -33,6 +33,13 @@ pub struct HullModel {
     /// The part of the vehicle's composite inertia at the body origin that does not depend on
     /// the joint angles: M_RB + M_A plus both wings' masses in the linear block.
     pub fixed_vehicle_inertia: Matrix6<f64>,
+    /// D⁻¹: the inverse of that matrix's linear block, which is diagonal
+    /// ((m + Σ m_i) + X_u̇, ... ; kg⁻¹).
+    pub linear_inertia_inverse: Vector3<f64>,
+    /// h₀ with S(h₀) its lower-left block: the hull's first moment of mass m r_G (kg m).
+    pub fixed_first_moment: Vector3<f64>,
+    /// Its rotational block: the hull's inertia at the origin plus the rotational added mass.
+    pub fixed_rotational: Matrix3<f64>,
     /// D_l diagonal.
     pub linear_damping: Vector6<f64>,
     /// D_q diagonal.
@@ -55,10 +62,74 @@ pub struct WingModel {
     pub inertia: Matrix6<f64>,
     /// I S, the column of that inertia along the joint axis (its momentum per unit joint rate).
     pub joint_axis_inertia: Vector6<f64>,
+    /// The wing's contributions to the mass matrix as polynomials in (cos q, sin q).
+    pub inertia_in_body: WingInertiaInBody,
     /// Centre of pressure in wing axes (m).
     pub pressure_centre: Vector3<f64>,
     /// S used by the foil forces (m²).
     pub area: f64,
+}
+
+/// A wing's contributions to M(q), body frame, as exact polynomials in (c, s) = (cos q, sin q):
+/// its first moment m p (linear), its rotational inertia about the body origin
+/// I_c' + m (|p|² 1 − p pᵀ) (quadratic: K₀ + c K₁ + s K₂ + c² K₃ + c s K₄ + s² K₅) and its
+/// coupling column F = X_qᵀ I S (linear). The coefficients are found once, by evaluating the
+/// general formulas (which are these polynomials) at (c, s) ∈ {0, ±1}², so that a mass matrix
+/// costs a few multiply–adds per entry instead of rotating and translating an inertia.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WingInertiaInBody {
+    /// m p = a₀ + c a₁ + s a₂ (kg m).
+    pub first_moment: [Vector3<f64>; 3],
+    /// K₀ … K₅ (kg m²).
+    pub rotational: [Matrix3<f64>; 6],
+    /// F = f₀ + c f₁ + s f₂.
+    pub coupling: [Vector6<f64>; 3],
+}
+
+impl WingInertiaInBody {
+    fn of(body: &RigidInertia, hinge: &Vector3<f64>, joint_axis_inertia: &Vector6<f64>) -> Self {
+        // The general formulas, as functions of an unconstrained (c, s).
+        let at = |c: f64, s: f64| {
+            let moved = body.rotated_about_y(s, c, hinge);
+            let frame = Transform {
+                rotation: Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+                origin: *hinge,
+            };
+            (
+                moved.com * moved.mass,
+                moved.rotational_at_origin(),
+                frame.force_to_parent(joint_axis_inertia),
+            )
+        };
+        let (m0, r0, f0) = at(0.0, 0.0);
+        let (mc, rc, fc) = at(1.0, 0.0);
+        let (mc_neg, rc_neg, _) = at(-1.0, 0.0);
+        let (ms, rs, fs) = at(0.0, 1.0);
+        let (_, rs_neg, _) = at(0.0, -1.0);
+        let (_, rcs, _) = at(1.0, 1.0);
+        let (k1, k3) = ((rc - rc_neg) * 0.5, (rc + rc_neg) * 0.5 - r0);
+        let (k2, k5) = ((rs - rs_neg) * 0.5, (rs + rs_neg) * 0.5 - r0);
+        let k4 = rcs - r0 - k1 - k2 - k3 - k5;
+        WingInertiaInBody {
+            first_moment: [m0, (mc - mc_neg) * 0.5, ms - m0],
+            rotational: [r0, k1, k2, k3, k4, k5],
+            coupling: [f0, fc - f0, fs - f0],
+        }
+    }
+
+    /// (m p, rotational inertia about the body origin, F) at joint angle q, from (sin q, cos q).
+    #[inline]
+    pub fn at(&self, sin: f64, cos: f64) -> (Vector3<f64>, Matrix3<f64>, Vector6<f64>) {
+        let (c, s) = (cos, sin);
+        let [a0, a1, a2] = &self.first_moment;
+        let [k0, k1, k2, k3, k4, k5] = &self.rotational;
+        let [f0, f1, f2] = &self.coupling;
+        (
+            a0 + a1 * c + a2 * s,
+            k0 + k1 * c + k2 * s + k3 * (c * c) + k4 * (c * s) + k5 * (s * s),
+            f0 + f1 * c + f2 * s,
+        )
+    }
 }
 
 /// Joint and stop quantities, in SI and radians.
@@ -129,6 +200,14 @@ impl Model {
                 hull.fixed_vehicle_inertia[(k, k)] += wing.body.mass;
             }
         }
+        let fixed = &hull.fixed_vehicle_inertia;
+        hull.linear_inertia_inverse = Vector3::new(
+            1.0 / fixed[(0, 0)],
+            1.0 / fixed[(1, 1)],
+            1.0 / fixed[(2, 2)],
+        );
+        hull.fixed_first_moment = Vector3::new(fixed[(5, 1)], fixed[(3, 2)], fixed[(4, 0)]);
+        hull.fixed_rotational = fixed.fixed_view::<3, 3>(3, 3).into_owned();
         let j = &config.joint;
         let joint = JointModel {
             friction: j.friction_n_m_s_rad,
@@ -192,6 +271,9 @@ fn hull_model(config: &Config) -> HullModel {
         added_mass,
         total_inertia: rigid + Matrix6::from_diagonal(&added_mass),
         fixed_vehicle_inertia: rigid + Matrix6::from_diagonal(&added_mass),
+        linear_inertia_inverse: Vector3::zeros(),
+        fixed_first_moment: Vector3::zeros(),
+        fixed_rotational: Matrix3::zeros(),
         linear_damping: Vector6::from_row_slice(&h.linear_damping),
         quadratic_damping: Vector6::from_row_slice(&h.quadratic_damping),
         buoyancy_model: h.buoyancy_model,
@@ -220,11 +302,14 @@ fn wing_model(config: &Config, side: f64) -> WingModel {
         com: centroid,
         inertia_com: box_inertia,
     };
+    let hinge = Vector3::new(w.hinge_m[0], side * w.hinge_m[1], w.hinge_m[2]);
+    let joint_axis_inertia = body.matrix().column(JOINT_AXIS).into_owned();
     WingModel {
-        hinge: Vector3::new(w.hinge_m[0], side * w.hinge_m[1], w.hinge_m[2]),
+        hinge,
         body,
         inertia: body.matrix(),
-        joint_axis_inertia: body.matrix().column(JOINT_AXIS).into_owned(),
+        joint_axis_inertia,
+        inertia_in_body: WingInertiaInBody::of(&body, &hinge, &joint_axis_inertia),
         pressure_centre,
         area: w.area_factor * c * span,
     }
@@ -253,6 +338,45 @@ mod tests {
         c.hull.inertia_kg_m2 = None;
         let derived = Model::new(c).unwrap();
         assert!((derived.hull.rigid_inertia[(4, 4)] - m.hull.rigid_inertia[(4, 4)]).abs() < 0.01);
+    }
+
+    #[test]
+    fn fixed_inertia_has_the_block_structure_the_solve_assumes() {
+        for config in [Config::calibrated(), Config::paper_literal()] {
+            let hull = Model::new(config).unwrap().hull;
+            let s = skew(&hull.fixed_first_moment);
+            let mut rebuilt = Matrix6::zeros();
+            for k in 0..3 {
+                rebuilt[(k, k)] = 1.0 / hull.linear_inertia_inverse[k];
+            }
+            rebuilt.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s));
+            rebuilt.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
+            rebuilt
+                .fixed_view_mut::<3, 3>(3, 3)
+                .copy_from(&hull.fixed_rotational);
+            let err = (rebuilt - hull.fixed_vehicle_inertia).norm();
+            assert!(err < 1e-12 * hull.fixed_vehicle_inertia.norm(), "{err}");
+        }
+    }
+
+    #[test]
+    fn wing_inertia_polynomials_equal_the_general_transforms() {
+        let model = Model::new(Config::calibrated()).unwrap();
+        for wing in &model.wings {
+            for q in [-1.3, -0.4, 0.0, 0.2, 0.7, 1.2, 3.0] {
+                let (s, c) = f64::sin_cos(q);
+                let moved = wing.body.rotated_about_y(s, c, &wing.hinge);
+                let frame = Transform {
+                    rotation: crate::kinematics::rotation_about_y(q),
+                    origin: wing.hinge,
+                };
+                let (first, rotational, coupling) = wing.inertia_in_body.at(s, c);
+                assert!((first - moved.com * moved.mass).norm() < 1e-15);
+                assert!((rotational - moved.rotational_at_origin()).norm() < 1e-14);
+                let f = frame.force_to_parent(&wing.joint_axis_inertia);
+                assert!((coupling - f).norm() < 1e-14);
+            }
+        }
     }
 
     #[test]

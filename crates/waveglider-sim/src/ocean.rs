@@ -63,7 +63,7 @@ impl Wave {
     /// Height above the point's x and the water velocity at the point `p` (inertial, NED).
     #[inline]
     pub fn sample(&self, p: &Vector3<f64>, t: f64) -> WaveSample {
-        let (s, c) = self.phase_at(p.x, t).sin_cos();
+        let (s, c) = crate::trig::sin_cos(self.phase_at(p.x, t));
         let decay = (-self.wavenumber * p.z.max(0.0)).exp();
         let speed = self.amplitude * self.frequency * decay;
         WaveSample {

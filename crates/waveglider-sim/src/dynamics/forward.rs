@@ -1,8 +1,8 @@
 //! Forward dynamics ζ̇ = M(q)⁻¹ (τ − τ_n) (paper eq. 11), with τ = 0: every force is a load.
 //!
 //! τ_n is one RNEA call at the actual velocity, zero acceleration, with all loads (the bias
-//! force). The fast path takes M from composite rigid bodies and solves by the arrow
-//! structure; the reference path is the paper's Algorithm 1 with a dense 8×8 Cholesky.
+//! force). The fast path takes M from composite rigid bodies and solves by its arrow and
+//! block structure without forming it; the reference path is the paper's Algorithm 1 with a dense 8×8 Cholesky.
 
 use nalgebra::Cholesky;
 
@@ -29,7 +29,7 @@ pub fn bias_reference(
     inverse_dynamics(model, kin, velocity, &Generalized::zeros(), Some(loads))
 }
 
-/// Accelerations by composite rigid bodies and the arrow solve. None if M is singular.
+/// Accelerations by composite rigid bodies and the structured solve. None if M is singular.
 #[inline]
 pub fn accelerations(
     model: &Model,
@@ -38,7 +38,7 @@ pub fn accelerations(
     loads: &Loads,
 ) -> Option<Generalized> {
     let tau_n = bias(model, kin, velocity, loads);
-    mass_matrix::composite(model, kin).solve(&(-tau_n))
+    mass_matrix::solve(model, kin, &(-tau_n))
 }
 
 /// Accelerations by the paper's Algorithm 1 (reference path). None if M is not positive

@@ -1,10 +1,19 @@
-//! The 8×8 joint-space inertia matrix M(q), two ways.
+//! The 8×8 joint-space inertia matrix M(q), two ways, and the fast solve M a = b.
 //!
 //! **Composite rigid body (fast path).** The tree is hull → wing₁, hull → wing₂, so M has an
 //! arrow shape: M = [[I_c, F₁, F₂], [F₁ᵀ, d₁, 0], [F₂ᵀ, 0, d₂]] with I_c = M_RB + M_A + Σ I_iᴮ
 //! (each wing's inertia moved to the body origin), F_i = X_iᵀ I_i S (the wing's inertia along
 //! its joint axis seen at the hull), d_i = Sᵀ I_i S. The wings never couple to each other.
-//! Solving M a = b by the Schur complement on the 2×2 diagonal block costs one 6×6 LDLᵀ.
+//!
+//! I_c itself has structure: its linear block D = (m + Σ m_i) 1 + diag(X_u̇, Y_v̇, Z_ẇ) is
+//! diagonal and constant, its off-diagonal blocks are ∓S(h) with h the vehicle's first moment
+//! of mass, and only h and the rotational block J change with the joint angles.
+//!
+//! **Solve (fast path).** [`solve`] eliminates the three linear accelerations first (D is
+//! diagonal, so D⁻¹ is three constants): what remains is a 5×5 system in the angular and joint
+//! accelerations, K = [[J − Sᵀ D⁻¹ S, G], [Gᵀ, diag(d) − F_linᵀ D⁻¹ F_lin]] with
+//! G_i = F_ang,i − h × D⁻¹ F_lin,i, solved by a written-out LDLᵀ; the linear accelerations
+//! follow by back-substitution. M is never formed.
 //!
 //! **Algorithm 1 (the paper's reference path).** Column i is the inverse dynamics at zero
 //! velocity with unit acceleration e_i, minus the same at zero acceleration, with gravity off:
@@ -12,12 +21,12 @@
 
 use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
-use crate::dynamics::ldlt::solve_spd6;
+use crate::dynamics::ldlt::{Matrix5, Vector5, solve_spd5};
 use crate::dynamics::rnea::inverse_dynamics;
 use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized};
 use crate::model::{JOINT_AXIS, Model};
-use crate::spatial::skew;
+use crate::spatial::{ang, join, lin, skew};
 
 /// The dense 8×8 mass matrix.
 pub type Matrix8 = SMatrix<f64, 8, 8>;
@@ -33,11 +42,23 @@ pub struct ArrowMassMatrix {
     pub joint: [f64; 2],
 }
 
-/// M(q) by composite rigid bodies. The configuration-independent part of I_c (the hull's
-/// M_RB + M_A and the wings' masses) is precomputed; per call only each wing's first moment
-/// m c and rotational inertia about the body origin are moved into the hull frame.
+/// The parts of M(q) that depend on the joint angles.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct WingTerms {
+    /// Σ m_i c_i, the wings' first moment of mass at the body origin (kg m).
+    first_moment: Vector3<f64>,
+    /// Σ (I_c,i − m_i S(c_i) S(c_i)), their rotational inertia about the body origin.
+    rotational: Matrix3<f64>,
+    /// F_i.
+    coupling: [Vector6<f64>; 2],
+    /// d_i.
+    joint: [f64; 2],
+}
+
+/// Each wing's inertia in the hull frame at its joint angle, from the polynomials in
+/// (cos q, sin q) of [`crate::model::WingInertiaInBody`].
 #[inline]
-pub fn composite(model: &Model, kin: &Kinematics) -> ArrowMassMatrix {
+fn wing_terms(model: &Model, kin: &Kinematics) -> WingTerms {
     let mut first_moment = Vector3::zeros();
     let mut rotational = Matrix3::zeros();
     let mut coupling = [Vector6::zeros(); 2];
@@ -45,25 +66,95 @@ pub fn composite(model: &Model, kin: &Kinematics) -> ArrowMassMatrix {
     for i in 0..2 {
         let wing = &model.wings[i];
         let (sin, cos) = kin.joint_sin_cos[i];
-        let body = wing.body.rotated_about_y(sin, cos, &wing.hinge);
-        first_moment += body.com * body.mass;
-        rotational += body.rotational_at_origin();
-        coupling[i] = kin.wings[i].force_to_parent(&wing.joint_axis_inertia);
+        let (moment, inertia, column) = wing.inertia_in_body.at(sin, cos);
+        first_moment += moment;
+        rotational += inertia;
+        coupling[i] = column;
         joint[i] = wing.joint_axis_inertia[JOINT_AXIS];
     }
+    WingTerms {
+        first_moment,
+        rotational,
+        coupling,
+        joint,
+    }
+}
+
+/// M(q) by composite rigid bodies, as a matrix (for diagnostics, energy and momentum; the
+/// integrator uses [`solve`]).
+pub fn composite(model: &Model, kin: &Kinematics) -> ArrowMassMatrix {
+    let w = wing_terms(model, kin);
     let mut hull = model.hull.fixed_vehicle_inertia;
-    let s = skew(&first_moment);
+    let s = skew(&w.first_moment);
     let mut upper = hull.fixed_view_mut::<3, 3>(0, 3);
     upper -= s;
     let mut lower = hull.fixed_view_mut::<3, 3>(3, 0);
     lower += s;
     let mut angular = hull.fixed_view_mut::<3, 3>(3, 3);
-    angular += rotational;
+    angular += w.rotational;
     ArrowMassMatrix {
         hull,
-        coupling,
-        joint,
+        coupling: w.coupling,
+        joint: w.joint,
     }
+}
+
+/// Solves M(q) a = b (M by composite rigid bodies) by eliminating the linear accelerations
+/// and a 5×5 LDLᵀ (see the module notes); None if M is not positive definite.
+#[inline]
+pub fn solve(model: &Model, kin: &Kinematics, b: &Generalized) -> Option<Generalized> {
+    let hull = &model.hull;
+    let w = wing_terms(model, kin);
+    let h = hull.fixed_first_moment + w.first_moment;
+    let j = hull.fixed_rotational + w.rotational;
+    let d_inv = &hull.linear_inertia_inverse;
+    let (f_lin, f_ang) = (
+        [lin(&w.coupling[0]), lin(&w.coupling[1])],
+        [ang(&w.coupling[0]), ang(&w.coupling[1])],
+    );
+    let b_lin = Vector3::new(b[0], b[1], b[2]);
+    let b_ang = Vector3::new(b[3], b[4], b[5]);
+    let u = d_inv.component_mul(&b_lin);
+    let v = [
+        d_inv.component_mul(&f_lin[0]),
+        d_inv.component_mul(&f_lin[1]),
+    ];
+
+    let mut k = Matrix5::zeros();
+    // J − Sᵀ D⁻¹ S, S = S(h), lower triangle.
+    let (hx, hy, hz) = (h.x, h.y, h.z);
+    k[(0, 0)] = j[(0, 0)] - (d_inv.y * hz * hz + d_inv.z * hy * hy);
+    k[(1, 1)] = j[(1, 1)] - (d_inv.x * hz * hz + d_inv.z * hx * hx);
+    k[(2, 2)] = j[(2, 2)] - (d_inv.x * hy * hy + d_inv.y * hx * hx);
+    k[(1, 0)] = j[(1, 0)] + d_inv.z * hx * hy;
+    k[(2, 0)] = j[(2, 0)] + d_inv.y * hx * hz;
+    k[(2, 1)] = j[(2, 1)] + d_inv.x * hy * hz;
+    for i in 0..2 {
+        let g = f_ang[i] - h.cross(&v[i]);
+        k[(3 + i, 0)] = g.x;
+        k[(3 + i, 1)] = g.y;
+        k[(3 + i, 2)] = g.z;
+    }
+    k[(3, 3)] = w.joint[0] - f_lin[0].dot(&v[0]);
+    k[(4, 3)] = -f_lin[1].dot(&v[0]);
+    k[(4, 4)] = w.joint[1] - f_lin[1].dot(&v[1]);
+    let rhs_ang = b_ang - h.cross(&u);
+    let rhs = Vector5::new(
+        rhs_ang.x,
+        rhs_ang.y,
+        rhs_ang.z,
+        b[6] - f_lin[0].dot(&u),
+        b[7] - f_lin[1].dot(&u),
+    );
+    let y = solve_spd5(&k, &rhs)?;
+    let angular = Vector3::new(y[0], y[1], y[2]);
+    let linear =
+        d_inv.component_mul(&(b_lin + h.cross(&angular) - f_lin[0] * y[3] - f_lin[1] * y[4]));
+    let mut a = Generalized::zeros();
+    a.fixed_rows_mut::<6>(0).copy_from(&join(&linear, &angular));
+    a[6] = y[3];
+    a[7] = y[4];
+    Some(a)
 }
 
 impl ArrowMassMatrix {
@@ -79,37 +170,6 @@ impl ArrowMassMatrix {
             m[(6 + i, 6 + i)] = self.joint[i];
         }
         m
-    }
-
-    /// Solves M x = b by the Schur complement of the joint block; None if M is not positive
-    /// definite.
-    #[inline]
-    pub fn solve(&self, b: &Generalized) -> Option<Generalized> {
-        let mut schur = self.hull;
-        let mut rhs = b.fixed_rows::<6>(0).into_owned();
-        for i in 0..2 {
-            let f = &self.coupling[i];
-            let scaled = f / self.joint[i];
-            subtract_lower_outer_product(&mut schur, &scaled, f);
-            rhs.axpy(-b[6 + i], &scaled, 1.0);
-        }
-        let hull_acc = solve_spd6(&schur, &rhs)?;
-        let mut x = Generalized::zeros();
-        x.fixed_rows_mut::<6>(0).copy_from(&hull_acc);
-        for i in 0..2 {
-            x[6 + i] = (b[6 + i] - self.coupling[i].dot(&hull_acc)) / self.joint[i];
-        }
-        Some(x)
-    }
-}
-
-/// a ← a − u vᵀ on the lower triangle only (all the LDLᵀ solve reads).
-#[inline]
-fn subtract_lower_outer_product(a: &mut Matrix6<f64>, u: &Vector6<f64>, v: &Vector6<f64>) {
-    for col in 0..6 {
-        for row in col..6 {
-            a[(row, col)] -= u[row] * v[col];
-        }
     }
 }
 
