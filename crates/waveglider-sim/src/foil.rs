@@ -12,7 +12,8 @@
 //! of positive α): α = atan2(v_z, −v_x); drag ½ρ S C_D |v| v along the flow; lift
 //! ½ρ S C_L |v|² normal to it, on the unit vector (sin α, cos α) in the (x, z) plane, so that
 //! positive C_L pushes toward +z for small positive α and the reversed-flow half of the table
-//! (C_L < 0 between 90° and 180°) keeps the physical sign. Cost: one atan2, one sqrt.
+//! (C_L < 0 between 90° and 180°) keeps the physical sign. Cost: one atan2
+//! ([`crate::trig::atan2`]), one sqrt.
 
 use nalgebra::Vector3;
 
@@ -144,7 +145,7 @@ impl Foil {
             return FoilForce::default();
         }
         let speed = speed2.sqrt();
-        let alpha = vz.atan2(-vx);
+        let alpha = crate::trig::atan2(vz, -vx);
         let (cl, cd) = self.coefficients(alpha);
         let q = 0.5 * density * area;
         FoilForce {

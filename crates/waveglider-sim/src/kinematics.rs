@@ -1,9 +1,9 @@
 //! Position-level kinematics: the rotation of the hull and the frames of the wings.
 //!
 //! Computed once per derivative evaluation and shared by the loads, the inverse dynamics and
-//! the mass matrix. Cost: one quaternion-to-matrix, two sin/cos pairs.
+//! the mass matrix. Cost: one quaternion-to-matrix (one division), two sin/cos pairs.
 
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, Vector3};
 
 use crate::model::Model;
 use crate::spatial::Transform;
@@ -37,6 +37,29 @@ pub fn rotation_about_y_from(sin: f64, cos: f64) -> Matrix3<f64> {
     Matrix3::new(cos, 0.0, sin, 0.0, 1.0, 0.0, -sin, 0.0, cos)
 }
 
+/// The rotation of the unit quaternion q/|q|, without forming it: with s = 2/|q|², R has
+/// entries 1 − s(y² + z²), s(xy − wz), … (one division, no square root).
+#[inline]
+pub fn rotation_of(q: &Quaternion<f64>) -> Matrix3<f64> {
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    let s = 2.0 / (w * w + x * x + y * y + z * z);
+    let (xs, ys, zs) = (x * s, y * s, z * s);
+    let (wx, wy, wz) = (w * xs, w * ys, w * zs);
+    let (xx, xy, xz) = (x * xs, x * ys, x * zs);
+    let (yy, yz, zz) = (y * ys, y * zs, z * zs);
+    Matrix3::new(
+        1.0 - (yy + zz),
+        xy - wz,
+        xz + wy,
+        xy + wz,
+        1.0 - (xx + zz),
+        yz - wx,
+        xz - wy,
+        yz + wx,
+        1.0 - (xx + yy),
+    )
+}
+
 impl Kinematics {
     /// Frames for hull pose (`position`, `attitude`) and joint angles `joints`. The quaternion
     /// need not be exactly unit (RK4 stages drift slightly); it is normalised here.
@@ -47,9 +70,7 @@ impl Kinematics {
         attitude: &Quaternion<f64>,
         joints: &[f64; 2],
     ) -> Self {
-        let rotation = UnitQuaternion::new_normalize(*attitude)
-            .to_rotation_matrix()
-            .into_inner();
+        let rotation = rotation_of(attitude);
         let joint_sin_cos = [sin_cos(joints[0]), sin_cos(joints[1])];
         let wing = |i: usize| Transform {
             rotation: rotation_about_y_from(joint_sin_cos[i].0, joint_sin_cos[i].1),
@@ -80,6 +101,19 @@ impl Kinematics {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::UnitQuaternion;
+
+    #[test]
+    fn rotation_of_a_scaled_quaternion_is_that_of_the_unit_one() {
+        let q = Quaternion::new(0.3, -0.5, 0.7, 0.2);
+        for scale in [1.0, 0.999_999, 1.000_002, 3.0] {
+            let expected = UnitQuaternion::new_normalize(q)
+                .to_rotation_matrix()
+                .into_inner();
+            let r = rotation_of(&(q * scale));
+            assert!((r - expected).norm() < 1e-15, "{scale}");
+        }
+    }
 
     #[test]
     fn positive_joint_angle_moves_the_trailing_edge_down() {

@@ -7,7 +7,7 @@
 //!
 //! Data flows one way: [`params`] → [`model`] → [`kinematics`] → [`loads`] → [`dynamics`] →
 //! [`integrate`] → [`sim`]. Parameters are immutable; [`state::State`] is plain data. [`trig`]
-//! is the hot path's own sin/cos (portable bits, no library call).
+//! is the hot path's own sin/cos and atan2 (no library call, the same bits on every machine).
 //!
 //! ```
 //! use waveglider_sim::{params::Config, sim::{Simulator, DEFAULT_DT}};

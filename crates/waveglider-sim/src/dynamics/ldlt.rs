@@ -19,14 +19,13 @@ pub type Vector5 = SVector<f64, 5>;
 /// The textbook loops (kept in the tests as `solve_spd_loops`, which this matches bit for
 /// bit) written out with every index constant: the optimiser does not unroll the triangular
 /// loops itself, and the rolled form cost about three times the instructions.
-/// l_ij (i > j) are the multipliers, d_j the pivots, w_jk = l_jk d_k. The pivot test is
-/// written as two comparisons (`d > 0 && d < ∞`, false for NaN): with `is_finite` the
-/// optimiser classified each pivot by integer bit tests, about 30 instructions apiece.
+/// l_ij (i > j) are the multipliers, d_j the pivots, w_jk = l_jk d_k. The pivots are tested
+/// once, at the end (with `is_finite` per pivot the optimiser classified each by integer bit
+/// tests, about 30 instructions apiece).
 #[inline]
 #[rustfmt::skip]
 pub fn solve_spd5(a: &Matrix5, b: &Vector5) -> Option<Vector5> {
     let d0 = a[(0, 0)];
-    if !(d0 > 0.0 && d0 < f64::INFINITY) { return None; }
     let inv0 = 1.0 / d0;
     let l10 = (a[(1, 0)]) * inv0;
     let l20 = (a[(2, 0)]) * inv0;
@@ -34,7 +33,6 @@ pub fn solve_spd5(a: &Matrix5, b: &Vector5) -> Option<Vector5> {
     let l40 = (a[(4, 0)]) * inv0;
     let w10 = l10 * d0;
     let d1 = a[(1, 1)] - w10 * l10;
-    if !(d1 > 0.0 && d1 < f64::INFINITY) { return None; }
     let inv1 = 1.0 / d1;
     let l21 = (a[(2, 1)] - l20 * w10) * inv1;
     let l31 = (a[(3, 1)] - l30 * w10) * inv1;
@@ -42,7 +40,6 @@ pub fn solve_spd5(a: &Matrix5, b: &Vector5) -> Option<Vector5> {
     let w20 = l20 * d0;
     let w21 = l21 * d1;
     let d2 = a[(2, 2)] - w20 * l20 - w21 * l21;
-    if !(d2 > 0.0 && d2 < f64::INFINITY) { return None; }
     let inv2 = 1.0 / d2;
     let l32 = (a[(3, 2)] - l30 * w20 - l31 * w21) * inv2;
     let l42 = (a[(4, 2)] - l40 * w20 - l41 * w21) * inv2;
@@ -50,7 +47,6 @@ pub fn solve_spd5(a: &Matrix5, b: &Vector5) -> Option<Vector5> {
     let w31 = l31 * d1;
     let w32 = l32 * d2;
     let d3 = a[(3, 3)] - w30 * l30 - w31 * l31 - w32 * l32;
-    if !(d3 > 0.0 && d3 < f64::INFINITY) { return None; }
     let inv3 = 1.0 / d3;
     let l43 = (a[(4, 3)] - l40 * w30 - l41 * w31 - l42 * w32) * inv3;
     let w40 = l40 * d0;
@@ -58,7 +54,6 @@ pub fn solve_spd5(a: &Matrix5, b: &Vector5) -> Option<Vector5> {
     let w42 = l42 * d2;
     let w43 = l43 * d3;
     let d4 = a[(4, 4)] - w40 * l40 - w41 * l41 - w42 * l42 - w43 * l43;
-    if !(d4 > 0.0 && d4 < f64::INFINITY) { return None; }
     let inv4 = 1.0 / d4;
     let y0 = b[0];
     let y1 = b[1] - l10 * y0;
@@ -76,9 +71,14 @@ pub fn solve_spd5(a: &Matrix5, b: &Vector5) -> Option<Vector5> {
     let x1 = z1 - l21 * x2 - l31 * x3 - l41 * x4;
     let x0 = z0 - l10 * x1 - l20 * x2 - l30 * x3 - l40 * x4;
     let x = SVector::<f64, 5>::new(x0, x1, x2, x3, x4);
-    // Finite iff every entry is (an inf or NaN anywhere makes the sum inf or NaN).
+    // One test at the end instead of one per pivot (which cost about 15 instructions each):
+    // no pivot has its sign bit set, their sum is finite (so each is), and the solution is
+    // finite (a zero or NaN pivot, or an inf or NaN anywhere, reaches it: its sum is then inf
+    // or NaN).
     let total = x0 + x1 + x2 + x3 + x4;
-    (total.abs() < f64::INFINITY).then_some(x)
+    let signs = d0.to_bits() | d1.to_bits() | d2.to_bits() | d3.to_bits() | d4.to_bits();
+    let finite = d0 + d1 + d2 + d3 + d4 < f64::INFINITY && total.abs() < f64::INFINITY;
+    (signs >> 63 == 0 && finite).then_some(x)
 }
 
 #[cfg(test)]
@@ -192,5 +192,14 @@ mod tests {
         let mut nan = Matrix5::identity();
         nan[(2, 0)] = f64::NAN;
         assert_eq!(solve_spd5(&nan, &b), None);
+        for (i, j) in [(0, 0), (3, 1), (4, 4)] {
+            let mut inf = Matrix5::identity();
+            inf[(i, j)] = f64::INFINITY;
+            assert_eq!(solve_spd5(&inf, &b), None, "inf at ({i}, {j})");
+        }
+        assert_eq!(
+            solve_spd5(&Matrix5::identity(), &Vector5::repeat(f64::NAN)),
+            None
+        );
     }
 }

@@ -1,18 +1,10 @@
-//! sin and cos together, for the hot path (wave phases and joint angles, five pairs per
-//! derivative evaluation).
-//!
-//! Cody–Waite reduction x = k π/2 + r with π/2 split in two parts (the first with 33
-//! significant bits, so k · part₁ is exact for |k| ≤ 2¹⁹), then the classical minimax kernels
-//! of fdlibm on |r| ≤ π/4 (degree 13 for sin, 14 for cos), picked and signed by the quadrant
+//! sin and cos together: Cody–Waite reduction x = k π/2 + r with π/2 split in two parts (the
+//! first with 33 significant bits, so k · part₁ is exact for |k| ≤ 2¹⁹), then fdlibm's minimax
+//! kernels on |r| ≤ π/4 (degree 13 for sin, 14 for cos), picked and signed by the quadrant
 //! k mod 4. Accuracy for |x| < 2¹⁹ π/2 (≈ 8.2 × 10⁵ rad): within 1 ulp of the platform's
 //! `sin_cos`, or within 10⁻²⁰ absolutely right next to a zero of sin or cos (where the
 //! reduction's absolute error is what is left), asserted in the tests; beyond that range, and
 //! for NaN and ±∞, the platform's `sin_cos` is used.
-//!
-//! Why not the platform's: it is a library call that saves and restores the floating-point
-//! environment (about 120 instructions a pair here against about 45), and it differs between
-//! C libraries and CPU variants. This one is plain Rust arithmetic without fused
-//! multiply–adds, so the same inputs give the same bits on every machine.
 
 use std::f64::consts::FRAC_2_PI;
 
