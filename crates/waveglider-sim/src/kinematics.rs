@@ -73,7 +73,8 @@ impl Kinematics {
         let rotation = rotation_of(attitude);
         let joint_sin_cos = [sin_cos(joints[0]), sin_cos(joints[1])];
         let wing = |i: usize| Transform {
-            rotation: rotation_about_y_from(joint_sin_cos[i].0, joint_sin_cos[i].1),
+            sin: joint_sin_cos[i].0,
+            cos: joint_sin_cos[i].1,
             origin: model.wings[i].hinge,
         };
         Kinematics {

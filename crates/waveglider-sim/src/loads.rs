@@ -237,7 +237,7 @@ fn wing_load(
     let point = kin.wing_point_inertial(i, &r);
     let water = model.wave.sample(&point, time).velocity;
     let water_in_body = kin.rotation.tr_mul(&water);
-    let relative = kin.wings[i].rotation.tr_mul(&water_in_body) - point_velocity;
+    let relative = kin.wings[i].to_child_axes(&water_in_body) - point_velocity;
     let foil = model.foil.force(&relative, wing.area, model.density);
     (join(&foil.force, &r.cross(&foil.force)), foil)
 }

@@ -92,7 +92,8 @@ impl WingInertiaInBody {
         let at = |c: f64, s: f64| {
             let moved = body.rotated_about_y(s, c, hinge);
             let frame = Transform {
-                rotation: Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+                sin: s,
+                cos: c,
                 origin: *hinge,
             };
             (
@@ -366,10 +367,7 @@ mod tests {
             for q in [-1.3, -0.4, 0.0, 0.2, 0.7, 1.2, 3.0] {
                 let (s, c) = f64::sin_cos(q);
                 let moved = wing.body.rotated_about_y(s, c, &wing.hinge);
-                let frame = Transform {
-                    rotation: crate::kinematics::rotation_about_y(q),
-                    origin: wing.hinge,
-                };
+                let frame = Transform::about_y(q, wing.hinge);
                 let (first, rotational, coupling) = wing.inertia_in_body.at(s, c);
                 assert!((first - moved.com * moved.mass).norm() < 1e-15);
                 assert!((rotational - moved.rotational_at_origin()).norm() < 1e-14);

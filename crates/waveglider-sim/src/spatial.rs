@@ -46,38 +46,68 @@ pub fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
 }
 
-/// A child frame in its parent: `rotation` maps child axes to parent axes, `origin` is the
-/// child's origin in parent coordinates.
+/// A child frame in its parent, turned about the y axis they share (every joint of this tree
+/// is a hinge about y): E = [[c, 0, s], [0, 1, 0], [−s, 0, c]] maps child axes to parent axes,
+/// `origin` is the child's origin in parent coordinates. Kept as (sin, cos) so that each
+/// rotation of a vector costs 4 multiplications instead of a 3×3 product's 9.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transform {
-    /// E, child-to-parent rotation.
-    pub rotation: Matrix3<f64>,
+    /// sin of the angle about y.
+    pub sin: f64,
+    /// cos of the angle about y.
+    pub cos: f64,
     /// r, child origin in the parent frame (m).
     pub origin: Vector3<f64>,
 }
 
 impl Transform {
+    /// The frame turned by `angle` (rad) about y, at `origin`.
+    pub fn about_y(angle: f64, origin: Vector3<f64>) -> Self {
+        let (sin, cos) = angle.sin_cos();
+        Transform { sin, cos, origin }
+    }
+
+    /// E as a matrix.
+    #[inline]
+    pub fn rotation(&self) -> Matrix3<f64> {
+        let (s, c) = (self.sin, self.cos);
+        Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+    }
+
+    /// E v: a child vector in parent axes.
+    #[inline]
+    pub fn to_parent_axes(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        let (s, c) = (self.sin, self.cos);
+        Vector3::new(c * v.x + s * v.z, v.y, c * v.z - s * v.x)
+    }
+
+    /// Eᵀ v: a parent vector in child axes.
+    #[inline]
+    pub fn to_child_axes(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        let (s, c) = (self.sin, self.cos);
+        Vector3::new(c * v.x - s * v.z, v.y, c * v.z + s * v.x)
+    }
+
     /// A parent motion vector expressed in the child frame: [Eᵀ(v + ω × r); Eᵀ ω].
     #[inline]
     pub fn motion_to_child(&self, m: &Vector6<f64>) -> Vector6<f64> {
         let w = ang(m);
         let v = lin(m) + w.cross(&self.origin);
-        let et = self.rotation.transpose();
-        join(&(et * v), &(et * w))
+        join(&self.to_child_axes(&v), &self.to_child_axes(&w))
     }
 
     /// A child force vector expressed in the parent frame: [E f; E n + r × E f].
     #[inline]
     pub fn force_to_parent(&self, f: &Vector6<f64>) -> Vector6<f64> {
-        let fp = self.rotation * lin(f);
-        let np = self.rotation * ang(f) + self.origin.cross(&fp);
+        let fp = self.to_parent_axes(&lin(f));
+        let np = self.to_parent_axes(&ang(f)) + self.origin.cross(&fp);
         join(&fp, &np)
     }
 
     /// A child point in parent coordinates.
     #[inline]
     pub fn point_to_parent(&self, p: &Vector3<f64>) -> Vector3<f64> {
-        self.origin + self.rotation * p
+        self.origin + self.to_parent_axes(p)
     }
 }
 
@@ -166,7 +196,7 @@ impl RigidInertia {
         RigidInertia {
             mass: self.mass,
             com: x.point_to_parent(&self.com),
-            inertia_com: x.rotation * self.inertia_com * x.rotation.transpose(),
+            inertia_com: x.rotation() * self.inertia_com * x.rotation().transpose(),
         }
     }
 }
@@ -176,11 +206,15 @@ mod tests {
     use super::*;
 
     fn sample_transform() -> Transform {
-        let (s, c) = 0.4f64.sin_cos();
-        Transform {
-            rotation: Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
-            origin: Vector3::new(0.1, 0.3, 0.25),
-        }
+        Transform::about_y(0.4, Vector3::new(0.1, 0.3, 0.25))
+    }
+
+    #[test]
+    fn axis_rotations_are_the_matrix_and_its_transpose() {
+        let x = sample_transform();
+        let v = Vector3::new(0.3, -1.1, 0.7);
+        assert!((x.to_parent_axes(&v) - x.rotation() * v).norm() < 1e-16);
+        assert!((x.to_child_axes(&v) - x.rotation().transpose() * v).norm() < 1e-16);
     }
 
     #[test]
