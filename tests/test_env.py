@@ -80,7 +80,8 @@ def test_reset_options_fix_the_sea():
 
 
 def test_reward_terms_add_up_and_progress_is_the_simulators_displacement():
-    # No start noise: the env's glider is the simulator's, stepped 250 times per env step.
+    # No start noise: the env's glider is the simulator's at the env's 2 ms physics step,
+    # stepped 125 times per env step.
     env = WaveGliderEnv(start_noise_z_m=0, start_noise_yaw_deg=0, start_noise_joint_deg=0)
     _, info = env.reset(seed=0, options={"amplitude": 0.25, "frequency": 2.5, "phase": 0.3})
     sim = Simulator(
@@ -91,7 +92,8 @@ def test_reward_terms_add_up_and_progress_is_the_simulators_displacement():
                 "phase_rad": 0.3,
                 "wavenumber_rad_m": "dispersion",
             }
-        }
+        },
+        dt=0.002,
     )
     action = np.array([stop_angle_action(30.0), stop_angle_action(25.0), 0.0], np.float32)
     # The limits exactly as the env maps its float32 action: L = (a + 1)/2 · 70°.
@@ -99,7 +101,7 @@ def test_reward_terms_add_up_and_progress_is_the_simulators_displacement():
     for _ in range(12):
         x0 = sim.state["position"][0]
         _, reward, _, _, info = env.step(action)
-        sim.step(250, thrust=1.0, limits=limits)
+        sim.step(125, thrust=1.0, limits=limits)
         assert info["progress_m"] == -(sim.state["position"][0] - x0)  # bitwise
         assert info["reward_progress"] + info["reward_energy"] == pytest.approx(reward, abs=1e-15)
         assert info["reward_energy"] == pytest.approx(-0.06 * info["energy_j"])

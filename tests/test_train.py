@@ -66,12 +66,13 @@ def test_harness_equals_the_simulators_own_rollout():
                 "phase_rad": episode.phase_rad,
                 "wavenumber_rad_m": "dispersion",
             }
-        }
+        },
+        dt=0.002,  # the env's physics step
     )
     limits = tuple((float(np.float32(a)) + 1.0) * 0.5 * math.radians(70.0) for a in action[:2])
     thrust = (float(np.float32(action[2])) + 1.0) * 0.5 * 2.0
     x0 = sim.state["position"][0]
-    sim.step(60_000, thrust=thrust, limits=limits)
+    sim.step(30_000, thrust=thrust, limits=limits)
     assert episode.progress_m == pytest.approx(-(sim.state["position"][0] - x0), abs=1e-9)
     assert episode.energy_j == pytest.approx(sim.state["propeller_energy"], rel=1e-9)
     assert episode.speed_m_s == pytest.approx(episode.progress_m / 60.0)

@@ -6,9 +6,11 @@
 Measures, on this machine:
 - physics steps/s through ``Simulator.step(n)``;
 - env steps/s of a single env through ``gymnasium.make``;
-- env steps/s of ``WaveGliderVectorEnv`` for several batch sizes and thread counts;
+- env steps/s of ``WaveGliderVectorEnv`` for several batch sizes and thread counts, and with
+  ``copy=False`` (observations written in place) at N = 256;
 - env steps/s of the SB3 ``WaveGliderVecEnv`` (when stable-baselines3 is installed);
-- the Python-side share of a batched step (wrapper time over the Rust batch's own time);
+- the Python-side share of a batched step (wrapper time over the Rust batch's own time),
+  with and without ``copy``;
 - with ``--ppo``, the environment's share of the wall time of an SB3 PPO run on the native
   VecEnv.
 
@@ -19,6 +21,7 @@ actions drawn before timing).
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import os
 import platform
@@ -31,6 +34,7 @@ import numpy as np
 
 import waveglider
 from waveglider import _core
+from waveglider.env import WaveGliderEnv
 from waveglider.vector import WaveGliderVectorEnv
 
 
@@ -64,8 +68,10 @@ def single_env_steps_per_s(steps: int, repeats: int) -> float:
     return steps / best_time(run, repeats)
 
 
-def vector_env_steps_per_s(num_envs: int, threads: int, steps: int, repeats: int) -> float:
-    venv = WaveGliderVectorEnv(num_envs, num_threads=threads)
+def vector_env_steps_per_s(
+    num_envs: int, threads: int, steps: int, repeats: int, copy: bool = True
+) -> float:
+    venv = WaveGliderVectorEnv(num_envs, num_threads=threads, copy=copy)
     venv.reset(seed=0)
     actions = np.random.default_rng(0).uniform(-1, 1, (steps, num_envs, 3)).astype(np.float32)
 
@@ -76,9 +82,9 @@ def vector_env_steps_per_s(num_envs: int, threads: int, steps: int, repeats: int
     return num_envs * steps / best_time(run, repeats)
 
 
-def python_share(num_envs: int, threads: int, steps: int, repeats: int) -> float:
+def python_share(num_envs: int, threads: int, steps: int, repeats: int, copy: bool = True) -> float:
     """1 − (Rust batch step time) / (WaveGliderVectorEnv.step time), same work."""
-    venv = WaveGliderVectorEnv(num_envs, num_threads=threads)
+    venv = WaveGliderVectorEnv(num_envs, num_threads=threads, copy=copy)
     venv.reset(seed=0)
     batch = _core.Batch(num_envs, threads)
     batch.reset(0)
@@ -168,6 +174,11 @@ def batch_sweep(
     return rates
 
 
+def env_physics_dt() -> float:
+    """The env's default physics step (s)."""
+    return inspect.signature(WaveGliderEnv.__init__).parameters["physics_dt"].default
+
+
 def machine() -> dict[str, Any]:
     return {
         "cpu_count": os.cpu_count(),
@@ -186,7 +197,12 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     scale = 0.2 if args.quick else 1.0
     repeats = 2 if args.quick else 3
     env_steps = max(20, int(200 * scale))
-    results: dict[str, Any] = {"machine": machine(), "physics_dt_s": waveglider.DEFAULT_DT}
+    env_dt = env_physics_dt()
+    results: dict[str, Any] = {
+        "machine": machine(),
+        "physics_dt_s": waveglider.DEFAULT_DT,
+        "env_physics_dt_s": env_dt,
+    }
     rows: list[tuple[str, str]] = []
 
     phys = physics_steps_per_s(int(20_000 * scale), repeats)
@@ -201,9 +217,16 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         vector_env_steps_per_s, "WaveGliderVectorEnv", env_steps, repeats, rows
     )
 
+    in_place = vector_env_steps_per_s(256, 2, max(2, env_steps // 16), repeats, copy=False)
+    results["vector_env_in_place_n256_t2"] = in_place
+    rows.append(("WaveGliderVectorEnv copy=False N=256 threads=2", f"{in_place:,.0f}"))
+
     share = python_share(256, 2, max(3, int(env_steps / 16)), repeats)
     results["python_share_n256_t2"] = share
     rows.append(("Python share of a batched step (N=256, 2 threads)", f"{100 * share:.1f} %"))
+    share = python_share(256, 2, max(3, int(env_steps / 16)), repeats, copy=False)
+    results["python_share_in_place_n256_t2"] = share
+    rows.append(("  the same with copy=False (in place)", f"{100 * share:.1f} %"))
 
     results["sb3_vecenv_steps_per_s"] = batch_sweep(
         sb3_steps_per_s, "SB3 WaveGliderVecEnv", env_steps, repeats, rows
@@ -221,8 +244,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
 
     width = max(len(name) for name, _ in rows)
     print(
-        f"waveglider {waveglider.__version__}, {os.cpu_count()} cores, physics dt 1 ms, "
-        "one env step = 250 physics steps"
+        f"waveglider {waveglider.__version__}, {os.cpu_count()} cores; Simulator dt "
+        f"{1e3 * waveglider.DEFAULT_DT:g} ms; env physics dt {1e3 * env_dt:g} ms, one env step "
+        f"= {round(0.25 / env_dt)} physics steps"
     )
     for name, value in rows:
         print(f"{name:<{width}}  {value}")

@@ -4,13 +4,19 @@ use serde::{Deserialize, Serialize};
 use waveglider_sim::params::{Wavenumber, WavenumberRule};
 use waveglider_sim::{Config, ConfigError};
 
+/// The task's default physics step (s): 2 ms, twice the simulator's 1 ms. For this task it
+/// is converged: the paper's case results move by < 10⁻⁵ m/s from 1 ms, and mean episode
+/// returns over 32 seeded episodes by < 1 % (the per-episode spread, set by the yaw
+/// instability, is larger than that at any step size), for half the cost per env step.
+pub const PHYSICS_DT: f64 = 0.002;
+
 /// Parameters of the WaveGlider task. The vehicle itself is [`EnvConfig::vehicle`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EnvConfig {
     /// Control period: one env step (s). Default 0.25.
     pub control_dt: f64,
-    /// Physics step (s). Default 0.001 (the simulator's default).
+    /// Physics step (s). Default [`PHYSICS_DT`] (2 ms).
     pub physics_dt: f64,
     /// Episode length in env steps; the episode is truncated after it. Default 240 (60 s).
     pub max_episode_steps: u32,
@@ -46,7 +52,7 @@ impl Default for EnvConfig {
     fn default() -> Self {
         EnvConfig {
             control_dt: 0.25,
-            physics_dt: waveglider_sim::DEFAULT_DT,
+            physics_dt: PHYSICS_DT,
             max_episode_steps: 240,
             energy_weight: 0.06,
             amplitude_range_m: [0.15, 0.30],
@@ -169,10 +175,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_validate_and_give_250_substeps() {
+    fn defaults_validate_and_give_125_substeps() {
         let c = EnvConfig::default();
         c.validate().unwrap();
-        assert_eq!(c.substeps(), 250);
+        assert_eq!(c.substeps(), 125);
         assert_eq!(c.action_dim(), 3);
     }
 

@@ -77,6 +77,29 @@ fn nominal_result_is_converged_in_the_time_step() {
     );
 }
 
+/// The RL task steps at 2 ms (`waveglider_env::config::PHYSICS_DT`): the cases it spans,
+/// from the stiffest stop contacts (60°) to the largest wings, agree with 1 ms to 10⁻⁴ m/s.
+#[test]
+fn two_millisecond_step_reproduces_the_cases() {
+    type Case = (&'static str, fn(&mut Config));
+    let cases: [Case; 4] = [
+        ("nominal", |_| {}),
+        ("60°", |c| c.joint.limit_deg = 60.0),
+        ("area ×4", |c| c.wing.area_factor = 4.0),
+        ("ω = 3", |c| c.sea.frequency_rad_s = 3.0),
+    ];
+    for (name, set) in cases {
+        let mut config = Config::default();
+        set(&mut config);
+        let reference = run(config.clone(), DEFAULT_DT).mean_vx;
+        let coarse = run(config, 2.0 * DEFAULT_DT).mean_vx;
+        assert!(
+            (coarse - reference).abs() < 1e-4,
+            "{name}: mean_vx {coarse} at 2 ms vs {reference} at 1 ms"
+        );
+    }
+}
+
 #[test]
 fn joint_limit_trend() {
     let v = sweep(&[20.0, 30.0, 45.0, 60.0], |c, l| c.joint.limit_deg = l);
