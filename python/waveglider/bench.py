@@ -213,8 +213,15 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     results["single_env_steps_per_s"] = single
     rows.append(("gymnasium.make single env (env steps/s)", f"{single:,.0f}"))
 
-    results["vector_env_steps_per_s"] = batch_sweep(
-        vector_env_steps_per_s, "WaveGliderVectorEnv", env_steps, repeats, rows
+    vector = batch_sweep(vector_env_steps_per_s, "WaveGliderVectorEnv", env_steps, repeats, rows)
+    results["vector_env_steps_per_s"] = vector
+    scaling = {n: vector[f"n{n}_t2"] / vector[f"n{n}_t1"] for n in (16, 256, 1024)}
+    results["two_thread_scaling"] = scaling
+    rows.append(
+        (
+            "  2-thread scaling at N=16 / 256 / 1024",
+            " / ".join(f"{scaling[n]:.2f}x" for n in (16, 256, 1024)),
+        )
     )
 
     in_place = vector_env_steps_per_s(256, 2, max(2, env_steps // 16), repeats, copy=False)

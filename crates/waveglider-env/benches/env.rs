@@ -1,4 +1,5 @@
-//! Criterion benches of the task: one control step (250 physics steps) of a single env, and a
+//! Criterion benches of the task: one control step of a single env (125 physics steps of 2 ms
+//! at the defaults), and a
 //! batch step at N = 1, 64, 1024 on 1 and 2 threads.
 //!
 //! `cargo bench -p waveglider-env --bench env`. Seeded inputs; setup outside the timed region.
@@ -24,7 +25,7 @@ fn control_step(c: &mut Criterion) {
     env.reset(Some(0), &ResetOptions::default(), &mut obs)
         .unwrap();
     let a = [-0.4f32, -0.3, 0.0];
-    c.bench_function("env_control_step_250_physics_steps", |b| {
+    c.bench_function("env_control_step", |b| {
         b.iter_batched_ref(
             || env.clone(),
             |e| e.step(black_box(&a), &mut obs).unwrap(),

@@ -5,8 +5,8 @@ eval_freq: 50000
 hyperparameters: {}
 name: ''
 num_envs: 16
-out: train/results
-progress: false
+out: train-out
+progress: true
 propeller: false
 seed: 0
 timesteps: 1000000
