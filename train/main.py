@@ -3,9 +3,9 @@ the held-out sea states, print the table.
 
     python -m train.main [--long] [--out DIR]
 
-Default budget (9 minutes on a 2-core machine, evaluation included): PPO, wings only,
+Default budget (7 minutes on a 2-core machine, evaluation included): PPO, wings only,
 1 000 000 steps, and PPO with the propeller, 600 000 steps. ``--long`` trains 4 000 000 and
-2 000 000 steps (about 35 minutes). Training is deterministic for a given seed.
+2 000 000 steps (about 27 minutes). Training is deterministic for a given seed.
 Models, logs and the evaluation (``summary.json``, plots) go to ``DIR`` (default
 ``train-out``); the committed models in ``train/results`` are left alone unless
 ``--out train/results`` is given.

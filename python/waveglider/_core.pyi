@@ -210,6 +210,8 @@ class Batch:
         ``termination_code``, ``elapsed_steps``, ``was_reset``, ``has_final`` and, when some
         episode ended in a same-step batch, ``final_obs`` (N, 22).
 
-        The actions are read in place from their array. With ``obs_out`` (writable,
-        C-contiguous float32, shape (N, 22)) the worker threads write the observations
-        straight into it and it is returned as ``obs``; otherwise ``obs`` is a new array."""
+        The actions are copied (under the GIL) into a buffer the batch reuses. With
+        ``obs_out`` (writable, C-contiguous float32, shape (N, 22)) the worker threads write
+        the observations straight into it while the GIL is released, so no other thread may
+        touch it during the call, and it is returned as ``obs``; otherwise ``obs`` is a new
+        array."""

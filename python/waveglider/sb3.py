@@ -40,9 +40,9 @@ class WaveGliderVecEnv(VecEnv):
     The per-step reward terms of every env are in :attr:`last_step_arrays` (a dict of arrays:
     ``progress_m``, ``energy_j``, ``reward_progress``, ``reward_energy``, ...), so that the
     step itself builds no Python object per env beyond SB3's info dicts. Each step returns a
-    new observation array (the actions are read in place): SB3's algorithms keep the previous
-    observation across the next step, so one buffer written in place would be overwritten
-    under them (``WaveGliderVectorEnv(copy=False)`` offers that for loops that copy).
+    new observation array: SB3's algorithms keep the previous observation across the next
+    step, so one buffer written in place would be overwritten under them
+    (``WaveGliderVectorEnv(copy=False)`` offers that for loops that copy).
 
     ``seed(s)`` then ``reset()`` gives env i the seed s + i, as SB3's ``DummyVecEnv`` does;
     ``set_options({"amplitude": ...})`` fixes the sea for the next reset. Works under

@@ -220,6 +220,9 @@ impl PyEnv {
 pub struct PyBatch {
     inner: Batch,
     energy_weight: f64,
+    /// The actions, copied here under the GIL before it is released (another Python thread
+    /// could write the caller's array meanwhile); reused, so a step does not allocate.
+    actions: Vec<f32>,
 }
 
 #[pymethods]
@@ -244,6 +247,7 @@ impl PyBatch {
         Ok(PyBatch {
             inner,
             energy_weight,
+            actions: Vec::new(),
         })
     }
 
@@ -306,9 +310,10 @@ impl PyBatch {
     }
 
     /// Steps all envs. Returns (obs, rewards, terminated, truncated, arrays) where arrays is a
-    /// dict of per-env numpy arrays. The actions are read in place from the numpy array. With
-    /// `obs_out` (a writable C-contiguous float32 array of shape (num_envs, OBS_DIM)), the
-    /// worker threads write the observations straight into it and it is returned as `obs`;
+    /// dict of per-env numpy arrays. The actions are copied into a buffer the batch reuses.
+    /// With `obs_out` (a writable C-contiguous float32 array of shape (num_envs, OBS_DIM)),
+    /// the worker threads write the observations straight into it while the GIL is released
+    /// (so no other thread may touch it during the call) and it is returned as `obs`;
     /// otherwise `obs` is a new array.
     #[allow(clippy::type_complexity)]
     #[pyo3(signature = (actions, obs_out=None))]
@@ -329,10 +334,12 @@ impl PyBatch {
         if !actions.is_c_contiguous() {
             return Err(invalid_input("actions must be a C-contiguous array".into()));
         }
-        let actions = actions
+        let slice = actions
             .as_slice()
             .map_err(|_| invalid_input("actions must be a C-contiguous array".into()))?;
-        let inner = &mut self.inner;
+        self.actions.clear();
+        self.actions.extend_from_slice(slice);
+        let (inner, actions) = (&mut self.inner, &self.actions);
         let obs = match obs_out {
             Some(out) => {
                 let out = observation_buffer(out, n)?;

@@ -2,8 +2,8 @@
 //! Coriolis (relative velocity), foil lift and drag, joint friction, the stops, the propeller.
 //!
 //! These enter the Newton–Euler recursion as external wrenches (paper §IV). They depend on
-//! position and velocity only, never on acceleration. Cost: two wave samples plus one per
-//! wing, one closed-form hydrostatics, two foil evaluations.
+//! position and velocity only, never on acceleration. Cost: three wave samples (the hull and
+//! each wing), one closed-form hydrostatics, two foil evaluations.
 
 use nalgebra::{Vector3, Vector6};
 

@@ -33,7 +33,7 @@ pub struct Command {
 /// Which forward-dynamics path the integrator uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum DynamicsPath {
-    /// Composite rigid bodies + arrow solve (default).
+    /// Composite rigid bodies, solved through their structure without forming M (default).
     #[default]
     Fast,
     /// The paper's Algorithm 1 (reference; about 10× slower).
