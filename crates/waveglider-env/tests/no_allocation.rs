@@ -1,13 +1,14 @@
-//! The hot path allocates nothing: a physics step, an env step and a batch step on one
-//! thread make zero heap allocations (counted by a global allocator, per thread).
+//! The hot path allocates nothing: a physics step, an env step and a batch step (on one and
+//! two threads, through episode ends and resets) make zero heap allocations, counted by a
+//! global allocator.
 //!
 //! The counting allocator is the one place in the workspace that needs `unsafe`: a
 //! `GlobalAlloc` cannot be written without it. Everything else stays `deny(unsafe_code)`.
 #![allow(unsafe_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use waveglider_env::EnvConfig;
 use waveglider_env::batch::{AutoresetMode, Batch};
@@ -17,20 +18,20 @@ use waveglider_sim::{Config, DEFAULT_DT, Simulator};
 
 struct Counting;
 
-thread_local! {
-    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
-}
+/// Allocations on every thread. This binary holds this one test, so while it measures
+/// nothing allocates but the code under test (its own threads included).
+static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -38,22 +39,19 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOCATOR: Counting = Counting;
 
-/// Heap allocations made by `f` on this thread.
+/// Heap allocations made, on any thread, while `f` runs.
 fn allocations(f: impl FnOnce()) -> u64 {
-    let before = ALLOCATIONS.with(Cell::get);
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
     f();
-    ALLOCATIONS.with(Cell::get) - before
+    ALLOCATIONS.load(Ordering::SeqCst) - before
 }
 
 #[test]
 fn physics_env_and_batch_steps_do_not_allocate() {
     let mut sim = Simulator::new(Config::default(), DEFAULT_DT).unwrap();
     sim.step(10).unwrap();
-    assert_eq!(
-        allocations(|| sim.step(2_000).unwrap()),
-        0,
-        "Simulator::step"
-    );
+    let count = allocations(|| sim.step(2_000).unwrap());
+    assert_eq!(count, 0, "Simulator::step");
 
     let mut env = Env::new(Arc::new(EnvConfig::default())).unwrap();
     let mut obs = [0.0f32; OBS_DIM];
@@ -68,20 +66,25 @@ fn physics_env_and_batch_steps_do_not_allocate() {
     });
     assert_eq!(count, 0, "Env::step");
 
-    // The pool's worker runs the envs; the counter is per thread, so this counts the calling
-    // thread's share (argument checks, dispatch, the wait). The workers run `Env::step`,
-    // checked above.
-    let mut batch = Batch::new(EnvConfig::default(), 4, 1, AutoresetMode::SameStep).unwrap();
-    batch
-        .reset(Some(1), &ResetOptions::default(), None)
-        .unwrap();
-    let actions = [0.1f32; 12];
-    let mut buffer = vec![0.0f32; 4 * OBS_DIM];
-    batch.step_into(&actions, &mut buffer).unwrap();
-    let count = allocations(|| {
-        for _ in 0..10 {
-            batch.step_into(&actions, &mut buffer).unwrap();
-        }
-    });
-    assert_eq!(count, 0, "Batch::step_into on the calling thread");
+    // The batch, workers included, on one and two threads; 3-step episodes, so the steps
+    // measured cross episode ends (SAME_STEP resets inside the step).
+    for threads in [1, 2] {
+        let config = EnvConfig {
+            max_episode_steps: 3,
+            ..EnvConfig::default()
+        };
+        let mut batch = Batch::new(config, 4, threads, AutoresetMode::SameStep).unwrap();
+        batch
+            .reset(Some(1), &ResetOptions::default(), None)
+            .unwrap();
+        let actions = [0.1f32; 12];
+        let mut buffer = vec![0.0f32; 4 * OBS_DIM];
+        batch.step_into(&actions, &mut buffer).unwrap();
+        let count = allocations(|| {
+            for _ in 0..10 {
+                batch.step_into(&actions, &mut buffer).unwrap();
+            }
+        });
+        assert_eq!(count, 0, "Batch::step_into on {threads} thread(s)");
+    }
 }

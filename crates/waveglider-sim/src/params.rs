@@ -192,6 +192,29 @@ pub struct Config {
     pub propeller: PropellerParams,
 }
 
+impl SeaParams {
+    /// Checks the sea's values alone, allocating nothing unless one is bad (the env replaces
+    /// the sea at every reset).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let s = self;
+        check("sea.amplitude_m", s.amplitude_m, 0.0, 1.0)?;
+        check("sea.frequency_rad_s", s.frequency_rad_s, 0.0, 4.0)?;
+        if s.frequency_rad_s == 0.0 && s.amplitude_m > 0.0 {
+            return Err(ConfigError::OutOfRange {
+                field: "sea.frequency_rad_s".into(),
+                value: 0.0,
+                range: "(0, 4] when sea.amplitude_m > 0".into(),
+            });
+        }
+        if let Wavenumber::Explicit(k) = s.wavenumber_rad_m {
+            check("sea.wavenumber_rad_m", k, 0.0, 10.0)?;
+        }
+        check("sea.phase_rad", s.phase_rad, -1e6, 1e6)?;
+        check_positive("sea.density_kg_m3", s.density_kg_m3, 1e4)?;
+        check("sea.gravity_m_s2", s.gravity_m_s2, 0.0, 100.0)
+    }
+}
+
 /// The named presets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Preset {
@@ -357,21 +380,7 @@ impl Config {
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let s = &self.sea;
-        check("sea.amplitude_m", s.amplitude_m, 0.0, 1.0)?;
-        check("sea.frequency_rad_s", s.frequency_rad_s, 0.0, 4.0)?;
-        if s.frequency_rad_s == 0.0 && s.amplitude_m > 0.0 {
-            return Err(ConfigError::OutOfRange {
-                field: "sea.frequency_rad_s".into(),
-                value: 0.0,
-                range: "(0, 4] when sea.amplitude_m > 0".into(),
-            });
-        }
-        if let Wavenumber::Explicit(k) = s.wavenumber_rad_m {
-            check("sea.wavenumber_rad_m", k, 0.0, 10.0)?;
-        }
-        check("sea.phase_rad", s.phase_rad, -1e6, 1e6)?;
-        check_positive("sea.density_kg_m3", s.density_kg_m3, 1e4)?;
-        check("sea.gravity_m_s2", s.gravity_m_s2, 0.0, 100.0)?;
+        s.validate()?;
 
         let h = &self.hull;
         for (i, name) in ["a", "b", "c"].iter().enumerate() {

@@ -107,17 +107,19 @@ impl Simulator {
 
     /// Replaces the sea (amplitude, frequency, wavenumber, phase), validated like a config.
     /// A change of water density or gravity rebuilds the model (the hull mass derives from
-    /// them); otherwise only the wave is replaced.
+    /// them); otherwise only the wave is replaced, after checking the sea alone (the rest of
+    /// the config is unchanged and was checked when the model was built), with no allocation.
     pub fn set_sea(&mut self, sea: SeaParams) -> Result<(), ConfigError> {
-        let mut config = self.model.config.clone();
-        let same_water = config.sea.density_kg_m3 == sea.density_kg_m3
-            && config.sea.gravity_m_s2 == sea.gravity_m_s2;
-        config.sea = sea;
+        let current = &self.model.config.sea;
+        let same_water =
+            current.density_kg_m3 == sea.density_kg_m3 && current.gravity_m_s2 == sea.gravity_m_s2;
         if same_water {
-            config.validate()?;
+            sea.validate()?;
             self.model.wave = Wave::new(&sea);
-            self.model.config = config;
+            self.model.config.sea = sea;
         } else {
+            let mut config = self.model.config.clone();
+            config.sea = sea;
             self.model = Model::new(config)?;
         }
         Ok(())
