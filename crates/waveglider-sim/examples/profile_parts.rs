@@ -2,10 +2,14 @@
 //! instruction counts: `valgrind --tool=callgrind target/release/examples/profile_parts loads
 //! 2000` minus the same with 1000, divided by 1000, is the part's instructions per call.
 //! Parts: kinematics, loads, bias, mass_matrix (dense composite), solve (the structured
-//! M a = b), derivative (one RK4 step / 4).
+//! M a = b), ldlt (the 5×5 solve alone), step (one RK4 step of a fresh clone, clone included).
+//! The inputs are fixed, so the optimiser may hoist some work out of the loop: these are lower
+//! bounds. For the costs inside a real step, mark the part `#[inline(never)]` and read the
+//! inclusive counts of `profile_step` in `callgrind_annotate --inclusive=yes`.
 
 use std::hint::black_box;
 
+use waveglider_sim::dynamics::ldlt::{Matrix5, Vector5, solve_spd5};
 use waveglider_sim::dynamics::{forward, mass_matrix};
 use waveglider_sim::kinematics::Kinematics;
 use waveglider_sim::loads::{self, Actuation};
@@ -38,21 +42,20 @@ fn main() {
             "bias" => forward::bias(model, black_box(&kin), &vel, &l)[0],
             "mass_matrix" => mass_matrix::composite(model, black_box(&kin)).hull[(0, 0)],
             "solve" => mass_matrix::solve(model, black_box(&kin), &vel).map_or(0.0, |a| a[0]),
-            "derivative" => {
+            "step" => {
                 let mut copy = sim.clone();
                 copy.step(1).expect("finite");
                 copy.state().position.x
             }
             "ldlt" => {
-                let k = waveglider_sim::dynamics::ldlt::Matrix5::from_fn(|i, j| {
+                let k = Matrix5::from_fn(|i, j| {
                     if i == j {
                         2.0
                     } else {
                         0.1 / (1.0 + (i + j) as f64)
                     }
                 });
-                let b = waveglider_sim::dynamics::ldlt::Vector5::repeat(1.0);
-                waveglider_sim::dynamics::ldlt::solve_spd5(black_box(&k), &b).map_or(0.0, |x| x[0])
+                solve_spd5(black_box(&k), &Vector5::repeat(1.0)).map_or(0.0, |x| x[0])
             }
             other => panic!("unknown part {other}"),
         };
