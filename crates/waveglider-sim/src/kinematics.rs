@@ -20,21 +20,13 @@ pub struct Kinematics {
     pub wings: [Transform; 2],
     /// (q₁, q₂), joint angles (rad).
     pub joints: [f64; 2],
-    /// (sin q_i, cos q_i), shared by everything that rotates about a joint axis.
-    pub joint_sin_cos: [(f64, f64); 2],
 }
 
 /// Rotation about +y by `angle` (rad): positive moves an aft point (−x) down (+z).
 #[inline]
 pub fn rotation_about_y(angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
-    rotation_about_y_from(s, c)
-}
-
-/// Rotation about +y with the given sine and cosine.
-#[inline]
-pub fn rotation_about_y_from(sin: f64, cos: f64) -> Matrix3<f64> {
-    Matrix3::new(cos, 0.0, sin, 0.0, 1.0, 0.0, -sin, 0.0, cos)
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
 }
 
 /// The rotation of the unit quaternion q/|q|, without forming it: with s = 2/|q|², R has
@@ -71,18 +63,21 @@ impl Kinematics {
         joints: &[f64; 2],
     ) -> Self {
         let rotation = rotation_of(attitude);
-        let joint_sin_cos = [sin_cos(joints[0]), sin_cos(joints[1])];
-        let wing = |i: usize| Transform {
-            sin: joint_sin_cos[i].0,
-            cos: joint_sin_cos[i].1,
-            origin: model.wings[i].hinge,
+        // Each joint's (sin, cos), computed once here and used by everything that turns
+        // about that joint (loads, inverse dynamics, mass matrix).
+        let wing = |i: usize| {
+            let (sin, cos) = sin_cos(joints[i]);
+            Transform {
+                sin,
+                cos,
+                origin: model.wings[i].hinge,
+            }
         };
         Kinematics {
             position: *position,
             rotation,
             wings: [wing(0), wing(1)],
             joints: *joints,
-            joint_sin_cos,
         }
     }
 

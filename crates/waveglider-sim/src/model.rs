@@ -60,8 +60,6 @@ pub struct WingModel {
     pub body: RigidInertia,
     /// Its 6×6 spatial inertia at the hinge, wing axes.
     pub inertia: Matrix6<f64>,
-    /// I S, the column of that inertia along the joint axis (its momentum per unit joint rate).
-    pub joint_axis_inertia: Vector6<f64>,
     /// The wing's contributions to the mass matrix as polynomials in (cos q, sin q).
     pub inertia_in_body: WingInertiaInBody,
     /// Centre of pressure in wing axes (m).
@@ -87,19 +85,21 @@ pub struct WingInertiaInBody {
 }
 
 impl WingInertiaInBody {
-    fn of(body: &RigidInertia, hinge: &Vector3<f64>, joint_axis_inertia: &Vector6<f64>) -> Self {
+    fn of(body: &RigidInertia, hinge: &Vector3<f64>) -> Self {
+        // I S, the wing's momentum per unit joint rate, in its own axes.
+        let joint_axis_inertia = body.matrix().column(JOINT_AXIS).into_owned();
         // The general formulas, as functions of an unconstrained (c, s).
         let at = |c: f64, s: f64| {
-            let moved = body.rotated_about_y(s, c, hinge);
             let frame = Transform {
                 sin: s,
                 cos: c,
                 origin: *hinge,
             };
+            let moved = body.to_parent(&frame);
             (
                 moved.com * moved.mass,
                 moved.rotational_at_origin(),
-                frame.force_to_parent(joint_axis_inertia),
+                frame.force_to_parent(&joint_axis_inertia),
             )
         };
         let (m0, r0, f0) = at(0.0, 0.0);
@@ -304,13 +304,11 @@ fn wing_model(config: &Config, side: f64) -> WingModel {
         inertia_com: box_inertia,
     };
     let hinge = Vector3::new(w.hinge_m[0], side * w.hinge_m[1], w.hinge_m[2]);
-    let joint_axis_inertia = body.matrix().column(JOINT_AXIS).into_owned();
     WingModel {
         hinge,
         body,
         inertia: body.matrix(),
-        joint_axis_inertia,
-        inertia_in_body: WingInertiaInBody::of(&body, &hinge, &joint_axis_inertia),
+        inertia_in_body: WingInertiaInBody::of(&body, &hinge),
         pressure_centre,
         area: w.area_factor * c * span,
     }
@@ -365,13 +363,12 @@ mod tests {
         let model = Model::new(Config::calibrated()).unwrap();
         for wing in &model.wings {
             for q in [-1.3, -0.4, 0.0, 0.2, 0.7, 1.2, 3.0] {
-                let (s, c) = f64::sin_cos(q);
-                let moved = wing.body.rotated_about_y(s, c, &wing.hinge);
                 let frame = Transform::about_y(q, wing.hinge);
-                let (first, rotational, coupling) = wing.inertia_in_body.at(s, c);
+                let moved = wing.body.to_parent(&frame);
+                let (first, rotational, coupling) = wing.inertia_in_body.at(frame.sin, frame.cos);
                 assert!((first - moved.com * moved.mass).norm() < 1e-15);
                 assert!((rotational - moved.rotational_at_origin()).norm() < 1e-14);
-                let f = frame.force_to_parent(&wing.joint_axis_inertia);
+                let f = frame.force_to_parent(&wing.inertia.column(JOINT_AXIS).into_owned());
                 assert!((coupling - f).norm() < 1e-14);
             }
         }

@@ -161,19 +161,13 @@ impl RigidInertia {
         out
     }
 
-    /// The same body seen from a parent frame in which this body's frame sits at `origin`,
-    /// rotated about +y by the angle with the given sine and cosine. Equal to
-    /// [`RigidInertia::to_parent`] for that transform, with the rotation's zeros skipped:
-    /// about 40 flops instead of 120.
+    /// The same body seen from the parent of `x`: its centre of mass moved, its rotational
+    /// inertia turned, E I_c Eᵀ, with the zeros of the rotation about y skipped (about 40
+    /// flops instead of a 3×3 product's 120).
     #[inline]
-    pub fn rotated_about_y(&self, sin: f64, cos: f64, origin: &Vector3<f64>) -> RigidInertia {
-        let (s, c) = (sin, cos);
-        let (p, j) = (&self.com, &self.inertia_com);
-        let com = Vector3::new(
-            origin.x + c * p.x + s * p.z,
-            origin.y + p.y,
-            origin.z - s * p.x + c * p.z,
-        );
+    pub fn to_parent(&self, x: &Transform) -> RigidInertia {
+        let (s, c) = (x.sin, x.cos);
+        let j = &self.inertia_com;
         // Rows of E J, E = [[c, 0, s], [0, 1, 0], [−s, 0, c]].
         let r0 = j.row(0) * c + j.row(2) * s;
         let r2 = j.row(2) * c - j.row(0) * s;
@@ -185,18 +179,8 @@ impl RigidInertia {
         let m22 = c * r2[2] - s * r2[0];
         RigidInertia {
             mass: self.mass,
-            com,
-            inertia_com: Matrix3::new(m00, m01, m02, m01, m11, m12, m02, m12, m22),
-        }
-    }
-
-    /// The same body seen from the parent of `x`.
-    #[inline]
-    pub fn to_parent(&self, x: &Transform) -> RigidInertia {
-        RigidInertia {
-            mass: self.mass,
             com: x.point_to_parent(&self.com),
-            inertia_com: x.rotation() * self.inertia_com * x.rotation().transpose(),
+            inertia_com: Matrix3::new(m00, m01, m02, m01, m11, m12, m02, m12, m22),
         }
     }
 }
@@ -242,13 +226,18 @@ mod tests {
         assert!((direct - via).norm() < 1e-12);
     }
 
-    #[test]
-    fn structured_products_match_the_matrix() {
-        let body = RigidInertia {
+    /// A body with a general (non-diagonal) rotational inertia off its frame's origin.
+    fn sample_body() -> RigidInertia {
+        RigidInertia {
             mass: 3.0,
             com: Vector3::new(-0.1, 0.02, 0.03),
             inertia_com: Matrix3::new(0.05, 0.001, -0.002, 0.001, 0.01, 0.003, -0.002, 0.003, 0.06),
-        };
+        }
+    }
+
+    #[test]
+    fn structured_products_match_the_matrix() {
+        let body = sample_body();
         let v = Vector6::new(0.3, -0.1, 0.2, 0.5, -0.7, 0.9);
         assert!((body.apply(&v) - body.matrix() * v).norm() < 1e-15);
         let block = body.matrix().fixed_view::<3, 3>(3, 3).into_owned();
@@ -256,18 +245,13 @@ mod tests {
     }
 
     #[test]
-    fn rotation_about_y_matches_the_general_transform() {
-        let body = RigidInertia {
-            mass: 3.0,
-            com: Vector3::new(-0.1, 0.02, 0.03),
-            inertia_com: Matrix3::new(0.05, 0.001, -0.002, 0.001, 0.01, 0.003, -0.002, 0.003, 0.06),
-        };
+    fn moving_to_the_parent_is_the_rotation_matrix_congruence() {
+        let body = sample_body();
         let x = sample_transform();
-        let (s, c) = 0.4f64.sin_cos();
-        let fast = body.rotated_about_y(s, c, &x.origin);
-        let general = body.to_parent(&x);
-        assert!((fast.com - general.com).norm() < 1e-15);
-        assert!((fast.inertia_com - general.inertia_com).norm() < 1e-15);
+        let moved = body.to_parent(&x);
+        let e = x.rotation();
+        assert!((moved.com - (x.origin + e * body.com)).norm() < 1e-15);
+        assert!((moved.inertia_com - e * body.inertia_com * e.transpose()).norm() < 1e-15);
     }
 
     #[test]

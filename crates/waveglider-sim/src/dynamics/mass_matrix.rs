@@ -65,12 +65,12 @@ fn wing_terms(model: &Model, kin: &Kinematics) -> WingTerms {
     let mut joint = [0.0; 2];
     for i in 0..2 {
         let wing = &model.wings[i];
-        let (sin, cos) = kin.joint_sin_cos[i];
-        let (moment, inertia, column) = wing.inertia_in_body.at(sin, cos);
+        let frame = &kin.wings[i];
+        let (moment, inertia, column) = wing.inertia_in_body.at(frame.sin, frame.cos);
         first_moment += moment;
         rotational += inertia;
         coupling[i] = column;
-        joint[i] = wing.joint_axis_inertia[JOINT_AXIS];
+        joint[i] = wing.inertia[(JOINT_AXIS, JOINT_AXIS)];
     }
     WingTerms {
         first_moment,
