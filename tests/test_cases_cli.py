@@ -144,6 +144,14 @@ def test_summary_has_exactly_the_paper_shape(all_cases_dir):
     for case, keys in EXPECTED_KEYS.items():
         assert list(summary[case]) == keys
         assert all(math.isfinite(v) for v in summary[case].values())
+    study = cases.SEA_STATE_STUDY
+    sea_state = summary["sea_state"]
+    assert list(sea_state["hs_m"]) == [f"{v:.2f}" for v in study.heights_m]
+    assert list(sea_state["tp_s"]) == [f"{v:.1f}" for v in study.periods_s]
+    for entry in [*sea_state["hs_m"].values(), *sea_state["tp_s"].values()]:
+        low, high = entry["ci95"]
+        assert low <= entry["mean_vx"] <= high and entry["n"] == len(study.seeds)
+        assert entry["mean_vx"] == pytest.approx(np.mean(list(entry["seeds"].values())))
     assert summary["meta"]["duration_s"] == SHORT_S
     assert summary["meta"]["version"] == waveglider.__version__
 
@@ -164,6 +172,7 @@ def test_sweeps_change_the_outcome(all_cases_dir):
 
 def test_csv_per_run_with_log_columns_and_rows(all_cases_dir):
     names = {"nominal"} | {f"{case}_{key}" for case, keys in EXPECTED_KEYS.items() for key in keys}
+    names |= {f"sea_state_{key}" for key in cases.SEA_STATE_STUDY.runs()}
     assert {p.stem for p in (all_cases_dir / "csv").glob("*.csv")} == names
     expected_columns = list(waveglider.Simulator().run(SAMPLE_EVERY_S))
     with open(all_cases_dir / "csv" / "wave_frequency_rad_s_1.5.csv", newline="") as file:

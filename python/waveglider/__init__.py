@@ -1,7 +1,7 @@
 """waveglider: the WAVE wave glider as a simulator and a reinforcement-learning environment.
 
-The physics (an 8-DoF hull-and-wings model in a regular wave) is Rust; this package is the
-Python front door.
+The physics (an 8-DoF hull-and-wings model in a regular wave or an irregular, directional sea
+with a current) is Rust; this package is the Python front door.
 
 >>> import waveglider
 >>> sim = waveglider.Simulator()          # the calibrated default preset
@@ -23,6 +23,7 @@ from waveglider.errors import (
     WaveGliderError,
 )
 from waveglider.registration import register_envs
+from waveglider.sea import Sea
 
 
 def __getattr__(name: str):
@@ -53,6 +54,7 @@ __all__ = [
     "InternalError",
     "InvalidInputError",
     "ResetNeededError",
+    "Sea",
     "Simulator",
     "WaveGliderEnv",
     "WaveGliderError",

@@ -14,8 +14,10 @@ __version__: str
 ConfigLike: TypeAlias = dict[str, Any] | str | os.PathLike[str] | None
 
 class Simulator:
-    """The WAVE glider: an ellipsoidal hull (6 DoF) with two hinged wings (2 DoF) in a
-    regular Airy wave, integrated by RK4 with quaternion attitude.
+    """The WAVE glider: an ellipsoidal hull (6 DoF) with two hinged wings (2 DoF) in a sea
+    (the paper's regular Airy wave by default, or an irregular, directional JONSWAP or
+    Pierson–Moskowitz sea; ``[sea]`` and ``[current]`` tables), integrated by RK4 with
+    quaternion attitude.
 
     Args:
         config: ``None`` for the calibrated ``"default"`` preset; a preset name
@@ -70,7 +72,8 @@ class Simulator:
         N), drag1, drag2 (N); aoa1, aoa2 (angle of attack); submerged_fraction (V_sub/V_dry);
         wave_height (surface z above the hull, NED); depth (hull z minus surface z); limit1,
         limit2 (stop angles); thrust (N); propeller_power (W); propeller_energy (J);
-        energy (J, as :meth:`energy`)."""
+        energy (J, as :meth:`energy`); current_x, current_y (the current at the hull, m/s,
+        inertial NED)."""
     @property
     def state(self) -> dict[str, Any]:
         """The full state as plain data: time, position, attitude_wxyz, rpy (informative),
@@ -102,7 +105,47 @@ class Simulator:
         """M(q), 8×8, in the coordinates [u v w p q r dq1 dq2]."""
     @property
     def config(self) -> dict[str, Any]:
-        """The effective parameters (sections sea, hull, wing, joint, propeller)."""
+        """The effective parameters (sections sea, current, hull, wing, joint, propeller)."""
+    @property
+    def sea(self) -> Any:
+        """The sea the simulator sails in, as a :class:`waveglider.Sea` (a copy: sampling it
+        gives exactly what the physics sees)."""
+
+class Sea:
+    """The core's sea (wrapped by ``waveglider.Sea``, which documents it and broadcasts).
+
+    Args:
+        config: as for :class:`Simulator`; only ``[sea]`` and ``[current]`` are used.
+    """
+
+    def __init__(self, config: ConfigLike = None) -> None: ...
+    def elevation(
+        self,
+        x: npt.NDArray[np.float64],
+        y: npt.NDArray[np.float64],
+        t: npt.NDArray[np.float64],
+    ) -> npt.NDArray[np.float64]:
+        """Surface heights (m, NED) at equal-length, contiguous 1-D arrays."""
+    def velocity(
+        self,
+        x: npt.NDArray[np.float64],
+        y: npt.NDArray[np.float64],
+        z: npt.NDArray[np.float64],
+        t: npt.NDArray[np.float64],
+    ) -> npt.NDArray[np.float64]:
+        """Water velocities (m/s, inertial NED, current included), shape (n, 3)."""
+    @property
+    def components(self) -> dict[str, npt.NDArray[np.float64]]:
+        """frequency, wavenumber, direction, amplitude, phase of a spectral sea's components."""
+    @property
+    def config(self) -> dict[str, Any]:
+        """{"sea": {...}, "current": {...}}."""
+    @property
+    def current(self) -> tuple[float, float, float]:
+        """The current's velocity (m/s, inertial NED)."""
+    @property
+    def kind(self) -> str:
+        """ "regular", "jonswap" or "pierson_moskowitz"."""
 
 def hydrostatics(
     position: tuple[float, float, float],
@@ -152,8 +195,9 @@ class Env:
     def action_dim(self) -> int: ...
     @property
     def energy_weight(self) -> float: ...
-    def snapshot(self) -> dict[str, Any]:
-        """Pose, wings, stops, thrust, sea and geometry, for rendering."""
+    def snapshot(self, surface_x: list[float] | None = None) -> dict[str, Any]:
+        """Pose, wings, stops, thrust, sea and geometry, for rendering; ``surface`` is the
+        sea's surface height (m, NED) at the points ``surface_x`` along the hull's y."""
     def get_state(self) -> dict[str, Any]:
         """The full state as plain data: ``sim`` (as ``Simulator.state``), ``rng_seed``,
         ``rng_draws``, ``sea`` (A, ω, φ₀), ``elapsed_steps``, ``ready``."""

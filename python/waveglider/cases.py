@@ -1,4 +1,5 @@
-"""The paper's case studies: the nominal run (Fig. 6) and four parameter sweeps (Figs. 7-10).
+"""The paper's case studies: the nominal run (Fig. 6) and four parameter sweeps (Figs. 7-10),
+and a study beyond the paper: speed against sea state in irregular JONSWAP head seas.
 
 A case maps *value keys* (the strings used in ``summary.json``: ``"20"``, ``"2.0"``, ``"0.20"``)
 to config overrides. Each override is deep-merged onto a base config (``None``, a preset name,
@@ -92,7 +93,47 @@ SWEEPS: dict[str, Sweep] = {
         "Wave amplitude",
     ),
 }
-CASE_NAMES: tuple[str, ...] = (NOMINAL, *SWEEPS)
+SEA_STATE = "sea_state"
+
+
+@dataclass(frozen=True)
+class SeaStateStudy:
+    """Mean speed against H_s (at a fixed T_p) and against T_p (at a fixed H_s) in JONSWAP
+    head seas (waves toward +x, the glider starting toward −x, long-crested), over seeds."""
+
+    heights_m: tuple[float, ...] = (0.3, 0.5, 0.7, 0.9)
+    height_period_s: float = 3.0
+    periods_s: tuple[float, ...] = (2.0, 2.5, 3.0, 3.5, 4.5)
+    period_height_m: float = 0.6
+    seeds: tuple[int, ...] = (0, 1, 2, 3)
+
+    def runs(self) -> dict[str, Overrides]:
+        """Value key (``hs_0.30_seed0``, ``tp_2.5_seed1``) → config override."""
+        out: dict[str, Overrides] = {}
+        for seed in self.seeds:
+            for hs in self.heights_m:
+                out[f"hs_{hs:.2f}_seed{seed}"] = self.override(hs, self.height_period_s, seed)
+            for tp in self.periods_s:
+                out[f"tp_{tp:.1f}_seed{seed}"] = self.override(self.period_height_m, tp, seed)
+        return out
+
+    @staticmethod
+    def override(hs: float, tp: float, seed: int) -> Overrides:
+        """The sea of one run."""
+        return {
+            "sea": {
+                "kind": "jonswap",
+                "significant_height_m": hs,
+                "peak_period_s": tp,
+                "seed": seed,
+            }
+        }
+
+
+SEA_STATE_STUDY = SeaStateStudy()
+T_975 = {2: 12.706, 3: 4.303, 4: 3.182, 5: 2.776, 6: 2.571, 8: 2.365, 10: 2.262}
+
+CASE_NAMES: tuple[str, ...] = (NOMINAL, *SWEEPS, SEA_STATE)
 
 
 # --- configuration ------------------------------------------------------------------------------
@@ -169,6 +210,8 @@ def case_overrides(name: str) -> dict[str, Overrides]:
         raise ValueError(f"unknown case {name!r}; choose from {', '.join(CASE_NAMES)}")
     if name == NOMINAL:
         return {NOMINAL: {}}
+    if name == SEA_STATE:
+        return SEA_STATE_STUDY.runs()
     sweep = SWEEPS[name]
     return {sweep.key(value): sweep.override(value) for value in sweep.values}
 
@@ -293,6 +336,8 @@ def summarize(results: Mapping[str, Mapping[str, Log]], meta: Mapping[str, Any])
         if case == NOMINAL:
             log = logs[NOMINAL]
             summary[case] = {"mean_vx": mean_vx(log), "distance_m": distance_m(log)}
+        elif case == SEA_STATE:
+            summary[case] = sea_state_summary(logs)
         else:
             summary[case] = {key: mean_vx(log) for key, log in logs.items()}
     summary["meta"] = dict(meta)
@@ -300,6 +345,76 @@ def summarize(results: Mapping[str, Mapping[str, Log]], meta: Mapping[str, Any])
 
 
 # --- output -------------------------------------------------------------------------------------
+
+
+def mean_with_interval(values: Iterable[float]) -> dict[str, Any]:
+    """Mean and Student-t 95 % interval of the mean (the interval is the mean alone for one
+    value)."""
+    v = np.asarray(list(values), dtype=float)
+    mean = float(np.mean(v))
+    if len(v) < 2:
+        return {"mean_vx": mean, "ci95": [mean, mean], "n": len(v)}
+    t = T_975.get(len(v), 1.96)
+    half = t * float(np.std(v, ddof=1)) / np.sqrt(len(v))
+    return {"mean_vx": mean, "ci95": [mean - half, mean + half], "n": len(v)}
+
+
+def sea_state_summary(logs: Mapping[str, Log], study: SeaStateStudy = SEA_STATE_STUDY) -> dict:
+    """Per H_s and per T_p: mean_vx over the seeds with its 95 % interval, and each seed's."""
+
+    def group(prefix: str, values: Iterable[float], fmt: str) -> dict[str, Any]:
+        out = {}
+        for value in values:
+            key = fmt.format(value)
+            runs = {s: mean_vx(logs[f"{prefix}_{key}_seed{s}"]) for s in study.seeds}
+            out[key] = {**mean_with_interval(runs.values()), "seeds": runs}
+        return out
+
+    return {
+        "spectrum": "jonswap, gamma 3.3, 32 components, long-crested head seas",
+        "hs_m": group("hs", study.heights_m, "{:.2f}"),
+        "hs_at_tp_s": study.height_period_s,
+        "tp_s": group("tp", study.periods_s, "{:.1f}"),
+        "tp_at_hs_m": study.period_height_m,
+    }
+
+
+def sea_state_figure(logs: Mapping[str, Log], study: SeaStateStudy = SEA_STATE_STUDY) -> Figure:
+    """Mean v_x against H_s and against T_p: every seed, the mean and its 95 % interval."""
+    summary = sea_state_summary(logs, study)
+    figure = Figure(figsize=(12, 4.8), layout="constrained")
+    axes = figure.subplots(1, 2, sharey=True)
+    panels = (
+        (
+            axes[0],
+            "hs_m",
+            study.heights_m,
+            "significant height $H_s$ (m)",
+            f"against $H_s$ at $T_p$ = {study.height_period_s:g} s",
+        ),
+        (
+            axes[1],
+            "tp_s",
+            study.periods_s,
+            "peak period $T_p$ (s)",
+            f"against $T_p$ at $H_s$ = {study.period_height_m:g} m",
+        ),
+    )
+    for ax, key, values, label, title in panels:
+        entries = list(summary[key].values())
+        means = np.array([e["mean_vx"] for e in entries])
+        low = means - np.array([e["ci95"][0] for e in entries])
+        high = np.array([e["ci95"][1] for e in entries]) - means
+        for e, v in zip(entries, values, strict=True):
+            ax.plot([v] * len(e["seeds"]), list(e["seeds"].values()), ".", color="0.6")
+        ax.errorbar(values, means, yerr=[low, high], fmt="o-", capsize=4, label="mean, 95 % CI")
+        ax.axhline(0.0, color="k", linewidth=0.8)
+        ax.set(xlabel=label, title=title)
+        ax.grid(True, alpha=0.4)
+        ax.legend(fontsize="small")
+    axes[0].set_ylabel(f"mean $v_x$, last {MEAN_VX_WINDOW_S:g} s (m/s; negative = countercurrent)")
+    figure.suptitle("Irregular head seas (JONSWAP γ = 3.3, 32 components; grey: single seeds)")
+    return figure
 
 
 def write_csv(log: Log, path: Path) -> None:
@@ -318,6 +433,8 @@ def write_figures(results: Mapping[str, Mapping[str, Log]], out_dir: str | Path)
     for case, logs in results.items():
         if case == NOMINAL:
             figure = nominal_figure(logs[NOMINAL])
+        elif case == SEA_STATE:
+            figure = sea_state_figure(logs)
         else:
             figure = sweep_figure(case, logs)
         figure.savefig(figure_path(out_dir, case), dpi=FIGURE_DPI)

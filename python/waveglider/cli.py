@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import waveglider
-from waveglider.cases import CASE_NAMES, NOMINAL, figure_path, run_cases
+from waveglider.cases import CASE_NAMES, NOMINAL, SEA_STATE, figure_path, run_cases
 
 
 def positive_float(text: str) -> float:
@@ -108,6 +108,12 @@ def format_summary(summary: Mapping[str, Any]) -> str:
         if case == NOMINAL:
             note = f"distance {results['distance_m']:+.3f} m"
             rows.append((case, "-", f"{results['mean_vx']:+.4f}", note))
+        elif case == SEA_STATE:
+            for axis, unit in (("hs_m", "Hs"), ("tp_s", "Tp")):
+                for key, r in results[axis].items():
+                    low, high = r["ci95"]
+                    ci = f"95 % CI [{low:+.4f}, {high:+.4f}], {r['n']} seeds"
+                    rows.append((case, f"{unit} {key}", f"{r['mean_vx']:+.4f}", ci))
         else:
             rows.extend((case, key, f"{vx:+.4f}", "") for key, vx in results.items())
     widths = [max(len(row[i]) for row in rows) for i in range(3)]

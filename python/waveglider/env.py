@@ -52,7 +52,8 @@ class WaveGliderEnv(gym.Env):
     stop angle L depends on the sea. Here the agent commands each wing's stop angle (the stops
     move at a limited rate) and, in ``WaveGlider-v0``, a small stern propeller. It is paid for
     progress against the waves and charged for propeller energy. The physics is the full 8-DoF
-    Rust model of the ``waveglider`` package (RK4, 1 ms), stepped 250 times per env step.
+    Rust model of the ``waveglider`` package (RK4, 2 ms by default), stepped 125 times per env
+    step.
 
     Waves travel toward +x; the glider starts heading into them (yaw 180°). Heading into the
     waves is not stable: a small yaw offset grows and a glider with fixed, equal limits turns
@@ -266,11 +267,11 @@ class WaveGliderEnv(gym.Env):
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; returning None")
             return None
-        from waveglider.render import Renderer
+        from waveglider.render import Renderer, snapshot
 
         if self._renderer is None:
             self._renderer = Renderer()
-        frame = self._renderer.frame(self._core.snapshot())
+        frame = self._renderer.frame(snapshot(self._core))
         if self.render_mode == "human":
             self._renderer.show(frame)
             return None

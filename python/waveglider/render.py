@@ -52,6 +52,16 @@ def _wing_segments(snap: dict[str, Any], rotation: np.ndarray) -> list[np.ndarra
     return segments
 
 
+def snapshot(core: Any) -> dict[str, Any]:
+    """The pose of a ``waveglider._core.Env`` and its sea's surface across the side view,
+    sampled by the core's sea (whatever its kind)."""
+    x0 = core.snapshot()["position"][0]
+    xs = np.linspace(x0 - VIEW_HALF_WIDTH_M, x0 + VIEW_HALF_WIDTH_M, 200)
+    snap = core.snapshot(xs.tolist())
+    snap["surface_x"] = xs
+    return snap
+
+
 class Renderer:
     """Draws snapshots of ``waveglider._core.Env`` into RGB arrays."""
 
@@ -84,9 +94,8 @@ class Renderer:
 
     @staticmethod
     def _draw_side(ax, snap: dict[str, Any], rotation: np.ndarray, x0: float) -> None:
-        xs = np.linspace(x0 - VIEW_HALF_WIDTH_M, x0 + VIEW_HALF_WIDTH_M, 200)
-        theta = snap["wavenumber"] * xs - snap["frequency"] * snap["time"] + snap["phase"]
-        surface = -snap["amplitude"] * np.cos(theta)
+        xs = np.asarray(snap["surface_x"])
+        surface = np.asarray(snap["surface"])
         ax.fill_between(xs, surface, 2.0, color="#9ecae1")
         ax.plot(xs, surface, color="#3182bd", lw=1.5)
         hull = _hull_outline(snap, rotation)

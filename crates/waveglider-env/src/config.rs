@@ -1,4 +1,4 @@
-//! The task's parameters (TASK.md defaults), every one a constructor argument, validated.
+//! The task's parameters (docs/task.md, Defaults), every one a constructor argument, validated.
 
 use serde::{Deserialize, Serialize};
 use waveglider_sim::params::{Wavenumber, WavenumberRule};

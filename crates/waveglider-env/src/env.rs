@@ -4,7 +4,7 @@ use std::f64::consts::{PI, TAU};
 use std::sync::Arc;
 
 use nalgebra::Vector3;
-use waveglider_sim::params::SeaParams;
+use waveglider_sim::params::{SeaKind, SeaParams};
 use waveglider_sim::{Command, Simulator, State};
 
 use crate::action;
@@ -183,15 +183,8 @@ impl Env {
             frequency: frequency.unwrap_or(drawn_w),
             phase: phase.unwrap_or(drawn_phase),
         };
-        let base = &c.vehicle.sea;
-        self.sim.set_sea(SeaParams {
-            amplitude_m: self.sea.amplitude,
-            frequency_rad_s: self.sea.frequency,
-            wavenumber_rad_m: c.wavenumber_rad_m,
-            phase_rad: self.sea.phase,
-            density_kg_m3: base.density_kg_m3,
-            gravity_m_s2: base.gravity_m_s2,
-        })?;
+        self.sim
+            .set_sea(regular_sea(c, &self.sea), c.vehicle.current)?;
         let limit = self.sim.model().joint.limit;
         let start = State::at_rest(
             Vector3::new(0.0, 0.0, 0.05 + dz),
@@ -276,15 +269,9 @@ impl Env {
 
     /// Restores a saved state.
     pub fn set_state(&mut self, state: &EnvState) -> Result<(), EnvError> {
-        let base = &self.config.vehicle.sea;
-        self.sim.set_sea(SeaParams {
-            amplitude_m: state.sea.amplitude,
-            frequency_rad_s: state.sea.frequency,
-            wavenumber_rad_m: self.config.wavenumber_rad_m,
-            phase_rad: state.sea.phase,
-            density_kg_m3: base.density_kg_m3,
-            gravity_m_s2: base.gravity_m_s2,
-        })?;
+        let c = &self.config;
+        self.sim
+            .set_sea(regular_sea(c, &state.sea), c.vehicle.current)?;
         self.sim
             .set_state(state.sim)
             .and_then(|()| self.sim.set_command(state.command))
@@ -294,5 +281,19 @@ impl Env {
         self.elapsed_steps = state.elapsed_steps;
         self.ready = state.ready;
         Ok(())
+    }
+}
+
+/// The task's regular sea toward +x with the episode's amplitude, frequency and phase; the
+/// water (density, gravity) from the vehicle's config.
+fn regular_sea(config: &EnvConfig, sea: &SeaState) -> SeaParams {
+    SeaParams {
+        kind: SeaKind::Regular,
+        amplitude_m: sea.amplitude,
+        frequency_rad_s: sea.frequency,
+        wavenumber_rad_m: config.wavenumber_rad_m,
+        phase_rad: sea.phase,
+        direction_deg: 0.0,
+        ..config.vehicle.sea
     }
 }

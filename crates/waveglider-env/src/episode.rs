@@ -49,7 +49,7 @@ pub fn check(config: &EnvConfig, sim: &Simulator) -> Termination {
     if roll.abs() > capsize || pitch.abs() > capsize {
         return Termination::Capsized;
     }
-    let surface = sim.model().wave.height(s.position.x, s.time);
+    let surface = sim.sea().height(s.position.x, s.position.y, s.time);
     if s.position.z - surface > config.max_depth_m {
         return Termination::Sank;
     }

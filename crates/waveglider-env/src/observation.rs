@@ -5,6 +5,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use waveglider_sim::Simulator;
+use waveglider_sim::sea::Wave;
 
 /// Number of entries.
 pub const OBS_DIM: usize = 22;
@@ -78,7 +79,8 @@ pub fn bounds(max_thrust: f64) -> ([f32; OBS_DIM], [f32; OBS_DIM]) {
 pub fn write(sim: &Simulator, out: &mut [f32]) {
     let s = sim.state();
     let model = sim.model();
-    let wave = &model.wave;
+    // The v0 task's sea is regular (its reset sets it so).
+    let wave = sim.sea().regular().unwrap_or(&Wave::CALM);
     let [roll, pitch, yaw] = s.rpy();
     let phase = wave.phase_at(s.position.x, s.time);
     let (sin_phase, cos_phase) = phase.sin_cos();

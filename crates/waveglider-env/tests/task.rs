@@ -58,7 +58,7 @@ fn reset_options_fix_the_sea_and_are_validated() {
     assert_eq!((sea.amplitude, sea.frequency, sea.phase), (0.2, 2.0, 1.0));
     assert_eq!(obs[20], 0.2);
     assert_eq!(obs[21], 2.0);
-    let k = env.simulator().model().wave.wavenumber;
+    let k = env.simulator().sea().regular().unwrap().wavenumber;
     assert!((k - 4.0 / 9.81).abs() < 1e-12, "dispersion: {k}");
     let bad = ResetOptions {
         amplitude: Some(1.5),

@@ -11,6 +11,7 @@ use waveglider_env::batch::{AutoresetMode, Batch};
 use waveglider_env::env::{Env, ResetOptions, StepInfo};
 use waveglider_env::observation::{self, OBS_DIM};
 use waveglider_env::{EnvConfig, EnvError};
+use waveglider_sim::sea::Wave;
 
 use crate::config::{config_from_py, dict_to_table};
 use crate::errors::{catch, config_error, invalid_input, raise_class};
@@ -112,7 +113,7 @@ impl PyEnv {
         info.set_item("phase_rad", sea.phase)?;
         info.set_item(
             "wavenumber_rad_m",
-            self.inner.simulator().model().wave.wavenumber,
+            self.inner.simulator().sea().params().wavenumber(),
         )?;
         Ok((PyArray1::from_slice(py, &self.obs), info))
     }
@@ -184,8 +185,14 @@ impl PyEnv {
         PyArray1::from_slice(py, &self.obs)
     }
 
-    /// The pose and sea, for rendering: a dict of floats and tuples.
-    fn snapshot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    /// The pose and sea, for rendering: a dict of floats and tuples; `surface` holds the
+    /// sea's surface height at the points `surface_x` along the hull's y.
+    #[pyo3(signature = (surface_x=None))]
+    fn snapshot<'py>(
+        &self,
+        py: Python<'py>,
+        surface_x: Option<Vec<f64>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let sim = self.inner.simulator();
         let s = sim.state();
         let m = sim.model();
@@ -196,10 +203,18 @@ impl PyEnv {
         d.set_item("joints", s.joints.to_vec())?;
         d.set_item("limits", s.limits.to_vec())?;
         d.set_item("thrust", s.thrust)?;
-        d.set_item("amplitude", m.wave.amplitude)?;
-        d.set_item("frequency", m.wave.frequency)?;
-        d.set_item("wavenumber", m.wave.wavenumber)?;
-        d.set_item("phase", m.wave.phase)?;
+        let sea = sim.sea();
+        let wave = sea.regular().copied().unwrap_or(Wave::CALM);
+        d.set_item("amplitude", wave.amplitude)?;
+        d.set_item("frequency", wave.frequency)?;
+        d.set_item("wavenumber", wave.wavenumber)?;
+        d.set_item("phase", wave.phase)?;
+        let surface: Vec<f64> = surface_x
+            .unwrap_or_default()
+            .iter()
+            .map(|&x| sea.height(x, s.position.y, s.time))
+            .collect();
+        d.set_item("surface", surface)?;
         d.set_item(
             "semi_axes",
             m.hull.semi_axes.iter().copied().collect::<Vec<_>>(),

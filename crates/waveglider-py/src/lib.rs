@@ -5,6 +5,7 @@ mod config;
 mod env;
 mod errors;
 mod hydrostatics;
+mod sea;
 mod simulator;
 mod state;
 
@@ -14,6 +15,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulator::PySimulator>()?;
+    m.add_class::<sea::PySea>()?;
     m.add_class::<env::PyEnv>()?;
     m.add_class::<env::PyBatch>()?;
     m.add_function(wrap_pyfunction!(hydrostatics::hydrostatics, m)?)?;

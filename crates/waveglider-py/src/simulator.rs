@@ -13,6 +13,7 @@ use waveglider_sim::{Command, DEFAULT_DT, Simulator, State};
 
 use crate::config::{config_from_py, table_to_py};
 use crate::errors::{catch, config_error, invalid_input, sim_error};
+use crate::sea::PySea;
 use crate::state::{sim_state_from_dict, sim_state_to_dict};
 
 /// The WAVE glider simulator (see `waveglider/_core.pyi` for the documentation).
@@ -169,7 +170,16 @@ impl PySimulator {
 
     #[getter]
     fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        table_to_py(py, &self.inner.model().config.to_table())
+        table_to_py(py, &self.inner.config().to_table())
+    }
+
+    /// The simulator's sea, as a `waveglider.Sea`.
+    #[getter]
+    fn sea<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let core = Bound::new(py, PySea::from_core(self.inner.sea().clone()))?;
+        py.import("waveglider.sea")?
+            .getattr("Sea")?
+            .call_method1("_from_core", (core,))
     }
 
     #[getter]

@@ -9,13 +9,31 @@ use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use waveglider_sim::dynamics::{forward, mass_matrix, rnea};
 use waveglider_sim::kinematics::Kinematics;
 use waveglider_sim::loads::{self, Actuation};
+use waveglider_sim::params::{SeaKind, Spreading};
 use waveglider_sim::sim::{DynamicsPath, velocity_of};
 use waveglider_sim::{Config, DEFAULT_DT, Simulator};
 
-fn warmed_up() -> Simulator {
-    let mut sim = Simulator::new(Config::default(), DEFAULT_DT).unwrap();
+fn warmed_up_in(config: Config) -> Simulator {
+    let mut sim = Simulator::new(config, DEFAULT_DT).unwrap();
     sim.step(5000).unwrap();
     sim
+}
+
+fn warmed_up() -> Simulator {
+    warmed_up_in(Config::default())
+}
+
+/// The nominal sea's energy as a short-crested JONSWAP sea of 32 components with a current.
+fn irregular() -> Config {
+    let mut c = Config::default();
+    c.sea.kind = SeaKind::Jonswap;
+    c.sea.significant_height_m = 4.0 * 0.25 / 2f64.sqrt();
+    c.sea.peak_period_s = 2.0 * std::f64::consts::PI / 2.5;
+    c.sea.components = 32;
+    c.sea.spreading_s = Spreading::CosTwoS(10.0);
+    c.current.speed_m_s = 0.2;
+    c.current.direction_deg = 60.0;
+    c
 }
 
 fn benches(c: &mut Criterion) {
@@ -23,6 +41,14 @@ fn benches(c: &mut Criterion) {
     c.bench_function("rk4_step_full_model", |b| {
         b.iter_batched_ref(
             || sim.clone(),
+            |s| s.step(1).unwrap(),
+            BatchSize::SmallInput,
+        )
+    });
+    let irregular = warmed_up_in(irregular());
+    c.bench_function("rk4_step_jonswap_32_directional_current", |b| {
+        b.iter_batched_ref(
+            || irregular.clone(),
             |s| s.step(1).unwrap(),
             BatchSize::SmallInput,
         )
@@ -49,7 +75,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| Kinematics::new(model, black_box(&s.position), &s.attitude, &s.joints))
     });
     c.bench_function("loads_all", |b| {
-        b.iter(|| loads::compute(model, black_box(&kin), &vel, &act, s.time, true))
+        b.iter(|| loads::compute(model, sim.sea(), black_box(&kin), &vel, &act, s.time, true))
     });
     c.bench_function("hydrostatics_closed_form", |b| {
         b.iter(|| {
@@ -60,7 +86,7 @@ fn benches(c: &mut Criterion) {
             )
         })
     });
-    let l = loads::compute(model, &kin, &vel, &act, s.time, true);
+    let l = loads::compute(model, sim.sea(), &kin, &vel, &act, s.time, true);
     let relative = nalgebra::Vector3::new(-0.4, 0.05, 0.3);
     c.bench_function("wing_foil_force", |b| {
         b.iter(|| {
@@ -79,7 +105,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| mass_matrix::composite(model, black_box(&kin)).to_dense())
     });
     c.bench_function("mass_matrix_algorithm1", |b| {
-        b.iter(|| mass_matrix::algorithm1(model, black_box(&kin), &act, s.time))
+        b.iter(|| mass_matrix::algorithm1(model, sim.sea(), black_box(&kin), &act, s.time))
     });
     let zero = waveglider_sim::loads::Generalized::zeros();
     c.bench_function("rnea_no_loads", |b| {

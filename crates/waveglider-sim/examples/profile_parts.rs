@@ -30,7 +30,7 @@ fn main() {
         limits: s.limits,
         thrust: s.thrust,
     };
-    let l = loads::compute(model, &kin, &vel, &act, s.time, true);
+    let l = loads::compute(model, sim.sea(), &kin, &vel, &act, s.time, true);
     let mut sink = 0.0;
     for _ in 0..n {
         sink += match part.as_str() {
@@ -38,7 +38,9 @@ fn main() {
                 Kinematics::new(model, black_box(&s.position), &s.attitude, &s.joints).rotation
                     [(0, 0)]
             }
-            "loads" => loads::compute(model, black_box(&kin), &vel, &act, s.time, true).hull[0],
+            "loads" => {
+                loads::compute(model, sim.sea(), black_box(&kin), &vel, &act, s.time, true).hull[0]
+            }
             "bias" => forward::bias(model, black_box(&kin), &vel, &l)[0],
             "mass_matrix" => mass_matrix::composite(model, black_box(&kin)).hull[(0, 0)],
             "solve" => mass_matrix::solve(model, black_box(&kin), &vel).map_or(0.0, |a| a[0]),

@@ -1,4 +1,4 @@
-//! Runs the paper's nominal case and four sweeps (MODEL.md §7) and prints mean_vx for each.
+//! Runs the paper's nominal case and four sweeps (docs/model.md §7) and prints mean_vx for each.
 //!
 //! `cargo run --release -p waveglider-sim --example sweep -- [TOML overrides] [duration_s]`
 //! e.g. `-- 'preset = "paper-literal"' 30`. The Python `waveglider cases` command is the full

@@ -17,7 +17,7 @@
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-use crate::ocean::Wave;
+use crate::sea::Sea;
 
 /// Submerged volume and its centroid.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -116,12 +116,12 @@ pub fn ellipsoid_sliced(
     }
 }
 
-/// Strip buoyancy: each slice cut by the wave height at its own inertial x.
+/// Strip buoyancy: each slice cut by the wave height at its own inertial position.
 pub fn ellipsoid_strips(
     semi_axes: &Vector3<f64>,
     rotation: &Matrix3<f64>,
     position: &Vector3<f64>,
-    wave: &Wave,
+    sea: &Sea,
     time: f64,
     slices: usize,
 ) -> Hydrostatics {
@@ -129,7 +129,7 @@ pub fn ellipsoid_strips(
     let forward = rotation.column(0).into_owned();
     ellipsoid_sliced(semi_axes, &down_in_body, slices, |x| {
         let p = position + forward * x;
-        wave.height(p.x, time) - position.z
+        sea.height(p.x, p.y, time) - position.z
     })
 }
 

@@ -2,10 +2,11 @@
 //!
 //! The physics of the WAVE wave glider (Di Vito et al., "Mathematical model for WAVE, an
 //! energy harvesting marine surface vehicle"): an ellipsoidal hull (6 DoF) with two hinged,
-//! passively flapping wings (2 DoF) in a regular Airy wave, with actuated joint stops and a
+//! passively flapping wings (2 DoF) in a regular Airy wave or an irregular, directional sea
+//! with a current, with actuated joint stops and a
 //! stern propeller.
 //!
-//! Data flows one way: [`params`] → [`model`] → [`kinematics`] → [`loads`] → [`dynamics`] →
+//! Data flows one way: [`params`] → [`model`] and [`sea`] → [`kinematics`] → [`loads`] → [`dynamics`] →
 //! [`integrate`] → [`sim`]. Parameters are immutable; [`state::State`] is plain data. [`trig`]
 //! is the hot path's own sin/cos and atan2 (no library call, the same bits on every machine).
 //!
@@ -24,9 +25,9 @@ pub mod integrate;
 pub mod kinematics;
 pub mod loads;
 pub mod model;
-pub mod ocean;
 pub mod params;
 pub mod record;
+pub mod sea;
 pub mod sim;
 pub mod spatial;
 pub mod state;
@@ -34,5 +35,6 @@ pub mod trig;
 
 pub use error::{ConfigError, SimError};
 pub use params::{Config, Preset};
+pub use sea::Sea;
 pub use sim::{Command, DEFAULT_DT, Simulator};
 pub use state::State;

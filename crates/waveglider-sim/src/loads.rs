@@ -12,6 +12,7 @@ use crate::hull::{self, Hydrostatics};
 use crate::kinematics::Kinematics;
 use crate::model::{JOINT_AXIS, JointModel, Model, PropellerModel};
 use crate::params::BuoyancyModel;
+use crate::sea::Sea;
 use crate::spatial::{ang, cross_force, join, lin};
 
 /// Generalised velocity or acceleration: [ν (6, body), q̇₁, q̇₂].
@@ -63,13 +64,14 @@ pub fn wing_velocity(kin: &Kinematics, velocity: &Generalized, i: usize) -> Vect
 /// and buoyancy are left out (Algorithm 1's "g ← 0").
 pub fn compute(
     model: &Model,
+    sea: &Sea,
     kin: &Kinematics,
     velocity: &Generalized,
     actuation: &Actuation,
     time: f64,
     gravity: bool,
 ) -> Loads {
-    let wave_at_hull = model.wave.sample(&kin.position, time);
+    let wave_at_hull = sea.sample(&kin.position, time);
     let down = kin.down_in_body();
     let hydrostatics = match model.hull.buoyancy_model {
         BuoyancyModel::Plane => hull::ellipsoid_below_plane(
@@ -81,7 +83,7 @@ pub fn compute(
             &model.hull.semi_axes,
             &kin.rotation,
             &kin.position,
-            &model.wave,
+            sea,
             time,
             model.hull.strip_slices,
         ),
@@ -100,6 +102,14 @@ pub fn compute(
     );
     let added_momentum = model.hull.added_mass.component_mul(&relative_twist);
     hull_wrench -= cross_force(&relative_twist, &added_momentum);
+    if sea.current().is_flowing() {
+        // M_A ν̇_c: the added mass reacts to the acceleration relative to the water, and a
+        // constant inertial current turns in the body frame at ν̇_c = −ω × ν_c (sea/current.rs).
+        let current_rate = -ang(&twist).cross(&kin.rotation.tr_mul(&sea.current().velocity));
+        for k in 0..3 {
+            hull_wrench[k] += model.hull.added_mass[k] * current_rate[k];
+        }
+    }
     if gravity {
         hull_wrench += weight_and_buoyancy(model, &down, &hydrostatics);
     }
@@ -111,8 +121,8 @@ pub fn compute(
         wing_velocity(kin, velocity, 0),
         wing_velocity(kin, velocity, 1),
     ];
-    let (wing_1, foil_1) = wing_load(model, kin, &wing_velocities[0], 0, time);
-    let (wing_2, foil_2) = wing_load(model, kin, &wing_velocities[1], 1, time);
+    let (wing_1, foil_1) = wing_load(model, sea, kin, &wing_velocities[0], 0, time);
+    let (wing_2, foil_2) = wing_load(model, sea, kin, &wing_velocities[1], 1, time);
     let joint = |i: usize| {
         joint_torque(
             &model.joint,
@@ -223,6 +233,7 @@ pub fn stop_energy(joint: &JointModel, limit: f64, angle: f64) -> f64 {
 #[inline]
 fn wing_load(
     model: &Model,
+    sea: &Sea,
     kin: &Kinematics,
     v: &Vector6<f64>,
     i: usize,
@@ -235,7 +246,7 @@ fn wing_load(
     let r = wing.pressure_centre;
     let point_velocity = lin(v) + ang(v).cross(&r);
     let point = kin.wing_point_inertial(i, &r);
-    let water = model.wave.sample(&point, time).velocity;
+    let water = sea.sample(&point, time).velocity;
     let water_in_body = kin.rotation.tr_mul(&water);
     let relative = kin.wings[i].to_child_axes(&water_in_body) - point_velocity;
     let foil = model.foil.force(&relative, wing.area, model.density);

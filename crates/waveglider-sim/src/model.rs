@@ -6,7 +6,6 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use crate::error::ConfigError;
 use crate::foil::Foil;
-use crate::ocean::Wave;
 use crate::params::{BuoyancyModel, Config};
 use crate::spatial::{RigidInertia, Transform, skew};
 
@@ -172,8 +171,6 @@ pub struct PropellerModel {
 pub struct Model {
     /// The configuration it was built from.
     pub config: Config,
-    /// The wave.
-    pub wave: Wave,
     /// ρ (kg/m³).
     pub density: f64,
     /// g (m/s²).
@@ -228,7 +225,6 @@ impl Model {
             position: Vector3::from(p.position_m),
         };
         Ok(Model {
-            wave: Wave::new(&config.sea),
             density: config.sea.density_kg_m3,
             gravity: config.sea.gravity_m_s2,
             hull,

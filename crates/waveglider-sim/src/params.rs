@@ -50,22 +50,138 @@ pub enum BuoyancyModel {
     Strip,
 }
 
-/// The regular (Airy) wave and the water (paper §II-C).
+/// Which sea the glider sails in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SeaKind {
+    /// The paper's regular Airy wave (keys `amplitude_m`, `frequency_rad_s`,
+    /// `wavenumber_rad_m`, `phase_rad`).
+    #[default]
+    Regular,
+    /// An irregular sea from the JONSWAP spectrum (Hasselmann et al. 1973; DNV-RP-C205 §3.5.5):
+    /// `significant_height_m`, `peak_period_s`, `gamma`.
+    Jonswap,
+    /// An irregular, fully developed sea from the Pierson–Moskowitz spectrum (JONSWAP with
+    /// γ = 1): `significant_height_m`, `peak_period_s`.
+    PiersonMoskowitz,
+}
+
+impl SeaKind {
+    /// The names accepted in a config.
+    pub const NAMES: [&'static str; 3] = ["regular", "jonswap", "pierson_moskowitz"];
+
+    /// The config name.
+    pub fn as_str(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+
+    /// True for the spectral (irregular) kinds.
+    pub fn is_spectral(self) -> bool {
+        self != SeaKind::Regular
+    }
+}
+
+/// Directional spreading of an irregular sea.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Spreading {
+    /// cos-2s spreading with this s (–): D(θ) ∝ cos^{2s}((θ − θ_m)/2); the circular spread is
+    /// σ = √(2/(s + 1)) rad. Larger s, narrower.
+    CosTwoS(f64),
+    /// Long-crested: every component travels along the mean direction. Written `"none"`.
+    Named(SpreadingRule),
+}
+
+/// Named spreading rules.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SpreadingRule {
+    /// Long-crested (no spreading).
+    None,
+}
+
+impl Spreading {
+    /// The s of cos-2s, or `None` for a long-crested sea.
+    pub fn s(self) -> Option<f64> {
+        match self {
+            Spreading::CosTwoS(s) => Some(s),
+            Spreading::Named(SpreadingRule::None) => None,
+        }
+    }
+}
+
+/// The sea and the water (paper §II-C for the regular wave; docs/model.md §2 for the rest).
+///
+/// Directions are compass directions in the NED frame: clockwise from +x (north) toward +y
+/// (east), the direction the waves travel *toward*. The regular wave of the paper travels
+/// toward +x (direction 0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SeaParams {
-    /// A, wave amplitude (m). Default 0.25 (paper §IV nominal case).
+    /// Which sea: `"regular"` (default, the paper's), `"jonswap"` or `"pierson_moskowitz"`.
+    pub kind: SeaKind,
+    /// A, regular wave amplitude (m). Default 0.25 (paper §IV nominal case). Range [0, 1].
     pub amplitude_m: f64,
-    /// ω_w, wave angular frequency (rad/s). Default 2.5 (paper §IV nominal case).
+    /// ω_w, regular wave angular frequency (rad/s). Default 2.5 (paper §IV nominal case).
+    /// Range [0, 4] (0 only in calm water).
     pub frequency_rad_s: f64,
-    /// k, wavenumber (rad/m) or `"dispersion"`. Default 0.6 (paper §IV: λ ≈ 10 m).
+    /// k, regular wavenumber (rad/m) or `"dispersion"`. Default 0.6 (paper §IV: λ ≈ 10 m).
+    /// Range [0, 10].
     pub wavenumber_rad_m: Wavenumber,
-    /// φ₀, wave phase at x = 0, t = 0 (rad): h = −A cos(k x − ω_w t + φ₀). Default 0 (paper).
+    /// φ₀, regular wave phase at the origin, t = 0 (rad): h = −A cos(k x − ω_w t + φ₀).
+    /// Default 0 (paper). Range [−1e6, 1e6].
     pub phase_rad: f64,
-    /// ρ, water density (kg/m³). Default 1025 (sea water; MODEL.md §3).
+    /// H_s, significant wave height of a spectral sea, 4 √m₀ (m). Default 0.6. Range [0, 3];
+    /// with the steepness 2π H_s / (g T_p²) at most 1/7 (the breaking limit of a single wave).
+    pub significant_height_m: f64,
+    /// T_p, peak period of a spectral sea (s). Default 3.0. Range [1.5, 15].
+    pub peak_period_s: f64,
+    /// γ, JONSWAP peak enhancement factor (–). Default 3.3 (the JONSWAP mean; DNV-RP-C205).
+    /// Range [1, 10]; ignored by `pierson_moskowitz` (γ = 1).
+    pub gamma: f64,
+    /// N, number of wave components of a spectral sea (–). Default 32. Range [1, 1024].
+    pub components: usize,
+    /// Directional spreading of a spectral sea: `"none"` (long-crested, default) or the s of
+    /// cos-2s, in [1, 1000].
+    pub spreading_s: Spreading,
+    /// Mean direction the waves travel toward, clockwise from +x (deg). Default 0 (the
+    /// paper's waves, toward +x). Range [−360, 360]. Applies to every kind.
+    pub direction_deg: f64,
+    /// Seed of a spectral sea's random phases, frequency jitter and directions (–). Default 0.
+    /// The same seed gives the same sea, bit for bit.
+    pub seed: u64,
+    /// ρ, water density (kg/m³). Default 1025 (sea water; docs/model.md §3). Range (0, 1e4].
     pub density_kg_m3: f64,
-    /// g, gravitational acceleration (m/s²). Default 9.81 (paper §II-F).
+    /// g, gravitational acceleration (m/s²). Default 9.81 (paper §II-F). Range [0, 100].
     pub gravity_m_s2: f64,
+}
+
+/// A uniform, steady current (docs/model.md §2): the water moves at this velocity everywhere,
+/// and every velocity relative to the water (hull damping, added-mass Coriolis, the wings'
+/// foils, the propeller's inflow) sees it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CurrentParams {
+    /// Current speed (m/s). Default 0. Range [0, 1.5] (strong tidal streams; a glider
+    /// makes about 0.5 m/s through the water).
+    pub speed_m_s: f64,
+    /// Direction the current flows toward, clockwise from +x (deg). Default 0.
+    /// Range [−360, 360].
+    pub direction_deg: f64,
+}
+
+impl CurrentParams {
+    /// No current.
+    pub const NONE: CurrentParams = CurrentParams {
+        speed_m_s: 0.0,
+        direction_deg: 0.0,
+    };
+
+    /// Checks the current's values, allocating nothing unless one is bad.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        check("current.speed_m_s", self.speed_m_s, 0.0, 1.5)?;
+        check("current.direction_deg", self.direction_deg, -360.0, 360.0)
+    }
 }
 
 /// The hull: an ellipsoid with rigid-body and added mass, hydrostatics and damping
@@ -78,7 +194,7 @@ pub struct HullParams {
     /// they reproduce the paper's I_yy = m(a²+c²)/5 = 7.3 kg m²).
     pub semi_axes_m: [f64; 3],
     /// Reserve buoyancy ρ V_dry − m (kg): the hull mass is derived from it. Default 2.0
-    /// (calibrated; MODEL.md calibration note). The paper's "≈0.3 kg" with a 30 kg hull is
+    /// (calibrated; docs/model.md, Calibration). The paper's "≈0.3 kg" with a 30 kg hull is
     /// 0.226 kg; with so little reserve the wings drag the hull under in the nominal sea and
     /// the paper's trends are lost (see README, "Calibration").
     pub reserve_buoyancy_kg: f64,
@@ -133,7 +249,7 @@ pub struct WingParams {
     pub pressure_centre_chord_fraction: f64,
 }
 
-/// The hinge joints and their mechanical stops (paper §III; MODEL.md §4–5).
+/// The hinge joints and their mechanical stops (paper §III; docs/model.md §4–5).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JointParams {
@@ -145,7 +261,7 @@ pub struct JointParams {
     /// typically smaller than ±70 deg").
     pub limit_max_deg: f64,
     /// Rate at which an actuated stop moves toward its command (deg/s). Default 60
-    /// (MODEL.md §5).
+    /// (docs/model.md §5).
     pub limit_rate_deg_s: f64,
     /// k_s, stop spring stiffness outside the limit (N m/rad). Default 2000: penetration
     /// stays below 1° in the nominal sea (the largest hydrodynamic hinge torque is ≈ 10 N m).
@@ -160,15 +276,15 @@ pub struct JointParams {
     pub stop_transition_deg: f64,
 }
 
-/// The stern propeller (MODEL.md §5; not in the paper's passive runs).
+/// The stern propeller (docs/model.md §5; not in the paper's passive runs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PropellerParams {
-    /// T_max, maximum thrust along +x_B (N). Default 2.0 (MODEL.md §5).
+    /// T_max, maximum thrust along +x_B (N). Default 2.0 (docs/model.md §5).
     pub max_thrust_n: f64,
     /// τ_T, first-order lag of the thrust toward its command (s). Default 0.3.
     pub time_constant_s: f64,
-    /// Disk diameter for actuator-disk theory (m). Default 0.1 (MODEL.md §5).
+    /// Disk diameter for actuator-disk theory (m). Default 0.1 (docs/model.md §5).
     pub disk_diameter_m: f64,
     /// η_p, propulsive efficiency: electrical power = ideal power / η_p (–). Default 0.5.
     pub efficiency: f64,
@@ -182,6 +298,8 @@ pub struct PropellerParams {
 pub struct Config {
     /// The sea and the water.
     pub sea: SeaParams,
+    /// The current.
+    pub current: CurrentParams,
     /// The hull.
     pub hull: HullParams,
     /// The wings.
@@ -193,13 +311,23 @@ pub struct Config {
 }
 
 impl SeaParams {
+    /// The regular wave's wavenumber k (rad/m): as given, or ω_w²/g by dispersion.
+    pub fn wavenumber(&self) -> f64 {
+        match self.wavenumber_rad_m {
+            Wavenumber::Explicit(k) => k,
+            Wavenumber::Rule(WavenumberRule::Dispersion) => {
+                self.frequency_rad_s * self.frequency_rad_s / self.gravity_m_s2
+            }
+        }
+    }
+
     /// Checks the sea's values alone, allocating nothing unless one is bad (the env replaces
     /// the sea at every reset).
     pub fn validate(&self) -> Result<(), ConfigError> {
         let s = self;
         check("sea.amplitude_m", s.amplitude_m, 0.0, 1.0)?;
         check("sea.frequency_rad_s", s.frequency_rad_s, 0.0, 4.0)?;
-        if s.frequency_rad_s == 0.0 && s.amplitude_m > 0.0 {
+        if s.kind == SeaKind::Regular && s.frequency_rad_s == 0.0 && s.amplitude_m > 0.0 {
             return Err(ConfigError::OutOfRange {
                 field: "sea.frequency_rad_s".into(),
                 value: 0.0,
@@ -210,15 +338,68 @@ impl SeaParams {
             check("sea.wavenumber_rad_m", k, 0.0, 10.0)?;
         }
         check("sea.phase_rad", s.phase_rad, -1e6, 1e6)?;
+        check("sea.significant_height_m", s.significant_height_m, 0.0, 3.0)?;
+        check("sea.peak_period_s", s.peak_period_s, 1.5, 15.0)?;
+        check("sea.gamma", s.gamma, 1.0, 10.0)?;
+        if !(1..=MAX_COMPONENTS).contains(&s.components) {
+            return Err(ConfigError::OutOfRange {
+                field: "sea.components".into(),
+                value: s.components as f64,
+                range: "[1, 1024]".into(),
+            });
+        }
+        if let Some(spread) = s.spreading_s.s() {
+            check("sea.spreading_s", spread, 1.0, 1000.0)?;
+        }
+        check("sea.direction_deg", s.direction_deg, -360.0, 360.0)?;
+        if s.seed > i64::MAX as u64 {
+            return Err(ConfigError::OutOfRange {
+                field: "sea.seed".into(),
+                value: s.seed as f64,
+                range: format!("[0, {}]", i64::MAX),
+            });
+        }
         check_positive("sea.density_kg_m3", s.density_kg_m3, 1e4)?;
-        check("sea.gravity_m_s2", s.gravity_m_s2, 0.0, 100.0)
+        check("sea.gravity_m_s2", s.gravity_m_s2, 0.0, 100.0)?;
+        if s.kind.is_spectral() {
+            if s.gravity_m_s2 <= 0.0 && s.significant_height_m > 0.0 {
+                return Err(ConfigError::OutOfRange {
+                    field: "sea.gravity_m_s2".into(),
+                    value: s.gravity_m_s2,
+                    range: "(0, 100] for a spectral sea (deep-water dispersion)".into(),
+                });
+            }
+            let steepness = 2.0 * std::f64::consts::PI * s.significant_height_m
+                / (s.gravity_m_s2 * s.peak_period_s * s.peak_period_s);
+            if steepness > MAX_STEEPNESS {
+                let limit = MAX_STEEPNESS * s.gravity_m_s2 * s.peak_period_s * s.peak_period_s
+                    / (2.0 * std::f64::consts::PI);
+                return Err(ConfigError::OutOfRange {
+                    field: "sea.significant_height_m".into(),
+                    value: s.significant_height_m,
+                    range: format!(
+                        "[0, {limit:.3}] at sea.peak_period_s = {} (steepness 2π H_s/(g T_p²) \
+                         ≤ 1/7, the breaking limit)",
+                        s.peak_period_s
+                    ),
+                });
+            }
+        }
+        Ok(())
     }
 }
+
+/// The most components a spectral sea may have.
+pub const MAX_COMPONENTS: usize = 1024;
+
+/// The steepest spectral sea accepted, 2π H_s / (g T_p²) (–): 1/7, the breaking limit of a
+/// single wave (Michell 1893); real seas stay below about 1/15.
+pub const MAX_STEEPNESS: f64 = 1.0 / 7.0;
 
 /// The named presets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Preset {
-    /// The calibrated default (reproduces the paper's trends; MODEL.md §7).
+    /// The calibrated default (reproduces the paper's trends; docs/model.md §7).
     Default,
     /// The paper's numbers as printed.
     PaperLiteral,
@@ -260,13 +441,22 @@ impl Config {
     pub fn calibrated() -> Self {
         Config {
             sea: SeaParams {
+                kind: SeaKind::Regular,
                 amplitude_m: 0.25,
                 frequency_rad_s: 2.5,
                 wavenumber_rad_m: Wavenumber::Explicit(0.6),
                 phase_rad: 0.0,
+                significant_height_m: 0.6,
+                peak_period_s: 3.0,
+                gamma: 3.3,
+                components: 32,
+                spreading_s: Spreading::Named(SpreadingRule::None),
+                direction_deg: 0.0,
+                seed: 0,
                 density_kg_m3: 1025.0,
                 gravity_m_s2: 9.81,
             },
+            current: CurrentParams::NONE,
             hull: HullParams {
                 semi_axes_m: [1.1, 0.08, 0.08],
                 reserve_buoyancy_kg: 2.0,
@@ -381,6 +571,7 @@ impl Config {
     pub fn validate(&self) -> Result<(), ConfigError> {
         let s = &self.sea;
         s.validate()?;
+        self.current.validate()?;
 
         let h = &self.hull;
         for (i, name) in ["a", "b", "c"].iter().enumerate() {

@@ -9,7 +9,7 @@ use crate::error::SimError;
 use crate::sim::{Command, Simulator};
 
 /// Column names, in the order of [`Trajectory::columns`].
-pub const COLUMNS: [&str; 35] = [
+pub const COLUMNS: [&str; 37] = [
     "t",
     "x",
     "y",
@@ -45,6 +45,8 @@ pub const COLUMNS: [&str; 35] = [
     "propeller_power",
     "propeller_energy",
     "energy",
+    "current_x",
+    "current_y",
 ];
 
 /// A trajectory sampled at fixed intervals, column by column.
@@ -126,6 +128,8 @@ impl Trajectory {
             l.propeller_power,
             s.propeller_energy,
             sim.energy(),
+            sim.sea().current().velocity.x,
+            sim.sea().current().velocity.y,
         ];
         for (col, v) in self.columns.iter_mut().zip(row) {
             col.push(v);
@@ -137,7 +141,7 @@ fn wrap(angle: f64) -> f64 {
     (angle + PI).rem_euclid(2.0 * PI) - PI
 }
 
-/// Most samples one [`run`] keeps (35 columns of 8 bytes each: about 2.8 GB).
+/// Most samples one [`run`] keeps (37 columns of 8 bytes each: about 3 GB).
 pub const MAX_SAMPLES: usize = 10_000_000;
 
 /// Runs `sim` for `duration` seconds under `command`, sampling the state at t₀ and every

@@ -1,4 +1,4 @@
-//! The simulator: a model, a state, a physics step. The control period is the caller's: a
+//! The simulator: an immutable vehicle model, a sea, a state, a physics step. The control period is the caller's: a
 //! command (stop angles, thrust) holds until changed, and `step` advances whole physics steps.
 
 use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
@@ -10,11 +10,11 @@ use crate::integrate::rk4;
 use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized, Loads};
 use crate::model::Model;
-use crate::ocean::Wave;
-use crate::params::{Config, SeaParams};
+use crate::params::{Config, CurrentParams, SeaParams};
+use crate::sea::Sea;
 use crate::state::State;
 
-/// Default physics step (s): resolves the stop contacts and the foil stall (MODEL.md §6).
+/// Default physics step (s): resolves the stop contacts and the foil stall (docs/model.md §6).
 pub const DEFAULT_DT: f64 = 0.001;
 
 /// The integrated coordinates: [η₁ (3), quaternion w x y z (4), q (2), ν (6), q̇ (2),
@@ -36,7 +36,7 @@ pub enum DynamicsPath {
     /// Composite rigid bodies, solved through their structure without forming M (default).
     #[default]
     Fast,
-    /// The paper's Algorithm 1 (reference; about 10× slower).
+    /// The paper's Algorithm 1 (reference; about 4× slower).
     Algorithm1,
 }
 
@@ -44,6 +44,7 @@ pub enum DynamicsPath {
 #[derive(Debug, Clone)]
 pub struct Simulator {
     model: Model,
+    sea: Sea,
     state: State,
     command: Command,
     dt: f64,
@@ -60,6 +61,7 @@ impl Simulator {
                 range: "(0, 0.05] s".into(),
             });
         }
+        let sea = Sea::new(&config.sea, &config.current)?;
         let model = Model::new(config)?;
         let limit = model.joint.limit;
         let state = paper_initial_state(limit);
@@ -69,6 +71,7 @@ impl Simulator {
                 thrust: 0.0,
             },
             model,
+            sea,
             state,
             dt,
             path: DynamicsPath::Fast,
@@ -78,6 +81,19 @@ impl Simulator {
     /// The model.
     pub fn model(&self) -> &Model {
         &self.model
+    }
+
+    /// The sea.
+    pub fn sea(&self) -> &Sea {
+        &self.sea
+    }
+
+    /// The effective configuration: the vehicle's, with the present sea and current.
+    pub fn config(&self) -> Config {
+        let mut config = self.model.config.clone();
+        config.sea = *self.sea.params();
+        config.current = *self.sea.current_params();
+        config
     }
 
     /// The state.
@@ -105,23 +121,27 @@ impl Simulator {
         self.path = path;
     }
 
-    /// Replaces the sea (amplitude, frequency, wavenumber, phase), validated like a config.
-    /// A change of water density or gravity rebuilds the model (the hull mass derives from
-    /// them); otherwise only the wave is replaced, after checking the sea alone (the rest of
-    /// the config is unchanged and was checked when the model was built), with no allocation.
-    pub fn set_sea(&mut self, sea: SeaParams) -> Result<(), ConfigError> {
-        let current = &self.model.config.sea;
+    /// Replaces the sea and the current, validated like a config. A change of water density
+    /// or gravity rebuilds the vehicle model (the hull mass derives from them); otherwise only
+    /// the sea is replaced, after checking it alone (the rest of the config is unchanged and
+    /// was checked when the model was built), with no allocation once the sea's component
+    /// count is not larger than any it held before. On error nothing changes.
+    pub fn set_sea(&mut self, sea: SeaParams, current: CurrentParams) -> Result<(), ConfigError> {
+        let water = &self.model.config.sea;
         let same_water =
-            current.density_kg_m3 == sea.density_kg_m3 && current.gravity_m_s2 == sea.gravity_m_s2;
+            water.density_kg_m3 == sea.density_kg_m3 && water.gravity_m_s2 == sea.gravity_m_s2;
         if same_water {
-            sea.validate()?;
-            self.model.wave = Wave::new(&sea);
-            self.model.config.sea = sea;
+            self.sea.set(&sea, &current)?;
         } else {
             let mut config = self.model.config.clone();
             config.sea = sea;
-            self.model = Model::new(config)?;
+            config.current = current;
+            let model = Model::new(config)?;
+            self.sea.set(&sea, &current)?;
+            self.model = model;
         }
+        self.model.config.sea = sea;
+        self.model.config.current = current;
         Ok(())
     }
 
@@ -192,9 +212,10 @@ impl Simulator {
         };
         let limits = [limit(0), limit(1)];
         let y = pack(state);
-        let (model, thrust_cmd, path) = (&self.model, self.command.thrust, self.path);
+        let (model, sea) = (&self.model, &self.sea);
+        let (thrust_cmd, path) = (self.command.thrust, self.path);
         let y1 = rk4(state.time, &y, dt, |t, y| {
-            derivative(model, path, t, y, limits, thrust_cmd)
+            derivative(model, sea, path, t, y, limits, thrust_cmd)
         })?;
         let next = unpack(&y1, state.time + dt, limits);
         next.is_finite().then_some(next)
@@ -208,7 +229,15 @@ impl Simulator {
             limits: s.limits,
             thrust: s.thrust,
         };
-        let l = loads::compute(&self.model, &kin, &velocity_of(s), &act, s.time, true);
+        let l = loads::compute(
+            &self.model,
+            &self.sea,
+            &kin,
+            &velocity_of(s),
+            &act,
+            s.time,
+            true,
+        );
         (kin, l)
     }
 
@@ -325,6 +354,7 @@ fn unpack(y: &Coordinates, time: f64, limits: [f64; 2]) -> State {
 #[inline]
 fn derivative(
     model: &Model,
+    sea: &Sea,
     path: DynamicsPath,
     t: f64,
     y: &Coordinates,
@@ -338,11 +368,11 @@ fn derivative(
     let thrust = y[17];
     let kin = Kinematics::new(model, &position, &attitude, &joints);
     let actuation = Actuation { limits, thrust };
-    let l = loads::compute(model, &kin, &velocity, &actuation, t, true);
+    let l = loads::compute(model, sea, &kin, &velocity, &actuation, t, true);
     let acc = match path {
         DynamicsPath::Fast => forward::accelerations(model, &kin, &velocity, &l)?,
         DynamicsPath::Algorithm1 => {
-            forward::accelerations_algorithm1(model, &kin, &velocity, &l, &actuation, t)?
+            forward::accelerations_algorithm1(model, sea, &kin, &velocity, &l, &actuation, t)?
         }
     };
     let linear = Vector3::new(velocity[0], velocity[1], velocity[2]);

@@ -1,4 +1,4 @@
-//! The invariants of MODEL.md §8: energy, momentum, equilibrium, the mass matrix, the
+//! The invariants of docs/model.md §8: energy, momentum, equilibrium, the mass matrix, the
 //! reference dynamics path, hydrostatics. Run in release mode (`cargo test --release`).
 
 use nalgebra::{Cholesky, UnitQuaternion, Vector3, Vector6};
@@ -7,6 +7,8 @@ use waveglider_sim::hull::{ellipsoid_below_plane, ellipsoid_sliced, pose_hydrost
 use waveglider_sim::kinematics::Kinematics;
 use waveglider_sim::loads::{self, Actuation, Generalized};
 use waveglider_sim::model::Model;
+use waveglider_sim::params::{CurrentParams, SeaKind, Spreading};
+use waveglider_sim::sea::Sea;
 use waveglider_sim::sim::velocity_of;
 use waveglider_sim::{Config, DEFAULT_DT, Simulator, State};
 
@@ -189,7 +191,12 @@ fn sample_states(model: &Model) -> Vec<State> {
 
 #[test]
 fn mass_matrix_is_symmetric_positive_definite_and_algorithm1_agrees() {
-    for config in [Config::default(), Config::paper_literal()] {
+    for config in [
+        Config::default(),
+        Config::paper_literal(),
+        irregular_with_current(),
+    ] {
+        let sea = Sea::new(&config.sea, &config.current).unwrap();
         let model = Model::new(config).unwrap();
         for s in sample_states(&model) {
             let kin = Kinematics::new(&model, &s.position, &s.attitude, &s.joints);
@@ -198,7 +205,7 @@ fn mass_matrix_is_symmetric_positive_definite_and_algorithm1_agrees() {
                 thrust: 1.0,
             };
             let fast = mass_matrix::composite(&model, &kin).to_dense();
-            let reference = mass_matrix::algorithm1(&model, &kin, &act, s.time);
+            let reference = mass_matrix::algorithm1(&model, &sea, &kin, &act, s.time);
             assert!((fast - fast.transpose()).norm() < 1e-12);
             assert!(Cholesky::new(fast).is_some(), "M must be positive definite");
             let scale = fast.norm();
@@ -209,10 +216,10 @@ fn mass_matrix_is_symmetric_positive_definite_and_algorithm1_agrees() {
             );
 
             let v = velocity_of(&s);
-            let l = loads::compute(&model, &kin, &v, &act, s.time, true);
+            let l = loads::compute(&model, &sea, &kin, &v, &act, s.time, true);
             let a_fast = forward::accelerations(&model, &kin, &v, &l).unwrap();
-            let a_ref =
-                forward::accelerations_algorithm1(&model, &kin, &v, &l, &act, s.time).unwrap();
+            let a_ref = forward::accelerations_algorithm1(&model, &sea, &kin, &v, &l, &act, s.time)
+                .unwrap();
             let rel = (a_fast - a_ref).norm() / (1.0 + a_ref.norm());
             assert!(rel < 1e-10, "accelerations differ by {rel:e}");
             // The specialised zero-acceleration RNEA (structured wing inertias) is the general
@@ -227,7 +234,9 @@ fn mass_matrix_is_symmetric_positive_definite_and_algorithm1_agrees() {
 
 #[test]
 fn forward_dynamics_inverts_inverse_dynamics() {
-    let model = Model::new(Config::default()).unwrap();
+    let config = irregular_with_current();
+    let sea = Sea::new(&config.sea, &config.current).unwrap();
+    let model = Model::new(config).unwrap();
     for s in sample_states(&model).into_iter().take(10) {
         let kin = Kinematics::new(&model, &s.position, &s.attitude, &s.joints);
         let act = Actuation {
@@ -235,7 +244,7 @@ fn forward_dynamics_inverts_inverse_dynamics() {
             thrust: 0.5,
         };
         let v = velocity_of(&s);
-        let l = loads::compute(&model, &kin, &v, &act, s.time, true);
+        let l = loads::compute(&model, &sea, &kin, &v, &act, s.time, true);
         let a = forward::accelerations(&model, &kin, &v, &l).unwrap();
         let residual =
             waveglider_sim::dynamics::rnea::inverse_dynamics(&model, &kin, &v, &a, Some(&l));
@@ -267,4 +276,17 @@ fn fig5_pose_is_91_95_percent_submerged() {
     }
     assert!(errors.windows(2).all(|w| w[1] < w[0]), "{errors:?}");
     assert!(*errors.last().unwrap() < 1e-5, "{errors:?}");
+}
+
+/// A short-crested JONSWAP sea at 20° with a 0.3 m/s cross current.
+fn irregular_with_current() -> Config {
+    let mut c = Config::default();
+    c.sea.kind = SeaKind::Jonswap;
+    c.sea.spreading_s = Spreading::CosTwoS(5.0);
+    c.sea.direction_deg = 20.0;
+    c.current = CurrentParams {
+        speed_m_s: 0.3,
+        direction_deg: 100.0,
+    };
+    c
 }

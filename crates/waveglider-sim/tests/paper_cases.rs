@@ -1,4 +1,4 @@
-//! The paper's case studies (§IV, MODEL.md §7) on the calibrated default preset: the full 30 s
+//! The paper's case studies (§IV, docs/model.md §7) on the calibrated default preset: the full 30 s
 //! runs from the paper's initial state, mean forward velocity over the last 20 s.
 //! Run in release mode (`cargo test --release`): 17 runs of 30 000 RK4 steps, ~3 s.
 

@@ -11,6 +11,7 @@ use crate::dynamics::rnea::{self, inverse_dynamics};
 use crate::kinematics::Kinematics;
 use crate::loads::{Actuation, Generalized, Loads};
 use crate::model::Model;
+use crate::sea::Sea;
 
 /// The bias force τ_n: what the motion needs at zero acceleration (`loads` computed at
 /// `velocity`).
@@ -45,6 +46,7 @@ pub fn accelerations(
 /// definite.
 pub fn accelerations_algorithm1(
     model: &Model,
+    sea: &Sea,
     kin: &Kinematics,
     velocity: &Generalized,
     loads: &Loads,
@@ -52,6 +54,6 @@ pub fn accelerations_algorithm1(
     time: f64,
 ) -> Option<Generalized> {
     let tau_n = bias_reference(model, kin, velocity, loads);
-    let m: Matrix8 = mass_matrix::algorithm1(model, kin, actuation, time);
+    let m: Matrix8 = mass_matrix::algorithm1(model, sea, kin, actuation, time);
     Cholesky::new(m).map(|c| c.solve(&(-tau_n)))
 }

@@ -26,6 +26,7 @@ use crate::dynamics::rnea::inverse_dynamics;
 use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized};
 use crate::model::{JOINT_AXIS, Model};
+use crate::sea::Sea;
 use crate::spatial::{ang, join, lin, skew};
 
 /// The dense 8×8 mass matrix.
@@ -175,9 +176,15 @@ impl ArrowMassMatrix {
 
 /// M(q) by the paper's Algorithm 1: columns from inverse dynamics with the full load model,
 /// zero velocity, unit accelerations and gravity off, minus the zero-acceleration call.
-pub fn algorithm1(model: &Model, kin: &Kinematics, actuation: &Actuation, time: f64) -> Matrix8 {
+pub fn algorithm1(
+    model: &Model,
+    sea: &Sea,
+    kin: &Kinematics,
+    actuation: &Actuation,
+    time: f64,
+) -> Matrix8 {
     let zero = Generalized::zeros();
-    let loads = loads::compute(model, kin, &zero, actuation, time, false);
+    let loads = loads::compute(model, sea, kin, &zero, actuation, time, false);
     let offset = inverse_dynamics(model, kin, &zero, &zero, Some(&loads));
     let mut m = Matrix8::zeros();
     for i in 0..8 {

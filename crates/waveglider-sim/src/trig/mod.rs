@@ -8,7 +8,9 @@
 //! it dispatches to; these are the same on every machine (no fused multiply–adds).
 
 mod atan2;
+mod exp;
 mod sin_cos;
 
 pub use atan2::atan2;
+pub use exp::exp_neg;
 pub use sin_cos::sin_cos;

@@ -1,13 +1,15 @@
-//! The regular (Airy) wave of the paper's §II-C.
+//! The regular (Airy) wave of the paper's §II-C, travelling toward +x.
 //!
 //! Surface (eq. 3, NED, z down): h(x, t) = −A cos(k x − ω_w t + φ₀).
 //! Particle velocity (eq. 5): ν_c = A ω_w e^{−k z} [cos θ, 0, −sin θ]ᵀ with θ = k x − ω_w t + φ₀.
-//! Above the mean level (z < 0) the exponent is clamped at z = 0 (the paper is silent there).
-//! Cost: one sin/cos pair and one exp per evaluation.
+//! Above the mean level (z < 0) the exponent is clamped at z = 0 (the paper is silent there;
+//! Wheeler stretching, which maps the instantaneous surface to z = 0, is the alternative).
+//! Cost: one sin/cos pair and one exp per evaluation. [`super::Sea`] turns it toward another
+//! direction and adds the current.
 
 use nalgebra::Vector3;
 
-use crate::params::{SeaParams, Wavenumber, WavenumberRule};
+use crate::params::SeaParams;
 
 /// A regular wave travelling toward +x (for k > 0), with its derived wavenumber.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,16 +36,10 @@ pub struct WaveSample {
 impl Wave {
     /// The wave described by `sea`; k from dispersion (k = ω²/g) or as given.
     pub fn new(sea: &SeaParams) -> Self {
-        let wavenumber = match sea.wavenumber_rad_m {
-            Wavenumber::Explicit(k) => k,
-            Wavenumber::Rule(WavenumberRule::Dispersion) => {
-                sea.frequency_rad_s * sea.frequency_rad_s / sea.gravity_m_s2
-            }
-        };
         Wave {
             amplitude: sea.amplitude_m,
             frequency: sea.frequency_rad_s,
-            wavenumber,
+            wavenumber: sea.wavenumber(),
             phase: sea.phase_rad,
         }
     }
@@ -53,6 +49,14 @@ impl Wave {
     pub fn phase_at(&self, x: f64, t: f64) -> f64 {
         self.wavenumber * x - self.frequency * t + self.phase
     }
+
+    /// Calm water.
+    pub const CALM: Wave = Wave {
+        amplitude: 0.0,
+        frequency: 0.0,
+        wavenumber: 0.0,
+        phase: 0.0,
+    };
 
     /// Surface height h(x, t) (m, NED).
     #[inline]
@@ -81,7 +85,7 @@ impl Wave {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::Config;
+    use crate::params::{Config, Wavenumber, WavenumberRule};
 
     #[test]
     fn dispersion_gives_deep_water_wavenumber() {

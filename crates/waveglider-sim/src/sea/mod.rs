@@ -1,0 +1,285 @@
+//! The sea: one [`Sea`] that everything samples — the surface height and the water's velocity
+//! at a point and time — and nothing else restates a wave parameter.
+//!
+//! - [`regular`]: the paper's Airy wave (bitwise as it always was when it travels toward +x);
+//! - [`spectrum`]: irregular, optionally directional seas (JONSWAP, Pierson–Moskowitz) as sums
+//!   of linear components;
+//! - [`current`]: a uniform, steady current added to every water velocity.
+//!
+//! Conventions (NED, z down, SI): the height h is the surface's z, so a crest is negative;
+//! the velocity is inertial and includes the current. Below the mean level the orbital
+//! velocity of a component decays as e^{−k z}; above it (z < 0, inside a crest) the
+//! attenuation is clamped at its z = 0 value (the paper's choice, kept; Wheeler stretching is
+//! the alternative). Replacing a sea ([`Sea::set`]) allocates nothing once the component count
+//! is not larger than before.
+
+pub mod current;
+pub mod regular;
+pub mod spectrum;
+
+use nalgebra::Vector3;
+
+use crate::error::ConfigError;
+use crate::params::{CurrentParams, SeaKind, SeaParams};
+use crate::trig::{exp_neg, sin_cos};
+pub use current::Current;
+pub use regular::{Wave, WaveSample};
+pub use spectrum::Components;
+
+/// A sea: waves (regular or spectral) and a current, built from their parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sea {
+    params: SeaParams,
+    regular: Wave,
+    /// (sin, cos) of the mean direction, and whether it is exactly +x (the paper's path).
+    direction: (f64, f64),
+    along_x: bool,
+    components: Components,
+    current: Current,
+    current_params: CurrentParams,
+}
+
+impl Sea {
+    /// The sea described by `sea` and `current` (validated).
+    pub fn new(sea: &SeaParams, current: &CurrentParams) -> Result<Self, ConfigError> {
+        let mut out = Sea {
+            params: *sea,
+            regular: Wave::CALM,
+            direction: (0.0, 1.0),
+            along_x: true,
+            components: Components::default(),
+            current: Current::NONE,
+            current_params: *current,
+        };
+        out.set(sea, current)?;
+        Ok(out)
+    }
+
+    /// Replaces the sea in place (validated first; on error nothing changes). Allocates
+    /// nothing when the new sea has no more components than any sea this one held.
+    pub fn set(&mut self, sea: &SeaParams, current: &CurrentParams) -> Result<(), ConfigError> {
+        sea.validate()?;
+        current.validate()?;
+        self.params = *sea;
+        self.regular = Wave::new(sea);
+        self.along_x = sea.direction_deg == 0.0;
+        self.direction = sea.direction_deg.to_radians().sin_cos();
+        self.current = Current::new(current);
+        self.current_params = *current;
+        if sea.kind.is_spectral() {
+            spectrum::synthesize(sea, &mut self.components);
+        } else {
+            self.components.clear();
+        }
+        Ok(())
+    }
+
+    /// The waves' parameters.
+    pub fn params(&self) -> &SeaParams {
+        &self.params
+    }
+
+    /// The current's parameters.
+    pub fn current_params(&self) -> &CurrentParams {
+        &self.current_params
+    }
+
+    /// The current.
+    pub fn current(&self) -> &Current {
+        &self.current
+    }
+
+    /// Which kind of sea.
+    pub fn kind(&self) -> SeaKind {
+        self.params.kind
+    }
+
+    /// The regular wave, for a regular sea.
+    pub fn regular(&self) -> Option<&Wave> {
+        (self.params.kind == SeaKind::Regular).then_some(&self.regular)
+    }
+
+    /// The components of a spectral sea (empty for a regular one).
+    pub fn components(&self) -> &Components {
+        &self.components
+    }
+
+    /// The surface height h at (x, y) and time t (m, NED: negative above the mean level).
+    #[inline]
+    pub fn height(&self, x: f64, y: f64, t: f64) -> f64 {
+        if self.params.kind.is_spectral() {
+            return self.spectral(&Vector3::new(x, y, 0.0), t, false).height;
+        }
+        if self.along_x {
+            self.regular.height(x, t)
+        } else {
+            let (s, c) = self.direction;
+            self.regular.height(x * c + y * s, t)
+        }
+    }
+
+    /// The surface height above `p` and the water's velocity at `p` (inertial, current
+    /// included) at time t.
+    #[inline]
+    pub fn sample(&self, p: &Vector3<f64>, t: f64) -> WaveSample {
+        let mut out = if self.params.kind.is_spectral() {
+            self.spectral(p, t, true)
+        } else if self.along_x {
+            self.regular.sample(p, t)
+        } else {
+            let (s, c) = self.direction;
+            let along = Vector3::new(p.x * c + p.y * s, 0.0, p.z);
+            let mut w = self.regular.sample(&along, t);
+            let u = w.velocity.x;
+            w.velocity.x = u * c;
+            w.velocity.y = u * s;
+            w
+        };
+        if self.current.is_flowing() {
+            out.velocity += self.current.velocity;
+        }
+        out
+    }
+
+    /// The sum over the components: one sin/cos pair and (when `velocity`) one exp each.
+    #[inline]
+    fn spectral(&self, p: &Vector3<f64>, t: f64, velocity: bool) -> WaveSample {
+        let c = &self.components;
+        let n = c.len();
+        let (kx, ky, omega, phase) = (&c.kx[..n], &c.ky[..n], &c.frequency[..n], &c.phase[..n]);
+        let (amp, speed, k) = (&c.amplitude[..n], &c.speed[..n], &c.wavenumber[..n]);
+        let (cos_dir, sin_dir) = (&c.cos_dir[..n], &c.sin_dir[..n]);
+        let depth = p.z.max(0.0);
+        let mut elevation = 0.0;
+        let (mut vx, mut vy, mut vz) = (0.0, 0.0, 0.0);
+        for j in 0..n {
+            let theta = kx[j] * p.x + ky[j] * p.y - omega[j] * t + phase[j];
+            let (s, cs) = sin_cos(theta);
+            elevation += amp[j] * cs;
+            if velocity {
+                let orbital = speed[j] * exp_neg(-k[j] * depth);
+                let horizontal = orbital * cs;
+                vx += horizontal * cos_dir[j];
+                vy += horizontal * sin_dir[j];
+                vz -= orbital * s;
+            }
+        }
+        WaveSample {
+            height: -elevation,
+            velocity: Vector3::new(vx, vy, vz),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::{Config, Spreading};
+
+    fn spectral(spreading: Spreading) -> Sea {
+        let mut sea = Config::calibrated().sea;
+        sea.kind = SeaKind::Jonswap;
+        sea.spreading_s = spreading;
+        sea.direction_deg = 30.0;
+        Sea::new(&sea, &CurrentParams::NONE).unwrap()
+    }
+
+    #[test]
+    fn regular_along_x_is_the_papers_wave_bit_for_bit() {
+        let config = Config::calibrated();
+        let sea = Sea::new(&config.sea, &config.current).unwrap();
+        let wave = Wave::new(&config.sea);
+        for (x, z, t) in [(0.3, 0.1, 0.7), (-4.0, 0.4, 12.5), (10.0, -0.1, 3.0)] {
+            let p = Vector3::new(x, 1.7, z);
+            let (a, b) = (sea.sample(&p, t), wave.sample(&p, t));
+            assert_eq!(a.height.to_bits(), b.height.to_bits());
+            for i in 0..3 {
+                assert_eq!(a.velocity[i].to_bits(), b.velocity[i].to_bits());
+            }
+            assert_eq!(sea.height(x, 1.7, t).to_bits(), wave.height(x, t).to_bits());
+        }
+    }
+
+    #[test]
+    fn a_turned_regular_wave_is_the_same_wave_along_its_direction() {
+        let mut params = Config::calibrated().sea;
+        params.direction_deg = 90.0;
+        let turned = Sea::new(&params, &CurrentParams::NONE).unwrap();
+        let wave = Wave::new(&params);
+        let (along, t) = (2.3, 1.1);
+        let a = turned.sample(&Vector3::new(0.0, along, 0.2), t);
+        let b = wave.sample(&Vector3::new(along, 0.0, 0.2), t);
+        assert!((a.height - b.height).abs() < 1e-15);
+        assert!(a.velocity.x.abs() < 1e-15 && (a.velocity.y - b.velocity.x).abs() < 1e-15);
+        assert_eq!(a.velocity.z, b.velocity.z);
+    }
+
+    #[test]
+    fn height_and_sample_agree_and_velocity_is_the_surface_rate() {
+        for spreading in [
+            Spreading::Named(crate::params::SpreadingRule::None),
+            Spreading::CosTwoS(2.0),
+        ] {
+            let sea = spectral(spreading);
+            let (x, y, t, eps) = (1.3, -0.4, 7.7, 1e-6);
+            let p = Vector3::new(x, y, 0.0);
+            assert_eq!(sea.height(x, y, t), sea.sample(&p, t).height);
+            // Linear kinematic surface condition at z = 0: ∂h/∂t = w.
+            let dh = (sea.height(x, y, t + eps) - sea.height(x, y, t - eps)) / (2.0 * eps);
+            assert!((dh - sea.sample(&p, t).velocity.z).abs() < 1e-7);
+        }
+    }
+
+    #[test]
+    fn the_velocity_field_is_divergence_free_and_irrotational_below_the_surface() {
+        let sea = spectral(Spreading::CosTwoS(3.0));
+        let h = 1e-4;
+        let v = |x: f64, y: f64, z: f64| sea.sample(&Vector3::new(x, y, z), 4.2).velocity;
+        for (x, y, z) in [(0.0, 0.0, 0.3), (2.5, -1.0, 0.8), (-7.0, 3.0, 1.5)] {
+            let d = |i: usize, f: &dyn Fn(f64) -> Vector3<f64>| (f(h)[i] - f(-h)[i]) / (2.0 * h);
+            let dx = |s: f64| v(x + s, y, z);
+            let dy = |s: f64| v(x, y + s, z);
+            let dz = |s: f64| v(x, y, z + s);
+            let scale = v(x, y, z).norm().max(1e-3) * 3.0;
+            let divergence = d(0, &dx) + d(1, &dy) + d(2, &dz);
+            let curl = Vector3::new(
+                d(2, &dy) - d(1, &dz),
+                d(0, &dz) - d(2, &dx),
+                d(1, &dx) - d(0, &dy),
+            );
+            assert!(divergence.abs() < 1e-6 * scale, "div {divergence}");
+            assert!(curl.norm() < 1e-6 * scale, "curl {curl}");
+        }
+    }
+
+    #[test]
+    fn the_current_adds_to_every_velocity() {
+        let config = Config::calibrated();
+        let still = Sea::new(&config.sea, &CurrentParams::NONE).unwrap();
+        let current = CurrentParams {
+            speed_m_s: 0.5,
+            direction_deg: 90.0,
+        };
+        let flowing = Sea::new(&config.sea, &current).unwrap();
+        let p = Vector3::new(0.4, 0.0, 0.3);
+        let dv = flowing.sample(&p, 1.0).velocity - still.sample(&p, 1.0).velocity;
+        assert!((dv - Vector3::new(0.0, 0.5, 0.0)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn replacing_a_sea_keeps_its_memory_and_a_bad_sea_changes_nothing() {
+        let mut params = Config::calibrated().sea;
+        params.kind = SeaKind::PiersonMoskowitz;
+        let mut sea = Sea::new(&params, &CurrentParams::NONE).unwrap();
+        let before = sea.clone();
+        let mut bad = params;
+        bad.peak_period_s = f64::NAN;
+        assert!(sea.set(&bad, &CurrentParams::NONE).is_err());
+        assert_eq!(sea, before);
+        params.seed = 5;
+        let ptr = sea.components().frequency.as_ptr();
+        sea.set(&params, &CurrentParams::NONE).unwrap();
+        assert_eq!(ptr, sea.components().frequency.as_ptr());
+        assert_ne!(sea, before);
+    }
+}
