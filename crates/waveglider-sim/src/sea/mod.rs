@@ -21,10 +21,14 @@ use nalgebra::Vector3;
 
 use crate::error::ConfigError;
 use crate::params::{CurrentParams, SeaKind, SeaParams};
-use crate::trig::{exp_neg, sin_cos};
+use wide::f64x4;
+
+use crate::trig::lanes::{exp_neg4, sin_cos4};
+use crate::trig::{BRANCHLESS_LIMIT, exp_neg, sin_cos};
 pub use current::Current;
 pub use regular::{Wave, WaveSample};
 pub use spectrum::Components;
+use spectrum::LANES;
 
 /// A sea: waves (regular or spectral) and a current, built from their parameters.
 #[derive(Debug, Clone, PartialEq)]
@@ -141,33 +145,86 @@ impl Sea {
         out
     }
 
-    /// The sum over the components: one sin/cos pair and (when `velocity`) one exp each.
+    /// The sum over the components: one sin/cos pair and (when `velocity`) one exp each,
+    /// four components at a time in straight-line code the compiler vectorises, with four
+    /// partial sums added in a fixed order at the end. Phases beyond the branch-free
+    /// reduction's range (hours of simulated time, kilometres from the origin) take the
+    /// exact path, with the same bits wherever both are valid.
     #[inline]
     fn spectral(&self, p: &Vector3<f64>, t: f64, velocity: bool) -> WaveSample {
         let c = &self.components;
-        let n = c.len();
-        let (kx, ky, omega, phase) = (&c.kx[..n], &c.ky[..n], &c.frequency[..n], &c.phase[..n]);
-        let (amp, speed, k) = (&c.amplitude[..n], &c.speed[..n], &c.wavenumber[..n]);
-        let (cos_dir, sin_dir) = (&c.cos_dir[..n], &c.sin_dir[..n]);
-        let depth = p.z.max(0.0);
-        let mut elevation = 0.0;
-        let (mut vx, mut vy, mut vz) = (0.0, 0.0, 0.0);
-        for j in 0..n {
-            let theta = kx[j] * p.x + ky[j] * p.y - omega[j] * t + phase[j];
+        let bound = c.max_wavenumber * (p.x.abs() + p.y.abs())
+            + c.max_frequency * t.abs()
+            + 2.0 * std::f64::consts::PI;
+        if bound < BRANCHLESS_LIMIT {
+            spectral_sum_lanes(c, p, t, velocity)
+        } else {
+            spectral_sum(c, p, t, velocity, sin_cos)
+        }
+    }
+}
+
+#[inline(always)]
+fn spectral_sum(
+    c: &Components,
+    p: &Vector3<f64>,
+    t: f64,
+    velocity: bool,
+    sin_cos: impl Fn(f64) -> (f64, f64),
+) -> WaveSample {
+    let depth = p.z.max(0.0);
+    let mut elevation = [0.0; LANES];
+    let (mut vx, mut vy, mut vz) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+    for pack in &c.packs {
+        for l in 0..LANES {
+            let theta = pack.kx[l] * p.x + pack.ky[l] * p.y - pack.omega[l] * t + pack.phase[l];
             let (s, cs) = sin_cos(theta);
-            elevation += amp[j] * cs;
+            elevation[l] += pack.amplitude[l] * cs;
             if velocity {
-                let orbital = speed[j] * exp_neg(-k[j] * depth);
+                let orbital = pack.speed[l] * exp_neg(-pack.k[l] * depth);
                 let horizontal = orbital * cs;
-                vx += horizontal * cos_dir[j];
-                vy += horizontal * sin_dir[j];
-                vz -= orbital * s;
+                vx[l] += horizontal * pack.cos_dir[l];
+                vy[l] += horizontal * pack.sin_dir[l];
+                vz[l] -= orbital * s;
             }
         }
-        WaveSample {
-            height: -elevation,
-            velocity: Vector3::new(vx, vy, vz),
+    }
+    let sum = |v: [f64; LANES]| (v[0] + v[1]) + (v[2] + v[3]);
+    WaveSample {
+        height: -sum(elevation),
+        velocity: Vector3::new(sum(vx), sum(vy), sum(vz)),
+    }
+}
+
+/// [`spectral_sum`] with the four lanes of a pack in SIMD registers: the same operations in
+/// the same order per lane, so the same bits.
+#[inline(always)]
+fn spectral_sum_lanes(c: &Components, p: &Vector3<f64>, t: f64, velocity: bool) -> WaveSample {
+    let (x, y, time) = (f64x4::splat(p.x), f64x4::splat(p.y), f64x4::splat(t));
+    let depth = f64x4::splat(p.z.max(0.0));
+    let zero = f64x4::splat(0.0);
+    let (mut elevation, mut vx, mut vy, mut vz) = (zero, zero, zero, zero);
+    for pack in &c.packs {
+        let theta = f64x4::from(pack.kx) * x + f64x4::from(pack.ky) * y
+            - f64x4::from(pack.omega) * time
+            + f64x4::from(pack.phase);
+        let (s, cs) = sin_cos4(theta);
+        elevation += f64x4::from(pack.amplitude) * cs;
+        if velocity {
+            let orbital = f64x4::from(pack.speed) * exp_neg4(-f64x4::from(pack.k) * depth);
+            let horizontal = orbital * cs;
+            vx += horizontal * f64x4::from(pack.cos_dir);
+            vy += horizontal * f64x4::from(pack.sin_dir);
+            vz -= orbital * s;
         }
+    }
+    let sum = |v: f64x4| {
+        let v = v.to_array();
+        (v[0] + v[1]) + (v[2] + v[3])
+    };
+    WaveSample {
+        height: -sum(elevation),
+        velocity: Vector3::new(sum(vx), sum(vy), sum(vz)),
     }
 }
 
@@ -264,6 +321,27 @@ mod tests {
         let p = Vector3::new(0.4, 0.0, 0.3);
         let dv = flowing.sample(&p, 1.0).velocity - still.sample(&p, 1.0).velocity;
         assert!((dv - Vector3::new(0.0, 0.5, 0.0)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn far_from_the_origin_and_late_the_exact_path_agrees_with_the_fast_one() {
+        let sea = spectral(Spreading::CosTwoS(2.0));
+        let c = sea.components();
+        // Just inside the fast path's range, and its exact twin.
+        let t = (BRANCHLESS_LIMIT - 10.0) / c.max_frequency;
+        let p = Vector3::new(3.0, 1.0, 0.4);
+        let fast = spectral_sum_lanes(c, &p, t, true);
+        let exact = spectral_sum(c, &p, t, true, sin_cos);
+        assert_eq!(
+            fast,
+            spectral_sum(c, &p, t, true, crate::trig::sin_cos_branchless)
+        );
+        assert_eq!(fast, exact);
+        assert_eq!(sea.sample(&p, t), exact);
+        // Beyond it the exact path is taken and stays bounded by the amplitudes.
+        let late = sea.sample(&p, 10.0 * t);
+        let bound: f64 = c.amplitude.iter().sum();
+        assert!(late.height.abs() <= bound && late.velocity.norm() <= 10.0 * bound);
     }
 
     #[test]

@@ -53,16 +53,38 @@ pub struct Components {
     pub amplitude: Vec<f64>,
     /// φ, phase at the origin at t = 0 (rad).
     pub phase: Vec<f64>,
+    /// The same components packed four at a time for the sampling loop (the last pack padded
+    /// with silent components of zero amplitude).
+    pub(crate) packs: Vec<Pack>,
+    /// The largest k (rad/m) and ω (rad/s), which bound the phase for the fast path.
+    pub(crate) max_wavenumber: f64,
+    pub(crate) max_frequency: f64,
+}
+
+/// Components per [`Pack`].
+pub const LANES: usize = 4;
+
+/// [`LANES`] components, column by column, in the form the sampling loop reads.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Pack {
     /// k cos θ (rad/m), for the phase k (x cos θ + y sin θ) − ω t + φ.
-    pub(crate) kx: Vec<f64>,
+    pub kx: [f64; LANES],
     /// k sin θ (rad/m).
-    pub(crate) ky: Vec<f64>,
+    pub ky: [f64; LANES],
+    /// ω (rad/s).
+    pub omega: [f64; LANES],
+    /// φ (rad).
+    pub phase: [f64; LANES],
+    /// a (m).
+    pub amplitude: [f64; LANES],
     /// a ω (m/s): the orbital speed at the mean level.
-    pub(crate) speed: Vec<f64>,
+    pub speed: [f64; LANES],
+    /// k (rad/m).
+    pub k: [f64; LANES],
     /// cos θ.
-    pub(crate) cos_dir: Vec<f64>,
+    pub cos_dir: [f64; LANES],
     /// sin θ.
-    pub(crate) sin_dir: Vec<f64>,
+    pub sin_dir: [f64; LANES],
 }
 
 impl Components {
@@ -78,39 +100,52 @@ impl Components {
 
     /// Removes every component, keeping the memory.
     pub fn clear(&mut self) {
-        for v in self.columns_mut() {
-            v.clear();
-        }
-    }
-
-    fn columns_mut(&mut self) -> [&mut Vec<f64>; 10] {
-        [
+        for v in [
             &mut self.frequency,
             &mut self.wavenumber,
             &mut self.direction,
             &mut self.amplitude,
             &mut self.phase,
-            &mut self.kx,
-            &mut self.ky,
-            &mut self.speed,
-            &mut self.cos_dir,
-            &mut self.sin_dir,
-        ]
+        ] {
+            v.clear();
+        }
+        self.packs.clear();
+        self.max_wavenumber = 0.0;
+        self.max_frequency = 0.0;
     }
 
     fn push(&mut self, frequency: f64, direction: f64, amplitude: f64, phase: f64, gravity: f64) {
-        let k = frequency * frequency / gravity;
-        let (sin_dir, cos_dir) = direction.sin_cos();
         self.frequency.push(frequency);
-        self.wavenumber.push(k);
+        self.wavenumber.push(frequency * frequency / gravity);
         self.direction.push(direction);
         self.amplitude.push(amplitude);
         self.phase.push(phase);
-        self.kx.push(k * cos_dir);
-        self.ky.push(k * sin_dir);
-        self.speed.push(amplitude * frequency);
-        self.cos_dir.push(cos_dir);
-        self.sin_dir.push(sin_dir);
+    }
+
+    /// Builds the packs from the columns (no allocation once the packs have held as many).
+    fn pack(&mut self) {
+        self.packs.clear();
+        let n = self.len();
+        for start in (0..n).step_by(LANES) {
+            let mut pack = Pack::default();
+            for lane in 0..LANES.min(n - start) {
+                let j = start + lane;
+                let (k, omega, a) = (self.wavenumber[j], self.frequency[j], self.amplitude[j]);
+                let (sin_dir, cos_dir) = self.direction[j].sin_cos();
+                pack.kx[lane] = k * cos_dir;
+                pack.ky[lane] = k * sin_dir;
+                pack.omega[lane] = omega;
+                pack.phase[lane] = self.phase[j];
+                pack.amplitude[lane] = a;
+                pack.speed[lane] = a * omega;
+                pack.k[lane] = k;
+                pack.cos_dir[lane] = cos_dir;
+                pack.sin_dir[lane] = sin_dir;
+            }
+            self.packs.push(pack);
+        }
+        self.max_wavenumber = self.wavenumber.iter().fold(0.0, |m, &k| f64::max(m, k));
+        self.max_frequency = self.frequency.iter().fold(0.0, |m, &w| f64::max(m, w));
     }
 
     /// Σ a²/2, the variance of the surface elevation (m²).
@@ -203,9 +238,16 @@ pub fn synthesize(sea: &SeaParams, out: &mut Components) {
         let phase = 2.0 * PI * unit(&mut rng);
         out.push(omega, mean_direction, amplitude, phase, g);
     }
-    let Some(s) = sea.spreading_s.s() else {
-        return;
-    };
+    if let Some(s) = sea.spreading_s.s() {
+        spread(s, mean_direction, &mut rng, out);
+    }
+    out.pack();
+}
+
+/// Gives each component a direction from cos-2s with this `s` around `mean_direction`.
+fn spread(s: f64, mean_direction: f64, rng: &mut Pcg64, out: &mut Components) {
+    let n = out.len();
+    let mut cdf = [0.0; TABLE + 1];
     // cos-2s on (−π, π) about θ_m; stratum j of N given to component perm[j].
     cumulative(
         -PI,
@@ -218,20 +260,13 @@ pub fn synthesize(sea: &SeaParams, out: &mut Components) {
         out.direction[j] = j as f64;
     }
     for j in (1..n).rev() {
-        let pick = ((unit(&mut rng) * (j + 1) as f64) as usize).min(j);
+        let pick = ((unit(rng) * (j + 1) as f64) as usize).min(j);
         out.direction.swap(j, pick);
     }
     for j in 0..n {
         let stratum = out.direction[j];
-        let q = (stratum + unit(&mut rng)) / n as f64;
-        let theta = mean_direction + quantile(-PI, PI, &cdf, q);
-        let (sin_dir, cos_dir) = theta.sin_cos();
-        let k = out.wavenumber[j];
-        out.direction[j] = theta;
-        out.cos_dir[j] = cos_dir;
-        out.sin_dir[j] = sin_dir;
-        out.kx[j] = k * cos_dir;
-        out.ky[j] = k * sin_dir;
+        let q = (stratum + unit(rng)) / n as f64;
+        out.direction[j] = mean_direction + quantile(-PI, PI, &cdf, q);
     }
 }
 

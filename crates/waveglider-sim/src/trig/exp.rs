@@ -5,16 +5,16 @@
 //! underflow guard, so the component loop that calls it stays straight-line code.
 
 /// ln 2 to 32 bits (n · `LN2_HI` is exact for |n| < 2²⁰).
-const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
+pub(super) const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
 /// ln 2 − `LN2_HI`.
-const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
+pub(super) const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
 /// 1.5 × 2⁵²: adding and subtracting it rounds a |v| < 2⁵¹ to the nearest integer.
 const ROUND_SHIFT: f64 = 6_755_399_441_055_744.0;
 /// Below this the result is taken as 0 (e^−700 ≈ 10⁻³⁰⁴, near the smallest normal).
-const UNDERFLOW: f64 = -700.0;
+pub(super) const UNDERFLOW: f64 = -700.0;
 
 /// 1/n! for n = 2 … 13.
-const INV_FACT: [f64; 12] = [
+pub(super) const INV_FACT: [f64; 12] = [
     1.0 / 2.0,
     1.0 / 6.0,
     1.0 / 24.0,
@@ -31,18 +31,22 @@ const INV_FACT: [f64; 12] = [
 
 /// e^x for x ≤ 0; 0 below −700 (e^−700 ≈ 10⁻³⁰⁴) and for NaN. For x > 0 the result is
 /// still e^x up to x ≈ 700.
-#[inline]
+#[inline(always)]
 pub fn exp_neg(x: f64) -> f64 {
     let tiny = x < UNDERFLOW || x.is_nan();
     let x = x.max(UNDERFLOW);
-    let n = (x * std::f64::consts::LOG2_E + ROUND_SHIFT) - ROUND_SHIFT;
+    let shifted = x * std::f64::consts::LOG2_E + ROUND_SHIFT;
+    let n = shifted - ROUND_SHIFT;
+    // n as an integer from the rounding's bits (no float-to-integer conversion, which the
+    // vector units lack); 2ⁿ is then (n + 1023) in the exponent field.
+    let n_bits = shifted.to_bits().wrapping_sub(ROUND_SHIFT.to_bits());
     let r = (x - n * LN2_HI) - n * LN2_LO;
     let mut p = INV_FACT[11];
     for c in INV_FACT[..11].iter().rev() {
         p = p * r + c;
     }
     let poly = 1.0 + r + (r * r) * p;
-    let scale = f64::from_bits(((n as i64 + 1023) as u64) << 52);
+    let scale = f64::from_bits(n_bits.wrapping_add(1023) << 52);
     if tiny { 0.0 } else { poly * scale }
 }
 

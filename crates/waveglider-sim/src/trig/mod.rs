@@ -9,8 +9,9 @@
 
 mod atan2;
 mod exp;
+pub mod lanes;
 mod sin_cos;
 
 pub use atan2::atan2;
 pub use exp::exp_neg;
-pub use sin_cos::sin_cos;
+pub use sin_cos::{BRANCHLESS_LIMIT, sin_cos, sin_cos_branchless};
