@@ -43,6 +43,7 @@ pub fn to_command(model: &Model, action: &[f32]) -> Command {
     Command {
         limits: [unit(action[0]) * limit_max, unit(action[1]) * limit_max],
         thrust,
+        rudder: 0.0,
     }
 }
 

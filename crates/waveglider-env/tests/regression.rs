@@ -27,10 +27,12 @@ fn simulator_hash(config: Config) -> u64 {
         let command = Command {
             limits: [l, 1.2 - l],
             thrust: (block % 3) as f64 * 0.7,
+            rudder: 0.0,
         };
         sim.set_command(command).unwrap();
         sim.step(250).unwrap();
-        for v in sim.state().to_array() {
+        // The quantities the state had before the rudder was added, in their order.
+        for v in &sim.state().to_array()[..22] {
             fnv(&mut hash, v.to_bits());
         }
     }

@@ -33,10 +33,11 @@ fn finite<const N: usize>(name: &str, v: [f64; N]) -> PyResult<[f64; N]> {
 }
 
 impl PySimulator {
-    fn command_for(&self, thrust: f64, limits: Option<[f64; 2]>) -> Command {
+    fn command_for(&self, thrust: f64, limits: Option<[f64; 2]>, rudder: Option<f64>) -> Command {
         Command {
             limits: limits.unwrap_or(self.inner.command().limits),
             thrust,
+            rudder: rudder.unwrap_or(self.inner.command().rudder),
         }
     }
 }
@@ -72,21 +73,22 @@ impl PySimulator {
         self.inner.reset(state).map_err(sim_error)
     }
 
-    #[pyo3(signature = (n=1, thrust=0.0, limits=None))]
+    #[pyo3(signature = (n=1, thrust=0.0, limits=None, rudder=None))]
     fn step(
         &mut self,
         py: Python<'_>,
         n: usize,
         thrust: f64,
         limits: Option<[f64; 2]>,
+        rudder: Option<f64>,
     ) -> PyResult<()> {
-        let command = self.command_for(thrust, limits);
+        let command = self.command_for(thrust, limits, rudder);
         self.inner.set_command(command).map_err(sim_error)?;
         let inner = &mut self.inner;
         py.detach(|| catch(|| inner.step(n)))?.map_err(sim_error)
     }
 
-    #[pyo3(signature = (duration, sample_every=0.01, thrust=0.0, limits=None))]
+    #[pyo3(signature = (duration, sample_every=0.01, thrust=0.0, limits=None, rudder=None))]
     fn run<'py>(
         &mut self,
         py: Python<'py>,
@@ -94,8 +96,9 @@ impl PySimulator {
         sample_every: f64,
         thrust: f64,
         limits: Option<[f64; 2]>,
+        rudder: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let command = self.command_for(thrust, limits);
+        let command = self.command_for(thrust, limits, rudder);
         let inner = &mut self.inner;
         let traj = py
             .detach(|| catch(|| record::run(inner, duration, sample_every, command)))?

@@ -26,6 +26,19 @@ pub fn get<T: for<'a, 'py> FromPyObject<'a, 'py>>(d: &Bound<'_, PyDict>, key: &s
 }
 
 /// A simulator state and command as a dict.
+/// `d[key]`, or `default` when the key is absent (states saved before the key existed).
+fn get_or<T: for<'a, 'py> FromPyObject<'a, 'py>>(
+    d: &Bound<'_, PyDict>,
+    key: &str,
+    default: T,
+) -> PyResult<T> {
+    if d.contains(key)? {
+        get(d, key)
+    } else {
+        Ok(default)
+    }
+}
+
 pub fn sim_state_to_dict<'py>(
     py: Python<'py>,
     s: &State,
@@ -45,6 +58,9 @@ pub fn sim_state_to_dict<'py>(
     d.set_item("propeller_energy", s.propeller_energy)?;
     d.set_item("command_limits", c.limits.to_vec())?;
     d.set_item("command_thrust", c.thrust)?;
+    d.set_item("rudder", s.rudder)?;
+    d.set_item("rudder_energy", s.rudder_energy)?;
+    d.set_item("command_rudder", c.rudder)?;
     Ok(d)
 }
 
@@ -63,6 +79,8 @@ pub fn sim_state_from_dict(d: &Bound<'_, PyDict>) -> PyResult<(State, Command)> 
         limits: get(d, "limits")?,
         thrust: get(d, "thrust")?,
         propeller_energy: get(d, "propeller_energy")?,
+        rudder: get_or(d, "rudder", 0.0)?,
+        rudder_energy: get_or(d, "rudder_energy", 0.0)?,
     };
     let norm = s.attitude.norm();
     let unit = (norm - 1.0).abs() <= 1e-6; // false for NaN too
@@ -74,6 +92,7 @@ pub fn sim_state_from_dict(d: &Bound<'_, PyDict>) -> PyResult<(State, Command)> 
     let command = Command {
         limits: get(d, "command_limits")?,
         thrust: get(d, "command_thrust")?,
+        rudder: get_or(d, "command_rudder", 0.0)?,
     };
     Ok((s, command))
 }

@@ -70,6 +70,8 @@ fn benches(c: &mut Criterion) {
     let act = Actuation {
         limits: s.limits,
         thrust: s.thrust,
+        rudder: s.rudder,
+        rudder_rate: 0.0,
     };
     c.bench_function("kinematics", |b| {
         b.iter(|| Kinematics::new(model, black_box(&s.position), &s.attitude, &s.joints))

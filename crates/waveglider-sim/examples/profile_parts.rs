@@ -29,6 +29,8 @@ fn main() {
     let act = Actuation {
         limits: s.limits,
         thrust: s.thrust,
+        rudder: s.rudder,
+        rudder_rate: 0.0,
     };
     let l = loads::compute(model, sim.sea(), &kin, &vel, &act, s.time, true);
     let mut sink = 0.0;

@@ -17,6 +17,7 @@
 //! assert!((sim.state().time - 0.1).abs() < 1e-12);
 //! ```
 
+pub mod autopilot;
 pub mod dynamics;
 pub mod error;
 pub mod foil;

@@ -10,7 +10,7 @@ use nalgebra::{Vector3, Vector6};
 use crate::foil::FoilForce;
 use crate::hull::{self, Hydrostatics};
 use crate::kinematics::Kinematics;
-use crate::model::{JOINT_AXIS, JointModel, Model, PropellerModel};
+use crate::model::{JOINT_AXIS, JointModel, Model, PropellerModel, VerticalFoilModel};
 use crate::params::BuoyancyModel;
 use crate::sea::Sea;
 use crate::spatial::{ang, cross_force, join, lin};
@@ -25,6 +25,21 @@ pub struct Actuation {
     pub limits: [f64; 2],
     /// Propeller thrust (N).
     pub thrust: f64,
+    /// Rudder deflection δ (rad).
+    pub rudder: f64,
+    /// Rudder deflection rate over the step (rad/s), for the actuator's power.
+    pub rudder_rate: f64,
+}
+
+/// The load on a vertical foil of the hull (rudder or fin).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VerticalFoilLoad {
+    /// Force on the hull (N), body axes.
+    pub force: Vector3<f64>,
+    /// The foil law's lift, drag and angle of attack (in the foil's own axes).
+    pub foil: FoilForce,
+    /// Moment of the force about the stock, along z_B (N m): what the actuator holds.
+    pub hinge_torque: f64,
 }
 
 /// External loads and the quantities they came from.
@@ -49,6 +64,12 @@ pub struct Loads {
     pub wing_velocities: [Vector6<f64>; 2],
     /// Propeller electrical power (W).
     pub propeller_power: f64,
+    /// The rudder's load (zero without a rudder).
+    pub rudder: VerticalFoilLoad,
+    /// The fin's load (zero without a fin).
+    pub fin: VerticalFoilLoad,
+    /// Rudder actuator electrical power |τ δ̇| / η (W).
+    pub rudder_power: f64,
 }
 
 /// Spatial velocity of wing `i` in its own axes: X_i ν + S q̇_i.
@@ -114,6 +135,28 @@ pub fn compute(
         hull_wrench += weight_and_buoyancy(model, &down, &hydrostatics);
     }
     hull_wrench += propeller_wrench(&model.propeller, actuation.thrust);
+    let mut rudder = VerticalFoilLoad::default();
+    let mut rudder_power = 0.0;
+    if model.rudder.enabled {
+        let (wrench, load) = vertical_foil_load(
+            model,
+            sea,
+            kin,
+            &twist,
+            &model.rudder,
+            actuation.rudder,
+            time,
+        );
+        hull_wrench += wrench;
+        rudder_power = (load.hinge_torque * actuation.rudder_rate).abs() / model.rudder.efficiency;
+        rudder = load;
+    }
+    let mut fin = VerticalFoilLoad::default();
+    if model.fin.enabled {
+        let (wrench, load) = vertical_foil_load(model, sea, kin, &twist, &model.fin, 0.0, time);
+        hull_wrench += wrench;
+        fin = load;
+    }
 
     // Written out per wing rather than by `[0, 1].map(..)`, which the optimiser does not
     // flatten (it cost about 500 instructions per call).
@@ -148,6 +191,9 @@ pub fn compute(
             relative_twist[0],
             model.density,
         ),
+        rudder,
+        fin,
+        rudder_power,
     }
 }
 
@@ -227,6 +273,45 @@ pub fn stop_energy(joint: &JointModel, limit: f64, angle: f64) -> f64 {
         let x = over / w;
         k * w * w * (0.25 * x.powi(4) - 0.1 * x.powi(5))
     }
+}
+
+/// Lift and drag on a vertical foil of the hull at deflection `deflection` (positive: trailing
+/// edge to starboard), at its centre of pressure with the water's velocity there (waves and
+/// current) relative to the hull's, as a wrench at the body origin (body axes).
+///
+/// The foil's own axes, for the wings' force law (span along y): x_f along the chord toward
+/// the leading edge, (cos δ, −sin δ, 0) in the body; y_f = z_B along the span; z_f = x_f × y_f.
+#[inline]
+pub fn vertical_foil_load(
+    model: &Model,
+    sea: &Sea,
+    kin: &Kinematics,
+    twist: &Vector6<f64>,
+    part: &VerticalFoilModel,
+    deflection: f64,
+    time: f64,
+) -> (Vector6<f64>, VerticalFoilLoad) {
+    let (s, c) = crate::trig::sin_cos(deflection);
+    let chord = Vector3::new(c, -s, 0.0);
+    let normal = Vector3::new(-s, -c, 0.0);
+    let offset = chord * part.pressure_centre_ahead;
+    let r = part.stock + offset;
+    let point_velocity = lin(twist) + ang(twist).cross(&r);
+    let point = kin.position + kin.rotation * r;
+    let water = kin.rotation.tr_mul(&sea.sample(&point, time).velocity);
+    let relative = water - point_velocity;
+    let in_foil = Vector3::new(chord.dot(&relative), relative.z, normal.dot(&relative));
+    let foil = model.foil.force(&in_foil, part.area, model.density);
+    let force = chord * foil.force.x + normal * foil.force.z;
+    let hinge_torque = offset.x * force.y - offset.y * force.x;
+    (
+        join(&force, &r.cross(&force)),
+        VerticalFoilLoad {
+            force,
+            foil,
+            hinge_torque,
+        },
+    )
 }
 
 /// Lift and drag on wing `i` at its centre of pressure, as a wrench at the hinge (wing axes).

@@ -166,6 +166,41 @@ pub struct PropellerModel {
     pub position: Vector3<f64>,
 }
 
+/// A vertical foil on the hull (rudder or fin): its span along z_B, its chord in the x–y
+/// plane at the deflection δ (0 for the fin).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VerticalFoilModel {
+    /// Whether the part is fitted.
+    pub enabled: bool,
+    /// The stock (rudder) or the quarter-chord point (fin) at mid-span, body frame (m).
+    pub stock: Vector3<f64>,
+    /// Signed distance along the chord (toward the leading edge) from the stock to the centre
+    /// of pressure (m): (stock fraction − 1/4) × chord; negative when the centre of pressure
+    /// is behind the stock.
+    pub pressure_centre_ahead: f64,
+    /// Planform area S = chord × span (m²).
+    pub area: f64,
+    /// Largest deflection (rad); 0 for the fin.
+    pub max_deflection: f64,
+    /// Deflection rate (rad/s); 0 for the fin.
+    pub rate: f64,
+    /// Actuator efficiency (–).
+    pub efficiency: f64,
+}
+
+impl VerticalFoilModel {
+    /// Nothing fitted.
+    pub const NONE: VerticalFoilModel = VerticalFoilModel {
+        enabled: false,
+        stock: Vector3::new(0.0, 0.0, 0.0),
+        pressure_centre_ahead: 0.0,
+        area: 0.0,
+        max_deflection: 0.0,
+        rate: 0.0,
+        efficiency: 1.0,
+    };
+}
+
 /// The complete derived model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
@@ -183,6 +218,10 @@ pub struct Model {
     pub joint: JointModel,
     /// Propeller.
     pub propeller: PropellerModel,
+    /// The rudder.
+    pub rudder: VerticalFoilModel,
+    /// The fin.
+    pub fin: VerticalFoilModel,
     /// Lift and drag tables.
     pub foil: Foil,
 }
@@ -224,7 +263,26 @@ impl Model {
             efficiency: p.efficiency,
             position: Vector3::from(p.position_m),
         };
+        let r = &config.rudder;
+        let rudder = VerticalFoilModel {
+            enabled: r.enabled,
+            stock: Vector3::from(r.position_m),
+            pressure_centre_ahead: (r.stock_chord_fraction - 0.25) * r.chord_m,
+            area: r.chord_m * r.span_m,
+            max_deflection: r.max_deg.to_radians(),
+            rate: r.rate_deg_s.to_radians(),
+            efficiency: r.actuator_efficiency,
+        };
+        let f = &config.fin;
+        let fin = VerticalFoilModel {
+            enabled: f.enabled,
+            stock: Vector3::from(f.position_m),
+            area: f.chord_m * f.span_m,
+            ..VerticalFoilModel::NONE
+        };
         Ok(Model {
+            rudder,
+            fin,
             density: config.sea.density_kg_m3,
             gravity: config.sea.gravity_m_s2,
             hull,

@@ -273,6 +273,7 @@ pub struct JointParams {
     pub stop_damping_n_m_s_rad: f64,
     /// w, penetration over which the stop's stiffness ramps from 0 to k_s (deg). Default 0.5:
     /// a C² onset keeps RK4 fourth-order through contacts; past w the spring is linear.
+    /// Range (0, 10].
     pub stop_transition_deg: f64,
 }
 
@@ -292,6 +293,56 @@ pub struct PropellerParams {
     pub position_m: [f64; 3],
 }
 
+/// The rudder (docs/model.md §4.1; not in the paper): a movable vertical foil at the stern,
+/// its stock vertical (along z_B). A positive deflection δ swings the trailing edge to
+/// starboard and turns the glider to starboard (yaw increasing). Its mass is taken as part
+/// of the hull's (the hull mass derives from the reserve buoyancy, which is unchanged).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RudderParams {
+    /// Whether the vehicle has a rudder. Default false (`default`, `paper-literal`); true in
+    /// `stabilised`.
+    pub enabled: bool,
+    /// Chord (m). Default 0.3. Range (0, 2].
+    pub chord_m: f64,
+    /// Span, vertical (m). Default 0.3 (area 0.09 m²: sized in the README, "Course
+    /// keeping"; smaller blades lose head and quartering seas, larger ones stall the same).
+    /// Range (0, 2].
+    pub span_m: f64,
+    /// The stock at mid-span, body frame (m). Default [−1.4, 0, 0.45]: on a strut 0.3 m
+    /// behind the stern, the blade 0.3–0.6 m below the hull axis, under the wave-orbital
+    /// flow near the surface and beyond the wings' depth. Range [−10, 10] each.
+    pub position_m: [f64; 3],
+    /// Where the stock crosses the chord, as a fraction from the leading edge (–). Default
+    /// 0.2 (a partly balanced blade: the quarter-chord centre of pressure just behind the
+    /// stock, so the hinge torque is small). Range [0, 1].
+    pub stock_chord_fraction: f64,
+    /// δ_max, the largest deflection either way (deg). Default 35. Range (0, 60].
+    pub max_deg: f64,
+    /// The rate at which δ moves toward its command (deg/s). Default 30 (a small
+    /// electric servo). Range (0, 360].
+    pub rate_deg_s: f64,
+    /// Actuator efficiency: electrical power = |hinge torque × δ̇| / η (–). Default 0.5.
+    /// Range [1e-3, 1].
+    pub actuator_efficiency: f64,
+}
+
+/// A fixed vertical fin (docs/model.md §4.1; not in the paper), for studies of passive course
+/// stability: the rudder's force law at zero deflection. Its mass is taken as the hull's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FinParams {
+    /// Whether the vehicle has a fin. Default false.
+    pub enabled: bool,
+    /// Chord (m). Default 0.2. Range (0, 2].
+    pub chord_m: f64,
+    /// Span, vertical (m). Default 0.2. Range (0, 2].
+    pub span_m: f64,
+    /// Its quarter-chord point at mid-span, body frame (m). Default [−0.95, 0, 0.2].
+    /// Range [−10, 10] each.
+    pub position_m: [f64; 3],
+}
+
 /// Everything that describes a simulated glider in its sea. Immutable during a rollout.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -308,6 +359,10 @@ pub struct Config {
     pub joint: JointParams,
     /// The propeller.
     pub propeller: PropellerParams,
+    /// The rudder.
+    pub rudder: RudderParams,
+    /// The fin.
+    pub fin: FinParams,
 }
 
 impl SeaParams {
@@ -403,17 +458,20 @@ pub enum Preset {
     Default,
     /// The paper's numbers as printed.
     PaperLiteral,
+    /// The calibrated default with a rudder (the vehicle of the course-keeping tasks).
+    Stabilised,
 }
 
 impl Preset {
     /// All preset names, as accepted by [`Preset::from_name`].
-    pub const NAMES: [&'static str; 2] = ["default", "paper-literal"];
+    pub const NAMES: [&'static str; 3] = ["default", "paper-literal", "stabilised"];
 
     /// Looks a preset up by name.
     pub fn from_name(name: &str) -> Result<Self, ConfigError> {
         match name {
             "default" => Ok(Preset::Default),
             "paper-literal" => Ok(Preset::PaperLiteral),
+            "stabilised" => Ok(Preset::Stabilised),
             other => Err(ConfigError::UnknownPreset {
                 name: other.to_string(),
                 known: Self::NAMES.join(", "),
@@ -426,6 +484,7 @@ impl Preset {
         match self {
             Preset::Default => Config::calibrated(),
             Preset::PaperLiteral => Config::paper_literal(),
+            Preset::Stabilised => Config::stabilised(),
         }
     }
 }
@@ -494,7 +553,30 @@ impl Config {
                 efficiency: 0.5,
                 position_m: [-1.1, 0.0, 0.0],
             },
+            rudder: RudderParams {
+                enabled: false,
+                chord_m: 0.3,
+                span_m: 0.3,
+                position_m: [-1.4, 0.0, 0.45],
+                stock_chord_fraction: 0.2,
+                max_deg: 35.0,
+                rate_deg_s: 30.0,
+                actuator_efficiency: 0.5,
+            },
+            fin: FinParams {
+                enabled: false,
+                chord_m: 0.2,
+                span_m: 0.2,
+                position_m: [-0.95, 0.0, 0.2],
+            },
         }
+    }
+
+    /// The calibrated vehicle with its rudder fitted: the vehicle of the course-keeping tasks.
+    pub fn stabilised() -> Self {
+        let mut c = Config::calibrated();
+        c.rudder.enabled = true;
+        c
     }
 
     /// The paper's numbers as printed: a 30 kg hull (reserve buoyancy ρV − 30 ≈ 0.226 kg),
@@ -669,6 +751,7 @@ impl Config {
             0.0,
             1e5,
         )?;
+        check_positive("joint.stop_transition_deg", j.stop_transition_deg, 10.0)?;
 
         let p = &self.propeller;
         check("propeller.max_thrust_n", p.max_thrust_n, 0.0, 1e4)?;
@@ -682,6 +765,46 @@ impl Config {
                 -10.0,
                 10.0,
             )?;
+        }
+        let r = &self.rudder;
+        check_positive("rudder.chord_m", r.chord_m, 2.0)?;
+        check_positive("rudder.span_m", r.span_m, 2.0)?;
+        for (i, name) in [
+            "rudder.position_m[0]",
+            "rudder.position_m[1]",
+            "rudder.position_m[2]",
+        ]
+        .iter()
+        .enumerate()
+        {
+            check(name, r.position_m[i], -10.0, 10.0)?;
+        }
+        check(
+            "rudder.stock_chord_fraction",
+            r.stock_chord_fraction,
+            0.0,
+            1.0,
+        )?;
+        check_positive("rudder.max_deg", r.max_deg, 60.0)?;
+        check_positive("rudder.rate_deg_s", r.rate_deg_s, 360.0)?;
+        check(
+            "rudder.actuator_efficiency",
+            r.actuator_efficiency,
+            1e-3,
+            1.0,
+        )?;
+        let f = &self.fin;
+        check_positive("fin.chord_m", f.chord_m, 2.0)?;
+        check_positive("fin.span_m", f.span_m, 2.0)?;
+        for (i, name) in [
+            "fin.position_m[0]",
+            "fin.position_m[1]",
+            "fin.position_m[2]",
+        ]
+        .iter()
+        .enumerate()
+        {
+            check(name, f.position_m[i], -10.0, 10.0)?;
         }
         Ok(())
     }

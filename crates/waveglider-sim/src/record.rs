@@ -9,7 +9,7 @@ use crate::error::SimError;
 use crate::sim::{Command, Simulator};
 
 /// Column names, in the order of [`Trajectory::columns`].
-pub const COLUMNS: [&str; 37] = [
+pub const COLUMNS: [&str; 42] = [
     "t",
     "x",
     "y",
@@ -47,6 +47,11 @@ pub const COLUMNS: [&str; 37] = [
     "energy",
     "current_x",
     "current_y",
+    "rudder",
+    "rudder_force",
+    "fin_force",
+    "rudder_torque",
+    "rudder_energy",
 ];
 
 /// A trajectory sampled at fixed intervals, column by column.
@@ -130,6 +135,11 @@ impl Trajectory {
             sim.energy(),
             sim.sea().current().velocity.x,
             sim.sea().current().velocity.y,
+            s.rudder,
+            l.rudder.force.y,
+            l.fin.force.y,
+            l.rudder.hinge_torque,
+            s.rudder_energy,
         ];
         for (col, v) in self.columns.iter_mut().zip(row) {
             col.push(v);
@@ -141,7 +151,7 @@ fn wrap(angle: f64) -> f64 {
     (angle + PI).rem_euclid(2.0 * PI) - PI
 }
 
-/// Most samples one [`run`] keeps (37 columns of 8 bytes each: about 3 GB).
+/// Most samples one [`run`] keeps (42 columns of 8 bytes each: about 3.4 GB).
 pub const MAX_SAMPLES: usize = 10_000_000;
 
 /// Runs `sim` for `duration` seconds under `command`, sampling the state at t₀ and every

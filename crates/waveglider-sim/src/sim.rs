@@ -18,8 +18,8 @@ use crate::state::State;
 pub const DEFAULT_DT: f64 = 0.001;
 
 /// The integrated coordinates: [η₁ (3), quaternion w x y z (4), q (2), ν (6), q̇ (2),
-/// thrust (1), propeller energy (1)].
-type Coordinates = SVector<f64, 19>;
+/// thrust (1), propeller energy (1), rudder energy (1)].
+type Coordinates = SVector<f64, 20>;
 
 /// The actuators' commands, held between calls.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,6 +28,9 @@ pub struct Command {
     pub limits: [f64; 2],
     /// Thrust command (N), in [0, T_max].
     pub thrust: f64,
+    /// Rudder deflection command δ (rad; positive turns to starboard), in [−δ_max, δ_max];
+    /// 0 without a rudder.
+    pub rudder: f64,
 }
 
 /// Which forward-dynamics path the integrator uses.
@@ -69,6 +72,7 @@ impl Simulator {
             command: Command {
                 limits: [limit; 2],
                 thrust: 0.0,
+                rudder: 0.0,
             },
             model,
             sea,
@@ -169,6 +173,7 @@ impl Simulator {
         self.command = Command {
             limits: [self.model.joint.limit; 2],
             thrust: 0.0,
+            rudder: 0.0,
         };
         Ok(())
     }
@@ -186,6 +191,9 @@ impl Simulator {
             0.0,
             self.model.propeller.max_thrust,
         )?;
+        // Without a rudder the only valid command is 0 (the range [0, 0]).
+        let rudder_max = self.model.rudder.max_deflection;
+        check_range("rudder", command.rudder, -rudder_max, rudder_max)?;
         self.command = command;
         Ok(())
     }
@@ -211,13 +219,23 @@ impl Simulator {
             state.limits[i] + (cmd - state.limits[i]).clamp(-max_move, max_move)
         };
         let limits = [limit(0), limit(1)];
+        // The rudder moves like a stop: toward its command at a limited rate, held at its
+        // end-of-step value through the step.
+        let max_move = self.model.rudder.rate * dt;
+        let rudder = state.rudder + (self.command.rudder - state.rudder).clamp(-max_move, max_move);
         let y = pack(state);
         let (model, sea) = (&self.model, &self.sea);
         let (thrust_cmd, path) = (self.command.thrust, self.path);
+        let actuators = Actuators {
+            limits,
+            thrust_cmd,
+            rudder,
+            rudder_rate: (rudder - state.rudder) / dt,
+        };
         let y1 = rk4(state.time, &y, dt, |t, y| {
-            derivative(model, sea, path, t, y, limits, thrust_cmd)
+            derivative(model, sea, path, t, y, &actuators)
         })?;
-        let next = unpack(&y1, state.time + dt, limits);
+        let next = unpack(&y1, state.time + dt, limits, rudder);
         next.is_finite().then_some(next)
     }
 
@@ -228,6 +246,8 @@ impl Simulator {
         let act = Actuation {
             limits: s.limits,
             thrust: s.thrust,
+            rudder: s.rudder,
+            rudder_rate: 0.0,
         };
         let l = loads::compute(
             &self.model,
@@ -332,10 +352,11 @@ fn pack(s: &State) -> Coordinates {
     y[16] = s.joint_rates[1];
     y[17] = s.thrust;
     y[18] = s.propeller_energy;
+    y[19] = s.rudder_energy;
     y
 }
 
-fn unpack(y: &Coordinates, time: f64, limits: [f64; 2]) -> State {
+fn unpack(y: &Coordinates, time: f64, limits: [f64; 2], rudder: f64) -> State {
     let attitude = UnitQuaternion::new_normalize(Quaternion::new(y[3], y[4], y[5], y[6]));
     State {
         time,
@@ -347,10 +368,24 @@ fn unpack(y: &Coordinates, time: f64, limits: [f64; 2]) -> State {
         limits,
         thrust: y[17],
         propeller_energy: y[18],
+        rudder,
+        rudder_energy: y[19],
     }
 }
 
-/// ẏ at (t, y), with the stops held at `limits` and the thrust lagging toward `thrust_cmd`.
+/// The actuators through one physics step.
+struct Actuators {
+    /// Stop angles (rad), held.
+    limits: [f64; 2],
+    /// Thrust command (N), which the thrust lags.
+    thrust_cmd: f64,
+    /// Rudder deflection (rad), held.
+    rudder: f64,
+    /// Rudder rate over the step (rad/s).
+    rudder_rate: f64,
+}
+
+/// ẏ at (t, y), with the stops and the rudder held and the thrust lagging its command.
 #[inline]
 fn derivative(
     model: &Model,
@@ -358,16 +393,21 @@ fn derivative(
     path: DynamicsPath,
     t: f64,
     y: &Coordinates,
-    limits: [f64; 2],
-    thrust_cmd: f64,
+    actuators: &Actuators,
 ) -> Option<Coordinates> {
+    let (limits, thrust_cmd) = (actuators.limits, actuators.thrust_cmd);
     let position = y.fixed_rows::<3>(0).into_owned();
     let attitude = Quaternion::new(y[3], y[4], y[5], y[6]);
     let joints = [y[7], y[8]];
     let velocity: Generalized = y.fixed_rows::<8>(9).into_owned();
     let thrust = y[17];
     let kin = Kinematics::new(model, &position, &attitude, &joints);
-    let actuation = Actuation { limits, thrust };
+    let actuation = Actuation {
+        limits,
+        thrust,
+        rudder: actuators.rudder,
+        rudder_rate: actuators.rudder_rate,
+    };
     let l = loads::compute(model, sea, &kin, &velocity, &actuation, t, true);
     let acc = match path {
         DynamicsPath::Fast => forward::accelerations(model, &kin, &velocity, &l)?,
@@ -390,5 +430,6 @@ fn derivative(
     dy.fixed_rows_mut::<8>(9).copy_from(&acc);
     dy[17] = (thrust_cmd - thrust) / model.propeller.time_constant;
     dy[18] = l.propeller_power;
+    dy[19] = l.rudder_power;
     Some(dy)
 }

@@ -23,6 +23,11 @@ pub struct State {
     pub thrust: f64,
     /// Propeller electrical energy used since reset (J).
     pub propeller_energy: f64,
+    /// δ, rudder deflection (rad; positive turns to starboard), moving toward its command at
+    /// a limited rate. 0 without a rudder.
+    pub rudder: f64,
+    /// Rudder actuator electrical energy used since reset (J).
+    pub rudder_energy: f64,
 }
 
 impl State {
@@ -38,6 +43,8 @@ impl State {
             limits: [limit; 2],
             thrust: 0.0,
             propeller_energy: 0.0,
+            rudder: 0.0,
+            rudder_energy: 0.0,
         }
     }
 
@@ -57,8 +64,9 @@ impl State {
         self.unit_attitude() * Vector3::new(self.twist[0], self.twist[1], self.twist[2])
     }
 
-    /// Every number of the state, in a fixed order (for finiteness checks and hashing).
-    pub fn to_array(&self) -> [f64; 22] {
+    /// Every number of the state, in a fixed order (for finiteness checks and hashing): the
+    /// hull, wings and stops first, then the propeller, then the rudder.
+    pub fn to_array(&self) -> [f64; 24] {
         let q = &self.attitude;
         let t = &self.twist;
         [
@@ -84,6 +92,8 @@ impl State {
             self.limits[1],
             self.thrust,
             self.propeller_energy,
+            self.rudder,
+            self.rudder_energy,
         ]
     }
 

@@ -28,6 +28,7 @@ fn extreme_seas_stay_finite_and_bounded() {
             sim.set_command(Command {
                 limits: [limit, max_limit - limit],
                 thrust: max_thrust,
+                rudder: 0.0,
             })
             .unwrap();
             sim.step(250)
@@ -76,7 +77,11 @@ proptest! {
         s.twist = Vector6::from_row_slice(&twist);
         s.joint_rates = rates;
         sim.reset(s).unwrap();
-        sim.set_command(Command { limits, thrust }).unwrap();
+        sim.set_command(Command {
+            limits,
+            thrust,
+            rudder: 0.0,
+        }).unwrap();
         match sim.step(steps) {
             Ok(()) => prop_assert!(sim.state().is_finite()),
             Err(SimError::Diverged { .. }) => prop_assert!(sim.state().is_finite()),
@@ -90,7 +95,11 @@ proptest! {
         thrust in prop::num::f64::ANY,
     ) {
         let mut sim = Simulator::new(Config::default(), DEFAULT_DT).unwrap();
-        let ok = sim.set_command(Command { limits: [limit, 0.1], thrust }).is_ok();
+        let ok = sim.set_command(Command {
+            limits: [limit, 0.1],
+            thrust,
+            rudder: 0.0,
+        }).is_ok();
         let valid = (0.0..=70f64.to_radians()).contains(&limit) && (0.0..=2.0).contains(&thrust);
         prop_assert_eq!(ok, valid);
     }

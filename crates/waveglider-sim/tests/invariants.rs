@@ -203,6 +203,8 @@ fn mass_matrix_is_symmetric_positive_definite_and_algorithm1_agrees() {
             let act = Actuation {
                 limits: s.limits,
                 thrust: 1.0,
+                rudder: s.rudder,
+                rudder_rate: 0.0,
             };
             let fast = mass_matrix::composite(&model, &kin).to_dense();
             let reference = mass_matrix::algorithm1(&model, &sea, &kin, &act, s.time);
@@ -242,6 +244,8 @@ fn forward_dynamics_inverts_inverse_dynamics() {
         let act = Actuation {
             limits: s.limits,
             thrust: 0.5,
+            rudder: s.rudder,
+            rudder_rate: 0.0,
         };
         let v = velocity_of(&s);
         let l = loads::compute(&model, &sea, &kin, &v, &act, s.time, true);

@@ -247,6 +247,7 @@ fn relative_to_the_water_a_current_changes_nothing() {
         let command = Command {
             limits: [*l1, *l2],
             thrust: 0.5 * i as f64,
+            rudder: 0.0,
         };
         still.set_command(command).unwrap();
         moving.set_command(command).unwrap();
@@ -280,6 +281,7 @@ fn with_its_stops_closed_a_glider_drifts_at_the_current() {
     sim.set_command(Command {
         limits: [0.0, 0.0],
         thrust: 0.0,
+        rudder: 0.0,
     })
     .unwrap();
     sim.step(150_000).unwrap();
@@ -324,6 +326,7 @@ fn spectral_seas_in_the_validated_range_sail_and_out_of_it_are_refused() {
         sim.set_command(Command {
             limits: [1.2, 0.0],
             thrust: 2.0,
+            rudder: 0.0,
         })
         .unwrap();
         sim.step(20_000).unwrap();
