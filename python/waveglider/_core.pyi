@@ -21,7 +21,7 @@ class Simulator:
 
     Args:
         config: ``None`` for the calibrated ``"default"`` preset; a preset name
-            (``"default"``, ``"paper-literal"``); a path to a TOML file (an optional top-level
+            (``"default"``, ``"paper-literal"``, ``"stabilised"``); a path to a TOML file (an optional top-level
             ``preset = "..."`` key picks the base, every other key overrides it); or a dict of
             overrides in the same nested shape, e.g. ``{"joint": {"limit_deg": 30}}``.
         dt: physics step (s), in (0, 0.05]. Default 0.001.
@@ -47,12 +47,18 @@ class Simulator:
         velocity = [u, v, w, p, q, r, dq1, dq2] (body twist m/s and rad/s, joint rates rad/s;
         None for rest), time (s). Commands return to the configured limits and zero thrust."""
     def step(
-        self, n: int = 1, thrust: float = 0.0, limits: tuple[float, float] | None = None
+        self,
+        n: int = 1,
+        thrust: float = 0.0,
+        limits: tuple[float, float] | None = None,
+        rudder: float | None = None,
     ) -> None:
-        """Advances ``n`` physics steps with thrust command ``thrust`` (N, in [0, T_max]) and
+        """Advances ``n`` physics steps with thrust command ``thrust`` (N, in [0, T_max]),
         stop-angle commands ``limits`` = (L1, L2) (rad, in [0, limit_max]; None keeps the
-        current ones). The stops move toward their commands at the configured rate and the
-        thrust lags its command. Releases the GIL.
+        current ones) and rudder command ``rudder`` (rad, in [−δ_max, δ_max]; positive turns
+        to starboard; None keeps the current one; only 0 without a rudder). The stops and
+        the rudder move toward their commands at their configured rates and the thrust lags
+        its command. Releases the GIL.
 
         Raises:
             waveglider.InvalidInputError: a non-finite or out-of-range command.
@@ -64,6 +70,7 @@ class Simulator:
         sample_every: float = 0.01,
         thrust: float = 0.0,
         limits: tuple[float, float] | None = None,
+        rudder: float | None = None,
     ) -> dict[str, npt.NDArray[np.float64]]:
         """Runs ``duration`` seconds and returns samples at the start and every
         ``sample_every`` seconds. Keys (SI units, angles in rad): t; x, y, z (NED position);
@@ -73,12 +80,20 @@ class Simulator:
         wave_height (surface z above the hull, NED); depth (hull z minus surface z); limit1,
         limit2 (stop angles); thrust (N); propeller_power (W); propeller_energy (J);
         energy (J, as :meth:`energy`); current_x, current_y (the current at the hull, m/s,
-        inertial NED)."""
+        inertial NED); rudder (deflection, rad); rudder_force, fin_force (side forces, N,
+        body y); rudder_torque (hinge torque, N m); rudder_energy (actuator energy, J)."""
+    def heading_hold(
+        self, heading: float, kp: float | None = None, kd: float | None = None
+    ) -> float:
+        """The built-in PD heading hold's rudder command (rad) toward compass heading
+        ``heading`` (rad): −K_p e − K_d r saturated at ±δ_max (defaults K_p = 10,
+        K_d = 5 s); 0 without a rudder."""
     @property
     def state(self) -> dict[str, Any]:
         """The full state as plain data: time, position, attitude_wxyz, rpy (informative),
         joints, twist, joint_rates, limits, thrust, propeller_energy, command_limits,
-        command_thrust. ``set_state(sim.state)`` then ``step`` reproduces bitwise."""
+        command_thrust, rudder, rudder_energy, command_rudder. ``set_state(sim.state)`` then
+        ``step`` reproduces bitwise (the rudder keys may be absent: 0)."""
     def set_state(self, state: dict[str, Any]) -> None:
         """Restores a state produced by :attr:`state` (``rpy`` is ignored)."""
     @property

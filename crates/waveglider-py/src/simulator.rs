@@ -7,6 +7,7 @@ use nalgebra::{Vector3, Vector6};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use waveglider_sim::autopilot::HeadingHold;
 use waveglider_sim::record::{self, COLUMNS};
 use waveglider_sim::sim::DynamicsPath;
 use waveglider_sim::{Command, DEFAULT_DT, Simulator, State};
@@ -152,6 +153,18 @@ impl PySimulator {
         };
         self.inner.set_dynamics_path(p);
         Ok(())
+    }
+
+    /// The rudder command (rad) of the built-in PD heading hold toward `heading` (rad).
+    #[pyo3(signature = (heading, kp=None, kd=None))]
+    fn heading_hold(&self, heading: f64, kp: Option<f64>, kd: Option<f64>) -> PyResult<f64> {
+        let target = finite("heading", [heading])?[0];
+        let default = HeadingHold::default();
+        let pd = HeadingHold {
+            kp: finite("kp", [kp.unwrap_or(default.kp)])?[0],
+            kd: finite("kd", [kd.unwrap_or(default.kd)])?[0],
+        };
+        Ok(pd.rudder_for(&self.inner, target))
     }
 
     fn energy(&self) -> f64 {

@@ -269,8 +269,17 @@ impl Model {
             stock: Vector3::from(r.position_m),
             pressure_centre_ahead: (r.stock_chord_fraction - 0.25) * r.chord_m,
             area: r.chord_m * r.span_m,
-            max_deflection: r.max_deg.to_radians(),
-            rate: r.rate_deg_s.to_radians(),
+            // Without a rudder the only deflection is 0.
+            max_deflection: if r.enabled {
+                r.max_deg.to_radians()
+            } else {
+                0.0
+            },
+            rate: if r.enabled {
+                r.rate_deg_s.to_radians()
+            } else {
+                0.0
+            },
             efficiency: r.actuator_efficiency,
         };
         let f = &config.fin;
