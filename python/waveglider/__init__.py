@@ -12,7 +12,14 @@ with a current) is Rust; this package is the Python front door.
 
 from __future__ import annotations
 
-from waveglider._core import DEFAULT_DT, Simulator, __version__, hydrostatics, preset_names
+from waveglider._core import (
+    DEFAULT_DT,
+    Simulator,
+    __version__,
+    config_ranges,
+    hydrostatics,
+    preset_names,
+)
 from waveglider._core import resolve_config as _resolve_config
 from waveglider.errors import (
     ConfigError,
@@ -60,6 +67,7 @@ __all__ = [
     "WaveGliderError",
     "WaveGliderVectorEnv",
     "__version__",
+    "config_ranges",
     "hydrostatics",
     "preset_names",
     "resolve_config",

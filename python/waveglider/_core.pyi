@@ -172,6 +172,10 @@ def hydrostatics(
     (NED) and ``rpy`` (rad, ZYX) under a horizontal water plane at z = ``surface_z``; exact
     ellipsoid/plane cut."""
 
+def config_ranges() -> dict[str, dict[str, Any]]:
+    """Every numeric config field (array elements as ``name[i]``) with the range the core
+    checks: ``low``, ``high`` (always included), ``low_inclusive``, ``integer``."""
+
 def preset_names() -> list[str]:
     """Names of the built-in presets."""
 

@@ -137,6 +137,24 @@ pub fn table_to_py<'py>(py: Python<'py>, t: &toml::Table) -> PyResult<Bound<'py,
     Ok(d)
 }
 
+/// config_ranges() -> dict
+///
+/// Every numeric config field (array elements as `name[i]`) with the range the core checks:
+/// `{"low", "high", "low_inclusive", "integer"}` (the high end is always included).
+#[pyfunction]
+pub fn config_ranges<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    for (name, range) in Config::ranges() {
+        let d = PyDict::new(py);
+        d.set_item("low", range.low)?;
+        d.set_item("high", range.high)?;
+        d.set_item("low_inclusive", !range.low_open)?;
+        d.set_item("integer", range.integer)?;
+        out.set_item(name, d)?;
+    }
+    Ok(out)
+}
+
 /// The names of the built-in presets.
 #[pyfunction]
 pub fn preset_names() -> Vec<&'static str> {

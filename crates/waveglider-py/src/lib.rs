@@ -22,6 +22,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(config::preset_names, m)?)?;
     m.add_function(wrap_pyfunction!(errors::_panic_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(config::resolve_config, m)?)?;
+    m.add_function(wrap_pyfunction!(config::config_ranges, m)?)?;
     m.add("DEFAULT_DT", waveglider_sim::DEFAULT_DT)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

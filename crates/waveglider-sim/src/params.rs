@@ -179,8 +179,24 @@ impl CurrentParams {
 
     /// Checks the current's values, allocating nothing unless one is bad.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        check("current.speed_m_s", self.speed_m_s, 0.0, 1.5)?;
-        check("current.direction_deg", self.direction_deg, -360.0, 360.0)
+        check_fields(|f| self.visit(f))
+    }
+
+    /// Every number of the current with its range (see [`Field`]).
+    pub fn visit(
+        &self,
+        f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
+    ) -> Result<(), ConfigError> {
+        f(Field::of(
+            "current.speed_m_s",
+            self.speed_m_s,
+            Range::closed(0.0, 1.5),
+        ))?;
+        f(Field::of(
+            "current.direction_deg",
+            self.direction_deg,
+            Range::closed(-360.0, 360.0),
+        ))
     }
 }
 
@@ -377,11 +393,11 @@ impl SeaParams {
     }
 
     /// Checks the sea's values alone, allocating nothing unless one is bad (the env replaces
-    /// the sea at every reset).
+    /// the sea at every reset): every field against its range, then the rules that tie
+    /// fields together.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let s = self;
-        check("sea.amplitude_m", s.amplitude_m, 0.0, 1.0)?;
-        check("sea.frequency_rad_s", s.frequency_rad_s, 0.0, 4.0)?;
+        check_fields(|f| s.visit(f))?;
         if s.kind == SeaKind::Regular && s.frequency_rad_s == 0.0 && s.amplitude_m > 0.0 {
             return Err(ConfigError::OutOfRange {
                 field: "sea.frequency_rad_s".into(),
@@ -389,24 +405,6 @@ impl SeaParams {
                 range: "(0, 4] when sea.amplitude_m > 0".into(),
             });
         }
-        if let Wavenumber::Explicit(k) = s.wavenumber_rad_m {
-            check("sea.wavenumber_rad_m", k, 0.0, 10.0)?;
-        }
-        check("sea.phase_rad", s.phase_rad, -1e6, 1e6)?;
-        check("sea.significant_height_m", s.significant_height_m, 0.0, 3.0)?;
-        check("sea.peak_period_s", s.peak_period_s, 1.5, 15.0)?;
-        check("sea.gamma", s.gamma, 1.0, 10.0)?;
-        if !(1..=MAX_COMPONENTS).contains(&s.components) {
-            return Err(ConfigError::OutOfRange {
-                field: "sea.components".into(),
-                value: s.components as f64,
-                range: "[1, 1024]".into(),
-            });
-        }
-        if let Some(spread) = s.spreading_s.s() {
-            check("sea.spreading_s", spread, 1.0, 1000.0)?;
-        }
-        check("sea.direction_deg", s.direction_deg, -360.0, 360.0)?;
         if s.seed > i64::MAX as u64 {
             return Err(ConfigError::OutOfRange {
                 field: "sea.seed".into(),
@@ -414,8 +412,6 @@ impl SeaParams {
                 range: format!("[0, {}]", i64::MAX),
             });
         }
-        check_positive("sea.density_kg_m3", s.density_kg_m3, 1e4)?;
-        check("sea.gravity_m_s2", s.gravity_m_s2, 0.0, 100.0)?;
         if s.kind.is_spectral() {
             if s.gravity_m_s2 <= 0.0 && s.significant_height_m > 0.0 {
                 return Err(ConfigError::OutOfRange {
@@ -441,6 +437,81 @@ impl SeaParams {
             }
         }
         Ok(())
+    }
+}
+
+impl SeaParams {
+    /// Every number of the sea with its range (see [`Field`]).
+    pub fn visit(
+        &self,
+        f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
+    ) -> Result<(), ConfigError> {
+        let explicit_k = match self.wavenumber_rad_m {
+            Wavenumber::Explicit(k) => Some(k),
+            Wavenumber::Rule(_) => None,
+        };
+        f(Field::of(
+            "sea.amplitude_m",
+            self.amplitude_m,
+            Range::closed(0.0, 1.0),
+        ))?;
+        f(Field::of(
+            "sea.frequency_rad_s",
+            self.frequency_rad_s,
+            Range::closed(0.0, 4.0),
+        ))?;
+        f(Field::maybe(
+            "sea.wavenumber_rad_m",
+            explicit_k,
+            Range::closed(0.0, 10.0),
+        ))?;
+        f(Field::of(
+            "sea.phase_rad",
+            self.phase_rad,
+            Range::closed(-1e6, 1e6),
+        ))?;
+        f(Field::of(
+            "sea.significant_height_m",
+            self.significant_height_m,
+            Range::closed(0.0, 3.0),
+        ))?;
+        f(Field::of(
+            "sea.peak_period_s",
+            self.peak_period_s,
+            Range::closed(1.5, 15.0),
+        ))?;
+        f(Field::of("sea.gamma", self.gamma, Range::closed(1.0, 10.0)))?;
+        let most = MAX_COMPONENTS as f64;
+        f(Field::of(
+            "sea.components",
+            self.components as f64,
+            Range::integer(1.0, most),
+        ))?;
+        f(Field::maybe(
+            "sea.spreading_s",
+            self.spreading_s.s(),
+            Range::closed(1.0, 1000.0),
+        ))?;
+        f(Field::of(
+            "sea.direction_deg",
+            self.direction_deg,
+            Range::closed(-360.0, 360.0),
+        ))?;
+        f(Field::of(
+            "sea.seed",
+            self.seed as f64,
+            Range::integer(0.0, i64::MAX as f64),
+        ))?;
+        f(Field::of(
+            "sea.density_kg_m3",
+            self.density_kg_m3,
+            Range::above(0.0, 1e4),
+        ))?;
+        f(Field::of(
+            "sea.gravity_m_s2",
+            self.gravity_m_s2,
+            Range::closed(0.0, 100.0),
+        ))
     }
 }
 
@@ -655,158 +726,268 @@ impl Config {
         s.validate()?;
         self.current.validate()?;
 
+        check_fields(|f| self.visit_vehicle(f))?;
         let h = &self.hull;
-        for (i, name) in ["a", "b", "c"].iter().enumerate() {
-            check_positive(
-                &format!("hull.semi_axes_m[{i}] ({name})"),
-                h.semi_axes_m[i],
-                100.0,
-            )?;
-        }
         let dry_mass_capacity = s.density_kg_m3 * self.hull_dry_volume();
-        check(
-            "hull.reserve_buoyancy_kg",
-            h.reserve_buoyancy_kg,
-            -dry_mass_capacity,
-            dry_mass_capacity,
-        )?;
-        if dry_mass_capacity - h.reserve_buoyancy_kg <= 0.0 {
+        if dry_mass_capacity - h.reserve_buoyancy_kg <= 0.0
+            || h.reserve_buoyancy_kg < -dry_mass_capacity
+        {
             return Err(ConfigError::OutOfRange {
                 field: "hull.reserve_buoyancy_kg".into(),
                 value: h.reserve_buoyancy_kg,
-                range: format!("< ρ V_dry = {dry_mass_capacity:.4} kg (the hull mass must be > 0)"),
+                range: format!(
+                    "(−ρ V_dry, ρ V_dry) = (−{dry_mass_capacity:.4}, {dry_mass_capacity:.4}) kg \
+                     (the hull mass must be > 0)"
+                ),
             });
         }
         for i in 0..3 {
-            check(
-                &format!("hull.centre_of_gravity_m[{i}]"),
-                h.centre_of_gravity_m[i],
-                -h.semi_axes_m[i],
-                h.semi_axes_m[i],
-            )?;
-        }
-        if let Some(inertia) = h.inertia_kg_m2 {
-            for (i, v) in inertia.iter().enumerate() {
-                check_positive(&format!("hull.inertia_kg_m2[{i}]"), *v, 1e6)?;
+            let (value, bound) = (h.centre_of_gravity_m[i], h.semi_axes_m[i]);
+            if value.abs() > bound {
+                return Err(ConfigError::OutOfRange {
+                    field: format!("hull.centre_of_gravity_m[{i}]"),
+                    value,
+                    range: format!("[−{bound}, {bound}] (inside the hull's semi-axis)"),
+                });
             }
         }
-        for i in 0..6 {
-            check(&format!("hull.added_mass[{i}]"), h.added_mass[i], 0.0, 1e6)?;
-            check(
-                &format!("hull.linear_damping[{i}]"),
-                h.linear_damping[i],
-                0.0,
-                1e6,
-            )?;
-            check(
-                &format!("hull.quadratic_damping[{i}]"),
-                h.quadratic_damping[i],
-                0.0,
-                1e6,
-            )?;
-        }
-        if !(2..=10_000).contains(&h.strip_slices) {
+        let j = &self.joint;
+        if j.limit_deg > j.limit_max_deg {
             return Err(ConfigError::OutOfRange {
-                field: "hull.strip_slices".into(),
-                value: h.strip_slices as f64,
-                range: "[2, 10000]".into(),
+                field: "joint.limit_deg".into(),
+                value: j.limit_deg,
+                range: format!("[0, {}] (joint.limit_max_deg)", j.limit_max_deg),
             });
         }
+        Ok(())
+    }
+
+    /// Every number of the configuration with its declared range, section by section (see
+    /// [`Field`]): what [`Config::validate`] checks one field at a time before the rules
+    /// that tie fields together.
+    pub fn visit(
+        &self,
+        f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
+    ) -> Result<(), ConfigError> {
+        self.sea.visit(f)?;
+        self.current.visit(f)?;
+        self.visit_vehicle(f)
+    }
+
+    fn visit_vehicle(
+        &self,
+        f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
+    ) -> Result<(), ConfigError> {
+        let h = &self.hull;
+        for (i, v) in h.semi_axes_m.iter().enumerate() {
+            f(Field::at(
+                "hull.semi_axes_m",
+                i,
+                *v,
+                Range::above(0.0, 100.0),
+            ))?;
+        }
+        f(Field::of(
+            "hull.reserve_buoyancy_kg",
+            h.reserve_buoyancy_kg,
+            Range::closed(-1e4, 1e4),
+        ))?;
+        for (i, v) in h.centre_of_gravity_m.iter().enumerate() {
+            f(Field::at(
+                "hull.centre_of_gravity_m",
+                i,
+                *v,
+                Range::closed(-100.0, 100.0),
+            ))?;
+        }
+        for i in 0..3 {
+            let v = h.inertia_kg_m2.map(|inertia| inertia[i]);
+            f(Field {
+                index: Some(i),
+                ..Field::maybe("hull.inertia_kg_m2", v, Range::above(0.0, 1e6))
+            })?;
+        }
+        for (name, values) in [
+            ("hull.added_mass", &h.added_mass),
+            ("hull.linear_damping", &h.linear_damping),
+            ("hull.quadratic_damping", &h.quadratic_damping),
+        ] {
+            for (i, v) in values.iter().enumerate() {
+                f(Field::at(name, i, *v, Range::closed(0.0, 1e6)))?;
+            }
+        }
+        f(Field::of(
+            "hull.strip_slices",
+            h.strip_slices as f64,
+            Range::integer(2.0, 10_000.0),
+        ))?;
 
         let w = &self.wing;
-        check_positive("wing.chord_m", w.chord_m, 10.0)?;
-        check_positive("wing.span_m", w.span_m, 10.0)?;
-        check_positive("wing.thickness_m", w.thickness_m, 10.0)?;
-        check_positive("wing.mass_kg", w.mass_kg, 1e4)?;
-        check("wing.area_factor", w.area_factor, 0.0, 100.0)?;
-        for i in 0..3 {
-            check(&format!("wing.hinge_m[{i}]"), w.hinge_m[i], -10.0, 10.0)?;
+        f(Field::of(
+            "wing.chord_m",
+            w.chord_m,
+            Range::above(0.0, 10.0),
+        ))?;
+        f(Field::of("wing.span_m", w.span_m, Range::above(0.0, 10.0)))?;
+        f(Field::of(
+            "wing.thickness_m",
+            w.thickness_m,
+            Range::above(0.0, 10.0),
+        ))?;
+        f(Field::of("wing.mass_kg", w.mass_kg, Range::above(0.0, 1e4)))?;
+        f(Field::of(
+            "wing.area_factor",
+            w.area_factor,
+            Range::closed(0.0, 100.0),
+        ))?;
+        for (i, v) in w.hinge_m.iter().enumerate() {
+            f(Field::at("wing.hinge_m", i, *v, Range::closed(-10.0, 10.0)))?;
         }
-        check(
+        f(Field::of(
             "wing.hinge_chord_fraction",
             w.hinge_chord_fraction,
-            0.0,
-            1.0,
-        )?;
-        check(
+            Range::closed(0.0, 1.0),
+        ))?;
+        let cp = w.pressure_centre_chord_fraction;
+        f(Field::of(
             "wing.pressure_centre_chord_fraction",
-            w.pressure_centre_chord_fraction,
-            0.0,
-            1.0,
-        )?;
+            cp,
+            Range::closed(0.0, 1.0),
+        ))?;
 
         let j = &self.joint;
-        check("joint.friction_n_m_s_rad", j.friction_n_m_s_rad, 0.0, 1e4)?;
-        check("joint.limit_max_deg", j.limit_max_deg, 0.0, 90.0)?;
-        check("joint.limit_deg", j.limit_deg, 0.0, j.limit_max_deg)?;
-        check_positive("joint.limit_rate_deg_s", j.limit_rate_deg_s, 1e5)?;
-        check_positive(
+        f(Field::of(
+            "joint.friction_n_m_s_rad",
+            j.friction_n_m_s_rad,
+            Range::closed(0.0, 1e4),
+        ))?;
+        f(Field::of(
+            "joint.limit_deg",
+            j.limit_deg,
+            Range::closed(0.0, 90.0),
+        ))?;
+        f(Field::of(
+            "joint.limit_max_deg",
+            j.limit_max_deg,
+            Range::closed(0.0, 90.0),
+        ))?;
+        f(Field::of(
+            "joint.limit_rate_deg_s",
+            j.limit_rate_deg_s,
+            Range::above(0.0, 1e5),
+        ))?;
+        let k = j.stop_stiffness_n_m_rad;
+        f(Field::of(
             "joint.stop_stiffness_n_m_rad",
-            j.stop_stiffness_n_m_rad,
-            1e7,
-        )?;
-        check(
+            k,
+            Range::above(0.0, 1e7),
+        ))?;
+        let c = j.stop_damping_n_m_s_rad;
+        f(Field::of(
             "joint.stop_damping_n_m_s_rad",
-            j.stop_damping_n_m_s_rad,
-            0.0,
-            1e5,
-        )?;
-        check_positive("joint.stop_transition_deg", j.stop_transition_deg, 10.0)?;
+            c,
+            Range::closed(0.0, 1e5),
+        ))?;
+        f(Field::of(
+            "joint.stop_transition_deg",
+            j.stop_transition_deg,
+            Range::above(0.0, 10.0),
+        ))?;
 
         let p = &self.propeller;
-        check("propeller.max_thrust_n", p.max_thrust_n, 0.0, 1e4)?;
-        check_positive("propeller.time_constant_s", p.time_constant_s, 1e3)?;
-        check_positive("propeller.disk_diameter_m", p.disk_diameter_m, 10.0)?;
-        check("propeller.efficiency", p.efficiency, 1e-3, 1.0)?;
-        for i in 0..3 {
-            check(
-                &format!("propeller.position_m[{i}]"),
-                p.position_m[i],
-                -10.0,
-                10.0,
-            )?;
+        f(Field::of(
+            "propeller.max_thrust_n",
+            p.max_thrust_n,
+            Range::closed(0.0, 1e4),
+        ))?;
+        f(Field::of(
+            "propeller.time_constant_s",
+            p.time_constant_s,
+            Range::above(0.0, 1e3),
+        ))?;
+        f(Field::of(
+            "propeller.disk_diameter_m",
+            p.disk_diameter_m,
+            Range::above(0.0, 10.0),
+        ))?;
+        f(Field::of(
+            "propeller.efficiency",
+            p.efficiency,
+            Range::closed(1e-3, 1.0),
+        ))?;
+        for (i, v) in p.position_m.iter().enumerate() {
+            f(Field::at(
+                "propeller.position_m",
+                i,
+                *v,
+                Range::closed(-10.0, 10.0),
+            ))?;
         }
+
         let r = &self.rudder;
-        check_positive("rudder.chord_m", r.chord_m, 2.0)?;
-        check_positive("rudder.span_m", r.span_m, 2.0)?;
-        for (i, name) in [
-            "rudder.position_m[0]",
-            "rudder.position_m[1]",
-            "rudder.position_m[2]",
-        ]
-        .iter()
-        .enumerate()
-        {
-            check(name, r.position_m[i], -10.0, 10.0)?;
+        f(Field::of(
+            "rudder.chord_m",
+            r.chord_m,
+            Range::above(0.0, 2.0),
+        ))?;
+        f(Field::of("rudder.span_m", r.span_m, Range::above(0.0, 2.0)))?;
+        for (i, v) in r.position_m.iter().enumerate() {
+            f(Field::at(
+                "rudder.position_m",
+                i,
+                *v,
+                Range::closed(-10.0, 10.0),
+            ))?;
         }
-        check(
+        let stock = r.stock_chord_fraction;
+        f(Field::of(
             "rudder.stock_chord_fraction",
-            r.stock_chord_fraction,
-            0.0,
-            1.0,
-        )?;
-        check_positive("rudder.max_deg", r.max_deg, 60.0)?;
-        check_positive("rudder.rate_deg_s", r.rate_deg_s, 360.0)?;
-        check(
+            stock,
+            Range::closed(0.0, 1.0),
+        ))?;
+        f(Field::of(
+            "rudder.max_deg",
+            r.max_deg,
+            Range::above(0.0, 60.0),
+        ))?;
+        f(Field::of(
+            "rudder.rate_deg_s",
+            r.rate_deg_s,
+            Range::above(0.0, 360.0),
+        ))?;
+        let eta = r.actuator_efficiency;
+        f(Field::of(
             "rudder.actuator_efficiency",
-            r.actuator_efficiency,
-            1e-3,
-            1.0,
-        )?;
-        let f = &self.fin;
-        check_positive("fin.chord_m", f.chord_m, 2.0)?;
-        check_positive("fin.span_m", f.span_m, 2.0)?;
-        for (i, name) in [
-            "fin.position_m[0]",
-            "fin.position_m[1]",
-            "fin.position_m[2]",
-        ]
-        .iter()
-        .enumerate()
-        {
-            check(name, f.position_m[i], -10.0, 10.0)?;
+            eta,
+            Range::closed(1e-3, 1.0),
+        ))?;
+
+        let fin = &self.fin;
+        f(Field::of(
+            "fin.chord_m",
+            fin.chord_m,
+            Range::above(0.0, 2.0),
+        ))?;
+        f(Field::of("fin.span_m", fin.span_m, Range::above(0.0, 2.0)))?;
+        for (i, v) in fin.position_m.iter().enumerate() {
+            f(Field::at(
+                "fin.position_m",
+                i,
+                *v,
+                Range::closed(-10.0, 10.0),
+            ))?;
         }
         Ok(())
+    }
+
+    /// Every numeric field's name (array elements as `name[i]`) with its range.
+    pub fn ranges() -> Vec<(String, Range)> {
+        let mut out = Vec::new();
+        let _ = Config::paper_literal().visit(&mut |field| {
+            out.push((field.full_name(), field.range));
+            Ok(())
+        });
+        out
     }
 
     /// Dry volume of the hull ellipsoid, 4/3 π a b c (m³).
@@ -821,38 +1002,150 @@ impl Config {
     }
 }
 
-fn check(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), ConfigError> {
-    if !value.is_finite() {
-        return Err(ConfigError::NotFinite {
-            field: field.into(),
-            value,
-        });
-    }
-    if value < lo || value > hi {
-        return Err(ConfigError::OutOfRange {
-            field: field.into(),
-            value,
-            range: format!("[{lo}, {hi}]"),
-        });
-    }
-    Ok(())
+/// The values a numeric field accepts: [low, high], or (low, high] with an open lower end;
+/// integers (counts, seeds) are whole numbers in [low, high].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    /// The lower end.
+    pub low: f64,
+    /// The upper end (always included).
+    pub high: f64,
+    /// True when `low` itself is excluded.
+    pub low_open: bool,
+    /// True for whole numbers.
+    pub integer: bool,
 }
 
-fn check_positive(field: &str, value: f64, hi: f64) -> Result<(), ConfigError> {
-    if !value.is_finite() {
-        return Err(ConfigError::NotFinite {
-            field: field.into(),
-            value,
-        });
+impl Range {
+    /// [low, high].
+    pub const fn closed(low: f64, high: f64) -> Self {
+        Range {
+            low,
+            high,
+            low_open: false,
+            integer: false,
+        }
     }
-    if value <= 0.0 || value > hi {
-        return Err(ConfigError::OutOfRange {
-            field: field.into(),
-            value,
-            range: format!("(0, {hi}]"),
-        });
+
+    /// (low, high].
+    pub const fn above(low: f64, high: f64) -> Self {
+        Range {
+            low,
+            high,
+            low_open: true,
+            integer: false,
+        }
     }
-    Ok(())
+
+    /// The whole numbers in [low, high].
+    pub const fn integer(low: f64, high: f64) -> Self {
+        Range {
+            low,
+            high,
+            low_open: false,
+            integer: true,
+        }
+    }
+
+    /// True when `value` is accepted (never for NaN).
+    pub fn contains(&self, value: f64) -> bool {
+        let above_low = if self.low_open {
+            value > self.low
+        } else {
+            value >= self.low
+        };
+        above_low && value <= self.high
+    }
+
+    /// "[0, 1]" or "(0, 10]", with large ends in scientific notation.
+    pub fn describe(&self) -> String {
+        let number = |v: f64| {
+            if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-3) {
+                format!("{v:e}")
+            } else {
+                format!("{v}")
+            }
+        };
+        let open = if self.low_open { "(" } else { "[" };
+        format!("{open}{}, {}]", number(self.low), number(self.high))
+    }
+}
+
+/// One numeric field as [`Config::visit`] reports it: its dotted name, the element of an
+/// array, its value (`None` for an optional field that is absent) and its range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Field {
+    /// Dotted path, without the element index.
+    pub name: &'static str,
+    /// The element of an array field.
+    pub index: Option<usize>,
+    /// The value, if the field is present.
+    pub value: Option<f64>,
+    /// What it accepts.
+    pub range: Range,
+}
+
+impl Field {
+    fn of(name: &'static str, value: f64, range: Range) -> Self {
+        Field {
+            name,
+            index: None,
+            value: Some(value),
+            range,
+        }
+    }
+
+    fn maybe(name: &'static str, value: Option<f64>, range: Range) -> Self {
+        Field {
+            name,
+            index: None,
+            value,
+            range,
+        }
+    }
+
+    fn at(name: &'static str, index: usize, value: f64, range: Range) -> Self {
+        Field {
+            name,
+            index: Some(index),
+            value: Some(value),
+            range,
+        }
+    }
+
+    /// `name` or `name[i]`.
+    pub fn full_name(&self) -> String {
+        match self.index {
+            Some(i) => format!("{}[{i}]", self.name),
+            None => self.name.to_string(),
+        }
+    }
+}
+
+/// The one checker: every field a visit reports must be finite and inside its range. Only a
+/// bad field allocates (its error message).
+fn check_fields(
+    visit: impl FnOnce(&mut dyn FnMut(Field) -> Result<(), ConfigError>) -> Result<(), ConfigError>,
+) -> Result<(), ConfigError> {
+    visit(&mut |field| {
+        let Some(value) = field.value else {
+            return Ok(());
+        };
+        if !value.is_finite() {
+            return Err(ConfigError::NotFinite {
+                field: field.full_name(),
+                value,
+            });
+        }
+        if !field.range.contains(value) {
+            return Err(ConfigError::OutOfRange {
+                field: field.full_name(),
+                value,
+                range: field.range.describe(),
+            });
+        }
+        Ok(())
+    })
 }
 
 /// Merges `overrides` into `base`, table by table; a key absent from `base` is an error that
@@ -919,6 +1212,80 @@ fn coerce_like(slot: &toml::Value, value: toml::Value) -> toml::Value {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every numeric leaf of a table, arrays element by element, as dotted names.
+    fn numeric_leaves(table: &toml::Table, prefix: &str, out: &mut Vec<String>) {
+        for (key, value) in table {
+            let name = format!("{prefix}{key}");
+            match value {
+                toml::Value::Table(t) => numeric_leaves(t, &format!("{name}."), out),
+                toml::Value::Array(items) => {
+                    for (i, item) in items.iter().enumerate() {
+                        if item.is_float() || item.is_integer() {
+                            out.push(format!("{name}[{i}]"));
+                        }
+                    }
+                }
+                v if v.is_float() || v.is_integer() => out.push(name),
+                _ => {}
+            }
+        }
+    }
+
+    #[test]
+    fn every_numeric_field_has_a_range_and_every_range_a_field() {
+        let ranges: std::collections::BTreeSet<String> =
+            Config::ranges().into_iter().map(|(name, _)| name).collect();
+        let mut leaves = Vec::new();
+        numeric_leaves(&Config::paper_literal().to_table(), "", &mut leaves);
+        let mut spectral = Config::stabilised();
+        spectral.sea.spreading_s = Spreading::CosTwoS(2.0);
+        numeric_leaves(&spectral.to_table(), "", &mut leaves);
+        let leaves: std::collections::BTreeSet<String> = leaves.into_iter().collect();
+        let missing: Vec<_> = leaves.difference(&ranges).collect();
+        assert!(missing.is_empty(), "fields without a declared range: {missing:?}");
+        let stale: Vec<_> = ranges.difference(&leaves).collect();
+        assert!(stale.is_empty(), "ranges without a field: {stale:?}");
+    }
+
+    #[test]
+    fn every_field_refuses_nan_infinities_and_values_beyond_its_range() {
+        let base = Config::paper_literal().to_table();
+        let mut tried = 0;
+        for (name, range) in Config::ranges() {
+            let step = if range.integer { 1.0 } else { (range.high - range.low).abs().max(1.0) * 1e-3 };
+            let below = if range.low_open { range.low } else { range.low - step };
+            let mut bad = vec![below, range.high + step];
+            if !range.integer {
+                bad.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY]);
+            }
+            for value in bad {
+                let (path, index) = match name.find('[') {
+                    Some(i) => (&name[..i], name[i + 1..name.len() - 1].parse::<usize>().ok()),
+                    None => (name.as_str(), None),
+                };
+                let (section, key) = path.split_once('.').unwrap();
+                let mut table = base.clone();
+                let slot = table[section].as_table_mut().unwrap();
+                let number = if range.integer && value.abs() < 9e18 {
+                    toml::Value::Integer(value as i64)
+                } else {
+                    toml::Value::Float(value)
+                };
+                match index {
+                    Some(i) => slot.get_mut(key).unwrap().as_array_mut().unwrap()[i] = number,
+                    None => {
+                        slot.insert(key.to_string(), number);
+                    }
+                }
+                let err = Config::from_preset_with_overrides(Preset::Default, &table)
+                    .expect_err(&format!("{name} = {value} was accepted"));
+                assert!(err.to_string().contains(path), "{name} = {value}: {err}");
+                tried += 1;
+            }
+        }
+        assert!(tried > 300, "{tried}");
+    }
 
     #[test]
     fn presets_validate() {
