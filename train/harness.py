@@ -76,12 +76,14 @@ def evaluate(
     control_dt: float = 0.25,
     record_actions: bool = False,
     num_threads: int | None = None,
+    seed: int = EPISODE_SEED_BASE,
     **env_kwargs: Any,
 ) -> list[EpisodeStats]:
     """Runs ``episodes`` full episodes of ``policy`` in each sea state; returns them all.
 
-    Env ``s * episodes + e`` plays episode e of sea s, seeded ``EPISODE_SEED_BASE`` + its
-    index, so every policy meets the same start noise and wave phases.
+    Env ``s * episodes + e`` plays episode e of sea s, seeded ``seed`` (default
+    ``EPISODE_SEED_BASE``) + its index, so every policy meets the same start noise and wave
+    phases.
     """
     n = len(sea_states) * episodes
     venv = WaveGliderVectorEnv(
@@ -98,7 +100,7 @@ def evaluate(
         mask = np.zeros(n, dtype=bool)
         mask[s * episodes : (s + 1) * episodes] = True
         obs_s, info = venv.reset(
-            seed=EPISODE_SEED_BASE,
+            seed=seed,
             options={
                 "reset_mask": mask,
                 "amplitude": state["amplitude_m"],

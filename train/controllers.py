@@ -1,0 +1,200 @@
+"""Classical controllers for the v0 tasks, written as a control engineer would, and their
+tuning on training seas only.
+
+Each controller is a plain function of the observation, read by name from the env's layout
+(``waveglider.env.OBSERVATION_NAMES``), usable as a scripted policy with
+:func:`train.harness.evaluate` or any Gymnasium loop:
+
+- :func:`heading_hold` — PD on the heading error and the yaw rate through *unequal* stop
+  limits (the only steering the v0 vehicle has), around a base limit;
+- the same with a **wave-phase schedule** of the base limit, L₀ + a cos(θ − φ₀), θ the wave
+  phase at the hull (observed);
+- with a **propeller** (``WaveGlider-v0``): a constant thrust, or one that falls with the
+  surge speed.
+
+Tuning (``python -m train.controllers --out DIR``): a seeded random search over the
+parameters followed by a coordinate refinement, every candidate evaluated on the *training*
+seas (their own seed, their own episode seeds, both disjoint from the held-out protocol of
+:mod:`train.harness`); the number of evaluations is reported with the result.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from train.harness import evaluate, held_out_sea_states, summarize
+from waveglider.env import OBSERVATION_NAMES
+
+INDEX = {name: i for i, name in enumerate(OBSERVATION_NAMES)}
+LIMIT_MAX_DEG = 70.0
+THRUST_MAX_N = 2.0
+
+TRAINING_SEA_SEED = 314_159
+"""Seed of the tuning sea states (the held-out ones use ``harness.HELD_OUT_SEED``)."""
+TRAINING_EPISODE_SEED = 400_000
+"""Episode seeds of the tuning runs (the held-out ones start at 900 000)."""
+
+
+def training_sea_states(count: int = 6) -> list[dict[str, float]]:
+    """Sea states from the task's ranges with a seed of their own (for tuning only)."""
+    rng = np.random.default_rng(TRAINING_SEA_SEED)
+    return [
+        {
+            "amplitude_m": round(float(rng.uniform(0.15, 0.30)), 3),
+            "frequency_rad_s": round(float(rng.uniform(1.5, 3.0)), 3),
+        }
+        for _ in range(count)
+    ]
+
+
+@dataclass(frozen=True)
+class Gains:
+    """The controller's numbers (degrees for limits, radians for angles, N for thrust)."""
+
+    base_deg: float = 20.0
+    """L₀, the base stop limit."""
+    kp_deg_per_rad: float = 0.0
+    """Stop difference per radian of heading error (L₁ − L₂ = 2 u)."""
+    kd_deg_per_rad_s: float = 0.0
+    """Stop difference per rad/s of yaw rate."""
+    schedule_deg: float = 0.0
+    """a, the amplitude of the wave-phase schedule of L₀."""
+    schedule_phase_rad: float = 0.0
+    """φ₀, the wave phase at which L₀ is largest."""
+    thrust_n: float = 0.0
+    """Constant thrust (``WaveGlider-v0``)."""
+    thrust_per_speed_n_s_m: float = 0.0
+    """Thrust reduction per m/s of surge speed (speed-dependent thrust)."""
+
+
+def wrap(angle: np.ndarray) -> np.ndarray:
+    return (angle + np.pi) % (2 * np.pi) - np.pi
+
+
+def heading_hold(obs: np.ndarray, g: Gains, propeller: bool) -> np.ndarray:
+    """Actions for a batch of observations: unequal stops steer toward head seas, the base
+    limit follows the wave phase, the thrust is constant or falls with the surge speed."""
+    heading = np.arctan2(obs[:, INDEX["sin_heading"]], obs[:, INDEX["cos_heading"]])
+    error = wrap(heading - np.pi)  # 0 heading into the waves
+    rate = obs[:, INDEX["r"]]
+    steer = g.kp_deg_per_rad * error + g.kd_deg_per_rad_s * rate
+    phase = np.arctan2(obs[:, INDEX["sin_wave_phase"]], obs[:, INDEX["cos_wave_phase"]])
+    base = g.base_deg + g.schedule_deg * np.cos(phase - g.schedule_phase_rad)
+    limits = np.clip(np.stack([base + steer, base - steer], axis=1), 0.0, LIMIT_MAX_DEG)
+    actions = 2.0 * limits / LIMIT_MAX_DEG - 1.0
+    if propeller:
+        thrust = g.thrust_n - g.thrust_per_speed_n_s_m * obs[:, INDEX["u"]]
+        thrust = np.clip(thrust, 0.0, THRUST_MAX_N)
+        actions = np.concatenate([actions, (2.0 * thrust / THRUST_MAX_N - 1.0)[:, None]], axis=1)
+    return actions.astype(np.float32)
+
+
+def policy_of(g: Gains, propeller: bool):
+    return lambda obs: heading_hold(obs, g, propeller)
+
+
+# The search space: (field, low, high) for each kind of controller.
+SPACES = {
+    "heading_hold": [
+        ("base_deg", 5, 40),
+        ("kp_deg_per_rad", -300, 300),
+        ("kd_deg_per_rad_s", -300, 300),
+    ],
+    "heading_hold_wave_phase": [
+        ("base_deg", 5, 40),
+        ("kp_deg_per_rad", -300, 300),
+        ("kd_deg_per_rad_s", -300, 300),
+        ("schedule_deg", 0, 20),
+        ("schedule_phase_rad", -math.pi, math.pi),
+    ],
+}
+
+
+def score(g: Gains, propeller: bool, seas, episodes: int) -> tuple[float, dict]:
+    stats = evaluate(
+        policy_of(g, propeller),
+        seas,
+        episodes,
+        propeller=propeller,
+        seed=TRAINING_EPISODE_SEED,
+    )
+    s = summarize(stats)
+    return (s["reward"] if propeller else s["mean_speed_m_s"]), s
+
+
+def tune(kind: str, propeller: bool, budget: int, seed: int = 0, episodes: int = 2):
+    """Random search (60 % of the budget) then coordinate refinement on the training seas.
+    Returns (best gains, its training score, evaluations used)."""
+    space = list(SPACES[kind])
+    if propeller:
+        space += [("thrust_n", 0.0, 2.0), ("thrust_per_speed_n_s_m", 0.0, 4.0)]
+    seas = training_sea_states()
+    rng = np.random.default_rng(seed)
+    best, best_score, used = Gains(), -math.inf, 0
+    for _ in range(int(budget * 0.6)):
+        g = Gains(**{f: float(rng.uniform(lo, hi)) for f, lo, hi in space})
+        s, _ = score(g, propeller, seas, episodes)
+        used += 1
+        if s > best_score:
+            best, best_score = g, s
+    step = 0.25
+    while used < budget:
+        improved = False
+        for f, lo, hi in space:
+            for sign in (1, -1):
+                if used >= budget:
+                    break
+                value = float(np.clip(getattr(best, f) + sign * step * (hi - lo), lo, hi))
+                g = replace(best, **{f: value})
+                s, _ = score(g, propeller, seas, episodes)
+                used += 1
+                if s > best_score:
+                    best, best_score, improved = g, s, True
+        if not improved:
+            step /= 2
+    return best, best_score, used
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description="Tune and evaluate the classical controllers.")
+    parser.add_argument("--out", type=Path, default=Path("train-out"))
+    parser.add_argument("--budget", type=int, default=100, help="evaluations per controller")
+    parser.add_argument("--episodes", type=int, default=4, help="held-out episodes per sea")
+    args = parser.parse_args(argv)
+    held_out = held_out_sea_states()
+    result = {}
+    for env_id, propeller in (("WaveGliderWings-v0", False), ("WaveGlider-v0", True)):
+        for kind in SPACES:
+            started = time.perf_counter()
+            gains, train_score, used = tune(kind, propeller, args.budget)
+            stats = summarize(
+                evaluate(policy_of(gains, propeller), held_out, args.episodes, propeller=propeller)
+            )
+            name = kind + ("_propeller" if propeller else "")
+            result.setdefault(env_id, {})[name] = {
+                **stats,
+                "gains": asdict(gains),
+                "training_score": train_score,
+                "evaluations": used,
+                "tuning_s": round(time.perf_counter() - started, 1),
+            }
+            print(
+                f"{env_id} {name}: {stats['mean_speed_m_s']:.3f} m/s "
+                f"[{stats['ci95'][0]:.3f}, {stats['ci95'][1]:.3f}], reward {stats['reward']:.2f}, "
+                f"{used} evaluations; {asdict(gains)}",
+                flush=True,
+            )
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "controllers.json").write_text(json.dumps(result, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
