@@ -122,7 +122,6 @@ def test_episode_truncates_and_then_needs_a_reset():
     [
         ({"max_depth_m": 0.1}, "sank"),
         ({"capsize_angle_deg": 1.0}, "capsized"),
-        ({"physics_dt": 0.05}, "diverged"),  # RK4 far beyond the stops' stability limit
     ],
 )
 def test_termination_reasons_and_never_a_nan_observation(kwargs, reason):
@@ -136,6 +135,30 @@ def test_termination_reasons_and_never_a_nan_observation(kwargs, reason):
             break
     assert terminated and not truncated
     assert info["termination"] == reason
+
+
+def test_a_physics_step_beyond_the_stability_bound_is_refused_with_the_bound():
+    with pytest.raises(ConfigError, match=r"physics_dt.*4\.212e-3\] s.*stiffest mode.*got 0\.05"):
+        WaveGliderEnv(physics_dt=0.05)
+
+
+def test_leaving_the_envelope_ends_the_episode_as_diverged_with_bounded_terms():
+    # A hull heavier than its water, started just above the envelope's depth and sinking.
+    env = WaveGliderEnv(vehicle={"hull": {"reserve_buoyancy_kg": -20.0}}, max_depth_m=1000.0)
+    env.reset(seed=2)
+    state = env.get_state()
+    state["sim"]["position"] = (0.0, 0.0, 1999.95)
+    state["sim"]["twist"] = [0.0, 0.0, 2.0, 0.0, 0.0, 0.0]
+    env.set_state(state)
+    obs, reward, terminated, truncated, info = env.step(np.ones(3, np.float32))
+    assert terminated and not truncated and info["termination"] == "diverged"
+    assert env.observation_space.contains(obs)
+    depth = env.get_state()["sim"]["position"][2]
+    assert 1999.95 < depth <= waveglider.ENVELOPE["max_depth_m"]
+    # One step of 0.25 s inside the envelope: at most 2 × 10 m/s × 0.25 s of progress.
+    assert abs(info["progress_m"]) <= 2 * waveglider.ENVELOPE["max_speed_m_s"] * 0.25
+    assert 0.0 <= info["energy_j"] < 1e3
+    assert reward == pytest.approx(info["reward_progress"] + info["reward_energy"])
 
 
 def test_out_of_range_actions_are_clipped():

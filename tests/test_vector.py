@@ -194,7 +194,7 @@ def test_vector_bad_input():
         venv.step(np.zeros((3, 2), np.float32))
     bad = np.zeros((2, 3), np.float32)
     bad[1, 2] = np.nan
-    with pytest.raises(InvalidInputError, match=r"action\[5\]"):
+    with pytest.raises(InvalidInputError, match=r"actions\[1, 2\] \(env 1, action component 2\)"):
         venv.step(bad)
     with pytest.raises(InvalidInputError, match="dtype"):
         venv.step(np.full((2, 3), "x"))

@@ -12,13 +12,26 @@ Python front door.
 
 from __future__ import annotations
 
-from waveglider._core import DEFAULT_DT, Simulator, __version__, hydrostatics, preset_names
+from waveglider._core import (
+    BYTES_PER_ENV,
+    DEFAULT_DT,
+    ENVELOPE,
+    MAX_ENVS,
+    MAX_SAMPLES,
+    MAX_STEPS_PER_CALL,
+    Simulator,
+    __version__,
+    hydrostatics,
+    preset_names,
+)
 from waveglider._core import resolve_config as _resolve_config
 from waveglider.errors import (
+    ConcurrentUseError,
     ConfigError,
     DivergedError,
     InternalError,
     InvalidInputError,
+    OutOfMemoryError,
     ResetNeededError,
     WaveGliderError,
 )
@@ -47,11 +60,18 @@ def resolve_config(config=None) -> dict:
 
 
 __all__ = [
+    "BYTES_PER_ENV",
     "DEFAULT_DT",
+    "ENVELOPE",
+    "MAX_ENVS",
+    "MAX_SAMPLES",
+    "MAX_STEPS_PER_CALL",
+    "ConcurrentUseError",
     "ConfigError",
     "DivergedError",
     "InternalError",
     "InvalidInputError",
+    "OutOfMemoryError",
     "ResetNeededError",
     "Simulator",
     "WaveGliderEnv",

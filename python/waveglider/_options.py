@@ -44,6 +44,10 @@ def task_kwargs(**kwargs: Any) -> dict[str, Any]:
                 ) from None
             task[name] = [_number(f"{name}[0]", low), _number(f"{name}[1]", high)]
         elif name == "wavenumber_rad_m":
+            if isinstance(value, str) and value != "dispersion":
+                raise InvalidInputError(
+                    f"{name} must be a number (rad/m) or 'dispersion', got {value!r}"
+                )
             task[name] = value if value == "dispersion" else _number(name, value)
         else:
             task[name] = _number(name, value)
@@ -69,9 +73,16 @@ def check_seed(seed: Any) -> int:
     return int(seed)
 
 
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
+
+
 def as_actions(actions: Any, shape: tuple[int, ...]) -> np.ndarray:
     """``actions`` as a contiguous float32 array of ``shape``; a non-numeric dtype or another
-    shape is an ``InvalidInputError`` that names both (values are checked in Rust)."""
+    shape is an ``InvalidInputError`` that names both (values are checked in Rust).
+
+    Finite values beyond float32's range (float64 input, |a| > 3.4e38) are clipped to it
+    before the conversion, so they stay finite and are then clipped to [-1, 1] like any
+    other; NaN and infinities are kept, and refused by the core."""
     array = np.asarray(actions)
     if array.dtype.kind not in "fiu":
         raise InvalidInputError(
@@ -79,4 +90,9 @@ def as_actions(actions: Any, shape: tuple[int, ...]) -> np.ndarray:
         )
     if array.shape != tuple(shape):
         raise InvalidInputError(f"expected actions of shape {tuple(shape)}, got {array.shape}")
+    if array.dtype.kind == "f" and array.dtype.itemsize > 4:
+        with np.errstate(invalid="ignore"):
+            beyond = np.isfinite(array) & (np.abs(array) > _FLOAT32_MAX)
+        if beyond.any():
+            array = np.where(beyond, np.sign(array) * _FLOAT32_MAX, array)
     return np.ascontiguousarray(array, dtype=np.float32)

@@ -1,44 +1,43 @@
 """Exception classes raised by waveglider.
 
-Every error the package raises on purpose is a :class:`WaveGliderError`. Errors caused by the
-caller's input are also :class:`ValueError` s, so ``except ValueError`` keeps working.
+The classes are created once by the compiled core and raised there by type; this module
+re-exports them. Every error the package raises on purpose is a :class:`WaveGliderError`.
+Errors caused by the caller's input are also :class:`ValueError` s, so ``except ValueError``
+keeps working; :class:`OutOfMemoryError` is also a :class:`MemoryError`.
+
+- :class:`ConfigError` (``ValueError``): a configuration field unknown, of the wrong type or
+  out of range, or a physics step beyond the configuration's stability bound.
+- :class:`InvalidInputError` (``ValueError``): a call argument that cannot be used.
+- :class:`DivergedError` (``RuntimeError``): a physics step turned non-finite or left the
+  physical envelope (``waveglider.ENVELOPE``); the simulator keeps its last physical state.
+- :class:`ResetNeededError` (``RuntimeError``): an env stepped before ``reset``, after its
+  episode ended or after ``close``.
+- :class:`OutOfMemoryError` (``MemoryError``): a batch or record too large; the message
+  gives the size asked for.
+- :class:`ConcurrentUseError` (``RuntimeError``): one object used from two threads at once.
+- :class:`InternalError` (``RuntimeError``): the Rust core panicked (a bug; please report).
 """
 
 from __future__ import annotations
 
-
-class WaveGliderError(Exception):
-    """Base class of every waveglider error."""
-
-
-class ConfigError(WaveGliderError, ValueError):
-    """A configuration that cannot be used: unknown key, wrong type, value out of range.
-
-    The message names the field by its dotted path, e.g. ``wing.chord_m``.
-    """
-
-
-class InvalidInputError(WaveGliderError, ValueError):
-    """A call argument that cannot be used (non-finite value, out of range, wrong shape)."""
-
-
-class DivergedError(WaveGliderError, RuntimeError):
-    """The integration produced a non-finite state; the simulator keeps its last finite state."""
-
-
-class InternalError(WaveGliderError, RuntimeError):
-    """A bug: the Rust core panicked. The panic was caught at the boundary; discard the object
-    that raised it and please report the message."""
-
-
-class ResetNeededError(WaveGliderError, RuntimeError):
-    """An environment stepped before its first reset, after its episode ended, or closed."""
-
+from waveglider._core import (
+    ConcurrentUseError,
+    ConfigError,
+    DivergedError,
+    InternalError,
+    InvalidInputError,
+    OutOfMemoryError,
+    ResetNeededError,
+    WaveGliderError,
+)
 
 __all__ = [
+    "ConcurrentUseError",
     "ConfigError",
     "DivergedError",
+    "InternalError",
     "InvalidInputError",
+    "OutOfMemoryError",
     "ResetNeededError",
     "WaveGliderError",
 ]

@@ -68,7 +68,7 @@ class WaveGliderVecEnv(VecEnv):
         **task: Any,
     ) -> None:
         self._task = task_kwargs(max_episode_steps=max_episode_steps, **task)
-        self._batch = _core.Batch(int(num_envs), num_threads or 0, True, self._task, vehicle)
+        self._batch = _core.Batch(num_envs, num_threads or 0, True, self._task, vehicle)
         low, high = self._batch.observation_bounds()
         observation_space = spaces.Box(low, high, dtype=np.float32)
         action_space = spaces.Box(-1.0, 1.0, (self._batch.action_dim,), dtype=np.float32)

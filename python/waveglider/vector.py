@@ -102,7 +102,7 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         ):
             raise InvalidInputError(f"num_threads must be a positive integer, got {num_threads!r}")
         self._batch = _core.Batch(
-            int(num_envs),
+            num_envs,
             num_threads or 0,
             mode == AutoresetMode.SAME_STEP,
             task_kwargs(max_episode_steps=max_episode_steps, **task),

@@ -12,14 +12,18 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
-use crate::action;
 use crate::config::EnvConfig;
-use crate::env::{Env, ResetOptions, StepInfo};
+use crate::env::{Env, EnvState, ResetOptions, StepInfo};
 use crate::error::EnvError;
 use crate::observation::OBS_DIM;
 
-/// Most environments in one batch.
+/// Most environments in one batch. Each env takes about [`Batch::bytes_per_env`] bytes; a
+/// batch whose memory cannot be reserved is an [`EnvError::OutOfMemory`], never an abort.
 pub const MAX_ENVS: usize = 1 << 20;
+
+/// Envs per thread stepped between two calls of the interrupt check of
+/// [`Batch::step_into_interruptible`] (a few tens of milliseconds of work).
+pub const INTERRUPT_CHUNK_ENVS_PER_THREAD: usize = 64;
 
 /// When a finished env is reset.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -52,6 +56,23 @@ pub struct Batch {
     mode: AutoresetMode,
     action_dim: usize,
     min_chunk: usize,
+    /// What an interrupted step restores: each env's state, observation rows and slot from
+    /// before the step (reserved once, refilled chunk by chunk).
+    saved_states: Vec<EnvState>,
+    saved_observations: Vec<f32>,
+    saved_final: Vec<f32>,
+    saved_slots: Vec<Slot>,
+}
+
+/// A vector of `n` copies of `value`, or [`EnvError::OutOfMemory`] naming `what` and the size.
+fn try_filled<T: Clone>(value: T, n: usize, what: &'static str) -> Result<Vec<T>, EnvError> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|_| EnvError::OutOfMemory {
+        what,
+        bytes: n.saturating_mul(std::mem::size_of::<T>()),
+    })?;
+    v.resize(n, value);
+    Ok(v)
 }
 
 impl Batch {
@@ -65,17 +86,25 @@ impl Batch {
     ) -> Result<Self, EnvError> {
         if !(1..=MAX_ENVS).contains(&num_envs) {
             return Err(EnvError::InvalidState(format!(
-                "num_envs must be in [1, {MAX_ENVS}], got {num_envs}"
+                "num_envs must be in [1, {MAX_ENVS}] (2^20), got {num_envs}"
             )));
         }
         let config = Arc::new(config);
-        let envs = (0..num_envs)
-            .map(|i| {
-                let mut env = Env::new(Arc::clone(&config))?;
-                env.seed(i as u64);
-                Ok(env)
-            })
-            .collect::<Result<Vec<_>, EnvError>>()?;
+        // One env built and validated, the others copies of it reseeded: the same envs as
+        // building each, without parsing the foil tables N times.
+        let mut first = Env::new(Arc::clone(&config))?;
+        first.seed(0);
+        let mut envs = try_filled(first, num_envs, "environments")?;
+        for (i, env) in envs.iter_mut().enumerate() {
+            env.seed(i as u64);
+        }
+        let saved_states = try_filled(envs[0].state(), num_envs, "environment snapshots")?;
+        let observations = try_filled(0.0f32, num_envs * OBS_DIM, "observations")?;
+        let final_observations = try_filled(0.0f32, num_envs * OBS_DIM, "final observations")?;
+        let saved_observations = try_filled(0.0f32, num_envs * OBS_DIM, "observation snapshots")?;
+        let saved_final = try_filled(0.0f32, num_envs * OBS_DIM, "observation snapshots")?;
+        let slots = try_filled(Slot::default(), num_envs, "step results")?;
+        let saved_slots = try_filled(Slot::default(), num_envs, "step results")?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(num_threads)
             .build()
@@ -84,13 +113,26 @@ impl Batch {
         Ok(Batch {
             action_dim: config.action_dim(),
             min_chunk: (num_envs / (4 * threads)).max(1),
-            observations: vec![0.0; num_envs * OBS_DIM],
-            final_observations: vec![0.0; num_envs * OBS_DIM],
-            slots: vec![Slot::default(); num_envs],
+            observations,
+            final_observations,
+            slots,
             envs,
             pool,
             mode,
+            saved_states,
+            saved_observations,
+            saved_final,
+            saved_slots,
         })
+    }
+
+    /// Bytes a batch reserves per env (the env, its observation rows, results and the
+    /// snapshots an interrupted step restores), for the documented memory use.
+    pub fn bytes_per_env() -> usize {
+        std::mem::size_of::<Env>()
+            + std::mem::size_of::<EnvState>()
+            + 2 * std::mem::size_of::<Slot>()
+            + 4 * OBS_DIM * std::mem::size_of::<f32>()
     }
 
     /// Number of environments.
@@ -184,11 +226,49 @@ impl Batch {
         result
     }
 
+    /// [`Batch::step`] in chunks, calling `stop` between them: see
+    /// [`Batch::step_into_interruptible`].
+    pub fn step_interruptible(
+        &mut self,
+        actions: &[f32],
+        stop: &mut dyn FnMut() -> bool,
+    ) -> Result<(), EnvError> {
+        let mut observations = std::mem::take(&mut self.observations);
+        let result = self.step_into_interruptible(actions, &mut observations, stop);
+        self.observations = observations;
+        result
+    }
+
     /// [`Batch::step`], writing the observations (N × [`OBS_DIM`], row-major) into the
     /// caller's buffer instead of the batch's own: the worker threads write each env's row
     /// straight into it (e.g. a numpy array's memory), and [`Batch::observations`] is left as
     /// it was. On an error nothing moves and `observations` is untouched.
     pub fn step_into(&mut self, actions: &[f32], observations: &mut [f32]) -> Result<(), EnvError> {
+        self.step_chunked(actions, observations, self.envs.len(), &mut || false)
+    }
+
+    /// [`Batch::step_into`] in chunks of [`INTERRUPT_CHUNK_ENVS_PER_THREAD`] envs per
+    /// thread, calling `stop` between chunks. When it returns true the step is undone (every
+    /// env, observation row and result back to what it was before the call) and
+    /// [`EnvError::Interrupted`] is returned. The results of a completed step are bitwise
+    /// those of [`Batch::step_into`].
+    pub fn step_into_interruptible(
+        &mut self,
+        actions: &[f32],
+        observations: &mut [f32],
+        stop: &mut dyn FnMut() -> bool,
+    ) -> Result<(), EnvError> {
+        let chunk = INTERRUPT_CHUNK_ENVS_PER_THREAD * self.num_threads().max(1);
+        self.step_chunked(actions, observations, chunk, stop)
+    }
+
+    fn step_chunked(
+        &mut self,
+        actions: &[f32],
+        observations: &mut [f32],
+        chunk_envs: usize,
+        stop: &mut dyn FnMut() -> bool,
+    ) -> Result<(), EnvError> {
         let n = self.envs.len();
         if observations.len() != n * OBS_DIM {
             return Err(EnvError::InvalidState(format!(
@@ -204,7 +284,13 @@ impl Batch {
                 got: actions.len(),
             });
         }
-        action::validate(actions, n * a, 0)?;
+        if let Some(i) = actions.iter().position(|v| !v.is_finite()) {
+            return Err(EnvError::NonFiniteBatchAction {
+                env: i / a,
+                component: i % a,
+                value: actions[i],
+            });
+        }
         let next_step = self.mode == AutoresetMode::NextStep;
         let unready = self
             .envs
@@ -214,25 +300,69 @@ impl Batch {
         if unready {
             return Err(EnvError::NotReset);
         }
-        let (mode, chunk) = (self.mode, self.min_chunk);
-        let (envs, obs, fin, slots) = (
-            &mut self.envs,
-            observations,
-            &mut self.final_observations,
-            &mut self.slots,
-        );
-        self.pool.install(|| {
-            envs.par_iter_mut()
-                .zip(obs.par_chunks_mut(OBS_DIM))
-                .zip(fin.par_chunks_mut(OBS_DIM))
-                .zip(slots.par_iter_mut())
-                .zip(actions.par_chunks(a))
-                .with_min_len(chunk)
-                .for_each(|((((env, o), f), slot), act)| {
-                    step_one(env, mode, act, o, f, slot);
-                })
-        });
+        let chunk_envs = chunk_envs.clamp(1, n);
+        let chunked = chunk_envs < n;
+        let mode = self.mode;
+        let mut start = 0;
+        while start < n {
+            let end = (start + chunk_envs).min(n);
+            if chunked {
+                self.save(start..end, observations);
+            }
+            let threads = self.pool.current_num_threads().max(1);
+            let min_len = if chunked {
+                ((end - start) / (4 * threads)).max(1)
+            } else {
+                self.min_chunk
+            };
+            let rows = start * OBS_DIM..end * OBS_DIM;
+            let (envs, obs, fin, slots) = (
+                &mut self.envs[start..end],
+                &mut observations[rows.clone()],
+                &mut self.final_observations[rows],
+                &mut self.slots[start..end],
+            );
+            let acts = &actions[start * a..end * a];
+            self.pool.install(|| {
+                envs.par_iter_mut()
+                    .zip(obs.par_chunks_mut(OBS_DIM))
+                    .zip(fin.par_chunks_mut(OBS_DIM))
+                    .zip(slots.par_iter_mut())
+                    .zip(acts.par_chunks(a))
+                    .with_min_len(min_len)
+                    .for_each(|((((env, o), f), slot), act)| {
+                        step_one(env, mode, act, o, f, slot);
+                    })
+            });
+            start = end;
+            if start < n && stop() {
+                self.restore(0..start, observations);
+                return Err(EnvError::Interrupted);
+            }
+        }
         Ok(())
+    }
+
+    /// Keeps what [`Batch::restore`] needs to undo a step of the envs in `range`.
+    fn save(&mut self, range: std::ops::Range<usize>, observations: &[f32]) {
+        let rows = range.start * OBS_DIM..range.end * OBS_DIM;
+        for i in range.clone() {
+            self.saved_states[i] = self.envs[i].state();
+        }
+        self.saved_slots[range.clone()].copy_from_slice(&self.slots[range]);
+        self.saved_observations[rows.clone()].copy_from_slice(&observations[rows.clone()]);
+        self.saved_final[rows.clone()].copy_from_slice(&self.final_observations[rows]);
+    }
+
+    /// Puts the envs in `range` back as [`Batch::save`] kept them.
+    fn restore(&mut self, range: std::ops::Range<usize>, observations: &mut [f32]) {
+        let rows = range.start * OBS_DIM..range.end * OBS_DIM;
+        for i in range.clone() {
+            self.envs[i].restore(&self.saved_states[i]);
+        }
+        self.slots[range.clone()].copy_from_slice(&self.saved_slots[range]);
+        observations[rows.clone()].copy_from_slice(&self.saved_observations[rows.clone()]);
+        self.final_observations[rows.clone()].copy_from_slice(&self.saved_final[rows]);
     }
 }
 

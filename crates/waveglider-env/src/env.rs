@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 use waveglider_sim::params::SeaParams;
-use waveglider_sim::{Command, Simulator, State};
+use waveglider_sim::{Command, ConfigError, Simulator, State};
 
 use crate::action;
 use crate::config::{AMPLITUDE_VALID_M, EnvConfig, FREQUENCY_VALID_RAD_S};
@@ -100,7 +100,21 @@ impl Env {
     /// A new environment (seeded with 0 until the first seeded reset).
     pub fn new(config: Arc<EnvConfig>) -> Result<Self, EnvError> {
         config.validate()?;
-        let sim = Simulator::new(config.vehicle.clone(), config.physics_dt)?;
+        // The simulator checks the physics step against the vehicle's stiffest mode; here the
+        // step is the task's `physics_dt`.
+        let sim =
+            Simulator::new(config.vehicle.clone(), config.physics_dt).map_err(|e| match e {
+                ConfigError::OutOfRange {
+                    field,
+                    value,
+                    range,
+                } if field == "dt" => ConfigError::OutOfRange {
+                    field: "physics_dt".into(),
+                    value,
+                    range,
+                },
+                other => other,
+            })?;
         Ok(Env {
             substeps: config.substeps(),
             sim,
@@ -228,11 +242,16 @@ impl Env {
             .and_then(|()| self.sim.step(self.substeps))
         {
             Ok(()) => Termination::None,
+            // The env never installs an interrupt check, so the only step error is a
+            // divergence.
             Err(_) => Termination::Diverged,
         };
         if termination == Termination::None {
             termination = episode::check(&self.config, &self.sim);
         }
+        // After a divergence the simulator holds the last physical state, so the step's
+        // terms are those of the physics steps that completed: bounded by
+        // [`Env::step_bounds`], never the blow-up's.
         let after = self.sim.state();
         let progress_m = -(after.position.x - before.position.x);
         let energy_j = after.propeller_energy - before.propeller_energy;
@@ -250,6 +269,20 @@ impl Env {
             termination,
             elapsed_steps: self.elapsed_steps,
         }
+    }
+
+    /// (|progress| bound in m, energy bound in J) of one env step: what the vehicle can do
+    /// in one control period inside the physical envelope (every accepted physics step moves
+    /// the hull at most `MAX_STEP_FACTOR` × the envelope speed × dt and uses at most
+    /// `MAX_STEP_FACTOR` × the propeller's power bound × dt).
+    pub fn step_bounds(&self) -> (f64, f64) {
+        use waveglider_sim::sim::MAX_STEP_FACTOR;
+        use waveglider_sim::state::envelope::MAX_SPEED_M_S;
+        let period = self.substeps as f64 * self.sim.dt();
+        (
+            MAX_STEP_FACTOR * MAX_SPEED_M_S * period,
+            MAX_STEP_FACTOR * self.sim.max_propeller_power() * period,
+        )
     }
 
     /// The observation of the current state.
@@ -274,8 +307,50 @@ impl Env {
         }
     }
 
+    /// Puts back a state this env had (taken with [`Env::state`]), without the checks of
+    /// [`Env::set_state`]: it was valid when taken.
+    pub(crate) fn restore(&mut self, state: &EnvState) {
+        if self.set_state(state).is_err() {
+            // Unreachable for a state this env had; keep the env usable regardless.
+            self.ready = false;
+        }
+    }
+
     /// Restores a saved state.
     pub fn set_state(&mut self, state: &EnvState) -> Result<(), EnvError> {
+        // Checked before anything changes: a bad state leaves the env as it was.
+        self.sim
+            .check_state(&state.sim)
+            .map_err(|e| EnvError::InvalidState(e.to_string()))?;
+        let max = self.sim.model().joint.limit_max;
+        let t_max = self.sim.model().propeller.max_thrust;
+        for (name, value, hi) in [
+            ("command_limits[0]", state.command.limits[0], max),
+            ("command_limits[1]", state.command.limits[1], max),
+            ("command_thrust", state.command.thrust, t_max),
+        ] {
+            if !(value.is_finite() && (0.0..=hi).contains(&value)) {
+                return Err(EnvError::InvalidState(format!(
+                    "`state.{name}` must be in [0, {hi}], got {value}"
+                )));
+            }
+        }
+        let sea = &state.sea;
+        for (name, value, [lo, hi]) in [
+            ("sea[0] (amplitude, m)", sea.amplitude, AMPLITUDE_VALID_M),
+            (
+                "sea[1] (frequency, rad/s)",
+                sea.frequency,
+                FREQUENCY_VALID_RAD_S,
+            ),
+            ("sea[2] (phase, rad)", sea.phase, [-1e6, 1e6]),
+        ] {
+            if !(value.is_finite() && (lo..=hi).contains(&value)) {
+                return Err(EnvError::InvalidState(format!(
+                    "`state.{name}` must be in [{lo}, {hi}], got {value}"
+                )));
+            }
+        }
         let base = &self.config.vehicle.sea;
         self.sim.set_sea(SeaParams {
             amplitude_m: state.sea.amplitude,

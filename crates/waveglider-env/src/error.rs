@@ -25,6 +25,33 @@ pub enum EnvError {
         /// The value.
         value: f32,
     },
+    /// A NaN or infinite entry in a batch's actions.
+    #[error(
+        "actions[{env}, {component}] (env {env}, action component {component}) must be finite, got {value}"
+    )]
+    NonFiniteBatchAction {
+        /// Index of the env.
+        env: usize,
+        /// Index of the component in that env's action.
+        component: usize,
+        /// The value.
+        value: f32,
+    },
+    /// Memory for a batch could not be reserved.
+    #[error(
+        "cannot reserve memory for {what}: {bytes} bytes asked for (about {} bytes per env; at most {} envs per batch)",
+        crate::batch::Batch::bytes_per_env(),
+        crate::batch::MAX_ENVS
+    )]
+    OutOfMemory {
+        /// What the memory was for.
+        what: &'static str,
+        /// The size asked for (bytes).
+        bytes: usize,
+    },
+    /// An interrupted batch step: every env is back where it was before the step.
+    #[error("interrupted: the batch step was undone")]
+    Interrupted,
     /// A reset option outside its range.
     #[error("reset option `{name}` must be in {range}, got {value}")]
     ResetOption {

@@ -5,6 +5,10 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use waveglider_sim::Simulator;
+use waveglider_sim::state::envelope::{MAX_BODY_RATE_RAD_S as RATE, MAX_SPEED_M_S as SPEED};
+
+/// Bound of the joint-rate entries (rad/s); tighter than the envelope's, clipped.
+const JOINT_RATE: f64 = 100.0;
 
 /// Number of entries.
 pub const OBS_DIM: usize = 22;
@@ -31,14 +35,16 @@ const fn entry(name: &'static str, unit: &'static str, low: f64, high: f64) -> E
     }
 }
 
-/// The layout, in order. Thrust's upper bound is replaced by T_max of the vehicle.
+/// The layout, in order. Thrust's upper bound is replaced by T_max of the vehicle. The hull's
+/// speed and rate bounds are the simulator's physical envelope, so a state the simulator keeps
+/// is never clipped there.
 pub const LAYOUT: [Entry; OBS_DIM] = [
-    entry("u", "m/s", -10.0, 10.0),
-    entry("v", "m/s", -10.0, 10.0),
-    entry("w", "m/s", -10.0, 10.0),
-    entry("p", "rad/s", -20.0, 20.0),
-    entry("q", "rad/s", -20.0, 20.0),
-    entry("r", "rad/s", -20.0, 20.0),
+    entry("u", "m/s", -SPEED, SPEED),
+    entry("v", "m/s", -SPEED, SPEED),
+    entry("w", "m/s", -SPEED, SPEED),
+    entry("p", "rad/s", -RATE, RATE),
+    entry("q", "rad/s", -RATE, RATE),
+    entry("r", "rad/s", -RATE, RATE),
     entry("roll", "rad", -PI, PI),
     entry("pitch", "rad", -FRAC_PI_2, FRAC_PI_2),
     entry("sin_heading", "-", -1.0, 1.0),
@@ -46,8 +52,8 @@ pub const LAYOUT: [Entry; OBS_DIM] = [
     entry("depth", "m", -10.0, 10.0),
     entry("q1", "rad", -PI, PI),
     entry("q2", "rad", -PI, PI),
-    entry("dq1", "rad/s", -100.0, 100.0),
-    entry("dq2", "rad/s", -100.0, 100.0),
+    entry("dq1", "rad/s", -JOINT_RATE, JOINT_RATE),
+    entry("dq2", "rad/s", -JOINT_RATE, JOINT_RATE),
     entry("limit1", "rad", 0.0, FRAC_PI_2),
     entry("limit2", "rad", 0.0, FRAC_PI_2),
     entry("thrust", "N", 0.0, 1.0),

@@ -1,12 +1,20 @@
-//! The hot path allocates nothing: a physics step, an env step and a batch step (on one and
-//! two threads, through episode ends and resets) make zero heap allocations, counted by a
-//! global allocator.
+//! The hot path allocates nothing in the project's code, and the thread pool's queue only
+//! amortised blocks, counted by a global allocator on every thread:
+//! - `Simulator::step` and `Env::step` (through episode ends and their resets) run on the
+//!   test's own thread and make exactly zero allocations: that is deterministic;
+//! - a batch step hands its work to rayon, whose job queues are linked blocks that grow as
+//!   jobs are pushed (about one small block per 63 jobs injected into the pool) and whose
+//!   work-stealing depends on scheduling. What is asserted there cannot fail from scheduling
+//!   alone: over 400 batch steps on one and on two threads, at most one allocation per 16
+//!   steps on average (the counts measured are printed; they are a few per 400 steps), which
+//!   a single allocation per step, anywhere in the per-env work, would break at once.
 //!
 //! The counting allocator is the one place in the workspace that needs `unsafe`: a
 //! `GlobalAlloc` cannot be written without it. Everything else stays `deny(unsafe_code)`.
 #![allow(unsafe_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -18,20 +26,32 @@ use waveglider_sim::{Config, DEFAULT_DT, Simulator};
 
 struct Counting;
 
-/// Allocations on every thread. This binary holds this one test, so while it measures
-/// nothing allocates but the code under test (its own threads included).
+/// Allocations on every thread (the batch's workers included).
 static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+
+thread_local! {
+    /// Allocations on this thread alone: what the single-threaded parts are held to, so that
+    /// the test harness's own threads cannot disturb them.
+    static HERE: Cell<u64> = const { Cell::new(0) };
+}
+
+fn count_one() {
+    ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    // `try_with`: a thread being torn down has no thread-locals left; its allocations count
+    // globally only.
+    let _ = HERE.try_with(|c| c.set(c.get() + 1));
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count_one();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count_one();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -39,7 +59,14 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOCATOR: Counting = Counting;
 
-/// Heap allocations made, on any thread, while `f` runs.
+/// Heap allocations made on this thread while `f` runs.
+fn allocations_here(f: impl FnOnce()) -> u64 {
+    let before = HERE.with(Cell::get);
+    f();
+    HERE.with(Cell::get) - before
+}
+
+/// Heap allocations made on any thread while `f` runs.
 fn allocations(f: impl FnOnce()) -> u64 {
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     f();
@@ -50,7 +77,7 @@ fn allocations(f: impl FnOnce()) -> u64 {
 fn physics_env_and_batch_steps_do_not_allocate() {
     let mut sim = Simulator::new(Config::default(), DEFAULT_DT).unwrap();
     sim.step(10).unwrap();
-    let count = allocations(|| sim.step(2_000).unwrap());
+    let count = allocations_here(|| sim.step(2_000).unwrap());
     assert_eq!(count, 0, "Simulator::step");
 
     let mut env = Env::new(Arc::new(EnvConfig::default())).unwrap();
@@ -59,21 +86,37 @@ fn physics_env_and_batch_steps_do_not_allocate() {
         .unwrap();
     let action = [0.3f32, -0.2, 0.5];
     env.step(&action, &mut obs).unwrap();
-    let count = allocations(|| {
+    let count = allocations_here(|| {
         for _ in 0..20 {
             env.step(&action, &mut obs).unwrap();
         }
     });
     assert_eq!(count, 0, "Env::step");
 
+    // The env again through episode ends (3-step episodes and their resets).
+    let short = EnvConfig {
+        max_episode_steps: 3,
+        ..EnvConfig::default()
+    };
+    let mut env = Env::new(Arc::new(short.clone())).unwrap();
+    env.reset(Some(4), &ResetOptions::default(), &mut obs)
+        .unwrap();
+    env.step(&action, &mut obs).unwrap();
+    let count = allocations_here(|| {
+        for _ in 0..30 {
+            let info = env.step(&action, &mut obs).unwrap();
+            if info.terminated || info.truncated {
+                env.reset(None, &ResetOptions::default(), &mut obs).unwrap();
+            }
+        }
+    });
+    assert_eq!(count, 0, "Env::step and Env::reset");
+
     // The batch, workers included, on one and two threads; 3-step episodes, so the steps
-    // measured cross episode ends (SAME_STEP resets inside the step).
+    // measured cross episode ends (SAME_STEP resets inside the step), plain and in chunks.
+    const STEPS: u64 = 400;
     for threads in [1, 2] {
-        let config = EnvConfig {
-            max_episode_steps: 3,
-            ..EnvConfig::default()
-        };
-        let mut batch = Batch::new(config, 4, threads, AutoresetMode::SameStep).unwrap();
+        let mut batch = Batch::new(short.clone(), 4, threads, AutoresetMode::SameStep).unwrap();
         batch
             .reset(Some(1), &ResetOptions::default(), None)
             .unwrap();
@@ -81,10 +124,20 @@ fn physics_env_and_batch_steps_do_not_allocate() {
         let mut buffer = vec![0.0f32; 4 * OBS_DIM];
         batch.step_into(&actions, &mut buffer).unwrap();
         let count = allocations(|| {
-            for _ in 0..10 {
-                batch.step_into(&actions, &mut buffer).unwrap();
+            for k in 0..STEPS {
+                if k % 2 == 0 {
+                    batch.step_into(&actions, &mut buffer).unwrap();
+                } else {
+                    batch
+                        .step_into_interruptible(&actions, &mut buffer, &mut || false)
+                        .unwrap();
+                }
             }
         });
-        assert_eq!(count, 0, "Batch::step_into on {threads} thread(s)");
+        eprintln!("Batch::step_into on {threads} thread(s): {count} allocations in {STEPS} steps");
+        assert!(
+            count * 16 <= STEPS,
+            "Batch::step_into on {threads} thread(s): {count} allocations in {STEPS} steps"
+        );
     }
 }

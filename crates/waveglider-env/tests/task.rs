@@ -233,7 +233,11 @@ fn batch_rejects_bad_actions_before_moving() {
     actions[4] = f32::NAN;
     assert!(matches!(
         b.step(&actions),
-        Err(EnvError::NonFiniteAction { index: 4, .. })
+        Err(EnvError::NonFiniteBatchAction {
+            env: 1,
+            component: 1,
+            ..
+        })
     ));
     assert!(matches!(
         b.step(&actions[..5]),
@@ -289,5 +293,50 @@ fn step_into_a_caller_buffer_is_step_bit_for_bit() {
             into.step_into(&actions, &mut short),
             Err(EnvError::InvalidState(_))
         ));
+    }
+}
+
+#[test]
+fn an_interrupted_batch_step_is_undone_and_a_completed_one_is_bitwise_the_plain_step() {
+    use waveglider_env::batch::INTERRUPT_CHUNK_ENVS_PER_THREAD;
+    // Enough envs for several chunks on 2 threads, 4-step episodes so that the steps cross
+    // episode ends in both autoreset modes.
+    let n = 5 * INTERRUPT_CHUNK_ENVS_PER_THREAD;
+    for mode in [AutoresetMode::NextStep, AutoresetMode::SameStep] {
+        let make = || {
+            let mut b = Batch::new(short_config(4), n, 2, mode).unwrap();
+            b.reset(Some(9), &ResetOptions::default(), None).unwrap();
+            b
+        };
+        let (mut plain, mut chunked) = (make(), make());
+        let mut out_plain = vec![0.0f32; n * OBS_DIM];
+        let mut out_chunked = out_plain.clone();
+        let actions: Vec<f32> = (0..n * 3).map(|i| ((i % 7) as f32 - 3.0) / 3.0).collect();
+        for step in 0..6 {
+            // An interruption after the first chunk: nothing moves.
+            let states: Vec<_> = chunked.envs().iter().map(|e| e.state()).collect();
+            let (slots, obs) = (chunked.slots().to_vec(), out_chunked.clone());
+            let mut calls = 0;
+            let e = chunked
+                .step_into_interruptible(&actions, &mut out_chunked, &mut || {
+                    calls += 1;
+                    true
+                })
+                .unwrap_err();
+            assert_eq!(e, EnvError::Interrupted);
+            assert_eq!(calls, 1);
+            let after: Vec<_> = chunked.envs().iter().map(|e| e.state()).collect();
+            assert_eq!(after, states, "step {step}");
+            assert_eq!(chunked.slots(), &slots[..]);
+            assert_eq!(out_chunked, obs);
+            // Then the step in chunks, bitwise the plain step.
+            plain.step_into(&actions, &mut out_plain).unwrap();
+            chunked
+                .step_into_interruptible(&actions, &mut out_chunked, &mut || false)
+                .unwrap();
+            assert_eq!(out_plain, out_chunked, "step {step}");
+            assert_eq!(plain.slots(), chunked.slots());
+            assert_eq!(plain.final_observations(), chunked.final_observations());
+        }
     }
 }

@@ -70,6 +70,14 @@ pub fn dict_to_table(dict: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::T
 }
 
 fn py_to_toml(v: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
+    // numpy scalars (np.int64, np.float32, np.bool_, 0-d arrays): their Python value.
+    let builtin = v.is_instance_of::<PyBool>()
+        || v.is_instance_of::<PyInt>()
+        || v.is_instance_of::<PyFloat>()
+        || v.is_instance_of::<PyString>();
+    if !builtin && v.hasattr("dtype")? && v.hasattr("item")? && v.getattr("ndim")?.eq(0)? {
+        return py_to_toml(&v.call_method0("item")?, path);
+    }
     if v.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(v.extract()?));
     }

@@ -7,23 +7,17 @@ use numpy::{
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use waveglider_env::EnvConfig;
+use waveglider_env::batch::MAX_ENVS;
 use waveglider_env::batch::{AutoresetMode, Batch};
 use waveglider_env::env::{Env, ResetOptions, StepInfo};
+use waveglider_env::error::EnvError;
 use waveglider_env::observation::{self, OBS_DIM};
-use waveglider_env::{EnvConfig, EnvError};
 
+use crate::args::{busy, integer, optional_integer, signalled, take_pending};
 use crate::config::{config_from_py, dict_to_table};
-use crate::errors::{catch, config_error, invalid_input, raise_class};
+use crate::errors::{catch, config_error, env_error, invalid_input};
 use crate::state::{env_state_from_dict, env_state_to_dict};
-
-/// Maps a task error onto the package's exception classes.
-pub fn env_error(err: EnvError) -> PyErr {
-    match err {
-        EnvError::Config(c) => config_error(c),
-        EnvError::NotReset => raise_class("ResetNeededError", err.to_string()),
-        other => invalid_input(other.to_string()),
-    }
-}
 
 fn task_config(
     task: Option<&Bound<'_, PyDict>>,
@@ -94,32 +88,35 @@ impl PyEnv {
 
     #[pyo3(signature = (seed=None, amplitude=None, frequency=None, phase=None))]
     fn reset<'py>(
-        &mut self,
+        slf: &Bound<'py, Self>,
         py: Python<'py>,
-        seed: Option<u64>,
+        seed: Option<&Bound<'py, PyAny>>,
         amplitude: Option<f64>,
         frequency: Option<f64>,
         phase: Option<f64>,
     ) -> PyResult<(Bound<'py, PyArray1<f32>>, Bound<'py, PyDict>)> {
+        let seed = optional_integer("seed", seed, 0, u64::MAX)?;
+        let mut this = slf.try_borrow_mut().map_err(|_| busy("environment"))?;
+        let this = &mut *this;
         let options = reset_options(amplitude, frequency, phase);
-        self.inner
-            .reset(seed, &options, &mut self.obs)
+        this.inner
+            .reset(seed, &options, &mut this.obs)
             .map_err(env_error)?;
-        let sea = self.inner.sea();
+        let sea = this.inner.sea();
         let info = PyDict::new(py);
         info.set_item("amplitude_m", sea.amplitude)?;
         info.set_item("frequency_rad_s", sea.frequency)?;
         info.set_item("phase_rad", sea.phase)?;
         info.set_item(
             "wavenumber_rad_m",
-            self.inner.simulator().model().wave.wavenumber,
+            this.inner.simulator().model().wave.wavenumber,
         )?;
-        Ok((PyArray1::from_slice(py, &self.obs), info))
+        Ok((PyArray1::from_slice(py, &this.obs), info))
     }
 
     #[allow(clippy::type_complexity)]
     fn step<'py>(
-        &mut self,
+        slf: &Bound<'py, Self>,
         py: Python<'py>,
         action: PyReadonlyArray1<'py, f32>,
     ) -> PyResult<(
@@ -133,13 +130,15 @@ impl PyEnv {
             .as_slice()
             .map_err(|_| invalid_input("action must be a contiguous array".into()))?
             .to_vec();
-        let (inner, obs) = (&mut self.inner, &mut self.obs);
+        let mut this = slf.try_borrow_mut().map_err(|_| busy("environment"))?;
+        let this = &mut *this;
+        let (inner, obs) = (&mut this.inner, &mut this.obs);
         let info = py
             .detach(|| catch(|| inner.step(&action, obs)))?
             .map_err(env_error)?;
-        let weight = self.inner.config().energy_weight;
+        let weight = this.inner.config().energy_weight;
         Ok((
-            PyArray1::from_slice(py, &self.obs),
+            PyArray1::from_slice(py, &this.obs),
             info.reward,
             info.terminated,
             info.truncated,
@@ -171,10 +170,12 @@ impl PyEnv {
     }
 
     /// Restores a state from `get_state`; stepping on is bitwise what it would have been.
-    fn set_state(&mut self, state: &Bound<'_, PyDict>) -> PyResult<()> {
+    fn set_state(slf: &Bound<'_, Self>, state: &Bound<'_, PyDict>) -> PyResult<()> {
         let s = env_state_from_dict(state)?;
-        self.inner.set_state(&s).map_err(env_error)?;
-        self.inner.observe(&mut self.obs);
+        let mut this = slf.try_borrow_mut().map_err(|_| busy("environment"))?;
+        let this = &mut *this;
+        this.inner.set_state(&s).map_err(env_error)?;
+        this.inner.observe(&mut this.obs);
         Ok(())
     }
 
@@ -228,14 +229,17 @@ pub struct PyBatch {
 #[pymethods]
 impl PyBatch {
     #[new]
-    #[pyo3(signature = (num_envs, num_threads=0, same_step=false, task=None, vehicle=None))]
+    #[pyo3(signature = (num_envs, num_threads=None, same_step=false, task=None, vehicle=None))]
     fn new(
-        num_envs: usize,
-        num_threads: usize,
+        num_envs: &Bound<'_, PyAny>,
+        num_threads: Option<&Bound<'_, PyAny>>,
         same_step: bool,
         task: Option<&Bound<'_, PyDict>>,
         vehicle: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let num_envs = integer("num_envs", num_envs, 1, MAX_ENVS as u64)? as usize;
+        let num_threads =
+            optional_integer("num_threads", num_threads, 0, 1024)?.unwrap_or(0) as usize;
         let config = task_config(task, vehicle)?;
         let energy_weight = config.energy_weight;
         let mode = if same_step {
@@ -282,20 +286,25 @@ impl PyBatch {
     /// Resets the envs (those where `mask` is true, or all); env i gets seed + i.
     #[pyo3(signature = (seed=None, amplitude=None, frequency=None, phase=None, mask=None))]
     fn reset<'py>(
-        &mut self,
+        slf: &Bound<'py, Self>,
         py: Python<'py>,
-        seed: Option<u64>,
+        seed: Option<&Bound<'py, PyAny>>,
         amplitude: Option<f64>,
         frequency: Option<f64>,
         phase: Option<f64>,
         mask: Option<Vec<bool>>,
     ) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
+        let seed = optional_integer("seed", seed, 0, u64::MAX)?;
+        let mut this = slf
+            .try_borrow_mut()
+            .map_err(|_| busy("vector environment"))?;
+        let this = &mut *this;
         let options = reset_options(amplitude, frequency, phase);
-        let inner = &mut self.inner;
+        let inner = &mut this.inner;
         py.detach(|| catch(|| inner.reset(seed, &options, mask.as_deref())))?
             .map_err(env_error)?;
-        let n = self.inner.len();
-        let sea = self.inner.envs().iter().map(|e| e.sea());
+        let n = this.inner.len();
+        let sea = this.inner.envs().iter().map(|e| e.sea());
         let info = PyDict::new(py);
         info.set_item(
             "amplitude_m",
@@ -306,7 +315,7 @@ impl PyBatch {
             PyArray1::from_iter(py, sea.clone().map(|s| s.frequency)),
         )?;
         info.set_item("phase_rad", PyArray1::from_iter(py, sea.map(|s| s.phase)))?;
-        Ok((observations(py, self.inner.observations(), n)?, info))
+        Ok((observations(py, this.inner.observations(), n)?, info))
     }
 
     /// Steps all envs. Returns (obs, rewards, terminated, truncated, arrays) where arrays is a
@@ -318,7 +327,7 @@ impl PyBatch {
     #[allow(clippy::type_complexity)]
     #[pyo3(signature = (actions, obs_out=None))]
     fn step<'py>(
-        &mut self,
+        slf: &Bound<'py, Self>,
         py: Python<'py>,
         actions: PyReadonlyArray2<'py, f32>,
         obs_out: Option<&Bound<'py, PyAny>>,
@@ -329,7 +338,11 @@ impl PyBatch {
         Bound<'py, PyArray1<bool>>,
         Bound<'py, PyDict>,
     )> {
-        let n = self.inner.len();
+        let mut this = slf
+            .try_borrow_mut()
+            .map_err(|_| busy("vector environment"))?;
+        let this = &mut *this;
+        let n = this.inner.len();
         // `as_slice` also accepts Fortran order, whose memory is not row-major.
         if !actions.is_c_contiguous() {
             return Err(invalid_input("actions must be a C-contiguous array".into()));
@@ -337,9 +350,15 @@ impl PyBatch {
         let slice = actions
             .as_slice()
             .map_err(|_| invalid_input("actions must be a C-contiguous array".into()))?;
-        self.actions.clear();
-        self.actions.extend_from_slice(slice);
-        let (inner, actions) = (&mut self.inner, &self.actions);
+        this.actions.clear();
+        this.actions.extend_from_slice(slice);
+        let (inner, actions) = (&mut this.inner, &this.actions);
+        // Ctrl-C between chunks of envs undoes the step and raises the interpreter's
+        // exception; a completed step is bitwise the uninterrupted one.
+        let interrupted = |r: Result<(), EnvError>| match r {
+            Err(EnvError::Interrupted) => Err(take_pending()),
+            other => other.map_err(env_error),
+        };
         let obs = match obs_out {
             Some(out) => {
                 let out = observation_buffer(out, n)?;
@@ -349,19 +368,21 @@ impl PyBatch {
                 let buffer = view
                     .as_slice_mut()
                     .map_err(|_| invalid_input("obs_out must be a C-contiguous array".into()))?;
-                py.detach(|| catch(|| inner.step_into(actions, buffer)))?
-                    .map_err(env_error)?;
+                interrupted(py.detach(|| {
+                    catch(|| inner.step_into_interruptible(actions, buffer, &mut signalled))
+                })?)?;
                 drop(view);
                 out
             }
             None => {
-                py.detach(|| catch(|| inner.step(actions)))?
-                    .map_err(env_error)?;
-                observations(py, self.inner.observations(), n)?
+                interrupted(
+                    py.detach(|| catch(|| inner.step_interruptible(actions, &mut signalled)))?,
+                )?;
+                observations(py, this.inner.observations(), n)?
             }
         };
-        let slots = self.inner.slots();
-        let w = self.energy_weight;
+        let slots = this.inner.slots();
+        let w = this.energy_weight;
         let arrays = PyDict::new(py);
         let column = |f: &dyn Fn(&StepInfo) -> f64| {
             PyArray1::from_iter(py, slots.iter().map(|s| f(&s.info)))
@@ -387,7 +408,7 @@ impl PyBatch {
         if slots.iter().any(|s| s.has_final) {
             arrays.set_item(
                 "final_obs",
-                observations(py, self.inner.final_observations(), n)?,
+                observations(py, this.inner.final_observations(), n)?,
             )?;
         }
         Ok((

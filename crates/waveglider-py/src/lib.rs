@@ -1,6 +1,7 @@
 //! PyO3 bindings of waveglider: conversion, error mapping and GIL release only. The physics
 //! lives in `waveglider-sim`; one binding file per core module.
 
+mod args;
 mod config;
 mod env;
 mod errors;
@@ -13,6 +14,7 @@ use pyo3::prelude::*;
 /// The compiled core of the `waveglider` Python package.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::register(m)?;
     m.add_class::<simulator::PySimulator>()?;
     m.add_class::<env::PyEnv>()?;
     m.add_class::<env::PyBatch>()?;
@@ -21,6 +23,18 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(errors::_panic_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(config::resolve_config, m)?)?;
     m.add("DEFAULT_DT", waveglider_sim::DEFAULT_DT)?;
+    let envelope = pyo3::types::PyDict::new(m.py());
+    for (name, value) in waveglider_sim::state::envelope::BOUNDS {
+        envelope.set_item(name, value)?;
+    }
+    m.add("ENVELOPE", envelope)?;
+    m.add("MAX_ENVS", waveglider_env::batch::MAX_ENVS)?;
+    m.add("MAX_SAMPLES", waveglider_sim::record::MAX_SAMPLES)?;
+    m.add("MAX_STEPS_PER_CALL", simulator::MAX_STEPS_PER_CALL)?;
+    m.add(
+        "BYTES_PER_ENV",
+        waveglider_env::batch::Batch::bytes_per_env(),
+    )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -11,9 +11,42 @@ use waveglider_sim::record::{self, COLUMNS};
 use waveglider_sim::sim::DynamicsPath;
 use waveglider_sim::{Command, DEFAULT_DT, Simulator, State};
 
+use crate::args::{busy, interruptible, optional_integer};
 use crate::config::{config_from_py, table_to_py};
-use crate::errors::{catch, config_error, invalid_input, sim_error};
+use crate::errors::{Class, config_error, error, invalid_input, sim_error};
 use crate::state::{sim_state_from_dict, sim_state_to_dict};
+
+/// Most physics steps one `Simulator.step` call takes (10¹⁰, about four hours of work).
+pub const MAX_STEPS_PER_CALL: u64 = 10_000_000_000;
+
+/// Refuses a record that cannot be held in memory before any step is taken: the size asked
+/// for is reserved (and given back) first, and `OutOfMemoryError` names it.
+fn reserve_record(dt: f64, duration: f64, sample_every: f64) -> PyResult<()> {
+    if !(duration.is_finite() && duration > 0.0 && sample_every.is_finite() && sample_every > 0.0) {
+        return Ok(()); // the run reports the bad argument by name
+    }
+    let total = (duration / dt).round();
+    let stride = (sample_every / dt).round().max(1.0);
+    let samples = (total / stride).floor() + 1.0;
+    if samples > record::MAX_SAMPLES as f64 {
+        return Ok(()); // the run refuses it with the documented maximum
+    }
+    let values = samples as usize * COLUMNS.len();
+    let mut probe: Vec<f64> = Vec::new();
+    probe.try_reserve_exact(values).map_err(|_| {
+        error(
+            Class::OutOfMemory,
+            format!(
+                "cannot reserve memory for a record of {samples} samples × {} columns: {} bytes \
+                 asked for (at most {} samples per run; sample less often or run in pieces)",
+                COLUMNS.len(),
+                values * 8,
+                record::MAX_SAMPLES
+            ),
+        )
+    })?;
+    Ok(())
+}
 
 /// The WAVE glider simulator (see `waveglider/_core.pyi` for the documentation).
 #[pyclass(name = "Simulator", module = "waveglider._core")]
@@ -52,53 +85,57 @@ impl PySimulator {
 
     #[pyo3(signature = (position=(0.0, 0.0, 0.05), rpy=(0.0, 0.0, PI), joints=(0.0, 0.0), velocity=None, time=0.0))]
     fn reset(
-        &mut self,
+        slf: &Bound<'_, Self>,
         position: (f64, f64, f64),
         rpy: (f64, f64, f64),
         joints: (f64, f64),
         velocity: Option<[f64; 8]>,
         time: f64,
     ) -> PyResult<()> {
+        let mut this = slf.try_borrow_mut().map_err(|_| busy("Simulator"))?;
         let p = finite("position", [position.0, position.1, position.2])?;
         let a = finite("rpy", [rpy.0, rpy.1, rpy.2])?;
         let j = finite("joints", [joints.0, joints.1])?;
         let v = finite("velocity", velocity.unwrap_or([0.0; 8]))?;
         let t = finite("time", [time])?[0];
-        let mut state = State::at_rest(Vector3::from(p), a, j, self.inner.model().joint.limit);
+        let mut state = State::at_rest(Vector3::from(p), a, j, this.inner.model().joint.limit);
         state.time = t;
         state.twist = Vector6::from_row_slice(&v[..6]);
         state.joint_rates = [v[6], v[7]];
-        self.inner.reset(state).map_err(sim_error)
+        this.inner.check_state(&state).map_err(sim_error)?;
+        this.inner.reset(state).map_err(sim_error)
     }
 
-    #[pyo3(signature = (n=1, thrust=0.0, limits=None))]
+    #[pyo3(signature = (n=None, thrust=0.0, limits=None))]
     fn step(
-        &mut self,
+        slf: &Bound<'_, Self>,
         py: Python<'_>,
-        n: usize,
+        n: Option<&Bound<'_, PyAny>>,
         thrust: f64,
         limits: Option<[f64; 2]>,
     ) -> PyResult<()> {
-        let command = self.command_for(thrust, limits);
-        self.inner.set_command(command).map_err(sim_error)?;
-        let inner = &mut self.inner;
-        py.detach(|| catch(|| inner.step(n)))?.map_err(sim_error)
+        let n = optional_integer("n", n, 0, MAX_STEPS_PER_CALL)?.unwrap_or(1) as usize;
+        let mut this = slf.try_borrow_mut().map_err(|_| busy("Simulator"))?;
+        let command = this.command_for(thrust, limits);
+        this.inner.set_command(command).map_err(sim_error)?;
+        let inner = &mut this.inner;
+        interruptible(py, || inner.step(n))
     }
 
     #[pyo3(signature = (duration, sample_every=0.01, thrust=0.0, limits=None))]
     fn run<'py>(
-        &mut self,
+        slf: &Bound<'py, Self>,
         py: Python<'py>,
         duration: f64,
         sample_every: f64,
         thrust: f64,
         limits: Option<[f64; 2]>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let command = self.command_for(thrust, limits);
-        let inner = &mut self.inner;
-        let traj = py
-            .detach(|| catch(|| record::run(inner, duration, sample_every, command)))?
-            .map_err(sim_error)?;
+        let mut this = slf.try_borrow_mut().map_err(|_| busy("Simulator"))?;
+        let command = this.command_for(thrust, limits);
+        reserve_record(this.inner.dt(), duration, sample_every)?;
+        let inner = &mut this.inner;
+        let traj = interruptible(py, || record::run(inner, duration, sample_every, command))?;
         let out = PyDict::new(py);
         for (name, column) in COLUMNS.iter().zip(traj.columns) {
             out.set_item(*name, PyArray1::from_vec(py, column))?;
@@ -111,10 +148,14 @@ impl PySimulator {
         sim_state_to_dict(py, self.inner.state(), &self.inner.command())
     }
 
-    fn set_state(&mut self, state: &Bound<'_, PyDict>) -> PyResult<()> {
+    fn set_state(slf: &Bound<'_, Self>, state: &Bound<'_, PyDict>) -> PyResult<()> {
+        let mut this = slf.try_borrow_mut().map_err(|_| busy("Simulator"))?;
         let (s, command) = sim_state_from_dict(state)?;
-        self.inner.set_state(s).map_err(sim_error)?;
-        self.inner.set_command(command).map_err(sim_error)
+        // The state is checked first and the command validated by `set_command` (which
+        // changes nothing when it fails); a checked state cannot then be refused.
+        this.inner.check_state(&s).map_err(sim_error)?;
+        this.inner.set_command(command).map_err(sim_error)?;
+        this.inner.set_state(s).map_err(sim_error)
     }
 
     #[getter]

@@ -21,6 +21,7 @@ pub mod error;
 pub mod foil;
 pub mod hull;
 pub mod integrate;
+pub mod interrupt;
 pub mod kinematics;
 pub mod loads;
 pub mod model;

@@ -61,6 +61,16 @@ impl Simulator {
             });
         }
         let model = Model::new(config)?;
+        check_thrust_within_envelope(&model)?;
+        check_stops_hold(&model)?;
+        let stiffest = stiffest_mode(&model);
+        if dt > stiffest.max_dt() {
+            return Err(ConfigError::OutOfRange {
+                field: "dt".into(),
+                value: dt,
+                range: stiffest.stable_range(),
+            });
+        }
         let limit = model.joint.limit;
         let state = paper_initial_state(limit);
         Ok(Simulator {
@@ -170,10 +180,20 @@ impl Simulator {
         Ok(())
     }
 
-    /// Advances `n` physics steps. On a non-finite result the state is left at the last finite
-    /// step and [`SimError::Diverged`] is returned.
+    /// Advances `n` physics steps. On a result that is non-finite or outside the physical
+    /// [envelope](crate::state::envelope) the state is left at the last physical step and
+    /// [`SimError::Diverged`] is returned. Every
+    /// [`CHECK_EVERY_STEPS`](crate::interrupt::CHECK_EVERY_STEPS) steps the calling thread's
+    /// interrupt check runs, if one is installed ([`crate::interrupt::with_check`]); when it
+    /// asks to stop, the state is left at the last completed step and
+    /// [`SimError::Interrupted`] is returned.
     pub fn step(&mut self, n: usize) -> Result<(), SimError> {
         for _ in 0..n {
+            if crate::interrupt::requested() {
+                return Err(SimError::Interrupted {
+                    time: self.state.time,
+                });
+            }
             let next = self.advanced(&self.state).ok_or(SimError::Diverged {
                 time: self.state.time,
             })?;
@@ -197,7 +217,7 @@ impl Simulator {
             derivative(model, path, t, y, limits, thrust_cmd)
         })?;
         let next = unpack(&y1, state.time + dt, limits);
-        next.is_finite().then_some(next)
+        self.accepted(state, next)
     }
 
     /// Loads and kinematics at the current state (for diagnostics and logging).
@@ -361,4 +381,331 @@ fn derivative(
     dy[17] = (thrust_cmd - thrust) / model.propeller.time_constant;
     dy[18] = l.propeller_power;
     Some(dy)
+}
+
+/// Bound of one accepted physics step relative to the envelope: the hull moves at most this
+/// times the envelope speed × dt, the propeller uses at most this times its power bound × dt.
+pub const MAX_STEP_FACTOR: f64 = 2.0;
+
+/// RK4's stability limit used for the physics step: dt · λ ≤ 2.5 for the fastest rate λ
+/// (1/s) that the parameters imply (RK4 is stable to 2.78 on the negative real axis and 2.83
+/// on the imaginary axis; the margin covers the estimate).
+pub const RK4_STABLE_PRODUCT: f64 = 2.5;
+
+/// Reference speed for the velocity-dependent rates (m/s, and rad/s for the hull's rotation):
+/// the fastest wave orbital speed A ω in the validity range (1 m × 4 rad/s).
+pub const REFERENCE_SPEED_M_S: f64 = 4.0;
+
+/// Largest force coefficient of the foil tables used for the foils' damping rate (–): the
+/// flat plate's drag at 90°, about 2.
+const FOIL_COEFFICIENT: f64 = 2.0;
+
+/// The stiffest mode of a model: its rate λ (1/s) and what it is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StiffestMode {
+    /// λ (1/s): the largest eigenvalue magnitude estimated for the linearised dynamics.
+    pub rate: f64,
+    /// Which mode it is.
+    pub mode: &'static str,
+}
+
+impl StiffestMode {
+    /// The largest physics step RK4 is stable with: [`RK4_STABLE_PRODUCT`] / λ (s).
+    pub fn max_dt(&self) -> f64 {
+        RK4_STABLE_PRODUCT / self.rate
+    }
+
+    /// The accepted dt range, with the bound and its reason, for an error message.
+    pub fn stable_range(&self) -> String {
+        format!(
+            "(0, {:.3e}] s for this configuration (RK4 needs dt·λ ≤ {RK4_STABLE_PRODUCT}; its \
+             stiffest mode, {}, has λ = {:.3e} 1/s)",
+            self.max_dt(),
+            self.mode,
+            self.rate
+        )
+    }
+}
+
+/// The fastest rate the parameters imply, from the inverse mass matrix's diagonal at rest
+/// (its largest value over joint angles 0 and ±L_max, which gives the lightest effective
+/// inertia of each coordinate):
+/// - each wing on its stop: the roots of I s² + (c_s + b + c_foil) s + k_s, with I the wing's
+///   effective inertia, c_foil = ρ S C r² V (foil damping at the reference speed V, r the
+///   hinge-to-pressure-centre distance, C = 2); a free wing: (b + c_foil)/I;
+/// - the hull's linear and quadratic damping (at the reference speed) and the foils' drag on
+///   it, per coordinate: c / m;
+/// - the hull's hydrostatic heave, roll and pitch: √(k / m) from the waterplane;
+/// - the propeller lag: 1/τ_T.
+pub fn stiffest_mode(model: &Model) -> StiffestMode {
+    let minv = inverse_mass_diagonal(model);
+    let mut worst = StiffestMode {
+        rate: 1.0 / model.propeller.time_constant,
+        mode: "the propeller lag",
+    };
+    let mut consider = |rate: f64, mode: &'static str| {
+        // A NaN rate (a degenerate inertia) counts as the stiffest: it is refused.
+        if rate.is_nan() || rate > worst.rate {
+            worst = StiffestMode { rate, mode };
+        }
+    };
+    let (rho, g, v) = (model.density, model.gravity, REFERENCE_SPEED_M_S);
+    let j = &model.joint;
+    for (i, wing) in model.wings.iter().enumerate() {
+        let inertia = 1.0 / minv[6 + i];
+        let r = wing.pressure_centre.norm();
+        let foil = rho * wing.area * FOIL_COEFFICIENT * r * r * v;
+        let (k, c) = (j.stop_stiffness, j.stop_damping + j.friction + foil);
+        let disc = c * c - 4.0 * k * inertia;
+        let stop = if disc >= 0.0 {
+            (c + disc.sqrt()) / (2.0 * inertia)
+        } else {
+            (k / inertia).sqrt()
+        };
+        consider(
+            stop,
+            "a wing on its stop (stiffness, damping, foil and inertia)",
+        );
+        consider(
+            (j.friction + foil) / inertia,
+            "a free wing (friction and foil damping)",
+        );
+        let foil_on_hull = rho * wing.area * FOIL_COEFFICIENT * v;
+        for (k, &m) in minv.iter().take(3).enumerate() {
+            let h = &model.hull;
+            let c = h.linear_damping[k] + 2.0 * h.quadratic_damping[k] * v + 2.0 * foil_on_hull;
+            consider(c * m, "the hull's damping and the foils' drag on it");
+        }
+    }
+    let h = &model.hull;
+    for (k, &m) in minv.iter().enumerate().take(6).skip(3) {
+        let c = h.linear_damping[k] + 2.0 * h.quadratic_damping[k] * v;
+        consider(c * m, "the hull's rotational damping");
+    }
+    let (a, b) = (h.semi_axes.x, h.semi_axes.y);
+    let area = std::f64::consts::PI * a * b;
+    consider((rho * g * area * minv[2]).sqrt(), "the hull's heave");
+    consider(
+        (rho * g * area * b * b / 4.0 * minv[3]).sqrt(),
+        "the hull's roll",
+    );
+    consider(
+        (rho * g * area * a * a / 4.0 * minv[4]).sqrt(),
+        "the hull's pitch",
+    );
+    worst
+}
+
+/// The diagonal of M⁻¹ at rest, largest over the joint angles 0 and ±L_max (kg⁻¹, kg⁻¹m⁻²).
+fn inverse_mass_diagonal(model: &Model) -> [f64; 8] {
+    let mut out = [0.0f64; 8];
+    let l = model.joint.limit_max;
+    for joints in [[0.0, 0.0], [l, -l], [-l, l]] {
+        let kin = Kinematics::new(model, &Vector3::zeros(), &Quaternion::identity(), &joints);
+        let m = mass_matrix::composite(model, &kin).to_dense();
+        // M is symmetric positive definite for every validated config; a failed inverse
+        // would mean an infinitely light coordinate, refused by an infinite rate.
+        let inv = m
+            .try_inverse()
+            .unwrap_or_else(|| Matrix8::from_element(f64::INFINITY));
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = o.max(inv[(k, k)].abs());
+        }
+    }
+    out
+}
+
+impl Simulator {
+    /// An upper bound of the propeller's electrical power at full thrust and any speed in the
+    /// envelope (W): T (u + √(2T/(ρA))) / η_p ≥ T (u + v_i) / η_p.
+    pub fn max_propeller_power(&self) -> f64 {
+        let p = &self.model.propeller;
+        let t = p.max_thrust;
+        let induced = (2.0 * t / (self.model.density * p.disk_area)).sqrt();
+        t * (crate::state::envelope::MAX_SPEED_M_S + induced) / p.efficiency
+    }
+
+    /// `next` if the step from `before` to it is physical: finite, inside the envelope, the
+    /// hull moved by at most [`MAX_STEP_FACTOR`] × the envelope speed × dt, and the propeller
+    /// energy grew by at most [`MAX_STEP_FACTOR`] × [`Simulator::max_propeller_power`] × dt
+    /// (the factor leaves room for RK4's intermediate stages).
+    #[inline]
+    fn accepted(&self, before: &State, next: State) -> Option<State> {
+        let gained = next.propeller_energy - before.propeller_energy;
+        let reach = MAX_STEP_FACTOR * crate::state::envelope::MAX_SPEED_M_S * self.dt;
+        let physical = next.is_physical()
+            && (next.position - before.position).norm_squared() <= reach * reach
+            && (0.0..=MAX_STEP_FACTOR * self.max_propeller_power() * self.dt).contains(&gained);
+        physical.then_some(next)
+    }
+
+    /// Checks a caller's state for this simulator: every entry finite, a unit quaternion,
+    /// the stop angles within [0, L_max], the thrust within [0, T_max], a non-negative
+    /// propeller energy and the physical envelope. The error names the entry, the range and
+    /// the value.
+    pub fn check_state(&self, state: &State) -> Result<(), SimError> {
+        const NAMES: [&str; 22] = [
+            "time",
+            "position[0]",
+            "position[1]",
+            "position[2]",
+            "attitude_wxyz[0]",
+            "attitude_wxyz[1]",
+            "attitude_wxyz[2]",
+            "attitude_wxyz[3]",
+            "joints[0]",
+            "joints[1]",
+            "twist[0]",
+            "twist[1]",
+            "twist[2]",
+            "twist[3]",
+            "twist[4]",
+            "twist[5]",
+            "joint_rates[0]",
+            "joint_rates[1]",
+            "limits[0]",
+            "limits[1]",
+            "thrust",
+            "propeller_energy",
+        ];
+        for (name, value) in NAMES.iter().zip(state.to_array()) {
+            if !value.is_finite() {
+                return Err(SimError::NotFinite {
+                    name: format!("state.{name}"),
+                    value,
+                });
+            }
+        }
+        let tolerance = crate::state::envelope::QUATERNION_NORM_TOLERANCE;
+        let norm = state.attitude.norm();
+        if (norm - 1.0).abs() > tolerance {
+            return Err(SimError::OutOfRange {
+                name: "state.attitude_wxyz (its norm)".into(),
+                value: norm,
+                range: format!("[1 − {tolerance:e}, 1 + {tolerance:e}] (a unit quaternion)"),
+            });
+        }
+        // The integration may leave a stop angle or the thrust a rounding error past its
+        // bound: such a state is the simulator's own and is accepted.
+        let within = |name: &str, value: f64, hi: f64, unit: &str| {
+            let slack = 1e-9 * hi.max(1.0);
+            if (-slack..=hi + slack).contains(&value) {
+                Ok(())
+            } else {
+                Err(SimError::OutOfRange {
+                    name: name.into(),
+                    value,
+                    range: format!("[0, {hi}] {unit}"),
+                })
+            }
+        };
+        let max = self.model.joint.limit_max;
+        within("state.limits[0]", state.limits[0], max, "rad")?;
+        within("state.limits[1]", state.limits[1], max, "rad")?;
+        within(
+            "state.thrust",
+            state.thrust,
+            self.model.propeller.max_thrust,
+            "N",
+        )?;
+        if state.propeller_energy < 0.0 {
+            return Err(SimError::OutOfRange {
+                name: "state.propeller_energy".into(),
+                value: state.propeller_energy,
+                range: "[0, inf) J".into(),
+            });
+        }
+        if let Some((quantity, value, bound)) = state.envelope_violation() {
+            return Err(SimError::OutOfRange {
+                name: format!("state: {quantity}"),
+                value,
+                range: format!("[−{bound}, {bound}] (the physical envelope)"),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Refuses a propeller that could drive the hull out of the physical envelope: at full thrust
+/// the hull's terminal surge speed (where D_l u + D_q u² = T, the foils' drag left out)
+/// must stay within half the envelope speed, and the terminal pitch and yaw rates from the
+/// thrust's moment within half the envelope rate (the other half is left to the waves), and
+/// the thrust may accelerate the whole vehicle by at most one g. The error states the largest
+/// thrust this vehicle allows.
+fn check_thrust_within_envelope(model: &Model) -> Result<(), ConfigError> {
+    use crate::state::envelope::{MAX_BODY_RATE_RAD_S, MAX_SPEED_M_S};
+    let h = &model.hull;
+    let p = &model.propeller;
+    let resisted = |k: usize, v: f64| h.linear_damping[k] * v + h.quadratic_damping[k] * v * v;
+    // The largest thrust per axis: surge force, pitch moment p_z T, yaw moment p_y T.
+    let limits = [
+        (
+            resisted(0, 0.5 * MAX_SPEED_M_S),
+            1.0,
+            "its terminal surge speed",
+        ),
+        (
+            resisted(4, 0.5 * MAX_BODY_RATE_RAD_S),
+            p.position.z.abs(),
+            "its terminal pitch rate",
+        ),
+        (
+            resisted(5, 0.5 * MAX_BODY_RATE_RAD_S),
+            p.position.y.abs(),
+            "its terminal yaw rate",
+        ),
+    ];
+    // And no faster than one g on the whole vehicle (hull, wings, surge added mass): a
+    // propeller that accelerates it harder reaches the envelope speed within a second.
+    let vehicle_mass = 1.0 / h.linear_inertia_inverse.x;
+    let by_mass = [(
+        vehicle_mass * model.gravity,
+        1.0,
+        "its acceleration of the whole vehicle",
+    )];
+    for (resistance, lever, what) in limits.into_iter().chain(by_mass) {
+        if lever > 0.0 && p.max_thrust * lever > resistance {
+            let max = resistance / lever;
+            return Err(ConfigError::OutOfRange {
+                field: "propeller.max_thrust_n".into(),
+                value: p.max_thrust,
+                range: format!(
+                    "[0, {max:.4e}] N for this hull's damping ({what} at full thrust must stay \
+                     within half the physical envelope)"
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Refuses stops too weak to hold their wing: a stop at L_max must keep the wing short of
+/// 180° (the envelope's joint angle) under the foil torque at the reference speed,
+/// ½ ρ S C V² r, plus the wing's weight in water times its lever (an acceleration of one g on
+/// its centre of mass): k_s (π − L_max − w) ≥ that torque. The error states the least
+/// stiffness this wing needs.
+fn check_stops_hold(model: &Model) -> Result<(), ConfigError> {
+    let j = &model.joint;
+    let travel = crate::state::envelope::MAX_JOINT_ANGLE_RAD - j.limit_max - j.stop_transition;
+    let v = REFERENCE_SPEED_M_S;
+    let torque = model
+        .wings
+        .iter()
+        .map(|w| {
+            let foil = 0.5 * model.density * w.area * FOIL_COEFFICIENT * v * v;
+            foil * w.pressure_centre.norm() + w.body.mass * model.gravity * w.body.com.norm()
+        })
+        .fold(0.0, f64::max);
+    let needed = torque / travel.max(f64::MIN_POSITIVE);
+    if j.stop_stiffness < needed {
+        return Err(ConfigError::OutOfRange {
+            field: "joint.stop_stiffness_n_m_rad".into(),
+            value: j.stop_stiffness,
+            range: format!(
+                "[{needed:.4e}, 1e7] N m/rad for this wing (its stops must hold the foil torque \
+                 at {v} m/s and the wing's inertia short of 180°)"
+            ),
+        });
+    }
+    Ok(())
 }

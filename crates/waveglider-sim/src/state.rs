@@ -92,3 +92,83 @@ impl State {
         self.to_array().iter().all(|v| v.is_finite())
     }
 }
+
+/// The physical envelope: bounds no glider state reaches in the validated seas (the vehicle
+/// moves at well under 1 m/s, wave orbital speeds are at most A ω = 4 m/s, the wings swing at a
+/// few rad/s, and a configuration whose thrust or stops could take it beyond them is refused). A step whose result leaves it, like a step that turns non-finite, is refused:
+/// the simulator keeps the last state inside it and reports divergence. One owner for these
+/// numbers: the observation bounds and the Python package read them from here.
+pub mod envelope {
+    /// Largest hull speed (m/s), |(u, v, w)|.
+    pub const MAX_SPEED_M_S: f64 = 10.0;
+    /// Largest hull angular rate (rad/s), |(p, q, r)|.
+    pub const MAX_BODY_RATE_RAD_S: f64 = 20.0;
+    /// Largest joint rate (rad/s), |q̇ᵢ| (a light wing slammed onto its stop by a strong flow
+    /// reaches about a hundred).
+    pub const MAX_JOINT_RATE_RAD_S: f64 = 500.0;
+    /// Largest joint angle (rad), |qᵢ| (a wing folded onto the hull is at π/2).
+    pub const MAX_JOINT_ANGLE_RAD: f64 = std::f64::consts::PI;
+    /// Largest hull depth or height about the mean surface (m), |z|.
+    pub const MAX_DEPTH_M: f64 = 2000.0;
+    /// Quaternion norm tolerance accepted from a caller's state (–).
+    pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
+
+    /// Every bound, by name (for documentation and the Python package).
+    pub const BOUNDS: [(&str, f64); 5] = [
+        ("max_speed_m_s", MAX_SPEED_M_S),
+        ("max_body_rate_rad_s", MAX_BODY_RATE_RAD_S),
+        ("max_joint_rate_rad_s", MAX_JOINT_RATE_RAD_S),
+        ("max_joint_angle_rad", MAX_JOINT_ANGLE_RAD),
+        ("max_depth_m", MAX_DEPTH_M),
+    ];
+}
+
+impl State {
+    /// The first envelope bound this state breaks, as (quantity, value, bound), or None when
+    /// it is inside the envelope (a non-finite entry breaks a bound too: NaN compares false).
+    /// Comparisons only, on squared norms: cheap enough to run after every physics step.
+    #[inline]
+    pub fn envelope_violation(&self) -> Option<(&'static str, f64, f64)> {
+        use envelope::*;
+        let t = &self.twist;
+        let speed2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
+        let rate2 = t[3] * t[3] + t[4] * t[4] + t[5] * t[5];
+        let within = |v: f64, bound: f64| v <= bound; // false for NaN
+        if !within(speed2, MAX_SPEED_M_S * MAX_SPEED_M_S) {
+            return Some(("hull speed (m/s)", speed2.sqrt(), MAX_SPEED_M_S));
+        }
+        if !within(rate2, MAX_BODY_RATE_RAD_S * MAX_BODY_RATE_RAD_S) {
+            return Some((
+                "hull angular rate (rad/s)",
+                rate2.sqrt(),
+                MAX_BODY_RATE_RAD_S,
+            ));
+        }
+        for (name, v) in [
+            ("joint rate q̇₁ (rad/s)", self.joint_rates[0]),
+            ("joint rate q̇₂ (rad/s)", self.joint_rates[1]),
+        ] {
+            if !within(v.abs(), MAX_JOINT_RATE_RAD_S) {
+                return Some((name, v, MAX_JOINT_RATE_RAD_S));
+            }
+        }
+        for (name, v) in [
+            ("joint angle q₁ (rad)", self.joints[0]),
+            ("joint angle q₂ (rad)", self.joints[1]),
+        ] {
+            if !within(v.abs(), MAX_JOINT_ANGLE_RAD) {
+                return Some((name, v, MAX_JOINT_ANGLE_RAD));
+            }
+        }
+        if !within(self.position.z.abs(), MAX_DEPTH_M) {
+            return Some(("depth z (m)", self.position.z, MAX_DEPTH_M));
+        }
+        None
+    }
+
+    /// True when inside the [`envelope`] and finite.
+    #[inline]
+    pub fn is_physical(&self) -> bool {
+        self.is_finite() && self.envelope_violation().is_none()
+    }
+}

@@ -1,0 +1,122 @@
+//! Arguments and long calls: integer arguments checked with their name (a negative or
+//! non-integer count is an `InvalidInputError`, not an `OverflowError` or a silent
+//! truncation), objects borrowed with a clear error when another thread is using them, and
+//! long calls that answer Ctrl-C.
+
+use std::cell::{Cell, RefCell};
+use std::time::{Duration, Instant};
+
+use pyo3::exceptions::PyKeyboardInterrupt;
+use pyo3::prelude::*;
+use pyo3::types::PyBool;
+use waveglider_sim::SimError;
+
+use crate::errors::{Class, catch, error, invalid_input, sim_error};
+
+/// An integer argument in [lo, hi]: a Python `int` or anything with `__index__` (numpy
+/// integers); booleans, floats and strings are refused, naming the argument.
+pub fn integer(name: &str, obj: &Bound<'_, PyAny>, lo: u64, hi: u64) -> PyResult<u64> {
+    let refuse = || {
+        let got = obj.repr().map(|r| r.to_string()).unwrap_or_default();
+        let kind = obj
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_default();
+        invalid_input(format!(
+            "{name} must be an integer in [{lo}, {hi}], got {got} ({kind})"
+        ))
+    };
+    if obj.is_instance_of::<PyBool>() || !obj.hasattr("__index__").unwrap_or(false) {
+        return Err(refuse());
+    }
+    let value: i128 = obj
+        .call_method0("__index__")
+        .and_then(|i| i.extract())
+        .map_err(|_| refuse())?;
+    if value < i128::from(lo) || value > i128::from(hi) {
+        return Err(refuse());
+    }
+    Ok(value as u64)
+}
+
+/// [`integer`] for an optional argument (`None` stays `None`).
+pub fn optional_integer(
+    name: &str,
+    obj: Option<&Bound<'_, PyAny>>,
+    lo: u64,
+    hi: u64,
+) -> PyResult<Option<u64>> {
+    match obj {
+        Some(o) if !o.is_none() => integer(name, o, lo, hi).map(Some),
+        _ => Ok(None),
+    }
+}
+
+/// The error for an object another thread is using.
+pub fn busy(what: &str) -> PyErr {
+    error(
+        Class::ConcurrentUse,
+        format!(
+            "this {what} is in use by another thread (a call on it is running); use one {what} \
+             per thread"
+        ),
+    )
+}
+
+/// Wall time between two looks at the interpreter's pending signals during a long call.
+const SIGNAL_CHECK_PERIOD: Duration = Duration::from_millis(50);
+
+thread_local! {
+    static PENDING: RefCell<Option<PyErr>> = const { RefCell::new(None) };
+    static LAST_CHECK: Cell<Option<Instant>> = const { Cell::new(None) };
+}
+
+/// Runs the interpreter's signal handlers now (the GIL is taken for it); true when one
+/// raised (Ctrl-C: `KeyboardInterrupt`), which is kept for [`take_pending`].
+pub fn signalled() -> bool {
+    Python::attach(|py| match py.check_signals() {
+        Ok(()) => false,
+        Err(e) => {
+            PENDING.with(|p| *p.borrow_mut() = Some(e));
+            true
+        }
+    })
+}
+
+/// [`signalled`], at most every [`SIGNAL_CHECK_PERIOD`] (the simulator's interrupt check).
+fn signalled_now_and_then() -> bool {
+    let now = Instant::now();
+    let due = LAST_CHECK.with(|last| match last.get() {
+        Some(t) if now.duration_since(t) < SIGNAL_CHECK_PERIOD => false,
+        _ => {
+            last.set(Some(now));
+            true
+        }
+    });
+    due && signalled()
+}
+
+/// The exception a signal handler raised during the last interrupted call.
+pub fn take_pending() -> PyErr {
+    PENDING
+        .with(|p| p.borrow_mut().take())
+        .unwrap_or_else(|| PyKeyboardInterrupt::new_err("interrupted"))
+}
+
+/// Runs a simulation call with the GIL released, answering signals: every few thousand
+/// physics steps (at most every 50 ms) the interpreter's handlers run; when one raises
+/// (Ctrl-C), the simulator stops at its last completed physics step and that exception is
+/// returned.
+pub fn interruptible<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce() -> Result<T, SimError> + Send,
+) -> PyResult<T> {
+    let result =
+        py.detach(|| catch(|| waveglider_sim::interrupt::with_check(signalled_now_and_then, f)))?;
+    match result {
+        Ok(v) => Ok(v),
+        Err(SimError::Interrupted { .. }) => Err(take_pending()),
+        Err(e) => Err(sim_error(e)),
+    }
+}
