@@ -237,3 +237,39 @@ def test_version_through_python_m():
     )
     assert result.returncode == 0
     assert result.stdout.strip() == f"waveglider {waveglider.__version__}"
+
+
+def test_output_paths_are_checked_before_any_work(tmp_path, capsys):
+    not_a_dir = tmp_path / "file"
+    not_a_dir.write_text("")
+    assert main(["cases", "--out", str(not_a_dir), "--no-progress"]) == 2
+    assert "not a directory" in capsys.readouterr().err
+    assert main(["cases", "--out", str(not_a_dir / "below"), "--no-progress"]) == 2
+    assert "not a directory" in capsys.readouterr().err
+    assert main(["bench", "--json", str(tmp_path / "missing" / "b.json")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert main(["bench", "--json", str(tmp_path)]) == 2
+    assert "is a directory" in capsys.readouterr().err
+
+
+def test_a_run_beyond_the_documented_length_is_refused(tmp_path, capsys):
+    from waveglider.cli import MAX_STEPS_PER_RUN
+
+    out = tmp_path / "out"
+    duration = str(2 * MAX_STEPS_PER_RUN * waveglider.DEFAULT_DT)
+    assert main(["cases", "--duration", duration, "--out", str(out), "--no-progress"]) == 2
+    assert "at most 1e+08" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_a_second_run_into_the_same_folder_does_not_mix_old_and_new_files(tmp_path):
+    out = tmp_path / "out"
+    args = ["cases", "--duration", "0.5", "--out", str(out), "--no-progress"]
+    assert main([*args, "--case", "wing_area_factor"]) == 0
+    keep = out / "notes.txt"
+    keep.write_text("mine")
+    assert main([*args, "--case", "nominal"]) == 0
+    assert sorted(p.name for p in (out / "csv").iterdir()) == ["nominal.csv"]
+    assert not (out / "wing_area_factor.png").exists()
+    assert (out / "nominal.png").exists() and keep.read_text() == "mine"
+    assert set(json.loads((out / "summary.json").read_text())) == {"meta", "nominal"}

@@ -226,6 +226,7 @@ def run_cases(
     ]
     out = Path(out_dir)
     (out / "csv").mkdir(parents=True, exist_ok=True)
+    clear_outputs(out)
     results: dict[str, dict[str, Log]] = {case: {} for case in cases}
     for case, key, sim in tqdm(runs, desc="case studies", unit="run", disable=not progress):
         log = sim.run(duration, sample_every=sample_every)
@@ -235,6 +236,17 @@ def run_cases(
     summary = summarize(results, run_metadata(duration, dt, sample_every, base_config))
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     return summary
+
+
+def clear_outputs(out_dir: str | Path) -> None:
+    """Removes what an earlier run wrote into ``out_dir`` (the CSV logs, figures and summary
+    of every case), so that a new run never mixes with an old one; other files stay."""
+    out = Path(out_dir)
+    for case in CASE_NAMES:
+        figure_path(out, case).unlink(missing_ok=True)
+        for key in case_overrides(case):
+            (out / "csv" / f"{run_name(case, key)}.csv").unlink(missing_ok=True)
+    (out / "summary.json").unlink(missing_ok=True)
 
 
 def run_metadata(

@@ -4,12 +4,16 @@
                      [--preset NAME | --config PATH.toml] [--dt S] [--no-progress]
     waveglider --version
 
-Exit codes: 0 success, 1 simulation failure, 2 bad arguments or configuration.
+Exit codes (``EXIT_*``): 0 success, 1 simulation failure, 2 bad arguments or configuration
+(an output path that cannot be written, a run longer than ``MAX_STEPS_PER_RUN`` physics
+steps), 130 interrupted (Ctrl-C; the runs stop within a fraction of a second).
+Output paths are checked before any work starts.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -17,6 +21,14 @@ from typing import Any
 
 import waveglider
 from waveglider.cases import CASE_NAMES, NOMINAL, figure_path, run_cases
+
+EXIT_OK = 0
+EXIT_FAILURE = 1
+EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
+
+MAX_STEPS_PER_RUN = 100_000_000
+"""Most physics steps one case run may take (``--duration / --dt``; a few minutes of work)."""
 
 
 def positive_float(text: str) -> float:
@@ -33,7 +45,10 @@ def positive_float(text: str) -> float:
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser, one subcommand per task."""
     parser = argparse.ArgumentParser(
-        prog="waveglider", description="Simulator of the WAVE wave glider."
+        prog="waveglider",
+        description="Simulator of the WAVE wave glider.",
+        epilog=f"exit codes: {EXIT_OK} success, {EXIT_FAILURE} simulation failure, "
+        f"{EXIT_USAGE} bad arguments or configuration, {EXIT_INTERRUPTED} interrupted",
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {waveglider.__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -55,14 +70,55 @@ def _add_bench_command(commands: argparse._SubParsersAction) -> None:
     bench.set_defaults(handler=_run_bench_command)
 
 
+def _usage_error(message: str) -> int:
+    print(f"waveglider: {message}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def writable_dir_problem(path: Path) -> str | None:
+    """Why ``path`` cannot be used as an output folder (None when it can), checked without
+    creating anything: it must be a writable directory, or not exist yet under a writable
+    one."""
+    if path.exists():
+        if not path.is_dir():
+            return f"--out {path}: exists and is not a directory"
+        if not os.access(path, os.W_OK | os.X_OK):
+            return f"--out {path}: cannot write there"
+        return None
+    parent = path.absolute().parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        return f"--out {path}: {parent} is not a directory"
+    if not os.access(parent, os.W_OK | os.X_OK):
+        return f"--out {path}: cannot create it in {parent}"
+    return None
+
+
+def writable_file_problem(option: str, path: Path) -> str | None:
+    """Why ``path`` cannot be written as an output file (None when it can), checked without
+    creating it: its folder must exist and be writable, and it must not be a directory."""
+    if path.is_dir():
+        return f"{option} {path}: is a directory"
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        return f"{option} {path}: folder {folder} does not exist"
+    if not os.access(folder, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        return f"{option} {path}: cannot write there"
+    return None
+
+
 def _run_bench_command(args: argparse.Namespace) -> int:
     from waveglider import bench
+
+    if args.json and (problem := writable_file_problem("--json", Path(args.json))):
+        return _usage_error(problem)
 
     argv = ["--quick"] if args.quick else []
     argv += ["--json", args.json] if args.json else []
     argv += ["--ppo"] if args.ppo else []
     bench.main(argv)
-    return 0
+    return EXIT_OK
 
 
 def _add_cases_command(commands: argparse._SubParsersAction) -> None:
@@ -126,6 +182,14 @@ def _written_files(out_dir: Path, summary: Mapping[str, Any]) -> str:
 
 
 def _run_cases_command(args: argparse.Namespace) -> int:
+    if problem := writable_dir_problem(args.out):
+        return _usage_error(problem)
+    steps = args.duration / args.dt
+    if steps > MAX_STEPS_PER_RUN:
+        return _usage_error(
+            f"--duration {args.duration:g} s at --dt {args.dt:g} s is {steps:.3e} physics steps "
+            f"per run; at most {MAX_STEPS_PER_RUN:.0e} (shorten the run or raise --dt)"
+        )
     try:
         summary = run_cases(
             args.case or ["all"],
@@ -137,13 +201,13 @@ def _run_cases_command(args: argparse.Namespace) -> int:
         )
     except waveglider.ConfigError as err:
         print(f"waveglider: config error: {err}", file=sys.stderr)
-        return 2
+        return EXIT_USAGE
     except waveglider.WaveGliderError as err:
         print(f"waveglider: simulation failed: {err}", file=sys.stderr)
-        return 1
+        return EXIT_FAILURE
     print(format_summary(summary))
     print(_written_files(args.out, summary))
-    return 0
+    return EXIT_OK
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -152,4 +216,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     Bad arguments exit through argparse with code 2.
     """
     args = build_parser().parse_args(argv)
-    return args.handler(args)
+    try:
+        return args.handler(args)
+    except KeyboardInterrupt:
+        print("waveglider: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED

@@ -65,10 +65,16 @@ pub struct Batch {
 }
 
 /// A vector of `n` copies of `value`, or [`EnvError::OutOfMemory`] naming `what` and the size.
-fn try_filled<T: Clone>(value: T, n: usize, what: &'static str) -> Result<Vec<T>, EnvError> {
+fn try_filled<T: Clone>(
+    value: T,
+    n: usize,
+    envs: usize,
+    what: &'static str,
+) -> Result<Vec<T>, EnvError> {
     let mut v = Vec::new();
     v.try_reserve_exact(n).map_err(|_| EnvError::OutOfMemory {
         what,
+        count: envs,
         bytes: n.saturating_mul(std::mem::size_of::<T>()),
     })?;
     v.resize(n, value);
@@ -94,17 +100,29 @@ impl Batch {
         // building each, without parsing the foil tables N times.
         let mut first = Env::new(Arc::clone(&config))?;
         first.seed(0);
-        let mut envs = try_filled(first, num_envs, "environments")?;
+        let mut envs = try_filled(first, num_envs, num_envs, "environments")?;
         for (i, env) in envs.iter_mut().enumerate() {
             env.seed(i as u64);
         }
-        let saved_states = try_filled(envs[0].state(), num_envs, "environment snapshots")?;
-        let observations = try_filled(0.0f32, num_envs * OBS_DIM, "observations")?;
-        let final_observations = try_filled(0.0f32, num_envs * OBS_DIM, "final observations")?;
-        let saved_observations = try_filled(0.0f32, num_envs * OBS_DIM, "observation snapshots")?;
-        let saved_final = try_filled(0.0f32, num_envs * OBS_DIM, "observation snapshots")?;
-        let slots = try_filled(Slot::default(), num_envs, "step results")?;
-        let saved_slots = try_filled(Slot::default(), num_envs, "step results")?;
+        let saved_states =
+            try_filled(envs[0].state(), num_envs, num_envs, "environment snapshots")?;
+        let observations = try_filled(0.0f32, num_envs * OBS_DIM, num_envs, "observations")?;
+        let final_observations =
+            try_filled(0.0f32, num_envs * OBS_DIM, num_envs, "final observations")?;
+        let saved_observations = try_filled(
+            0.0f32,
+            num_envs * OBS_DIM,
+            num_envs,
+            "observation snapshots",
+        )?;
+        let saved_final = try_filled(
+            0.0f32,
+            num_envs * OBS_DIM,
+            num_envs,
+            "observation snapshots",
+        )?;
+        let slots = try_filled(Slot::default(), num_envs, num_envs, "step results")?;
+        let saved_slots = try_filled(Slot::default(), num_envs, num_envs, "step results")?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(num_threads)
             .build()

@@ -39,13 +39,15 @@ pub enum EnvError {
     },
     /// Memory for a batch could not be reserved.
     #[error(
-        "cannot reserve memory for {what}: {bytes} bytes asked for (about {} bytes per env; at most {} envs per batch)",
+        "cannot reserve memory for the {what} of {count} envs: {bytes} bytes asked for (a batch takes about {} bytes per env; at most {} envs per batch)",
         crate::batch::Batch::bytes_per_env(),
         crate::batch::MAX_ENVS
     )]
     OutOfMemory {
         /// What the memory was for.
         what: &'static str,
+        /// Envs in the batch.
+        count: usize,
         /// The size asked for (bytes).
         bytes: usize,
     },

@@ -70,13 +70,14 @@ pub fn dict_to_table(dict: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::T
 }
 
 fn py_to_toml(v: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
-    // numpy scalars (np.int64, np.float32, np.bool_, 0-d arrays): their Python value.
+    // numpy scalars and arrays (np.int64, np.float32, np.bool_, np.str_, ndarray): their
+    // Python values (`tolist` gives a scalar for a scalar, nested lists for an array).
     let builtin = v.is_instance_of::<PyBool>()
         || v.is_instance_of::<PyInt>()
         || v.is_instance_of::<PyFloat>()
         || v.is_instance_of::<PyString>();
-    if !builtin && v.hasattr("dtype")? && v.hasattr("item")? && v.getattr("ndim")?.eq(0)? {
-        return py_to_toml(&v.call_method0("item")?, path);
+    if !builtin && v.hasattr("dtype")? && v.hasattr("tolist")? {
+        return py_to_toml(&v.call_method0("tolist")?, path);
     }
     if v.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(v.extract()?));

@@ -19,6 +19,8 @@ fn conservative_config() -> Config {
     c.joint.friction_n_m_s_rad = 0.0;
     c.joint.stop_damping_n_m_s_rad = 0.0;
     c.wing.area_factor = 0.0;
+    // Without damping nothing would hold a thrusting hull inside the envelope (refused).
+    c.propeller.max_thrust_n = 0.0;
     c
 }
 
