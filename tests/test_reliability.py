@@ -80,11 +80,12 @@ def test_any_config_dict_builds_and_runs_or_raises_a_typed_error(config):
     except (ConfigError, InvalidInputError) as err:
         assert isinstance(err, ValueError) and str(err)
         return
-    try:
-        log = sim.run(0.5, sample_every=0.1)
-    except waveglider.DivergedError:
-        return
+    # An accepted configuration runs: no divergence, and inside the physical envelope.
+    log = sim.run(0.5, sample_every=0.1, thrust=sim.config["propeller"]["max_thrust_n"])
     assert all(np.all(np.isfinite(v)) for v in log.values())
+    speed = np.sqrt(log["u"] ** 2 + log["v"] ** 2 + log["w"] ** 2)
+    assert speed.max() <= waveglider.ENVELOPE["max_speed_m_s"]
+    assert np.abs(log["z"]).max() <= waveglider.ENVELOPE["max_depth_m"]
 
 
 ROLLOUT = textwrap.dedent(

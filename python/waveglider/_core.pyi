@@ -11,6 +11,33 @@ DEFAULT_DT: float
 
 __version__: str
 
+ENVELOPE: dict[str, float]
+"""The physical envelope (max_speed_m_s, max_body_rate_rad_s, max_joint_rate_rad_s,
+max_joint_angle_rad, max_depth_m): a physics step whose result leaves it is refused like a
+non-finite one (``DivergedError``; the env ends the episode as ``"diverged"``)."""
+
+MAX_ENVS: int
+"""Most environments in one ``Batch`` (2**20)."""
+
+BYTES_PER_ENV: int
+"""Memory a batch reserves per env (bytes); a batch that cannot get it raises
+``OutOfMemoryError`` (a ``MemoryError``) with the size asked for."""
+
+MAX_SAMPLES: int
+"""Most samples one ``Simulator.run`` keeps (10**7)."""
+
+MAX_STEPS_PER_CALL: int
+"""Most physics steps one ``Simulator.step`` call takes (10**10)."""
+
+class WaveGliderError(Exception): ...
+class ConfigError(WaveGliderError, ValueError): ...
+class InvalidInputError(WaveGliderError, ValueError): ...
+class DivergedError(WaveGliderError, RuntimeError): ...
+class InternalError(WaveGliderError, RuntimeError): ...
+class ResetNeededError(WaveGliderError, RuntimeError): ...
+class OutOfMemoryError(WaveGliderError, MemoryError): ...
+class ConcurrentUseError(WaveGliderError, RuntimeError): ...
+
 ConfigLike: TypeAlias = dict[str, Any] | str | os.PathLike[str] | None
 
 class Simulator:
@@ -22,11 +49,15 @@ class Simulator:
             (``"default"``, ``"paper-literal"``); a path to a TOML file (an optional top-level
             ``preset = "..."`` key picks the base, every other key overrides it); or a dict of
             overrides in the same nested shape, e.g. ``{"joint": {"limit_deg": 30}}``.
-        dt: physics step (s), in (0, 0.05]. Default 0.001.
+        dt: physics step (s), in (0, 0.05] and within RK4's stability bound for the
+            configuration: dt·λ ≤ 2.5 for the stiffest rate λ its parameters imply (4.2 ms
+            for the default preset, 2.9 ms for ``paper-literal``). Default 0.001.
 
     Raises:
-        waveglider.ConfigError: unknown key, wrong type, NaN or out-of-range value; the
-            message names the field (``wing.chord_m``).
+        waveglider.ConfigError: unknown key, wrong type, NaN or out-of-range value, a dt
+            beyond the stability bound, a propeller that could drive the hull out of the
+            physical envelope or stops too weak to hold their wing; the message names the
+            field (``wing.chord_m``), the accepted range and the value.
 
     A new simulator is at the paper's initial state: position (0, 0, 0.05) m NED, roll/pitch/
     yaw (0, 0, 180°), wings at 0, at rest, stops at the configured limit, no thrust.
@@ -50,11 +81,15 @@ class Simulator:
         """Advances ``n`` physics steps with thrust command ``thrust`` (N, in [0, T_max]) and
         stop-angle commands ``limits`` = (L1, L2) (rad, in [0, limit_max]; None keeps the
         current ones). The stops move toward their commands at the configured rate and the
-        thrust lags its command. Releases the GIL.
+        thrust lags its command. Releases the GIL; Ctrl-C stops it within a fraction of a
+        second at the last completed physics step (``KeyboardInterrupt``).
 
         Raises:
-            waveglider.InvalidInputError: a non-finite or out-of-range command.
-            waveglider.DivergedError: the state became non-finite; the last finite one is kept.
+            waveglider.InvalidInputError: a non-finite or out-of-range command, or ``n`` not
+                an integer in [0, MAX_STEPS_PER_CALL].
+            waveglider.DivergedError: a step turned non-finite or left the physical
+                envelope (:data:`ENVELOPE`); the last physical state is kept.
+            waveglider.ConcurrentUseError: the simulator is in use by another thread.
         """
     def run(
         self,
@@ -70,14 +105,20 @@ class Simulator:
         N), drag1, drag2 (N); aoa1, aoa2 (angle of attack); submerged_fraction (V_sub/V_dry);
         wave_height (surface z above the hull, NED); depth (hull z minus surface z); limit1,
         limit2 (stop angles); thrust (N); propeller_power (W); propeller_energy (J);
-        energy (J, as :meth:`energy`)."""
+        energy (J, as :meth:`energy`). At most :data:`MAX_SAMPLES` samples; a record that
+        cannot be held raises ``OutOfMemoryError`` with its size before any step. Ctrl-C
+        stops it like :meth:`step` (the samples are dropped; the simulator is at its last
+        completed physics step)."""
     @property
     def state(self) -> dict[str, Any]:
         """The full state as plain data: time, position, attitude_wxyz, rpy (informative),
         joints, twist, joint_rates, limits, thrust, propeller_energy, command_limits,
         command_thrust. ``set_state(sim.state)`` then ``step`` reproduces bitwise."""
     def set_state(self, state: dict[str, Any]) -> None:
-        """Restores a state produced by :attr:`state` (``rpy`` is ignored)."""
+        """Restores a state produced by :attr:`state` (``rpy`` is ignored). Every value is
+        checked first (finite, a unit quaternion, stop angles in [0, limit_max], thrust in
+        [0, T_max], energy ≥ 0, inside the envelope): ``InvalidInputError`` names the value,
+        and nothing changes."""
     @property
     def time(self) -> float:
         """Simulation time (s)."""

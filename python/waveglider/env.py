@@ -139,8 +139,10 @@ class WaveGliderEnv(gym.Env):
 
     ## Episode End
 
-    - Termination: the integration produced a non-finite state (``info["termination"] ==
-      "diverged"``; the observation is the last finite state); \\|roll\\| or \\|pitch\\| beyond
+    - Termination: a physics step turned non-finite or left the physical envelope
+      (``waveglider.ENVELOPE``; ``info["termination"] == "diverged"``; the observation is the
+      last physical state and the step's reward terms come from the physics steps that
+      completed, so they stay bounded); \\|roll\\| or \\|pitch\\| beyond
       ``capsize_angle_deg`` (80°, ``"capsized"``); the hull centre more than ``max_depth_m``
       (5 m) below the local surface (``"sank"``). Otherwise ``info["termination"] == ""``.
     - Truncation: after ``max_episode_steps`` steps (240, i.e. 60 s), by the env itself.
@@ -180,7 +182,9 @@ class WaveGliderEnv(gym.Env):
 
     ## Version History
 
-    - v0: initial version (physics step 2 ms).
+    - v0: initial version (physics step 2 ms). Later, same id, bitwise the same episodes:
+      configurations beyond their stability bound are refused at construction, and a step
+      that leaves the physical envelope ends the episode as ``"diverged"``.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 4}

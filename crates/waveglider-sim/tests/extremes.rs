@@ -1,7 +1,8 @@
 //! Extreme seas within the documented validity ranges (A up to 1 m, ω 0.5–4 rad/s), the
 //! propeller at maximum, stops switching between 0° and 70° every control step: the state
 //! stays finite and the energy bounded. And property tests over states and commands: no
-//! panic, and a step either succeeds with a finite state or reports divergence.
+//! panic, and a step either succeeds inside the physical envelope or reports divergence and
+//! keeps the last physical state.
 
 use nalgebra::{Vector3, Vector6};
 use proptest::prelude::*;
@@ -77,9 +78,14 @@ proptest! {
         s.joint_rates = rates;
         sim.reset(s).unwrap();
         sim.set_command(Command { limits, thrust }).unwrap();
+        let start = *sim.state();
         match sim.step(steps) {
-            Ok(()) => prop_assert!(sim.state().is_finite()),
-            Err(SimError::Diverged { .. }) => prop_assert!(sim.state().is_finite()),
+            Ok(()) => prop_assert!(sim.state().is_physical()),
+            // Kept: the last physical state, or the start itself when it was already outside
+            // the envelope (these random starts reach 17 m/s and 30 rad/s).
+            Err(SimError::Diverged { .. }) => prop_assert!(
+                sim.state().is_physical() || (*sim.state() == start && !start.is_physical())
+            ),
             Err(other) => prop_assert!(false, "unexpected error {other}"),
         }
     }
