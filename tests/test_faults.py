@@ -392,3 +392,31 @@ def test_every_exception_class_is_exported_created_once_and_picklable():
         assert cls.__module__ == "waveglider.errors" and cls.__doc__
         again = pickle.loads(pickle.dumps(cls("message")))
         assert type(again) is cls and str(again) == "message"
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: Simulator(dt="fast"), "dt"),
+        (lambda: Simulator().step(thrust="x"), "thrust"),
+        (lambda: Simulator().step(limits=(0.1,)), "limits"),
+        (lambda: Simulator().step(limits=(0.1, "a")), r"limits\[1\]"),
+        (lambda: Simulator().run("long"), "duration"),
+        (lambda: Simulator().run(1.0, sample_every=[0.1]), "sample_every"),
+        (lambda: Simulator().reset(position=(0, 0)), "position"),
+        (lambda: Simulator().reset(rpy="abc"), "rpy"),
+        (lambda: Simulator().reset(velocity=[0] * 7), "velocity"),
+        (lambda: Simulator().reset(time=True), "time"),
+        (lambda: waveglider.hydrostatics((0, 0, 0), (0, 0, 0), "x"), "surface_z"),
+    ],
+)
+def test_an_argument_of_the_wrong_type_is_named(call, name):
+    with pytest.raises(InvalidInputError, match=rf"^{name} must be"):
+        call()
+
+
+def test_numpy_values_are_accepted_as_arguments():
+    sim = Simulator(dt=np.float32(0.002))
+    sim.reset(position=np.array([0.0, 0.0, 0.05]), time=np.float64(1.0))
+    sim.step(np.int16(3), thrust=np.float32(0.5), limits=np.array([0.2, 0.3]))
+    assert sim.time == pytest.approx(1.006)

@@ -21,9 +21,10 @@ use crate::observation::OBS_DIM;
 /// batch whose memory cannot be reserved is an [`EnvError::OutOfMemory`], never an abort.
 pub const MAX_ENVS: usize = 1 << 20;
 
-/// Envs per thread stepped between two calls of the interrupt check of
-/// [`Batch::step_into_interruptible`] (a few tens of milliseconds of work).
-pub const INTERRUPT_CHUNK_ENVS_PER_THREAD: usize = 64;
+/// Physics steps per thread between two calls of the interrupt check of
+/// [`Batch::step_into_interruptible`] (about 12 ms of work; 64 env steps of the default task),
+/// or one env step per thread when an env step is longer.
+pub const INTERRUPT_CHUNK_PHYSICS_STEPS: usize = 8000;
 
 /// When a finished env is reset.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -265,8 +266,8 @@ impl Batch {
         self.step_chunked(actions, observations, self.envs.len(), &mut || false)
     }
 
-    /// [`Batch::step_into`] in chunks of [`INTERRUPT_CHUNK_ENVS_PER_THREAD`] envs per
-    /// thread, calling `stop` between chunks. When it returns true the step is undone (every
+    /// [`Batch::step_into`] in chunks of [`Batch::interrupt_chunk_envs`] envs, calling
+    /// `stop` between chunks. When it returns true the step is undone (every
     /// env, observation row and result back to what it was before the call) and
     /// [`EnvError::Interrupted`] is returned. The results of a completed step are bitwise
     /// those of [`Batch::step_into`].
@@ -276,8 +277,15 @@ impl Batch {
         observations: &mut [f32],
         stop: &mut dyn FnMut() -> bool,
     ) -> Result<(), EnvError> {
-        let chunk = INTERRUPT_CHUNK_ENVS_PER_THREAD * self.num_threads().max(1);
+        let chunk = self.interrupt_chunk_envs();
         self.step_chunked(actions, observations, chunk, stop)
+    }
+
+    /// Envs stepped between two interrupt checks: [`INTERRUPT_CHUNK_PHYSICS_STEPS`] of physics
+    /// per thread, at least one env per thread.
+    pub fn interrupt_chunk_envs(&self) -> usize {
+        let substeps = self.envs[0].config().substeps().max(1);
+        (INTERRUPT_CHUNK_PHYSICS_STEPS / substeps).max(1) * self.num_threads().max(1)
     }
 
     fn step_chunked(

@@ -298,10 +298,9 @@ fn step_into_a_caller_buffer_is_step_bit_for_bit() {
 
 #[test]
 fn an_interrupted_batch_step_is_undone_and_a_completed_one_is_bitwise_the_plain_step() {
-    use waveglider_env::batch::INTERRUPT_CHUNK_ENVS_PER_THREAD;
-    // Enough envs for several chunks on 2 threads, 4-step episodes so that the steps cross
-    // episode ends in both autoreset modes.
-    let n = 5 * INTERRUPT_CHUNK_ENVS_PER_THREAD;
+    // Enough envs for several chunks on 2 threads (64 each), 4-step episodes so that the
+    // steps cross episode ends in both autoreset modes.
+    let n = 5 * 64;
     for mode in [AutoresetMode::NextStep, AutoresetMode::SameStep] {
         let make = || {
             let mut b = Batch::new(short_config(4), n, 2, mode).unwrap();
@@ -309,6 +308,7 @@ fn an_interrupted_batch_step_is_undone_and_a_completed_one_is_bitwise_the_plain_
             b
         };
         let (mut plain, mut chunked) = (make(), make());
+        assert_eq!(chunked.interrupt_chunk_envs(), 128);
         let mut out_plain = vec![0.0f32; n * OBS_DIM];
         let mut out_chunked = out_plain.clone();
         let actions: Vec<f32> = (0..n * 3).map(|i| ((i % 7) as f32 - 3.0) / 3.0).collect();

@@ -120,3 +120,75 @@ pub fn interruptible<T: Send>(
         Err(e) => Err(sim_error(e)),
     }
 }
+
+/// A real-number argument (a Python `float` or `int`, a numpy number; not a bool), or an
+/// `InvalidInputError` naming it. Non-finite values pass: the callee checks the range and
+/// names the argument again.
+pub fn real(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let refuse = || {
+        let got = obj.repr().map(|r| r.to_string()).unwrap_or_default();
+        let kind = obj
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_default();
+        invalid_input(format!("{name} must be a real number, got {got} ({kind})"))
+    };
+    if obj.is_instance_of::<PyBool>() {
+        return Err(refuse());
+    }
+    obj.extract::<f64>().map_err(|_| refuse())
+}
+
+/// `N` real numbers (a tuple, list or array of exactly `N`), or an `InvalidInputError`
+/// naming the argument and the entry.
+pub fn reals<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; N]> {
+    let refuse = |what: String| {
+        let got = obj.repr().map(|r| r.to_string()).unwrap_or_default();
+        invalid_input(format!("{name} must be {what}, got {got}"))
+    };
+    if obj.is_instance_of::<pyo3::types::PyString>() {
+        return Err(refuse(format!("a sequence of {N} real numbers")));
+    }
+    let items: Vec<Bound<'_, PyAny>> = obj
+        .try_iter()
+        .and_then(|it| it.collect::<PyResult<Vec<_>>>())
+        .map_err(|_| refuse(format!("a sequence of {N} real numbers")))?;
+    if items.len() != N {
+        return Err(refuse(format!(
+            "a sequence of {N} real numbers (it has {})",
+            items.len()
+        )));
+    }
+    let mut out = [0.0; N];
+    for (i, (slot, item)) in out.iter_mut().zip(&items).enumerate() {
+        *slot = real(&format!("{name}[{i}]"), item)?;
+    }
+    Ok(out)
+}
+
+/// Named extractors for `#[pyo3(from_py_with = ...)]`: an argument of the wrong type is an
+/// `InvalidInputError` that names it (Python's own `TypeError` leaves the name to a note).
+macro_rules! named_arguments {
+    ($($fn:ident: $name:literal => real;)* $(@$afn:ident: $aname:literal => [$n:literal];)* $(?$ofn:ident: $oname:literal => [$on:literal];)*) => {
+        $(pub fn $fn(obj: &Bound<'_, PyAny>) -> PyResult<f64> { real($name, obj) })*
+        $(pub fn $afn(obj: &Bound<'_, PyAny>) -> PyResult<[f64; $n]> { reals($aname, obj) })*
+        $(pub fn $ofn(obj: &Bound<'_, PyAny>) -> PyResult<Option<[f64; $on]>> {
+            if obj.is_none() { Ok(None) } else { reals($oname, obj).map(Some) }
+        })*
+    };
+}
+
+named_arguments! {
+    dt: "dt" => real;
+    time: "time" => real;
+    thrust: "thrust" => real;
+    duration: "duration" => real;
+    sample_every: "sample_every" => real;
+    surface_z: "surface_z" => real;
+    @position: "position" => [3];
+    @rpy: "rpy" => [3];
+    @joints: "joints" => [2];
+    ?velocity: "velocity" => [8];
+    ?limits: "limits" => [2];
+}

@@ -4,6 +4,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use pyo3::prelude::*;
 use waveglider_sim::hull::pose_hydrostatics;
 
+use crate::args;
 use crate::config::config_from_py;
 use crate::errors::invalid_input;
 
@@ -24,9 +25,9 @@ fn finite3(name: &str, v: [f64; 3]) -> PyResult<Vector3<f64>> {
 #[pyfunction]
 #[pyo3(signature = (position, rpy, surface_z, config=None))]
 pub fn hydrostatics(
-    position: [f64; 3],
-    rpy: [f64; 3],
-    surface_z: f64,
+    #[pyo3(from_py_with = args::position)] position: [f64; 3],
+    #[pyo3(from_py_with = args::rpy)] rpy: [f64; 3],
+    #[pyo3(from_py_with = args::surface_z)] surface_z: f64,
     config: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<(f64, (f64, f64, f64))> {
     let p = finite3("position", position)?;

@@ -11,7 +11,7 @@ use waveglider_sim::record::{self, COLUMNS};
 use waveglider_sim::sim::DynamicsPath;
 use waveglider_sim::{Command, DEFAULT_DT, Simulator, State};
 
-use crate::args::{busy, interruptible, optional_integer};
+use crate::args::{self, busy, interruptible, optional_integer};
 use crate::config::{config_from_py, table_to_py};
 use crate::errors::{Class, config_error, error, invalid_input, sim_error};
 use crate::state::{sim_state_from_dict, sim_state_to_dict};
@@ -77,25 +77,28 @@ impl PySimulator {
 impl PySimulator {
     #[new]
     #[pyo3(signature = (config=None, dt=DEFAULT_DT))]
-    fn new(config: Option<&Bound<'_, PyAny>>, dt: f64) -> PyResult<Self> {
+    fn new(
+        config: Option<&Bound<'_, PyAny>>,
+        #[pyo3(from_py_with = args::dt)] dt: f64,
+    ) -> PyResult<Self> {
         let cfg = config_from_py(config)?;
         let inner = Simulator::new(cfg, dt).map_err(config_error)?;
         Ok(PySimulator { inner })
     }
 
-    #[pyo3(signature = (position=(0.0, 0.0, 0.05), rpy=(0.0, 0.0, PI), joints=(0.0, 0.0), velocity=None, time=0.0))]
+    #[pyo3(signature = (position=[0.0, 0.0, 0.05], rpy=[0.0, 0.0, PI], joints=[0.0, 0.0], velocity=None, time=0.0))]
     fn reset(
         slf: &Bound<'_, Self>,
-        position: (f64, f64, f64),
-        rpy: (f64, f64, f64),
-        joints: (f64, f64),
-        velocity: Option<[f64; 8]>,
-        time: f64,
+        #[pyo3(from_py_with = args::position)] position: [f64; 3],
+        #[pyo3(from_py_with = args::rpy)] rpy: [f64; 3],
+        #[pyo3(from_py_with = args::joints)] joints: [f64; 2],
+        #[pyo3(from_py_with = args::velocity)] velocity: Option<[f64; 8]>,
+        #[pyo3(from_py_with = args::time)] time: f64,
     ) -> PyResult<()> {
         let mut this = slf.try_borrow_mut().map_err(|_| busy("Simulator"))?;
-        let p = finite("position", [position.0, position.1, position.2])?;
-        let a = finite("rpy", [rpy.0, rpy.1, rpy.2])?;
-        let j = finite("joints", [joints.0, joints.1])?;
+        let p = finite("position", position)?;
+        let a = finite("rpy", rpy)?;
+        let j = finite("joints", joints)?;
         let v = finite("velocity", velocity.unwrap_or([0.0; 8]))?;
         let t = finite("time", [time])?[0];
         let mut state = State::at_rest(Vector3::from(p), a, j, this.inner.model().joint.limit);
@@ -111,8 +114,8 @@ impl PySimulator {
         slf: &Bound<'_, Self>,
         py: Python<'_>,
         n: Option<&Bound<'_, PyAny>>,
-        thrust: f64,
-        limits: Option<[f64; 2]>,
+        #[pyo3(from_py_with = args::thrust)] thrust: f64,
+        #[pyo3(from_py_with = args::limits)] limits: Option<[f64; 2]>,
     ) -> PyResult<()> {
         let n = optional_integer("n", n, 0, MAX_STEPS_PER_CALL)?.unwrap_or(1) as usize;
         let mut this = slf.try_borrow_mut().map_err(|_| busy("Simulator"))?;
@@ -126,10 +129,10 @@ impl PySimulator {
     fn run<'py>(
         slf: &Bound<'py, Self>,
         py: Python<'py>,
-        duration: f64,
-        sample_every: f64,
-        thrust: f64,
-        limits: Option<[f64; 2]>,
+        #[pyo3(from_py_with = args::duration)] duration: f64,
+        #[pyo3(from_py_with = args::sample_every)] sample_every: f64,
+        #[pyo3(from_py_with = args::thrust)] thrust: f64,
+        #[pyo3(from_py_with = args::limits)] limits: Option<[f64; 2]>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let mut this = slf.try_borrow_mut().map_err(|_| busy("Simulator"))?;
         let command = this.command_for(thrust, limits);
