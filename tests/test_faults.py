@@ -80,8 +80,10 @@ def test_ctrl_c_stops_a_long_run_and_the_simulator_goes_on():
 
 @needs_sigint
 def test_ctrl_c_undoes_a_long_batch_step():
-    n = 10_000  # one step: 1.25 M physics steps on one thread (a few seconds)
-    venv = WaveGliderVectorEnv(n, num_threads=1, max_episode_steps=5)
+    # One batch step: 300 envs × 2500 physics steps of 0.1 ms on one thread (about a second;
+    # the interrupt is checked between chunks of 3 envs).
+    n = 300
+    venv = WaveGliderVectorEnv(n, num_threads=1, max_episode_steps=5, physics_dt=1e-4)
     actions = np.full((n, 3), 0.3, np.float32)
     venv.reset(seed=4)
     timer = send_sigint_after(0.2)
@@ -94,6 +96,19 @@ def test_ctrl_c_undoes_a_long_batch_step():
     obs_again, rewards_again, *_ = venv.step(actions)
     assert obs.tobytes() == obs_again.tobytes()
     assert rewards.tobytes() == rewards_again.tobytes()
+
+
+@needs_sigint
+def test_ctrl_c_undoes_a_long_env_step():
+    # A 10 s control period of 10 µs physics steps: one env step is 10⁶ physics steps.
+    env = WaveGliderEnv(physics_dt=1e-5, control_dt=10.0)
+    env.reset(seed=1)
+    before = env.get_state()
+    timer = send_sigint_after(0.3)
+    with pytest.raises(KeyboardInterrupt):
+        env.step(np.zeros(3, np.float32))
+    timer.join()
+    assert env.get_state() == before
 
 
 CLI_RUN = textwrap.dedent(

@@ -192,3 +192,12 @@ named_arguments! {
     ?velocity: "velocity" => [8];
     ?limits: "limits" => [2];
 }
+
+/// Runs `f` (GIL released by the caller) with the signal check installed, and returns its
+/// result with the exception a signal handler raised meanwhile, if any: the caller undoes
+/// the interrupted work and raises it.
+pub fn watching_signals<T>(f: impl FnOnce() -> T) -> (T, Option<PyErr>) {
+    PENDING.with(|p| p.borrow_mut().take());
+    let value = waveglider_sim::interrupt::with_check(signalled_now_and_then, f);
+    (value, PENDING.with(|p| p.borrow_mut().take()))
+}

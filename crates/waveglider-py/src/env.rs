@@ -14,7 +14,7 @@ use waveglider_env::env::{Env, ResetOptions, StepInfo};
 use waveglider_env::error::EnvError;
 use waveglider_env::observation::{self, OBS_DIM};
 
-use crate::args::{busy, integer, optional_integer, signalled, take_pending};
+use crate::args::{busy, integer, optional_integer, signalled, take_pending, watching_signals};
 use crate::config::{config_from_py, dict_to_table};
 use crate::errors::{catch, config_error, env_error, invalid_input};
 use crate::state::{env_state_from_dict, env_state_to_dict};
@@ -133,9 +133,16 @@ impl PyEnv {
         let mut this = slf.try_borrow_mut().map_err(|_| busy("environment"))?;
         let this = &mut *this;
         let (inner, obs) = (&mut this.inner, &mut this.obs);
-        let info = py
-            .detach(|| catch(|| inner.step(&action, obs)))?
-            .map_err(env_error)?;
+        // Ctrl-C during a long step (a long control period) undoes the step and raises.
+        let saved = inner.state();
+        let (result, interrupt) =
+            py.detach(|| catch(|| watching_signals(|| inner.step(&action, obs))))?;
+        if let Some(err) = interrupt {
+            inner.set_state(&saved).map_err(env_error)?;
+            inner.observe(obs);
+            return Err(err);
+        }
+        let info = result.map_err(env_error)?;
         let weight = this.inner.config().energy_weight;
         Ok((
             PyArray1::from_slice(py, &this.obs),
