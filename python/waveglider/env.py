@@ -62,8 +62,9 @@ class WaveGliderEnv(gym.Env):
     ## Action Space
 
     ``Box(-1, 1, (3,), float32)`` (``WaveGliderWings-v0``: ``(2,)``, no propeller). Each entry is
-    mapped linearly onto its physical range; finite values outside [-1, 1] are clipped, NaN or
-    infinite values raise ``waveglider.InvalidInputError``.
+    mapped linearly onto its physical range; finite values outside [-1, 1] are clipped (a
+    float64 value beyond float32's range first to ±3.4e38), NaN or infinite values raise
+    ``waveglider.InvalidInputError``.
 
     | Num | Action | Min | Max | Maps onto | Unit |
     |-----|--------|-----|-----|-----------|------|

@@ -64,7 +64,8 @@ impl Simulator {
         check_thrust_within_envelope(&model)?;
         check_stops_hold(&model)?;
         let stiffest = stiffest_mode(&model);
-        if dt > stiffest.max_dt() {
+        let max_dt = stiffest.max_dt();
+        if max_dt.is_nan() || dt > max_dt {
             return Err(ConfigError::OutOfRange {
                 field: "dt".into(),
                 value: dt,
