@@ -138,7 +138,7 @@ def test_termination_reasons_and_never_a_nan_observation(kwargs, reason):
 
 
 def test_a_physics_step_beyond_the_stability_bound_is_refused_with_the_bound():
-    with pytest.raises(ConfigError, match=r"physics_dt.*4\.212e-3\] s.*stiffest mode.*got 0\.05"):
+    with pytest.raises(ConfigError, match=r"physics_dt.*3\.535e-3\] s.*stiffest mode.*got 0\.05"):
         WaveGliderEnv(physics_dt=0.05)
 
 

@@ -50,8 +50,8 @@ class Simulator:
             ``preset = "..."`` key picks the base, every other key overrides it); or a dict of
             overrides in the same nested shape, e.g. ``{"joint": {"limit_deg": 30}}``.
         dt: physics step (s), in (0, 0.05] and within RK4's stability bound for the
-            configuration: dt·λ ≤ 2.5 for the stiffest rate λ its parameters imply (4.2 ms
-            for the default preset, 2.9 ms for ``paper-literal``). Default 0.001.
+            configuration: dt·λ ≤ 2.5 for the stiffest rate λ its parameters imply (3.5 ms
+            for the default preset, 2.0 ms for ``paper-literal``). Default 0.001.
 
     Raises:
         waveglider.ConfigError: unknown key, wrong type, NaN or out-of-range value, a dt

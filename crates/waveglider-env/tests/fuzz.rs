@@ -170,7 +170,7 @@ fn a_physics_step_beyond_the_stability_bound_is_refused_with_the_bound() {
         assert!(is_stability_refusal(&e), "{e}");
         let text = e.to_string();
         assert!(
-            text.contains("physics_dt") && text.contains("4.212e-3"),
+            text.contains("physics_dt") && text.contains("3.535e-3"),
             "{text}"
         );
     }
@@ -291,20 +291,18 @@ fn outcomes(samples: usize) -> [usize; 4] {
 }
 
 /// Over a fixed sample of 4000 draws from the validated ranges (stops slammed open and shut,
-/// full thrust): 1208 are invalid, 2653 refused with the bound, 138 run, and 1 of those (a
-/// sinking 280 kg hull carrying two 1.2 t wings) leaves the envelope, which ends its episode
-/// as `diverged` with bounded terms. Asserted: at most 2 % of the accepted leave it.
+/// full thrust): 1208 are invalid, 2658 refused with their bound and 134 run, none of them
+/// leaving the envelope. (Before the wings' coupled mode entered the bound, a sinking 280 kg
+/// hull carrying two 1.2 t wings was accepted at 4 ms and left it; it is refused now.)
 #[test]
-fn accepted_configurations_over_a_sample_of_the_validated_range_stay_in_the_envelope() {
+fn no_accepted_configuration_leaves_the_envelope_over_a_sample_of_the_validated_range() {
     let [invalid, refused, ran, diverged] = outcomes(4000);
     eprintln!("invalid {invalid}, refused {refused}, ran {ran}, diverged {diverged}");
-    assert!(
-        ran + diverged >= 60,
-        "too few accepted to mean anything: {ran}"
-    );
-    assert!(
-        50 * diverged <= ran + diverged,
-        "{diverged} of {} diverged",
+    assert!(ran >= 60, "too few accepted to mean anything: {ran}");
+    assert_eq!(
+        diverged,
+        0,
+        "{diverged} of {} accepted diverged",
         ran + diverged
     );
 }

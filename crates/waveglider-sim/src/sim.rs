@@ -431,15 +431,21 @@ impl StiffestMode {
 /// The fastest rate the parameters imply, from the inverse mass matrix's diagonal at rest
 /// (its largest value over joint angles 0 and ±L_max, which gives the lightest effective
 /// inertia of each coordinate):
-/// - each wing on its stop: the roots of I s² + (c_s + b + c_foil) s + k_s, with I the wing's
-///   effective inertia, c_foil = ρ S C r² V (foil damping at the reference speed V, r the
+/// - each wing on its stop: the roots of I s² + (c_s + b + c_foil) s + k_s, with I the
+///   lightest effective inertia of the wings' modes (from the joints' 2×2 block of M⁻¹), c_foil = ρ S C r² V (foil damping at the reference speed V, r the
 ///   hinge-to-pressure-centre distance, C = 2); a free wing: (b + c_foil)/I;
 /// - the hull's linear and quadratic damping (at the reference speed) and the foils' drag on
 ///   it, per coordinate: c / m;
 /// - the hull's hydrostatic heave, roll and pitch: √(k / m) from the waterplane;
 /// - the propeller lag: 1/τ_T.
 pub fn stiffest_mode(model: &Model) -> StiffestMode {
-    let minv = inverse_mass_diagonal(model);
+    let (minv, coupling) = inverse_mass_diagonal(model);
+    // The two wings move each other through the hull: their joint rates respond to joint
+    // torques through the 2×2 block [[a, b], [b, d]] of M⁻¹, whose largest eigenvalue (not
+    // a alone) is the lightest effective inertia of a wing mode (both wings together or
+    // against each other).
+    let (a, d) = (minv[6], minv[7]);
+    let wing_mode = 0.5 * (a + d) + (0.25 * (a - d) * (a - d) + coupling * coupling).sqrt();
     let mut worst = StiffestMode {
         rate: 1.0 / model.propeller.time_constant,
         mode: "the propeller lag",
@@ -452,8 +458,8 @@ pub fn stiffest_mode(model: &Model) -> StiffestMode {
     };
     let (rho, g, v) = (model.density, model.gravity, REFERENCE_SPEED_M_S);
     let j = &model.joint;
-    for (i, wing) in model.wings.iter().enumerate() {
-        let inertia = 1.0 / minv[6 + i];
+    for wing in &model.wings {
+        let inertia = 1.0 / wing_mode;
         let r = wing.pressure_centre.norm();
         let foil = rho * wing.area * FOIL_COEFFICIENT * r * r * v;
         let (k, c) = (j.stop_stiffness, j.stop_damping + j.friction + foil);
@@ -497,9 +503,11 @@ pub fn stiffest_mode(model: &Model) -> StiffestMode {
     worst
 }
 
-/// The diagonal of M⁻¹ at rest, largest over the joint angles 0 and ±L_max (kg⁻¹, kg⁻¹m⁻²).
-fn inverse_mass_diagonal(model: &Model) -> [f64; 8] {
+/// The diagonal of M⁻¹ at rest and its joint-joint coupling |(M⁻¹)₆₇|, each the largest over
+/// the joint angles 0 and ±L_max (kg⁻¹, kg⁻¹m⁻²).
+fn inverse_mass_diagonal(model: &Model) -> ([f64; 8], f64) {
     let mut out = [0.0f64; 8];
+    let mut coupling = 0.0f64;
     let l = model.joint.limit_max;
     for joints in [[0.0, 0.0], [l, -l], [-l, l]] {
         let kin = Kinematics::new(model, &Vector3::zeros(), &Quaternion::identity(), &joints);
@@ -512,8 +520,9 @@ fn inverse_mass_diagonal(model: &Model) -> [f64; 8] {
         for (k, o) in out.iter_mut().enumerate() {
             *o = o.max(inv[(k, k)].abs());
         }
+        coupling = coupling.max(inv[(6, 7)].abs());
     }
-    out
+    (out, coupling)
 }
 
 impl Simulator {

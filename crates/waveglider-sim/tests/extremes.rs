@@ -69,7 +69,7 @@ proptest! {
         rates in prop::array::uniform2(-30.0f64..30.0),
         limits in prop::array::uniform2(0.0f64..1.2),
         thrust in 0.0f64..2.0,
-        dt in prop::sample::select(vec![0.0005, 0.001, 0.002, 0.004]),
+        dt in prop::sample::select(vec![0.0005, 0.001, 0.002, 0.0035]),
         steps in 1usize..400,
     ) {
         let mut sim = Simulator::new(Config::default(), dt).unwrap();
