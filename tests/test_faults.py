@@ -435,3 +435,10 @@ def test_numpy_values_are_accepted_as_arguments():
     sim.reset(position=np.array([0.0, 0.0, 0.05]), time=np.float64(1.0))
     sim.step(np.int16(3), thrust=np.float32(0.5), limits=np.array([0.2, 0.3]))
     assert sim.time == pytest.approx(1.006)
+
+
+def test_integer_ranges_are_readable():
+    with pytest.raises(InvalidInputError, match=r"n must be an integer in \[0, 1e10\], got -1"):
+        Simulator().step(-1)
+    with pytest.raises(InvalidInputError, match=r"seed must be an integer in \[0, 2\^64 − 1\]"):
+        _core.Env().reset(-1)

@@ -23,6 +23,11 @@ pub fn integer(name: &str, obj: &Bound<'_, PyAny>, lo: u64, hi: u64) -> PyResult
             .name()
             .map(|n| n.to_string())
             .unwrap_or_default();
+        let hi = match hi {
+            u64::MAX => "2^64 − 1".to_string(),
+            h if h >= 1_000_000_000 => waveglider_sim::error::number(h as f64),
+            h => h.to_string(),
+        };
         invalid_input(format!(
             "{name} must be an integer in [{lo}, {hi}], got {got} ({kind})"
         ))
