@@ -13,7 +13,12 @@ with a current) is Rust; this package is the Python front door.
 from __future__ import annotations
 
 from waveglider._core import (
+    BYTES_PER_ENV,
     DEFAULT_DT,
+    ENVELOPE,
+    MAX_ENVS,
+    MAX_SAMPLES,
+    MAX_STEPS_PER_CALL,
     Simulator,
     __version__,
     config_ranges,
@@ -22,10 +27,12 @@ from waveglider._core import (
 )
 from waveglider._core import resolve_config as _resolve_config
 from waveglider.errors import (
+    ConcurrentUseError,
     ConfigError,
     DivergedError,
     InternalError,
     InvalidInputError,
+    OutOfMemoryError,
     ResetNeededError,
     WaveGliderError,
 )
@@ -55,11 +62,18 @@ def resolve_config(config=None) -> dict:
 
 
 __all__ = [
+    "BYTES_PER_ENV",
     "DEFAULT_DT",
+    "ENVELOPE",
+    "MAX_ENVS",
+    "MAX_SAMPLES",
+    "MAX_STEPS_PER_CALL",
+    "ConcurrentUseError",
     "ConfigError",
     "DivergedError",
     "InternalError",
     "InvalidInputError",
+    "OutOfMemoryError",
     "ResetNeededError",
     "Sea",
     "Simulator",

@@ -63,8 +63,9 @@ class WaveGliderEnv(gym.Env):
     ## Action Space
 
     ``Box(-1, 1, (3,), float32)`` (``WaveGliderWings-v0``: ``(2,)``, no propeller). Each entry is
-    mapped linearly onto its physical range; finite values outside [-1, 1] are clipped, NaN or
-    infinite values raise ``waveglider.InvalidInputError``.
+    mapped linearly onto its physical range; finite values outside [-1, 1] are clipped (a
+    float64 value beyond float32's range first to ±3.4e38), NaN or infinite values raise
+    ``waveglider.InvalidInputError``.
 
     | Num | Action | Min | Max | Maps onto | Unit |
     |-----|--------|-----|-----|-----------|------|
@@ -140,8 +141,10 @@ class WaveGliderEnv(gym.Env):
 
     ## Episode End
 
-    - Termination: the integration produced a non-finite state (``info["termination"] ==
-      "diverged"``; the observation is the last finite state); \\|roll\\| or \\|pitch\\| beyond
+    - Termination: a physics step turned non-finite or left the physical envelope
+      (``waveglider.ENVELOPE``; ``info["termination"] == "diverged"``; the observation is the
+      last physical state and the step's reward terms come from the physics steps that
+      completed, so they stay bounded); \\|roll\\| or \\|pitch\\| beyond
       ``capsize_angle_deg`` (80°, ``"capsized"``); the hull centre more than ``max_depth_m``
       (5 m) below the local surface (``"sank"``). Otherwise ``info["termination"] == ""``.
     - Truncation: after ``max_episode_steps`` steps (240, i.e. 60 s), by the env itself.
@@ -181,7 +184,9 @@ class WaveGliderEnv(gym.Env):
 
     ## Version History
 
-    - v0: initial version (physics step 2 ms).
+    - v0: initial version (physics step 2 ms). Later, same id, bitwise the same episodes:
+      configurations beyond their stability bound are refused at construction, and a step
+      that leaves the physical envelope ends the episode as ``"diverged"``.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 4}

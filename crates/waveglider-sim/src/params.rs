@@ -1243,7 +1243,10 @@ mod tests {
         numeric_leaves(&spectral.to_table(), "", &mut leaves);
         let leaves: std::collections::BTreeSet<String> = leaves.into_iter().collect();
         let missing: Vec<_> = leaves.difference(&ranges).collect();
-        assert!(missing.is_empty(), "fields without a declared range: {missing:?}");
+        assert!(
+            missing.is_empty(),
+            "fields without a declared range: {missing:?}"
+        );
         let stale: Vec<_> = ranges.difference(&leaves).collect();
         assert!(stale.is_empty(), "ranges without a field: {stale:?}");
     }
@@ -1253,15 +1256,26 @@ mod tests {
         let base = Config::paper_literal().to_table();
         let mut tried = 0;
         for (name, range) in Config::ranges() {
-            let step = if range.integer { 1.0 } else { (range.high - range.low).abs().max(1.0) * 1e-3 };
-            let below = if range.low_open { range.low } else { range.low - step };
+            let step = if range.integer {
+                1.0
+            } else {
+                (range.high - range.low).abs().max(1.0) * 1e-3
+            };
+            let below = if range.low_open {
+                range.low
+            } else {
+                range.low - step
+            };
             let mut bad = vec![below, range.high + step];
             if !range.integer {
                 bad.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY]);
             }
             for value in bad {
                 let (path, index) = match name.find('[') {
-                    Some(i) => (&name[..i], name[i + 1..name.len() - 1].parse::<usize>().ok()),
+                    Some(i) => (
+                        &name[..i],
+                        name[i + 1..name.len() - 1].parse::<usize>().ok(),
+                    ),
                     None => (name.as_str(), None),
                 };
                 let (section, key) = path.split_once('.').unwrap();

@@ -108,6 +108,8 @@ fn momentum_changes_by_the_rudder_and_fin_forces_alone() {
     c.hull.linear_damping = [0.0; 6];
     c.hull.quadratic_damping = [0.0; 6];
     c.wing.area_factor = 0.0;
+    // Without hull damping a propeller could drive the hull out of the envelope: none.
+    c.propeller.max_thrust_n = 0.0;
     // The rudder already at its command: held through every step, so the trapezoid rule
     // integrates the same force the integrator applies.
     let mut sim = gliding(c, 0.6, 0.4);
