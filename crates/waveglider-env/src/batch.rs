@@ -26,6 +26,10 @@ pub const MAX_ENVS: usize = 1 << 20;
 /// or one env step per thread when an env step is longer.
 pub const INTERRUPT_CHUNK_PHYSICS_STEPS: usize = 8000;
 
+/// Envs per thread reset between two calls of the interrupt check of
+/// [`Batch::reset_interruptible`] (a few milliseconds of work).
+pub const RESET_CHUNK_ENVS_PER_THREAD: usize = 4096;
+
 /// When a finished env is reset.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum AutoresetMode {
@@ -208,24 +212,88 @@ impl Batch {
         options: &ResetOptions,
         mask: Option<&[bool]>,
     ) -> Result<(), EnvError> {
-        if let Some(m) = mask
-            && m.len() != self.envs.len()
-        {
-            return Err(EnvError::InvalidState(format!(
+        self.check_mask(mask)?;
+        let mut observations = std::mem::take(&mut self.observations);
+        let result = self.reset_range(0..self.envs.len(), seed, options, mask, &mut observations);
+        self.observations = observations;
+        result
+    }
+
+    /// [`Batch::reset`] in chunks of [`RESET_CHUNK_ENVS_PER_THREAD`] envs per thread,
+    /// calling `stop` between chunks. When it returns true (or a reset fails) every env is put
+    /// back as it was and [`EnvError::Interrupted`] (or the error) is returned. A completed
+    /// reset is bitwise [`Batch::reset`].
+    pub fn reset_interruptible(
+        &mut self,
+        seed: Option<u64>,
+        options: &ResetOptions,
+        mask: Option<&[bool]>,
+        stop: &mut dyn FnMut() -> bool,
+    ) -> Result<(), EnvError> {
+        self.check_mask(mask)?;
+        let n = self.envs.len();
+        let chunk = RESET_CHUNK_ENVS_PER_THREAD * self.num_threads().max(1);
+        if chunk >= n {
+            return self.reset(seed, options, mask);
+        }
+        let mut observations = std::mem::take(&mut self.observations);
+        let mut start = 0;
+        let mut result = Ok(());
+        while start < n {
+            let end = (start + chunk).min(n);
+            self.save(start..end, &observations);
+            if let Err(e) = self.reset_range(start..end, seed, options, mask, &mut observations) {
+                self.restore(0..end, &mut observations);
+                result = Err(e);
+                break;
+            }
+            start = end;
+            if start < n && stop() {
+                self.restore(0..start, &mut observations);
+                result = Err(EnvError::Interrupted);
+                break;
+            }
+        }
+        self.observations = observations;
+        result
+    }
+
+    fn check_mask(&self, mask: Option<&[bool]>) -> Result<(), EnvError> {
+        match mask {
+            Some(m) if m.len() != self.envs.len() => Err(EnvError::InvalidState(format!(
                 "reset_mask must have shape ({},), got ({},)",
                 self.envs.len(),
                 m.len()
-            )));
+            ))),
+            _ => Ok(()),
         }
+    }
+
+    /// Resets the envs of `range` (those the mask selects) into `observations` (all rows).
+    fn reset_range(
+        &mut self,
+        range: std::ops::Range<usize>,
+        seed: Option<u64>,
+        options: &ResetOptions,
+        mask: Option<&[bool]>,
+        observations: &mut [f32],
+    ) -> Result<(), EnvError> {
         let chunk = self.min_chunk;
-        let (envs, obs, slots) = (&mut self.envs, &mut self.observations, &mut self.slots);
+        let offset = range.start;
+        let rows = range.start * OBS_DIM..range.end * OBS_DIM;
+        let (envs, obs, slots) = (
+            &mut self.envs[range.clone()],
+            &mut observations[rows],
+            &mut self.slots[range],
+        );
         self.pool.install(|| {
             envs.par_iter_mut()
                 .zip(obs.par_chunks_mut(OBS_DIM))
                 .zip(slots.par_iter_mut())
                 .enumerate()
                 .with_min_len(chunk)
-                .try_for_each(|(i, ((env, o), slot))| {
+                .try_for_each(|(k, ((env, o), slot))| {
+                    let i = offset + k;
                     if mask.is_some_and(|m| !m[i]) {
                         return Ok(());
                     }

@@ -310,10 +310,26 @@ impl Env {
     /// Puts back a state this env had (taken with [`Env::state`]), without the checks of
     /// [`Env::set_state`]: it was valid when taken.
     pub(crate) fn restore(&mut self, state: &EnvState) {
-        if self.set_state(state).is_err() {
-            // Unreachable for a state this env had; keep the env usable regardless.
-            self.ready = false;
-        }
+        // Not `set_state`: a fresh env's placeholder sea (all zeros) is no episode's sea, but
+        // it is a valid simulator sea, and it must come back too.
+        let base = &self.config.vehicle.sea;
+        let sea = self.sim.set_sea(SeaParams {
+            amplitude_m: state.sea.amplitude,
+            frequency_rad_s: state.sea.frequency,
+            wavenumber_rad_m: self.config.wavenumber_rad_m,
+            phase_rad: state.sea.phase,
+            density_kg_m3: base.density_kg_m3,
+            gravity_m_s2: base.gravity_m_s2,
+        });
+        let sim = self
+            .sim
+            .set_state(state.sim)
+            .and_then(|()| self.sim.set_command(state.command));
+        self.rng = Stream::at(state.rng);
+        self.sea = state.sea;
+        self.elapsed_steps = state.elapsed_steps;
+        // Unreachable failures for a state this env had; the env then asks for a reset.
+        self.ready = state.ready && sea.is_ok() && sim.is_ok();
     }
 
     /// Restores a saved state.

@@ -340,3 +340,36 @@ fn an_interrupted_batch_step_is_undone_and_a_completed_one_is_bitwise_the_plain_
         }
     }
 }
+
+#[test]
+fn an_interrupted_batch_reset_is_undone_and_a_completed_one_is_bitwise_the_plain_reset() {
+    use waveglider_env::batch::RESET_CHUNK_ENVS_PER_THREAD;
+    let n = 2 * RESET_CHUNK_ENVS_PER_THREAD + 5; // three chunks on one thread
+    let make = || Batch::new(short_config(4), n, 1, AutoresetMode::NextStep).unwrap();
+    let (mut plain, mut chunked) = (make(), make());
+    for seed in [Some(3), None] {
+        let states: Vec<_> = chunked.envs().iter().map(|e| e.state()).collect();
+        let obs = chunked.observations().to_vec();
+        let mut calls = 0;
+        let e = chunked
+            .reset_interruptible(seed, &ResetOptions::default(), None, &mut || {
+                calls += 1;
+                calls == 2
+            })
+            .unwrap_err();
+        assert_eq!((e, calls), (EnvError::Interrupted, 2));
+        let after: Vec<_> = chunked.envs().iter().map(|e| e.state()).collect();
+        assert_eq!(after, states);
+        assert_eq!(chunked.observations(), &obs[..]);
+        plain.reset(seed, &ResetOptions::default(), None).unwrap();
+        chunked
+            .reset_interruptible(seed, &ResetOptions::default(), None, &mut || false)
+            .unwrap();
+        assert_eq!(plain.observations(), chunked.observations());
+        let (p, c): (Vec<_>, Vec<_>) = (
+            plain.envs().iter().map(|e| e.state()).collect(),
+            chunked.envs().iter().map(|e| e.state()).collect(),
+        );
+        assert_eq!(p, c);
+    }
+}

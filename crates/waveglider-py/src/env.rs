@@ -308,8 +308,13 @@ impl PyBatch {
         let this = &mut *this;
         let options = reset_options(amplitude, frequency, phase);
         let inner = &mut this.inner;
-        py.detach(|| catch(|| inner.reset(seed, &options, mask.as_deref())))?
-            .map_err(env_error)?;
+        // Ctrl-C between chunks of envs undoes the reset and raises.
+        match py.detach(|| {
+            catch(|| inner.reset_interruptible(seed, &options, mask.as_deref(), &mut signalled))
+        })? {
+            Err(EnvError::Interrupted) => return Err(take_pending()),
+            other => other.map_err(env_error)?,
+        }
         let n = this.inner.len();
         let sea = this.inner.envs().iter().map(|e| e.sea());
         let info = PyDict::new(py);
