@@ -305,15 +305,10 @@ impl Env {
     pub(crate) fn restore(&mut self, state: &EnvState) {
         // Not `set_state`: a fresh env's placeholder sea (all zeros) is no episode's sea, but
         // it is a valid simulator sea, and it must come back too.
-        let base = &self.config.vehicle.sea;
-        let sea = self.sim.set_sea(SeaParams {
-            amplitude_m: state.sea.amplitude,
-            frequency_rad_s: state.sea.frequency,
-            wavenumber_rad_m: self.config.wavenumber_rad_m,
-            phase_rad: state.sea.phase,
-            density_kg_m3: base.density_kg_m3,
-            gravity_m_s2: base.gravity_m_s2,
-        });
+        let c = &self.config;
+        let sea = self
+            .sim
+            .set_sea(regular_sea(c, &state.sea), c.vehicle.current);
         let sim = self
             .sim
             .set_state(state.sim)
