@@ -122,4 +122,12 @@ def test_committed_summary_has_the_documented_shape():
         entry = summary["policies"][name]
         assert {"mean_speed_m_s", "ci95", "energy_j"} <= set(entry)
     assert "limit_deg" in summary["policies"]["best_fixed"]
+    for name in (
+        "heading_hold",
+        "heading_hold_wave_phase",
+        "heading_hold_propeller",
+        "heading_hold_wave_phase_propeller",
+    ):
+        entry = summary["policies"][name]
+        assert {"mean_speed_m_s", "ci95", "energy_j", "reward", "gains"} <= set(entry)
     assert summary["episodes_per_sea"] >= 1 and summary["sea_states"]

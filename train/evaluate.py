@@ -5,7 +5,10 @@
 Writes ``DIR/summary.json`` (mean countercurrent speed with 95 % interval, energy and reward
 per policy), ``DIR/speed_per_sea.png`` and ``DIR/learned_limits.png``, and prints the table.
 Models are ``<models>/<run>/model.zip`` with ``vecnormalize.pkl`` beside it, for the runs
-``ppo_wings`` and ``ppo_propeller`` (missing ones are skipped with a note).
+``ppo_wings`` and ``ppo_propeller`` (missing ones are skipped with a note). The classical
+controllers of :mod:`train.controllers` are evaluated with the gains tuned on the training
+seas, from ``<models>/controllers.json`` or else the committed ``train/results`` one
+(``python -m train.controllers`` re-tunes them).
 """
 
 from __future__ import annotations
@@ -19,7 +22,11 @@ from typing import Any
 import numpy as np
 
 from train.baselines import baseline_summaries
+from train.controllers import Gains, policy_of
 from train.harness import EpisodeStats, Policy, evaluate, held_out_sea_states, summarize
+
+COMMITTED = Path(__file__).parent / "results"
+"""The committed models, tuned gains and results."""
 
 LEARNED_RUNS = {"ppo_wings": False, "ppo_propeller": True}
 """Run name → whether it commands the propeller."""
@@ -44,6 +51,16 @@ def load_policy(run_dir: Path) -> Policy:
     return policy
 
 
+def tuned_controllers(models: Path) -> dict[str, dict]:
+    """Controller name → its tuned entry (gains, training score, evaluations)."""
+    for path in (models / "controllers.json", COMMITTED / "controllers.json"):
+        if path.exists():
+            tuned = json.loads(path.read_text())
+            return {name: entry for by_env in tuned.values() for name, entry in by_env.items()}
+    print("note: no tuned controllers found, skipped")
+    return {}
+
+
 def evaluate_all(models: Path, episodes: int, sea_count: int = 6) -> tuple[dict, dict]:
     """(summary, learned episode stats by run)."""
     seas = held_out_sea_states(sea_count)
@@ -59,6 +76,11 @@ def evaluate_all(models: Path, episodes: int, sea_count: int = 6) -> tuple[dict,
         )
         learned[run] = stats
         policies[run] = summarize(stats)
+    for name, entry in tuned_controllers(models).items():
+        gains = Gains(**entry["gains"])
+        propeller = name.endswith("_propeller")
+        stats = evaluate(policy_of(gains, propeller), seas, episodes, propeller=propeller)
+        policies[name] = {**summarize(stats), "gains": entry["gains"]}
     baselines = baseline_summaries(seas, episodes)
     grid = baselines.pop("grid_mean_speed_m_s")
     policies.update(baselines)
@@ -77,7 +99,9 @@ def evaluate_all(models: Path, episodes: int, sea_count: int = 6) -> tuple[dict,
 
 
 def table(summary: dict[str, Any]) -> str:
-    rows = ["policy                 speed (m/s)   95 % interval        energy (J)   reward"]
+    rows = [
+        "policy                            speed (m/s)   95 % interval        energy (J)   reward"
+    ]
     for name, p in summary["policies"].items():
         lo, hi = p["ci95"]
         extra = ""
@@ -85,8 +109,10 @@ def table(summary: dict[str, Any]) -> str:
             extra = f"  (limit {p['limit_deg']}°)"
         if "thrust_n" in p:
             extra = f"  (thrust {p['thrust_n']} N, stops closed)"
+        if "gains" in p:
+            extra = "  (tuned on training seas)"
         rows.append(
-            f"{name:<22} {p['mean_speed_m_s']:+.4f}      [{lo:+.4f}, {hi:+.4f}]"
+            f"{name:<33} {p['mean_speed_m_s']:+.4f}      [{lo:+.4f}, {hi:+.4f}]"
             f"   {p['energy_j']:9.1f}   {p['reward']:+.3f}{extra}"
         )
     if "ppo_wings_gain_over_best_fixed" in summary:
