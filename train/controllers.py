@@ -44,14 +44,7 @@ TRAINING_EPISODE_SEED = 400_000
 
 def training_sea_states(count: int = 6) -> list[dict[str, float]]:
     """Sea states from the task's ranges with a seed of their own (for tuning only)."""
-    rng = np.random.default_rng(TRAINING_SEA_SEED)
-    return [
-        {
-            "amplitude_m": round(float(rng.uniform(0.15, 0.30)), 3),
-            "frequency_rad_s": round(float(rng.uniform(1.5, 3.0)), 3),
-        }
-        for _ in range(count)
-    ]
+    return held_out_sea_states(count, seed=TRAINING_SEA_SEED)
 
 
 @dataclass(frozen=True)

@@ -25,9 +25,10 @@ EPISODE_SEED_BASE = 900_000
 """Episode seeds of the evaluation (start noise and phase); training uses small seeds."""
 
 
-def held_out_sea_states(count: int = 6) -> list[dict[str, float]]:
-    """``count`` sea states drawn from the training ranges with a seed of their own."""
-    rng = np.random.default_rng(HELD_OUT_SEED)
+def held_out_sea_states(count: int = 6, seed: int = HELD_OUT_SEED) -> list[dict[str, float]]:
+    """``count`` sea states drawn from the training ranges with a seed of their own
+    (``seed`` gives another set from the same ranges, e.g. for tuning)."""
+    rng = np.random.default_rng(seed)
     return [
         {
             "amplitude_m": round(float(rng.uniform(0.15, 0.30)), 3),
