@@ -122,6 +122,15 @@ def test_committed_summary_has_the_documented_shape():
         entry = summary["policies"][name]
         assert {"mean_speed_m_s", "ci95", "energy_j"} <= set(entry)
     assert "limit_deg" in summary["policies"]["best_fixed"]
+    for env_id in ("WaveGlider-v0", "WaveGliderWings-v0"):
+        env = summary["envs"][env_id]
+        assert env["lower_is_better"] is False and "m/s" in env["metric"]
+        learned = [p for p in env["policies"].values() if p["learned"]]
+        classical = [p for p in env["policies"].values() if not p["learned"]]
+        assert learned and classical
+        for p in env["policies"].values():
+            assert {"metric", "ci95", "energy_j", "reward"} <= set(p)
+            assert p["ci95"][0] <= p["metric"] <= p["ci95"][1]
     for name in (
         "heading_hold",
         "heading_hold_wave_phase",

@@ -90,12 +90,43 @@ def evaluate_all(models: Path, episodes: int, sea_count: int = 6) -> tuple[dict,
         "episodes_per_sea": episodes,
         "fixed_limit_grid_mean_speed_m_s": grid,
     }
+    summary["envs"] = by_env(policies)
     best = policies["best_fixed"]["mean_speed_m_s"]
     if "ppo_wings" in policies and best > 0:
         summary["ppo_wings_gain_over_best_fixed"] = (
             policies["ppo_wings"]["mean_speed_m_s"] / best - 1
         )
     return summary, learned
+
+
+PROPELLER_POLICIES = {"ppo_propeller", "propeller_only"}
+"""Policies that command the propeller (the others are wings-only), besides `*_propeller`."""
+
+
+def by_env(policies: dict[str, Any]) -> dict[str, Any]:
+    """The policies grouped per env id in the project's summary shape: the main metric (mean
+    speed made good against the waves), and per policy whether it was learned, the metric
+    with its 95 % interval, the propeller energy and the reward per episode."""
+    envs: dict[str, Any] = {}
+    for name, p in policies.items():
+        propeller = name in PROPELLER_POLICIES or name.endswith("_propeller")
+        env_id = "WaveGlider-v0" if propeller else "WaveGliderWings-v0"
+        entry = envs.setdefault(
+            env_id,
+            {
+                "metric": "mean speed made good against the waves (m/s)",
+                "lower_is_better": False,
+                "policies": {},
+            },
+        )
+        entry["policies"][name] = {
+            "learned": name in LEARNED_RUNS,
+            "metric": p["mean_speed_m_s"],
+            "ci95": p["ci95"],
+            "energy_j": p["energy_j"],
+            "reward": p["reward"],
+        }
+    return envs
 
 
 def table(summary: dict[str, Any]) -> str:
