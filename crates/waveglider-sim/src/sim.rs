@@ -147,6 +147,10 @@ impl Simulator {
             water.density_kg_m3 == sea.density_kg_m3 && water.gravity_m_s2 == sea.gravity_m_s2;
         if same_water {
             self.sea.set(&sea, &current)?;
+            // The vehicle's config keeps the sea it sails in (`Simulator::config` reads the
+            // sea's own copy).
+            self.model.config.sea = sea;
+            self.model.config.current = current;
         } else {
             let mut config = self.model.config.clone();
             config.sea = sea;
@@ -155,8 +159,6 @@ impl Simulator {
             self.sea.set(&sea, &current)?;
             self.model = model;
         }
-        self.model.config.sea = sea;
-        self.model.config.current = current;
         Ok(())
     }
 
@@ -234,16 +236,19 @@ impl Simulator {
     /// The state one physics step after `state` under the current command.
     fn advanced(&self, state: &State) -> Option<State> {
         let dt = self.dt;
-        let limit = |i: usize| {
-            let cmd = self.command.limits[i];
-            let max_move = self.model.joint.limit_rate * dt;
-            state.limits[i] + (cmd - state.limits[i]).clamp(-max_move, max_move)
-        };
-        let limits = [limit(0), limit(1)];
+        let stop_move = self.model.joint.limit_rate * dt;
+        let (commanded, held) = (self.command.limits, state.limits);
+        let limits = [
+            toward(held[0], commanded[0], stop_move),
+            toward(held[1], commanded[1], stop_move),
+        ];
         // The rudder moves like a stop: toward its command at a limited rate, held at its
         // end-of-step value through the step.
-        let max_move = self.model.rudder.rate * dt;
-        let rudder = state.rudder + (self.command.rudder - state.rudder).clamp(-max_move, max_move);
+        let rudder = toward(
+            state.rudder,
+            self.command.rudder,
+            self.model.rudder.rate * dt,
+        );
         let y = pack(state);
         let (model, sea) = (&self.model, &self.sea);
         let (thrust_cmd, path) = (self.command.thrust, self.path);
@@ -392,6 +397,12 @@ fn unpack(y: &Coordinates, time: f64, limits: [f64; 2], rudder: f64) -> State {
         rudder,
         rudder_energy: y[19],
     }
+}
+
+/// `current` moved toward `command` by at most `max_move`.
+#[inline]
+fn toward(current: f64, command: f64, max_move: f64) -> f64 {
+    current + (command - current).clamp(-max_move, max_move)
 }
 
 /// The actuators through one physics step.

@@ -24,11 +24,10 @@ use crate::params::{CurrentParams, SeaKind, SeaParams};
 use wide::f64x4;
 
 use crate::trig::lanes::{exp_neg4, sin_cos4};
-use crate::trig::{BRANCHLESS_LIMIT, exp_neg, sin_cos};
+use crate::trig::{BRANCHLESS_LIMIT, sin_cos};
 pub use current::Current;
 pub use regular::{Wave, WaveSample};
 pub use spectrum::Components;
-use spectrum::LANES;
 
 /// A sea: waves (regular or spectral) and a current, built from their parameters.
 #[derive(Debug, Clone, PartialEq)]
@@ -146,60 +145,30 @@ impl Sea {
     }
 
     /// The sum over the components: one sin/cos pair and (when `velocity`) one exp each,
-    /// four components at a time in straight-line code the compiler vectorises, with four
-    /// partial sums added in a fixed order at the end. Phases beyond the branch-free
-    /// reduction's range (hours of simulated time, kilometres from the origin) take the
-    /// exact path, with the same bits wherever both are valid.
+    /// four components at a time in SIMD lanes, with four partial sums added in a fixed order
+    /// at the end. Phases beyond the branch-free reduction's range (hours of simulated time,
+    /// kilometres from the origin) take the exact sin/cos lane by lane, with the same bits
+    /// wherever both are valid.
     #[inline]
     fn spectral(&self, p: &Vector3<f64>, t: f64, velocity: bool) -> WaveSample {
         let c = &self.components;
         let bound = c.max_wavenumber * (p.x.abs() + p.y.abs())
             + c.max_frequency * t.abs()
             + 2.0 * std::f64::consts::PI;
-        if bound < BRANCHLESS_LIMIT {
-            spectral_sum_lanes(c, p, t, velocity)
-        } else {
-            spectral_sum(c, p, t, velocity, sin_cos)
-        }
+        spectral_sum(c, p, t, velocity, bound >= BRANCHLESS_LIMIT)
     }
 }
 
+/// Σ over the packs of components at `p` and `t`; `exact` takes each lane's sin/cos from the
+/// scalar [`sin_cos`] (valid for any phase) instead of the branch-free [`sin_cos4`].
 #[inline(always)]
 fn spectral_sum(
     c: &Components,
     p: &Vector3<f64>,
     t: f64,
     velocity: bool,
-    sin_cos: impl Fn(f64) -> (f64, f64),
+    exact: bool,
 ) -> WaveSample {
-    let depth = p.z.max(0.0);
-    let mut elevation = [0.0; LANES];
-    let (mut vx, mut vy, mut vz) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-    for pack in &c.packs {
-        for l in 0..LANES {
-            let theta = pack.kx[l] * p.x + pack.ky[l] * p.y - pack.omega[l] * t + pack.phase[l];
-            let (s, cs) = sin_cos(theta);
-            elevation[l] += pack.amplitude[l] * cs;
-            if velocity {
-                let orbital = pack.speed[l] * exp_neg(-pack.k[l] * depth);
-                let horizontal = orbital * cs;
-                vx[l] += horizontal * pack.cos_dir[l];
-                vy[l] += horizontal * pack.sin_dir[l];
-                vz[l] -= orbital * s;
-            }
-        }
-    }
-    let sum = |v: [f64; LANES]| (v[0] + v[1]) + (v[2] + v[3]);
-    WaveSample {
-        height: -sum(elevation),
-        velocity: Vector3::new(sum(vx), sum(vy), sum(vz)),
-    }
-}
-
-/// [`spectral_sum`] with the four lanes of a pack in SIMD registers: the same operations in
-/// the same order per lane, so the same bits.
-#[inline(always)]
-fn spectral_sum_lanes(c: &Components, p: &Vector3<f64>, t: f64, velocity: bool) -> WaveSample {
     let (x, y, time) = (f64x4::splat(p.x), f64x4::splat(p.y), f64x4::splat(t));
     let depth = f64x4::splat(p.z.max(0.0));
     let zero = f64x4::splat(0.0);
@@ -208,7 +177,15 @@ fn spectral_sum_lanes(c: &Components, p: &Vector3<f64>, t: f64, velocity: bool) 
         let theta = f64x4::from(pack.kx) * x + f64x4::from(pack.ky) * y
             - f64x4::from(pack.omega) * time
             + f64x4::from(pack.phase);
-        let (s, cs) = sin_cos4(theta);
+        let (s, cs) = if exact {
+            let pairs = theta.to_array().map(sin_cos);
+            (
+                f64x4::from(pairs.map(|(s, _)| s)),
+                f64x4::from(pairs.map(|(_, c)| c)),
+            )
+        } else {
+            sin_cos4(theta)
+        };
         elevation += f64x4::from(pack.amplitude) * cs;
         if velocity {
             let orbital = f64x4::from(pack.speed) * exp_neg4(-f64x4::from(pack.k) * depth);
@@ -330,12 +307,8 @@ mod tests {
         // Just inside the fast path's range, and its exact twin.
         let t = (BRANCHLESS_LIMIT - 10.0) / c.max_frequency;
         let p = Vector3::new(3.0, 1.0, 0.4);
-        let fast = spectral_sum_lanes(c, &p, t, true);
-        let exact = spectral_sum(c, &p, t, true, sin_cos);
-        assert_eq!(
-            fast,
-            spectral_sum(c, &p, t, true, crate::trig::sin_cos_branchless)
-        );
+        let fast = spectral_sum(c, &p, t, true, false);
+        let exact = spectral_sum(c, &p, t, true, true);
         assert_eq!(fast, exact);
         assert_eq!(sea.sample(&p, t), exact);
         // Beyond it the exact path is taken and stays bounded by the amplitudes.

@@ -4,12 +4,12 @@
 //! platform's `exp` (asserted in the tests), the same bits on every machine, no branch but the
 //! underflow guard, so the component loop that calls it stays straight-line code.
 
+use super::sin_cos::ROUND_SHIFT;
+
 /// ln 2 to 32 bits (n · `LN2_HI` is exact for |n| < 2²⁰).
 pub(super) const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
 /// ln 2 − `LN2_HI`.
 pub(super) const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
-/// 1.5 × 2⁵²: adding and subtracting it rounds a |v| < 2⁵¹ to the nearest integer.
-const ROUND_SHIFT: f64 = 6_755_399_441_055_744.0;
 /// Below this the result is taken as 0 (e^−700 ≈ 10⁻³⁰⁴, near the smallest normal).
 pub(super) const UNDERFLOW: f64 = -700.0;
 

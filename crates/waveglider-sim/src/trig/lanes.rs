@@ -9,10 +9,9 @@
 use bytemuck::cast;
 use wide::{f64x4, u64x4};
 
-use super::sin_cos::{C1, C2, C3, C4, C5, C6, PIO2_HI, PIO2_LO, S1, S2, S3, S4, S5, S6};
-
-/// 1.5 × 2⁵²: adding and subtracting it rounds a |v| < 2⁵¹ to the nearest integer.
-const ROUND_SHIFT: f64 = 6_755_399_441_055_744.0;
+use super::sin_cos::{
+    C1, C2, C3, C4, C5, C6, PIO2_HI, PIO2_LO, ROUND_SHIFT, S1, S2, S3, S4, S5, S6,
+};
 
 #[inline(always)]
 fn splat(v: f64) -> f64x4 {

@@ -14,4 +14,4 @@ mod sin_cos;
 
 pub use atan2::atan2;
 pub use exp::exp_neg;
-pub use sin_cos::{BRANCHLESS_LIMIT, sin_cos, sin_cos_branchless};
+pub use sin_cos::{BRANCHLESS_LIMIT, sin_cos};

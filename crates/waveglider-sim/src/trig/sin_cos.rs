@@ -8,7 +8,8 @@
 
 use std::f64::consts::FRAC_2_PI;
 
-/// |x| below which [`sin_cos_branchless`] is exact to the same bits as [`sin_cos`].
+/// |x| below which the branch-free four-lane form ([`super::lanes::sin_cos4`]) has the same
+/// bits as [`sin_cos`].
 pub const BRANCHLESS_LIMIT: f64 = REDUCTION_LIMIT;
 
 /// π/2 to 33 bits.
@@ -18,7 +19,7 @@ pub(super) const PIO2_LO: f64 = f64::from_bits(0x3DD0_B461_1A62_6331);
 /// Above this |x| the two-part reduction is no longer exact enough: use the platform's.
 const REDUCTION_LIMIT: f64 = 524_288.0 * std::f64::consts::FRAC_PI_2;
 /// 1.5 × 2⁵²: adding and subtracting it rounds a |v| < 2⁵¹ to the nearest integer.
-const ROUND_SHIFT: f64 = 6_755_399_441_055_744.0;
+pub(super) const ROUND_SHIFT: f64 = 6_755_399_441_055_744.0;
 
 /// fdlibm's sin kernel coefficients (≈ −1/3!, 1/5!, …), by their bits.
 pub(super) const S1: f64 = f64::from_bits(0xBFC5_5555_5555_5549);
@@ -59,28 +60,6 @@ fn reduced_sin_cos(x: f64) -> (f64, f64) {
         2 => (-s, -c),
         _ => (-c, s),
     }
-}
-
-/// (sin x, cos x) with no branch, for loops the compiler should vectorise: the same reduction
-/// and kernels as [`sin_cos`], the quadrant taken from the rounding's bits and applied by
-/// selects and sign flips, so the result has the same bits as [`sin_cos`] for
-/// |x| < [`BRANCHLESS_LIMIT`] (tested). Beyond it the result is meaningless: callers check.
-#[inline(always)]
-pub fn sin_cos_branchless(x: f64) -> (f64, f64) {
-    let shifted = x * FRAC_2_PI + ROUND_SHIFT;
-    let k = shifted - ROUND_SHIFT;
-    let quadrant = shifted.to_bits().wrapping_sub(ROUND_SHIFT.to_bits());
-    let r = (x - k * PIO2_HI) - k * PIO2_LO;
-    let (s, c) = (kernel_sin(r), kernel_cos(r));
-    let swap = quadrant & 1 == 1;
-    let (s, c) = if swap { (c, s) } else { (s, c) };
-    // Quadrants 2, 3 negate sin; 1, 2 negate cos.
-    let sin_sign = (quadrant & 2) << 62;
-    let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
-    (
-        f64::from_bits(s.to_bits() ^ sin_sign),
-        f64::from_bits(c.to_bits() ^ cos_sign),
-    )
 }
 
 /// sin r for |r| ≤ π/4.
@@ -133,19 +112,6 @@ mod tests {
         assert!(wide <= 1.0, "|x| ≤ 5000: {wide} ulp");
         let far = worst_over((0..20_001).map(|i| 1.0e5 + i as f64 * 35.000_7));
         assert!(far <= 1.0, "10⁵ ≤ x ≤ 8 × 10⁵: {far} ulp");
-    }
-
-    #[test]
-    fn the_branchless_form_has_the_same_bits() {
-        let points = (0..400_001)
-            .map(|i| -50.0 + i as f64 * 2.5e-4)
-            .chain((0..100_001).map(|i| -8.0e5 + i as f64 * 16.000_3))
-            .chain((-8..=8).map(|k| f64::from(k) * std::f64::consts::FRAC_PI_4));
-        for x in points {
-            let (a, b) = (sin_cos(x), sin_cos_branchless(x));
-            assert_eq!(a.0.to_bits(), b.0.to_bits(), "sin {x}");
-            assert_eq!(a.1.to_bits(), b.1.to_bits(), "cos {x}");
-        }
     }
 
     #[test]
