@@ -156,6 +156,81 @@ pub struct SeaParams {
     pub gravity_m_s2: f64,
 }
 
+impl SeaParams {
+    /// Every number of the sea with its range (see [`Field`]).
+    pub fn visit(
+        &self,
+        f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
+    ) -> Result<(), ConfigError> {
+        let explicit_k = match self.wavenumber_rad_m {
+            Wavenumber::Explicit(k) => Some(k),
+            Wavenumber::Rule(_) => None,
+        };
+        f(Field::of(
+            "sea.amplitude_m",
+            self.amplitude_m,
+            Range::closed(0.0, 1.0),
+        ))?;
+        f(Field::of(
+            "sea.frequency_rad_s",
+            self.frequency_rad_s,
+            Range::closed(0.0, 4.0),
+        ))?;
+        f(Field::maybe(
+            "sea.wavenumber_rad_m",
+            explicit_k,
+            Range::closed(0.0, 10.0),
+        ))?;
+        f(Field::of(
+            "sea.phase_rad",
+            self.phase_rad,
+            Range::closed(-1e6, 1e6),
+        ))?;
+        f(Field::of(
+            "sea.significant_height_m",
+            self.significant_height_m,
+            Range::closed(0.0, 3.0),
+        ))?;
+        f(Field::of(
+            "sea.peak_period_s",
+            self.peak_period_s,
+            Range::closed(1.5, 15.0),
+        ))?;
+        f(Field::of("sea.gamma", self.gamma, Range::closed(1.0, 10.0)))?;
+        let most = MAX_COMPONENTS as f64;
+        f(Field::of(
+            "sea.components",
+            self.components as f64,
+            Range::integer(1.0, most),
+        ))?;
+        f(Field::maybe(
+            "sea.spreading_s",
+            self.spreading_s.s(),
+            Range::closed(1.0, 1000.0),
+        ))?;
+        f(Field::of(
+            "sea.direction_deg",
+            self.direction_deg,
+            Range::closed(-360.0, 360.0),
+        ))?;
+        f(Field::of(
+            "sea.seed",
+            self.seed as f64,
+            Range::integer(0.0, i64::MAX as f64),
+        ))?;
+        f(Field::of(
+            "sea.density_kg_m3",
+            self.density_kg_m3,
+            Range::above(0.0, 1e4),
+        ))?;
+        f(Field::of(
+            "sea.gravity_m_s2",
+            self.gravity_m_s2,
+            Range::closed(0.0, 100.0),
+        ))
+    }
+}
+
 /// A uniform, steady current (docs/model.md §2): the water moves at this velocity everywhere,
 /// and every velocity relative to the water (hull damping, added-mass Coriolis, the wings'
 /// foils, the propeller's inflow) sees it.
@@ -236,6 +311,59 @@ pub struct HullParams {
     pub strip_slices: usize,
 }
 
+impl HullParams {
+    /// Every number of this section with its range (see [`Field`]).
+    pub fn visit(
+        &self,
+        f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
+    ) -> Result<(), ConfigError> {
+        let h = self;
+        for (i, v) in h.semi_axes_m.iter().enumerate() {
+            f(Field::at(
+                "hull.semi_axes_m",
+                i,
+                *v,
+                Range::above(0.0, 100.0),
+            ))?;
+        }
+        f(Field::of(
+            "hull.reserve_buoyancy_kg",
+            h.reserve_buoyancy_kg,
+            Range::closed(-1e4, 1e4),
+        ))?;
+        for (i, v) in h.centre_of_gravity_m.iter().enumerate() {
+            f(Field::at(
+                "hull.centre_of_gravity_m",
+                i,
+                *v,
+                Range::closed(-100.0, 100.0),
+            ))?;
+        }
+        for i in 0..3 {
+            let v = h.inertia_kg_m2.map(|inertia| inertia[i]);
+            f(Field {
+                index: Some(i),
+                ..Field::maybe("hull.inertia_kg_m2", v, Range::above(0.0, 1e6))
+            })?;
+        }
+        for (name, values) in [
+            ("hull.added_mass", &h.added_mass),
+            ("hull.linear_damping", &h.linear_damping),
+            ("hull.quadratic_damping", &h.quadratic_damping),
+        ] {
+            for (i, v) in values.iter().enumerate() {
+                f(Field::at(name, i, *v, Range::closed(0.0, 1e6)))?;
+            }
+        }
+        f(Field::of(
+            "hull.strip_slices",
+            h.strip_slices as f64,
+            Range::integer(2.0, 10_000.0),
+        ))?;
+        Ok(())
+    }
+}
+
 /// The two wings (paper §II-E, III). Wing 1 is at +y_B (starboard), wing 2 mirrored at −y_B.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -263,6 +391,48 @@ pub struct WingParams {
     /// Centre of pressure along the chord, as a fraction from the leading edge (–).
     /// Default 0.25 (quarter chord, thin-aerofoil theory).
     pub pressure_centre_chord_fraction: f64,
+}
+
+impl WingParams {
+    /// Every number of this section with its range (see [`Field`]).
+    pub fn visit(
+        &self,
+        f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
+    ) -> Result<(), ConfigError> {
+        let w = self;
+        f(Field::of(
+            "wing.chord_m",
+            w.chord_m,
+            Range::above(0.0, 10.0),
+        ))?;
+        f(Field::of("wing.span_m", w.span_m, Range::above(0.0, 10.0)))?;
+        f(Field::of(
+            "wing.thickness_m",
+            w.thickness_m,
+            Range::above(0.0, 10.0),
+        ))?;
+        f(Field::of("wing.mass_kg", w.mass_kg, Range::above(0.0, 1e4)))?;
+        f(Field::of(
+            "wing.area_factor",
+            w.area_factor,
+            Range::closed(0.0, 100.0),
+        ))?;
+        for (i, v) in w.hinge_m.iter().enumerate() {
+            f(Field::at("wing.hinge_m", i, *v, Range::closed(-10.0, 10.0)))?;
+        }
+        f(Field::of(
+            "wing.hinge_chord_fraction",
+            w.hinge_chord_fraction,
+            Range::closed(0.0, 1.0),
+        ))?;
+        let cp = w.pressure_centre_chord_fraction;
+        f(Field::of(
+            "wing.pressure_centre_chord_fraction",
+            cp,
+            Range::closed(0.0, 1.0),
+        ))?;
+        Ok(())
+    }
 }
 
 /// The hinge joints and their mechanical stops (paper §III; docs/model.md §4–5).
@@ -293,6 +463,54 @@ pub struct JointParams {
     pub stop_transition_deg: f64,
 }
 
+impl JointParams {
+    /// Every number of this section with its range (see [`Field`]).
+    pub fn visit(
+        &self,
+        f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
+    ) -> Result<(), ConfigError> {
+        let j = self;
+        f(Field::of(
+            "joint.friction_n_m_s_rad",
+            j.friction_n_m_s_rad,
+            Range::closed(0.0, 1e4),
+        ))?;
+        f(Field::of(
+            "joint.limit_deg",
+            j.limit_deg,
+            Range::closed(0.0, 90.0),
+        ))?;
+        f(Field::of(
+            "joint.limit_max_deg",
+            j.limit_max_deg,
+            Range::closed(0.0, 90.0),
+        ))?;
+        f(Field::of(
+            "joint.limit_rate_deg_s",
+            j.limit_rate_deg_s,
+            Range::above(0.0, 1e5),
+        ))?;
+        let k = j.stop_stiffness_n_m_rad;
+        f(Field::of(
+            "joint.stop_stiffness_n_m_rad",
+            k,
+            Range::above(0.0, 1e7),
+        ))?;
+        let c = j.stop_damping_n_m_s_rad;
+        f(Field::of(
+            "joint.stop_damping_n_m_s_rad",
+            c,
+            Range::closed(0.0, 1e5),
+        ))?;
+        f(Field::of(
+            "joint.stop_transition_deg",
+            j.stop_transition_deg,
+            Range::above(0.0, 10.0),
+        ))?;
+        Ok(())
+    }
+}
+
 /// The stern propeller (docs/model.md §5; not in the paper's passive runs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -307,6 +525,45 @@ pub struct PropellerParams {
     pub efficiency: f64,
     /// Point of application in the body frame (m). Default [−1.1, 0, 0] (the stern).
     pub position_m: [f64; 3],
+}
+
+impl PropellerParams {
+    /// Every number of this section with its range (see [`Field`]).
+    pub fn visit(
+        &self,
+        f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
+    ) -> Result<(), ConfigError> {
+        let p = self;
+        f(Field::of(
+            "propeller.max_thrust_n",
+            p.max_thrust_n,
+            Range::closed(0.0, 1e4),
+        ))?;
+        f(Field::of(
+            "propeller.time_constant_s",
+            p.time_constant_s,
+            Range::above(0.0, 1e3),
+        ))?;
+        f(Field::of(
+            "propeller.disk_diameter_m",
+            p.disk_diameter_m,
+            Range::above(0.0, 10.0),
+        ))?;
+        f(Field::of(
+            "propeller.efficiency",
+            p.efficiency,
+            Range::closed(1e-3, 1.0),
+        ))?;
+        for (i, v) in p.position_m.iter().enumerate() {
+            f(Field::at(
+                "propeller.position_m",
+                i,
+                *v,
+                Range::closed(-10.0, 10.0),
+            ))?;
+        }
+        Ok(())
+    }
 }
 
 /// The rudder (docs/model.md §4.1; not in the paper): a movable vertical foil at the stern,
@@ -343,6 +600,53 @@ pub struct RudderParams {
     pub actuator_efficiency: f64,
 }
 
+impl RudderParams {
+    /// Every number of this section with its range (see [`Field`]).
+    pub fn visit(
+        &self,
+        f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
+    ) -> Result<(), ConfigError> {
+        let r = self;
+        f(Field::of(
+            "rudder.chord_m",
+            r.chord_m,
+            Range::above(0.0, 2.0),
+        ))?;
+        f(Field::of("rudder.span_m", r.span_m, Range::above(0.0, 2.0)))?;
+        for (i, v) in r.position_m.iter().enumerate() {
+            f(Field::at(
+                "rudder.position_m",
+                i,
+                *v,
+                Range::closed(-10.0, 10.0),
+            ))?;
+        }
+        let stock = r.stock_chord_fraction;
+        f(Field::of(
+            "rudder.stock_chord_fraction",
+            stock,
+            Range::closed(0.0, 1.0),
+        ))?;
+        f(Field::of(
+            "rudder.max_deg",
+            r.max_deg,
+            Range::above(0.0, 60.0),
+        ))?;
+        f(Field::of(
+            "rudder.rate_deg_s",
+            r.rate_deg_s,
+            Range::above(0.0, 360.0),
+        ))?;
+        let eta = r.actuator_efficiency;
+        f(Field::of(
+            "rudder.actuator_efficiency",
+            eta,
+            Range::closed(1e-3, 1.0),
+        ))?;
+        Ok(())
+    }
+}
+
 /// A fixed vertical fin (docs/model.md §4.1; not in the paper), for studies of passive course
 /// stability: the rudder's force law at zero deflection. Its mass is taken as the hull's.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -357,6 +661,31 @@ pub struct FinParams {
     /// Its quarter-chord point at mid-span, body frame (m). Default [−0.95, 0, 0.2].
     /// Range [−10, 10] each.
     pub position_m: [f64; 3],
+}
+
+impl FinParams {
+    /// Every number of this section with its range (see [`Field`]).
+    pub fn visit(
+        &self,
+        f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
+    ) -> Result<(), ConfigError> {
+        let fin = self;
+        f(Field::of(
+            "fin.chord_m",
+            fin.chord_m,
+            Range::above(0.0, 2.0),
+        ))?;
+        f(Field::of("fin.span_m", fin.span_m, Range::above(0.0, 2.0)))?;
+        for (i, v) in fin.position_m.iter().enumerate() {
+            f(Field::at(
+                "fin.position_m",
+                i,
+                *v,
+                Range::closed(-10.0, 10.0),
+            ))?;
+        }
+        Ok(())
+    }
 }
 
 /// Everything that describes a simulated glider in its sea. Immutable during a rollout.
@@ -437,81 +766,6 @@ impl SeaParams {
             }
         }
         Ok(())
-    }
-}
-
-impl SeaParams {
-    /// Every number of the sea with its range (see [`Field`]).
-    pub fn visit(
-        &self,
-        f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
-    ) -> Result<(), ConfigError> {
-        let explicit_k = match self.wavenumber_rad_m {
-            Wavenumber::Explicit(k) => Some(k),
-            Wavenumber::Rule(_) => None,
-        };
-        f(Field::of(
-            "sea.amplitude_m",
-            self.amplitude_m,
-            Range::closed(0.0, 1.0),
-        ))?;
-        f(Field::of(
-            "sea.frequency_rad_s",
-            self.frequency_rad_s,
-            Range::closed(0.0, 4.0),
-        ))?;
-        f(Field::maybe(
-            "sea.wavenumber_rad_m",
-            explicit_k,
-            Range::closed(0.0, 10.0),
-        ))?;
-        f(Field::of(
-            "sea.phase_rad",
-            self.phase_rad,
-            Range::closed(-1e6, 1e6),
-        ))?;
-        f(Field::of(
-            "sea.significant_height_m",
-            self.significant_height_m,
-            Range::closed(0.0, 3.0),
-        ))?;
-        f(Field::of(
-            "sea.peak_period_s",
-            self.peak_period_s,
-            Range::closed(1.5, 15.0),
-        ))?;
-        f(Field::of("sea.gamma", self.gamma, Range::closed(1.0, 10.0)))?;
-        let most = MAX_COMPONENTS as f64;
-        f(Field::of(
-            "sea.components",
-            self.components as f64,
-            Range::integer(1.0, most),
-        ))?;
-        f(Field::maybe(
-            "sea.spreading_s",
-            self.spreading_s.s(),
-            Range::closed(1.0, 1000.0),
-        ))?;
-        f(Field::of(
-            "sea.direction_deg",
-            self.direction_deg,
-            Range::closed(-360.0, 360.0),
-        ))?;
-        f(Field::of(
-            "sea.seed",
-            self.seed as f64,
-            Range::integer(0.0, i64::MAX as f64),
-        ))?;
-        f(Field::of(
-            "sea.density_kg_m3",
-            self.density_kg_m3,
-            Range::above(0.0, 1e4),
-        ))?;
-        f(Field::of(
-            "sea.gravity_m_s2",
-            self.gravity_m_s2,
-            Range::closed(0.0, 100.0),
-        ))
     }
 }
 
@@ -778,205 +1032,12 @@ impl Config {
         &self,
         f: &mut dyn FnMut(Field) -> Result<(), ConfigError>,
     ) -> Result<(), ConfigError> {
-        let h = &self.hull;
-        for (i, v) in h.semi_axes_m.iter().enumerate() {
-            f(Field::at(
-                "hull.semi_axes_m",
-                i,
-                *v,
-                Range::above(0.0, 100.0),
-            ))?;
-        }
-        f(Field::of(
-            "hull.reserve_buoyancy_kg",
-            h.reserve_buoyancy_kg,
-            Range::closed(-1e4, 1e4),
-        ))?;
-        for (i, v) in h.centre_of_gravity_m.iter().enumerate() {
-            f(Field::at(
-                "hull.centre_of_gravity_m",
-                i,
-                *v,
-                Range::closed(-100.0, 100.0),
-            ))?;
-        }
-        for i in 0..3 {
-            let v = h.inertia_kg_m2.map(|inertia| inertia[i]);
-            f(Field {
-                index: Some(i),
-                ..Field::maybe("hull.inertia_kg_m2", v, Range::above(0.0, 1e6))
-            })?;
-        }
-        for (name, values) in [
-            ("hull.added_mass", &h.added_mass),
-            ("hull.linear_damping", &h.linear_damping),
-            ("hull.quadratic_damping", &h.quadratic_damping),
-        ] {
-            for (i, v) in values.iter().enumerate() {
-                f(Field::at(name, i, *v, Range::closed(0.0, 1e6)))?;
-            }
-        }
-        f(Field::of(
-            "hull.strip_slices",
-            h.strip_slices as f64,
-            Range::integer(2.0, 10_000.0),
-        ))?;
-
-        let w = &self.wing;
-        f(Field::of(
-            "wing.chord_m",
-            w.chord_m,
-            Range::above(0.0, 10.0),
-        ))?;
-        f(Field::of("wing.span_m", w.span_m, Range::above(0.0, 10.0)))?;
-        f(Field::of(
-            "wing.thickness_m",
-            w.thickness_m,
-            Range::above(0.0, 10.0),
-        ))?;
-        f(Field::of("wing.mass_kg", w.mass_kg, Range::above(0.0, 1e4)))?;
-        f(Field::of(
-            "wing.area_factor",
-            w.area_factor,
-            Range::closed(0.0, 100.0),
-        ))?;
-        for (i, v) in w.hinge_m.iter().enumerate() {
-            f(Field::at("wing.hinge_m", i, *v, Range::closed(-10.0, 10.0)))?;
-        }
-        f(Field::of(
-            "wing.hinge_chord_fraction",
-            w.hinge_chord_fraction,
-            Range::closed(0.0, 1.0),
-        ))?;
-        let cp = w.pressure_centre_chord_fraction;
-        f(Field::of(
-            "wing.pressure_centre_chord_fraction",
-            cp,
-            Range::closed(0.0, 1.0),
-        ))?;
-
-        let j = &self.joint;
-        f(Field::of(
-            "joint.friction_n_m_s_rad",
-            j.friction_n_m_s_rad,
-            Range::closed(0.0, 1e4),
-        ))?;
-        f(Field::of(
-            "joint.limit_deg",
-            j.limit_deg,
-            Range::closed(0.0, 90.0),
-        ))?;
-        f(Field::of(
-            "joint.limit_max_deg",
-            j.limit_max_deg,
-            Range::closed(0.0, 90.0),
-        ))?;
-        f(Field::of(
-            "joint.limit_rate_deg_s",
-            j.limit_rate_deg_s,
-            Range::above(0.0, 1e5),
-        ))?;
-        let k = j.stop_stiffness_n_m_rad;
-        f(Field::of(
-            "joint.stop_stiffness_n_m_rad",
-            k,
-            Range::above(0.0, 1e7),
-        ))?;
-        let c = j.stop_damping_n_m_s_rad;
-        f(Field::of(
-            "joint.stop_damping_n_m_s_rad",
-            c,
-            Range::closed(0.0, 1e5),
-        ))?;
-        f(Field::of(
-            "joint.stop_transition_deg",
-            j.stop_transition_deg,
-            Range::above(0.0, 10.0),
-        ))?;
-
-        let p = &self.propeller;
-        f(Field::of(
-            "propeller.max_thrust_n",
-            p.max_thrust_n,
-            Range::closed(0.0, 1e4),
-        ))?;
-        f(Field::of(
-            "propeller.time_constant_s",
-            p.time_constant_s,
-            Range::above(0.0, 1e3),
-        ))?;
-        f(Field::of(
-            "propeller.disk_diameter_m",
-            p.disk_diameter_m,
-            Range::above(0.0, 10.0),
-        ))?;
-        f(Field::of(
-            "propeller.efficiency",
-            p.efficiency,
-            Range::closed(1e-3, 1.0),
-        ))?;
-        for (i, v) in p.position_m.iter().enumerate() {
-            f(Field::at(
-                "propeller.position_m",
-                i,
-                *v,
-                Range::closed(-10.0, 10.0),
-            ))?;
-        }
-
-        let r = &self.rudder;
-        f(Field::of(
-            "rudder.chord_m",
-            r.chord_m,
-            Range::above(0.0, 2.0),
-        ))?;
-        f(Field::of("rudder.span_m", r.span_m, Range::above(0.0, 2.0)))?;
-        for (i, v) in r.position_m.iter().enumerate() {
-            f(Field::at(
-                "rudder.position_m",
-                i,
-                *v,
-                Range::closed(-10.0, 10.0),
-            ))?;
-        }
-        let stock = r.stock_chord_fraction;
-        f(Field::of(
-            "rudder.stock_chord_fraction",
-            stock,
-            Range::closed(0.0, 1.0),
-        ))?;
-        f(Field::of(
-            "rudder.max_deg",
-            r.max_deg,
-            Range::above(0.0, 60.0),
-        ))?;
-        f(Field::of(
-            "rudder.rate_deg_s",
-            r.rate_deg_s,
-            Range::above(0.0, 360.0),
-        ))?;
-        let eta = r.actuator_efficiency;
-        f(Field::of(
-            "rudder.actuator_efficiency",
-            eta,
-            Range::closed(1e-3, 1.0),
-        ))?;
-
-        let fin = &self.fin;
-        f(Field::of(
-            "fin.chord_m",
-            fin.chord_m,
-            Range::above(0.0, 2.0),
-        ))?;
-        f(Field::of("fin.span_m", fin.span_m, Range::above(0.0, 2.0)))?;
-        for (i, v) in fin.position_m.iter().enumerate() {
-            f(Field::at(
-                "fin.position_m",
-                i,
-                *v,
-                Range::closed(-10.0, 10.0),
-            ))?;
-        }
+        self.hull.visit(f)?;
+        self.wing.visit(f)?;
+        self.joint.visit(f)?;
+        self.propeller.visit(f)?;
+        self.rudder.visit(f)?;
+        self.fin.visit(f)?;
         Ok(())
     }
 
