@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyBool;
 use waveglider_sim::SimError;
 
+use crate::config::type_name;
 use crate::errors::{Class, catch, error, invalid_input, sim_error};
 
 /// An integer argument in [lo, hi]: a Python `int` or anything with `__index__` (numpy
@@ -18,11 +19,7 @@ use crate::errors::{Class, catch, error, invalid_input, sim_error};
 pub fn integer(name: &str, obj: &Bound<'_, PyAny>, lo: u64, hi: u64) -> PyResult<u64> {
     let refuse = || {
         let got = obj.repr().map(|r| r.to_string()).unwrap_or_default();
-        let kind = obj
-            .get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_default();
+        let kind = type_name(obj);
         let hi = match hi {
             u64::MAX => "2^64 − 1".to_string(),
             h if h >= 1_000_000_000 => waveglider_sim::error::number(h as f64),
@@ -132,11 +129,7 @@ pub fn interruptible<T: Send>(
 pub fn real(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<f64> {
     let refuse = || {
         let got = obj.repr().map(|r| r.to_string()).unwrap_or_default();
-        let kind = obj
-            .get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_default();
+        let kind = type_name(obj);
         invalid_input(format!("{name} must be a real number, got {got} ({kind})"))
     };
     if obj.is_instance_of::<PyBool>() {

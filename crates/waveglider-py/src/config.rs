@@ -46,7 +46,7 @@ pub fn config_from_py(config: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
     Config::from_toml_str(&text).map_err(config_error)
 }
 
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
+pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
     obj.get_type()
         .name()
         .map(|n| n.to_string())

@@ -7,6 +7,7 @@ use waveglider_env::env::{EnvState, SeaState};
 use waveglider_env::rng::StreamPosition;
 use waveglider_sim::{Command, State};
 
+use crate::config::type_name;
 use crate::errors::invalid_input;
 
 /// `d[key]` converted, or an `InvalidInputError` naming the key.
@@ -17,10 +18,7 @@ pub fn get<T: for<'a, 'py> FromPyObject<'a, 'py>>(d: &Bound<'_, PyDict>, key: &s
     item.extract::<T>().map_err(|_| {
         invalid_input(format!(
             "state[`{key}`]: cannot convert a {} to the expected type",
-            item.get_type()
-                .name()
-                .map(|n| n.to_string())
-                .unwrap_or_default()
+            type_name(&item)
         ))
     })
 }
