@@ -13,7 +13,7 @@ import waveglider
 from waveglider import ConfigError, InvalidInputError, ResetNeededError, Simulator
 from waveglider.env import OBSERVATION_NAMES, WaveGliderEnv, stop_angle_action
 
-ENV_IDS = ["WaveGlider-v0", "WaveGliderWings-v0"]
+ENV_IDS = list(waveglider.registration.ENV_IDS)
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -32,9 +32,12 @@ def test_sb3_checker_passes_without_warnings(env_id):
     pytest.importorskip("stable_baselines3")
     from stable_baselines3.common.env_checker import check_env
 
+    # Made before the warnings filter: Gymnasium's note that a v0 id has a newer version is
+    # about the id, not the env.
+    env = gym.make(env_id)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        check_env(gym.make(env_id), warn=True)
+        check_env(env, warn=True)
 
 
 def test_spaces_match_the_docs():

@@ -232,7 +232,7 @@ def test_a_rust_panic_is_an_exception_not_an_abort():
             InvalidInputError,
             "reset_mask",
         ),
-        (lambda: WaveGliderVectorEnv(2, render_mode="rgb_array"), InvalidInputError, "render_mode"),
+        (lambda: WaveGliderVectorEnv(2, render_mode="human"), InvalidInputError, "render_mode"),
         (lambda: WaveGliderEnv(amplitude_range_m=0.2), InvalidInputError, "amplitude_range_m"),
         (lambda: WaveGliderEnv(energy_weight="a lot"), InvalidInputError, "energy_weight"),
         (lambda: WaveGliderEnv().reset(seed=2**64), InvalidInputError, "seed"),

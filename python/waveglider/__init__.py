@@ -12,6 +12,7 @@ with a current) is Rust; this package is the Python front door.
 
 from __future__ import annotations
 
+from waveglider import _core
 from waveglider._core import (
     BYTES_PER_ENV,
     DEFAULT_DT,
@@ -50,10 +51,23 @@ def __getattr__(name: str):
         from waveglider.vector import WaveGliderVectorEnv
 
         return WaveGliderVectorEnv
+    if name in ("WaveGliderTransitEnv", "WaveGliderWaypointEnv", "WaveGliderStationEnv"):
+        from waveglider import tasks
+
+        return getattr(tasks, name)
     raise AttributeError(f"module 'waveglider' has no attribute {name!r}")
 
 
 register_envs()
+
+
+def spec(env_id: str) -> dict:
+    """Everything about a registered id, from the Rust core that owns it: the observation
+    layout (name, unit, low, high, noise of each entry), the actions (name, description, the
+    physical range [-1, 1] maps onto, unit), the reward terms (which sum to the reward), the
+    info keys, the termination names, the reset options, the main metric, the arguments with
+    their defaults, the control period and the episode length."""
+    return _core.spec(env_id)
 
 
 def resolve_config(config=None) -> dict:
@@ -79,10 +93,14 @@ __all__ = [
     "Simulator",
     "WaveGliderEnv",
     "WaveGliderError",
+    "WaveGliderStationEnv",
+    "WaveGliderTransitEnv",
     "WaveGliderVectorEnv",
+    "WaveGliderWaypointEnv",
     "__version__",
     "config_ranges",
     "hydrostatics",
     "preset_names",
     "resolve_config",
+    "spec",
 ]

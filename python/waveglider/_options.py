@@ -10,12 +10,11 @@ import numpy as np
 
 from waveglider.errors import InvalidInputError
 
-RESET_OPTIONS = ("amplitude", "frequency", "phase")
-"""The keys ``reset(options=...)`` accepts: the episode's A (m), ω (rad/s) and φ₀ (rad)."""
+_INTEGER_ARGUMENTS = {"max_episode_steps", "components", "waypoint_count"}
+_BOOL_ARGUMENTS = {"propeller", "observe_sea_state"}
 
-_INTEGER_ARGUMENTS = {"max_episode_steps"}
-_BOOL_ARGUMENTS = {"propeller"}
-_RANGE_ARGUMENTS = {"amplitude_range_m", "frequency_range_rad_s"}
+UNLIMITED_STEPS = 2**32 - 1
+"""``max_episode_steps=None`` in the core: the env never truncates (a ``TimeLimit`` does)."""
 
 
 def _number(name: str, value: Any) -> float:
@@ -24,44 +23,62 @@ def _number(name: str, value: Any) -> float:
     return float(value)
 
 
+def _pair(name: str, value: Any) -> list[float]:
+    try:
+        low, high = value
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be a (low, high) pair, got {value!r}") from None
+    return [_number(f"{name}[0]", low), _number(f"{name}[1]", high)]
+
+
 def task_kwargs(**kwargs: Any) -> dict[str, Any]:
-    """The task's keyword arguments as the Rust core's fields (types checked here, ranges in
-    the core, which names the field on error)."""
+    """The arguments the user set, as the Rust core's fields: types are checked here, names
+    and ranges in the core (which owns every default and names the field on error)."""
     task: dict[str, Any] = {}
     for name, value in kwargs.items():
-        if name in _INTEGER_ARGUMENTS:
+        if name == "max_episode_steps" and value is None:
+            task[name] = UNLIMITED_STEPS
+        elif name in _INTEGER_ARGUMENTS:
             if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
                 raise InvalidInputError(f"{name} must be a positive integer, got {value!r}")
             task[name] = int(value)
         elif name in _BOOL_ARGUMENTS:
+            if not isinstance(value, bool | np.bool_):
+                raise InvalidInputError(f"{name} must be True or False, got {value!r}")
             task[name] = bool(value)
-        elif name in _RANGE_ARGUMENTS:
-            try:
-                low, high = value
-            except (TypeError, ValueError):
-                raise InvalidInputError(
-                    f"{name} must be a (low, high) pair, got {value!r}"
-                ) from None
-            task[name] = [_number(f"{name}[0]", low), _number(f"{name}[1]", high)]
+        elif name.endswith(("_range_m", "_range")) or "_range_" in name:
+            task[name] = _pair(name, value)
         elif name == "wavenumber_rad_m":
             if isinstance(value, str) and value != "dispersion":
                 raise InvalidInputError(
                     f"{name} must be a number (rad/m) or 'dispersion', got {value!r}"
                 )
             task[name] = value if value == "dispersion" else _number(name, value)
+        elif name == "rudder":
+            if value not in ("autopilot", "action"):
+                raise InvalidInputError(f"rudder must be 'autopilot' or 'action', got {value!r}")
+            task[name] = value
+        elif name == "randomize":
+            if not isinstance(value, dict):
+                raise InvalidInputError(
+                    f"randomize must be a dict of parameter name to (low, high), got {value!r}"
+                )
+            task[name] = {str(k): _pair(f"randomize[{k!r}]", v) for k, v in value.items()}
         else:
             task[name] = _number(name, value)
     return task
 
 
-def reset_kwargs(options: dict[str, Any] | None) -> dict[str, float]:
-    """``reset(options=...)`` as keyword arguments of the core's ``reset``."""
+def reset_options(options: dict[str, Any] | None, names: list[str]) -> dict[str, float]:
+    """``reset(options=...)`` checked against the task's option ``names`` (from its spec)."""
     if not options:
         return {}
-    unknown = set(options) - set(RESET_OPTIONS)
+    if not isinstance(options, dict):
+        raise InvalidInputError(f"options must be a dict, got {options!r}")
+    unknown = set(options) - set(names)
     if unknown:
         raise InvalidInputError(
-            f"unknown reset option(s) {sorted(unknown)}; expected some of {list(RESET_OPTIONS)}"
+            f"unknown reset option(s) {sorted(unknown)}; expected some of {list(names)}"
         )
     return {key: _number(f"options[{key!r}]", value) for key, value in options.items()}
 

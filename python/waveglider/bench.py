@@ -21,7 +21,6 @@ actions drawn before timing).
 from __future__ import annotations
 
 import argparse
-import inspect
 import json
 import os
 import platform
@@ -34,7 +33,6 @@ import numpy as np
 
 import waveglider
 from waveglider import _core
-from waveglider.env import WaveGliderEnv
 from waveglider.vector import WaveGliderVectorEnv
 
 
@@ -176,7 +174,9 @@ def batch_sweep(
 
 def env_physics_dt() -> float:
     """The env's default physics step (s)."""
-    return inspect.signature(WaveGliderEnv.__init__).parameters["physics_dt"].default
+    from waveglider import _core
+
+    return float(_core.spec("WaveGlider-v0")["physics_dt"])
 
 
 def machine() -> dict[str, Any]:

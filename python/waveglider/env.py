@@ -10,34 +10,12 @@ import numpy as np
 from gymnasium import spaces
 
 from waveglider import _core
-from waveglider._options import as_actions, check_seed, reset_kwargs, task_kwargs
+from waveglider._options import as_actions, check_seed, reset_options, task_kwargs
 from waveglider.errors import InvalidInputError, ResetNeededError
 
-OBSERVATION_NAMES = [
-    "u",
-    "v",
-    "w",
-    "p",
-    "q",
-    "r",
-    "roll",
-    "pitch",
-    "sin_heading",
-    "cos_heading",
-    "depth",
-    "q1",
-    "q2",
-    "dq1",
-    "dq2",
-    "limit1",
-    "limit2",
-    "thrust",
-    "sin_wave_phase",
-    "cos_wave_phase",
-    "amplitude",
-    "frequency",
-]
-"""Names of the observation entries, in order (see the env docstring for units and bounds)."""
+OBSERVATION_NAMES = [entry["name"] for entry in _core.spec("WaveGlider-v0")["observation"]]
+"""Names of the ``WaveGlider-v0`` observation entries, in order (from the core's spec; every
+env's own are ``env.unwrapped.observation_names``)."""
 
 
 class WaveGliderEnv(gym.Env):
@@ -191,53 +169,49 @@ class WaveGliderEnv(gym.Env):
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 4}
 
+    default_env_id: ClassVar[str] = "WaveGlider-v0"
+    """The id whose task and defaults this class builds when ``env_id`` is not given."""
+
     def __init__(
         self,
         render_mode: str | None = None,
         *,
-        max_episode_steps: int = 240,
-        control_dt: float = 0.25,
-        physics_dt: float = 0.002,
-        energy_weight: float = 0.06,
-        amplitude_range_m: tuple[float, float] = (0.15, 0.30),
-        frequency_range_rad_s: tuple[float, float] = (1.5, 3.0),
-        wavenumber_rad_m: float | str = "dispersion",
-        propeller: bool = True,
-        start_noise_z_m: float = 0.01,
-        start_noise_yaw_deg: float = 2.0,
-        start_noise_joint_deg: float = 2.0,
-        capsize_angle_deg: float = 80.0,
-        max_depth_m: float = 5.0,
+        env_id: str | None = None,
         vehicle: Any = None,
+        **kwargs: Any,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidInputError(
                 f"render_mode must be one of {self.metadata['render_modes']} or None, "
                 f"got {render_mode!r}"
             )
+        env_id = self.default_env_id if env_id is None else env_id
         self.render_mode = render_mode
-        self._task = task_kwargs(
-            max_episode_steps=max_episode_steps,
-            control_dt=control_dt,
-            physics_dt=physics_dt,
-            energy_weight=energy_weight,
-            amplitude_range_m=amplitude_range_m,
-            frequency_range_rad_s=frequency_range_rad_s,
-            wavenumber_rad_m=wavenumber_rad_m,
-            propeller=propeller,
-            start_noise_z_m=start_noise_z_m,
-            start_noise_yaw_deg=start_noise_yaw_deg,
-            start_noise_joint_deg=start_noise_joint_deg,
-            capsize_angle_deg=capsize_angle_deg,
-            max_depth_m=max_depth_m,
-        )
+        # Only what the caller set goes to the core, which owns every default. The episode
+        # length is Gymnasium's: `gym.make` wraps the env in a `TimeLimit` (the id's default
+        # or `max_episode_steps=N`), so the env itself truncates only when given a length.
+        kwargs.setdefault("max_episode_steps", None)
+        self._task = task_kwargs(**kwargs)
         self._vehicle = vehicle
-        self._core = _core.Env(self._task, vehicle)
-        self._args = {"render_mode": render_mode, "task": self._task, "vehicle": vehicle}
+        self._core = _core.Env(self._task, vehicle, env_id)
+        self._args = {
+            "render_mode": render_mode,
+            "env_id": env_id,
+            "task": self._task,
+            "vehicle": vehicle,
+        }
+        self.task_spec: dict[str, Any] = self._core.spec()
+        """This env's spec (as :func:`waveglider.spec`, for its own arguments)."""
+        self.observation_names: list[str] = [e["name"] for e in self.task_spec["observation"]]
+        """Names of the observation entries, in order."""
+        self.action_names: list[str] = [e["name"] for e in self.task_spec["actions"]]
+        """Names of the action entries, in order."""
+        self.dt: float = self._core.control_dt
+        """The control period: simulated seconds per step."""
         low, high = self._core.observation_bounds()
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (self._core.action_dim,), dtype=np.float32)
-        self.metadata = {**self.metadata, "render_fps": 1.0 / control_dt}
+        self.metadata = {**self.metadata, "render_fps": 1.0 / self.dt}
         self._seeded = False
         self._closed = False
         self._renderer = None
@@ -251,7 +225,9 @@ class WaveGliderEnv(gym.Env):
         super().reset(seed=seed)
         if rust_seed is None and not self._seeded:
             rust_seed = int(self.np_random.integers(0, 2**63))
-        obs, info = self._core.reset(rust_seed, **reset_kwargs(options))
+        obs, info = self._core.reset(
+            rust_seed, reset_options(options, self.task_spec["reset_options"])
+        )
         self._seeded = True
         if self.render_mode == "human":
             self.render()
@@ -313,10 +289,12 @@ class WaveGliderEnv(gym.Env):
 
     def __setstate__(self, data: dict[str, Any]) -> None:
         args = data["args"]
-        task = dict(args["task"])
-        task["amplitude_range_m"] = tuple(task["amplitude_range_m"])
-        task["frequency_range_rad_s"] = tuple(task["frequency_range_rad_s"])
-        self.__init__(args["render_mode"], vehicle=args["vehicle"], **task)
+        self.__init__(
+            args["render_mode"],
+            env_id=args.get("env_id", self.default_env_id),
+            vehicle=args["vehicle"],
+            **args["task"],
+        )
         self._core.set_state(data["core_state"])
         self._np_random = data["np_random"]
         self._np_random_seed = data["np_random_seed"]

@@ -1,22 +1,47 @@
-"""Gymnasium registration of ``WaveGlider-v0`` and ``WaveGliderWings-v0``."""
+"""Gymnasium registration of every id the Rust core defines (``waveglider._core.env_ids()``)."""
 
 from __future__ import annotations
 
-ENV_IDS = ("WaveGlider-v0", "WaveGliderWings-v0")
+from waveglider import _core
+
+ENTRY_POINTS = {
+    "WaveGlider-v0": "waveglider.env:WaveGliderEnv",
+    "WaveGliderWings-v0": "waveglider.env:WaveGliderEnv",
+    "WaveGlider-v1": "waveglider.tasks:WaveGliderTransitEnv",
+    "WaveGliderWings-v1": "waveglider.tasks:WaveGliderTransitEnv",
+    "WaveGliderWaypoint-v0": "waveglider.tasks:WaveGliderWaypointEnv",
+    "WaveGliderStation-v0": "waveglider.tasks:WaveGliderStationEnv",
+}
+"""The single-env class of every id."""
+
+ENV_IDS = tuple(_core.env_ids())
+"""Every registered id, in the core's order."""
+
+# The episode lengths, from the core's defaults (read once per id at registration).
+_MAX_EPISODE_STEPS: dict[str, int] = {}
 
 
 def register_envs() -> None:
-    """Registers both ids (idempotent), with the Rust batch as their vector entry point."""
+    """Registers every id (idempotent), with the Rust batch as its vector entry point.
+
+    The spec's ``max_episode_steps`` is the id's default episode length (the core's),
+    applied by Gymnasium's ``TimeLimit``; a single env truncates only when given a length
+    itself, so ``gym.make(id, max_episode_steps=N)`` is honoured for any N, in every
+    vectorisation mode. The vector env receives N (or the default) from ``gym.make_vec``."""
     import gymnasium
 
-    kwargs = {"WaveGlider-v0": {}, "WaveGliderWings-v0": {"propeller": False}}
+    missing = set(ENV_IDS) ^ set(ENTRY_POINTS)
+    if missing:
+        raise RuntimeError(f"ids without an entry point (or without a task): {sorted(missing)}")
     for env_id in ENV_IDS:
         if env_id in gymnasium.registry:
             continue
+        if env_id not in _MAX_EPISODE_STEPS:
+            _MAX_EPISODE_STEPS[env_id] = int(_core.spec(env_id)["max_episode_steps"])
         gymnasium.register(
             id=env_id,
-            entry_point="waveglider.env:WaveGliderEnv",
+            entry_point=ENTRY_POINTS[env_id],
             vector_entry_point="waveglider.vector:WaveGliderVectorEnv",
-            max_episode_steps=240,
-            kwargs=kwargs[env_id],
+            max_episode_steps=_MAX_EPISODE_STEPS[env_id],
+            kwargs={"env_id": env_id},
         )

@@ -52,12 +52,13 @@ def _wing_segments(snap: dict[str, Any], rotation: np.ndarray) -> list[np.ndarra
     return segments
 
 
-def snapshot(core: Any) -> dict[str, Any]:
-    """The pose of a ``waveglider._core.Env`` and its sea's surface across the side view,
-    sampled by the core's sea (whatever its kind)."""
-    x0 = core.snapshot()["position"][0]
+def snapshot(core: Any, index: int | None = None) -> dict[str, Any]:
+    """The pose of a ``waveglider._core.Env`` (or of env ``index`` of a ``_core.Batch``) and
+    its sea's surface across the side view, sampled by the core's sea (whatever its kind)."""
+    take = core.snapshot if index is None else (lambda *a: core.snapshot(index, *a))
+    x0 = take()["position"][0]
     xs = np.linspace(x0 - VIEW_HALF_WIDTH_M, x0 + VIEW_HALF_WIDTH_M, 200)
-    snap = core.snapshot(xs.tolist())
+    snap = take(xs.tolist())
     snap["surface_x"] = xs
     return snap
 

@@ -12,20 +12,17 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from waveglider import _core
-from waveglider._options import as_actions, check_seed, reset_kwargs, task_kwargs
+from waveglider._options import as_actions, check_seed, reset_options, task_kwargs
 from waveglider.errors import InvalidInputError, ResetNeededError
 
-TERMINATION_NAMES = ("", "diverged", "capsized", "sank")
-"""``infos["termination_code"]`` indexes this tuple."""
+TERMINATION_NAMES = tuple(_core.spec("WaveGlider-v0")["termination_names"])
+"""``infos["termination_code"]`` indexes this tuple (the same for every id)."""
 
-STEP_INFO_KEYS = (
-    "progress_m",
-    "energy_j",
-    "reward_progress",
-    "reward_energy",
-    "termination_code",
-    "elapsed_steps",
-)
+
+def step_info_keys(spec: dict[str, Any]) -> tuple[str, ...]:
+    """The per-env step info arrays of a task: its info keys, reward terms and the
+    termination code."""
+    return (*spec["info_keys"], *spec["reward_terms"], "termination_code")
 
 
 class WaveGliderVectorEnv(gym.vector.VectorEnv):
@@ -45,28 +42,32 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
       last observation of the old one and ``infos["final_info"]`` its step info, each with a
       ``_``-prefixed mask.
 
-    Infos are a dict of arrays, each with a ``_key`` mask: ``progress_m``, ``energy_j``,
-    ``reward_progress``, ``reward_energy`` (the last two add up to the reward),
-    ``termination_code`` (index into :data:`TERMINATION_NAMES`) and ``elapsed_steps``.
+    Infos are a dict of arrays, each with a ``_key`` mask: the task's info keys
+    (``progress_m``, ``energy_j``, ``elapsed_steps``, and ``distance_m``, ``waypoint`` where
+    the task has goals), its reward terms (``reward_progress``, ``reward_energy``, ...; they
+    add up to the reward) and ``termination_code`` (index into :data:`TERMINATION_NAMES`).
+    The vector env pickles (its arguments and every env's state), so it crosses into
+    subprocess and cluster workers and continues there bitwise.
     Episodes are truncated by the env after ``max_episode_steps``.
 
     Args:
         num_envs: number of environments (≥ 1).
         num_threads: threads of the batch; None uses one per core.
         autoreset_mode: ``AutoresetMode.NEXT_STEP`` or ``SAME_STEP`` (or their strings).
-        max_episode_steps: episode length (steps).
+        max_episode_steps: episode length (steps); None: the id's default.
         copy: if True (default, Gymnasium's convention), every ``reset`` and ``step`` returns a
             new observation array. If False, the worker threads write the observations in
             place into one buffer owned by the env and the same array is returned each time:
             no allocation per step, but the next ``step`` or ``reset`` overwrites it (copy
             what you keep).
-        render_mode: only None is supported (render single envs instead).
+        env_id: the registered id whose task the envs run (``gymnasium.make_vec`` passes it).
+        render_mode: ``"rgb_array"``: :meth:`render` draws env 0 (:meth:`render_env` any).
         **task: the remaining arguments of :class:`waveglider.WaveGliderEnv`
             (``energy_weight``, ``amplitude_range_m``, ``vehicle``, ...).
     """
 
     metadata: ClassVar[dict[str, Any]] = {
-        "render_modes": [],
+        "render_modes": ["rgb_array"],
         "autoreset_mode": AutoresetMode.NEXT_STEP,
     }
 
@@ -74,19 +75,28 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         self,
         num_envs: int = 1,
         *,
+        env_id: str = "WaveGlider-v0",
         num_threads: int | None = None,
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
-        max_episode_steps: int = 240,
+        max_episode_steps: int | None = None,
         copy: bool = True,
         render_mode: str | None = None,
         vehicle: Any = None,
         **task: Any,
     ) -> None:
-        if render_mode is not None:
-            raise InvalidInputError(
-                f"WaveGliderVectorEnv does not render; render_mode must be None, "
-                f"got {render_mode!r}"
-            )
+        if render_mode not in (None, "rgb_array"):
+            raise InvalidInputError(f"render_mode must be 'rgb_array' or None, got {render_mode!r}")
+        self._init_args = {
+            "num_envs": num_envs,
+            "env_id": env_id,
+            "num_threads": num_threads,
+            "autoreset_mode": autoreset_mode,
+            "max_episode_steps": max_episode_steps,
+            "copy": copy,
+            "render_mode": render_mode,
+            "vehicle": vehicle,
+            **task,
+        }
         try:
             mode = AutoresetMode(autoreset_mode)
         except ValueError:
@@ -101,15 +111,27 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             isinstance(num_threads, bool) or not isinstance(num_threads, int) or num_threads < 1
         ):
             raise InvalidInputError(f"num_threads must be a positive integer, got {num_threads!r}")
+        if max_episode_steps is not None:
+            # None: the id's default episode length (the core's).
+            task["max_episode_steps"] = max_episode_steps
         self._batch = _core.Batch(
             num_envs,
             num_threads or 0,
             mode == AutoresetMode.SAME_STEP,
-            task_kwargs(max_episode_steps=max_episode_steps, **task),
+            task_kwargs(**task),
             vehicle,
+            env_id,
         )
         self.num_envs = self._batch.num_envs
-        self.render_mode = None
+        self.render_mode = render_mode
+        self._renderer = None
+        self.task_spec: dict[str, Any] = self._batch.spec()
+        """The envs' spec (as :func:`waveglider.spec`, for these arguments)."""
+        self.observation_names: list[str] = [e["name"] for e in self.task_spec["observation"]]
+        """Names of the observation entries, in order."""
+        self.dt: float = self._batch.control_dt
+        """The control period: simulated seconds per step."""
+        self._info_keys = step_info_keys(self.task_spec)
         self.metadata = {**self.metadata, "autoreset_mode": mode}
         low, high = self._batch.observation_bounds()
         self.single_observation_space = spaces.Box(low, high, dtype=np.float32)
@@ -158,7 +180,9 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             rust_seed = int(np.random.SeedSequence().generate_state(1, np.uint64)[0])
         else:
             rust_seed = None
-        obs, info = self._batch.reset(rust_seed, mask=mask, **reset_kwargs(options))
+        obs, info = self._batch.reset(
+            rust_seed, reset_options(options, self.task_spec["reset_options"]), mask=mask
+        )
         if self._obs_buffer is not None:
             # The batch's own rows are stale after in-place steps: take the reset rows only.
             rows = slice(None) if mask is None else np.asarray(mask, dtype=bool)
@@ -199,7 +223,7 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
     def _infos(self, arrays: dict[str, np.ndarray]) -> dict[str, Any]:
         live = ~arrays["was_reset"]
         infos: dict[str, Any] = {}
-        for key in STEP_INFO_KEYS:
+        for key in self._info_keys:
             infos[key] = arrays[key]
             infos[f"_{key}"] = live
         has_final = arrays["has_final"]
@@ -210,14 +234,64 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             infos["final_obs"] = final_obs
             infos["_final_obs"] = has_final
             infos["final_info"] = {
-                **{key: arrays[key] for key in STEP_INFO_KEYS},
-                **{f"_{key}": has_final for key in STEP_INFO_KEYS},
+                **{key: arrays[key] for key in self._info_keys},
+                **{f"_{key}": has_final for key in self._info_keys},
             }
             infos["_final_info"] = has_final
         return infos
 
+    def render(self) -> np.ndarray | None:
+        """With ``render_mode="rgb_array"``, an RGB frame of env 0 (the single env's view);
+        None without a render mode."""
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; returning None")
+            return None
+        return self.render_env(0)
+
+    def render_env(self, index: int) -> np.ndarray:
+        """An RGB frame of env ``index``."""
+        from waveglider.render import Renderer, snapshot
+
+        if self._renderer is None:
+            self._renderer = Renderer()
+        return self._renderer.frame(snapshot(self._batch, index))
+
+    def get_env_state(self, index: int) -> dict[str, Any]:
+        """The full state of env ``index`` (as ``WaveGliderEnv.get_state``)."""
+        return self._batch.get_state(int(index))
+
+    def set_env_state(self, index: int, state: dict[str, Any]) -> None:
+        """Restores env ``index`` from :meth:`get_env_state`."""
+        self._batch.set_state(int(index), state)
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Pickle, cloudpickle and deepcopy (subprocess and Ray workers) go through plain
+        # data: the arguments, then every env's state; rebuilding gives the same future.
+        return {
+            "args": self._init_args,
+            "states": [self._batch.get_state(i) for i in range(self.num_envs)],
+            "seeded": self._seeded,
+            "reset_done": self._reset_done,
+            "closed": self._closed_env,
+        }
+
+    def __setstate__(self, data: dict[str, Any]) -> None:
+        args = dict(data["args"])
+        num_envs = args.pop("num_envs")
+        self.__init__(num_envs, **args)
+        for i, state in enumerate(data["states"]):
+            self._batch.set_state(i, state)
+        if self._obs_buffer is not None:
+            self._obs_buffer[:] = self._batch.observations()
+        self._seeded = data["seeded"]
+        self._reset_done = data["reset_done"]
+        self._closed_env = data["closed"]
+
     def close_extras(self, **kwargs: Any) -> None:
         """Marks the batch closed; stepping afterwards raises ``ResetNeededError``."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
         self._closed_env = True
 
     def _check_open(self) -> None:

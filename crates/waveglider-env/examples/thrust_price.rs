@@ -14,6 +14,7 @@ fn main() {
         amplitude: Some(0.25),
         frequency: Some(2.5),
         phase: Some(0.0),
+        ..ResetOptions::default()
     };
     println!("thrust_N  progress_m  energy_J  mean_speed_m_s  power_W  return");
     for thrust in [0.0, 0.25, 0.5, 1.0, 1.5, 2.0] {

@@ -16,6 +16,7 @@ use crate::config::EnvConfig;
 use crate::env::{Env, EnvState, ResetOptions, StepInfo};
 use crate::error::EnvError;
 use crate::observation::OBS_DIM;
+use crate::sensed::MAX_SENSED;
 
 /// Most environments in one batch. Each env takes about [`Batch::bytes_per_env`] bytes; a
 /// batch whose memory cannot be reserved is an [`EnvError::OutOfMemory`], never an abort.
@@ -59,6 +60,7 @@ pub struct Batch {
     final_observations: Vec<f32>,
     slots: Vec<Slot>,
     mode: AutoresetMode,
+    obs_dim: usize,
     action_dim: usize,
     min_chunk: usize,
     /// What an interrupted step restores: each env's state, observation rows and slot from
@@ -109,20 +111,21 @@ impl Batch {
         for (i, env) in envs.iter_mut().enumerate() {
             env.seed(i as u64);
         }
+        let obs_dim = envs[0].obs_dim();
         let saved_states =
             try_filled(envs[0].state(), num_envs, num_envs, "environment snapshots")?;
-        let observations = try_filled(0.0f32, num_envs * OBS_DIM, num_envs, "observations")?;
+        let observations = try_filled(0.0f32, num_envs * obs_dim, num_envs, "observations")?;
         let final_observations =
-            try_filled(0.0f32, num_envs * OBS_DIM, num_envs, "final observations")?;
+            try_filled(0.0f32, num_envs * obs_dim, num_envs, "final observations")?;
         let saved_observations = try_filled(
             0.0f32,
-            num_envs * OBS_DIM,
+            num_envs * obs_dim,
             num_envs,
             "observation snapshots",
         )?;
         let saved_final = try_filled(
             0.0f32,
-            num_envs * OBS_DIM,
+            num_envs * obs_dim,
             num_envs,
             "observation snapshots",
         )?;
@@ -134,6 +137,7 @@ impl Batch {
             .map_err(|e| EnvError::InvalidState(format!("cannot start threads: {e}")))?;
         let threads = pool.current_num_threads().max(1);
         Ok(Batch {
+            obs_dim,
             action_dim: config.action_dim(),
             min_chunk: (num_envs / (4 * threads)).max(1),
             observations,
@@ -155,7 +159,7 @@ impl Batch {
         std::mem::size_of::<Env>()
             + std::mem::size_of::<EnvState>()
             + 2 * std::mem::size_of::<Slot>()
-            + 4 * OBS_DIM * std::mem::size_of::<f32>()
+            + 4 * OBS_DIM.max(MAX_SENSED) * std::mem::size_of::<f32>()
     }
 
     /// Number of environments.
@@ -178,6 +182,11 @@ impl Batch {
         self.mode
     }
 
+    /// Observation length per env.
+    pub fn obs_dim(&self) -> usize {
+        self.obs_dim
+    }
+
     /// Action length per env.
     pub fn action_dim(&self) -> usize {
         self.action_dim
@@ -188,7 +197,34 @@ impl Batch {
         &self.envs
     }
 
-    /// Observations, N × [`OBS_DIM`], row-major.
+    /// Restores env `index` from a state it (or an env of the same configuration) had, and
+    /// writes its observation row. An env between episodes comes back waiting for its
+    /// autoreset (`NextStep`: its next step resets it).
+    pub fn set_env_state(&mut self, index: usize, state: &EnvState) -> Result<(), EnvError> {
+        let n = self.envs.len();
+        if index >= n {
+            return Err(EnvError::InvalidState(format!(
+                "env index must be in [0, {n}), got {index}"
+            )));
+        }
+        self.envs[index].set_state(state)?;
+        let d = self.obs_dim;
+        let (env, row) = (
+            &mut self.envs[index],
+            &mut self.observations[index * d..(index + 1) * d],
+        );
+        env.observe(row);
+        self.slots[index] = Slot {
+            info: StepInfo {
+                truncated: !state.ready,
+                ..StepInfo::default()
+            },
+            ..Slot::default()
+        };
+        Ok(())
+    }
+
+    /// Observations, N × [`Batch::obs_dim`], row-major.
     pub fn observations(&self) -> &[f32] {
         &self.observations
     }
@@ -279,8 +315,9 @@ impl Batch {
         observations: &mut [f32],
     ) -> Result<(), EnvError> {
         let chunk = self.min_chunk;
+        let d = self.obs_dim;
         let offset = range.start;
-        let rows = range.start * OBS_DIM..range.end * OBS_DIM;
+        let rows = range.start * d..range.end * d;
         let (envs, obs, slots) = (
             &mut self.envs[range.clone()],
             &mut observations[rows],
@@ -288,7 +325,7 @@ impl Batch {
         );
         self.pool.install(|| {
             envs.par_iter_mut()
-                .zip(obs.par_chunks_mut(OBS_DIM))
+                .zip(obs.par_chunks_mut(d))
                 .zip(slots.par_iter_mut())
                 .enumerate()
                 .with_min_len(chunk)
@@ -326,7 +363,7 @@ impl Batch {
         result
     }
 
-    /// [`Batch::step`], writing the observations (N × [`OBS_DIM`], row-major) into the
+    /// [`Batch::step`], writing the observations (N × [`Batch::obs_dim`], row-major) into the
     /// caller's buffer instead of the batch's own: the worker threads write each env's row
     /// straight into it (e.g. a numpy array's memory), and [`Batch::observations`] is left as
     /// it was. On an error nothing moves and `observations` is untouched.
@@ -364,10 +401,11 @@ impl Batch {
         stop: &mut dyn FnMut() -> bool,
     ) -> Result<(), EnvError> {
         let n = self.envs.len();
-        if observations.len() != n * OBS_DIM {
+        let d = self.obs_dim;
+        if observations.len() != n * d {
             return Err(EnvError::InvalidState(format!(
-                "the observation buffer must hold {} values ({n} × {OBS_DIM}), got {}",
-                n * OBS_DIM,
+                "the observation buffer must hold {} values ({n} × {d}), got {}",
+                n * d,
                 observations.len()
             )));
         }
@@ -409,7 +447,7 @@ impl Batch {
             } else {
                 self.min_chunk
             };
-            let rows = start * OBS_DIM..end * OBS_DIM;
+            let rows = start * d..end * d;
             let (envs, obs, fin, slots) = (
                 &mut self.envs[start..end],
                 &mut observations[rows.clone()],
@@ -419,8 +457,8 @@ impl Batch {
             let acts = &actions[start * a..end * a];
             self.pool.install(|| {
                 envs.par_iter_mut()
-                    .zip(obs.par_chunks_mut(OBS_DIM))
-                    .zip(fin.par_chunks_mut(OBS_DIM))
+                    .zip(obs.par_chunks_mut(d))
+                    .zip(fin.par_chunks_mut(d))
                     .zip(slots.par_iter_mut())
                     .zip(acts.par_chunks(a))
                     .with_min_len(min_len)
@@ -439,7 +477,8 @@ impl Batch {
 
     /// Keeps what [`Batch::restore`] needs to undo a step of the envs in `range`.
     fn save(&mut self, range: std::ops::Range<usize>, observations: &[f32]) {
-        let rows = range.start * OBS_DIM..range.end * OBS_DIM;
+        let d = self.obs_dim;
+        let rows = range.start * d..range.end * d;
         for i in range.clone() {
             self.saved_states[i] = self.envs[i].state();
         }
@@ -450,7 +489,8 @@ impl Batch {
 
     /// Puts the envs in `range` back as [`Batch::save`] kept them.
     fn restore(&mut self, range: std::ops::Range<usize>, observations: &mut [f32]) {
-        let rows = range.start * OBS_DIM..range.end * OBS_DIM;
+        let d = self.obs_dim;
+        let rows = range.start * d..range.end * d;
         for i in range.clone() {
             self.envs[i].restore(&self.saved_states[i]);
         }

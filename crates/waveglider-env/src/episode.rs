@@ -22,6 +22,8 @@ pub enum Termination {
     Capsized,
     /// The hull sank deeper than the maximum depth.
     Sank,
+    /// The last waypoint was reached.
+    Completed,
 }
 
 impl Termination {
@@ -32,10 +34,12 @@ impl Termination {
             Termination::Diverged => "diverged",
             Termination::Capsized => "capsized",
             Termination::Sank => "sank",
+            Termination::Completed => "completed",
         }
     }
 
-    /// A small integer code (0 none, 1 diverged, 2 capsized, 3 sank) for batched infos.
+    /// A small integer code (0 none, 1 diverged, 2 capsized, 3 sank, 4 completed; the index into
+    /// [`crate::task::TERMINATION_NAMES`]) for batched infos.
     pub fn code(self) -> u8 {
         self as u8
     }

@@ -22,6 +22,8 @@ pub mod episode;
 pub mod error;
 pub mod observation;
 pub mod rng;
+pub mod sensed;
+pub mod task;
 
 pub use config::EnvConfig;
 pub use error::EnvError;

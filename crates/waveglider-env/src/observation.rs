@@ -15,7 +15,7 @@ const JOINT_RATE: f64 = 100.0;
 pub const OBS_DIM: usize = 22;
 
 /// One entry of the observation vector.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Entry {
     /// Short name (also the info/docs key).
     pub name: &'static str,

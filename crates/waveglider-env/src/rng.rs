@@ -49,6 +49,23 @@ impl Stream {
         let unit = (self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
         lo + (hi - lo) * unit
     }
+
+    /// A standard normal draw (Box–Muller from two uniform draws; the second variate is
+    /// dropped, so every normal advances the stream by exactly two).
+    #[inline]
+    pub fn normal(&mut self) -> f64 {
+        // 1 − u ∈ (0, 1]: the logarithm stays finite.
+        let u1 = 1.0 - self.uniform(0.0, 1.0);
+        let u2 = self.uniform(0.0, 1.0);
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+
+    /// A raw 64-bit draw (e.g. the seed of another stream).
+    #[inline]
+    pub fn next_u64(&mut self) -> u64 {
+        self.position.draws += 1;
+        self.rng.next_u64()
+    }
 }
 
 #[cfg(test)]
@@ -70,6 +87,19 @@ mod tests {
         }
         assert_eq!(a.position(), b.position());
         assert_eq!(a.position().draws, 22);
+    }
+
+    #[test]
+    fn normals_have_unit_moments() {
+        let mut a = Stream::new(3);
+        let n = 200_000;
+        let xs: Vec<f64> = (0..n).map(|_| a.normal()).collect();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let var = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64;
+        // Standard errors: 1/√n = 0.0022 for the mean, √(2/n) = 0.0032 for the variance.
+        assert!(mean.abs() < 0.01, "{mean}");
+        assert!((var - 1.0).abs() < 0.015, "{var}");
+        assert_eq!(a.position().draws, 2 * n as u64);
     }
 
     #[test]

@@ -124,7 +124,7 @@ proptest! {
         let (low, high) = bounds(env.simulator().model().propeller.max_thrust);
         let (max_progress, max_energy) = env.step_bounds();
         let mut obs = [0.0f32; OBS_DIM];
-        let options = ResetOptions { amplitude: Some(amplitude), frequency: Some(frequency), phase: None };
+        let options = ResetOptions { amplitude: Some(amplitude), frequency: Some(frequency), phase: None, ..ResetOptions::default() };
         env.reset(Some(seed), &options, &mut obs).unwrap();
         let dim = if propeller { 3 } else { 2 };
         for a in &actions {
@@ -266,6 +266,7 @@ fn outcomes(samples: usize) -> [usize; 4] {
             amplitude: Some(amplitude),
             frequency: Some(frequency),
             phase: None,
+            ..ResetOptions::default()
         };
         env.reset(Some(i as u64), &options, &mut obs).unwrap();
         let mut diverged = false;

@@ -52,6 +52,7 @@ fn reset_options_fix_the_sea_and_are_validated() {
         amplitude: Some(0.2),
         frequency: Some(2.0),
         phase: Some(1.0),
+        ..ResetOptions::default()
     };
     env.reset(Some(1), &opts, &mut obs).unwrap();
     let sea = env.sea();

@@ -10,108 +10,365 @@ use pyo3::types::PyDict;
 use waveglider_env::EnvConfig;
 use waveglider_env::batch::MAX_ENVS;
 use waveglider_env::batch::{AutoresetMode, Batch};
-use waveglider_env::env::{Env, ResetOptions, StepInfo};
+use waveglider_env::env::{Env, ResetOptions, StepInfo, reset_option_names};
 use waveglider_env::error::EnvError;
-use waveglider_env::observation::{self, OBS_DIM};
+use waveglider_env::task::{EnvId, TERMINATION_NAMES, TaskId, action_layout};
+use waveglider_sim::model::Perturbation;
 use waveglider_sim::sea::Wave;
+use waveglider_sim::{ConfigError, Preset};
 
 use crate::args::{busy, integer, optional_integer, signalled, take_pending, watching_signals};
 use crate::config::{config_from_py, dict_to_table};
 use crate::errors::{catch, config_error, env_error, invalid_input};
 use crate::state::{env_state_from_dict, env_state_to_dict};
 
+/// The registered id `env_id`, or a `ConfigError` listing the ids.
+fn env_id(env_id: &str) -> PyResult<EnvId> {
+    TaskId::env_id(env_id).ok_or_else(|| {
+        config_error(ConfigError::Parse {
+            message: format!(
+                "env_id: unknown id {env_id:?}; expected one of {}",
+                waveglider_env::task::ENV_IDS
+                    .iter()
+                    .map(|e| e.id)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        })
+    })
+}
+
+/// The vehicle of an env of `id`: the task's default preset when `vehicle` is None, or
+/// under a dict of overrides without a `preset`.
+fn vehicle_config(
+    id: EnvId,
+    vehicle: Option<&Bound<'_, PyAny>>,
+) -> PyResult<waveglider_sim::Config> {
+    let preset = id.task.default_vehicle();
+    match vehicle {
+        None => Preset::from_name(preset)
+            .map(|p| p.config())
+            .map_err(config_error),
+        Some(v) if v.is_none() => Preset::from_name(preset)
+            .map(|p| p.config())
+            .map_err(config_error),
+        Some(v) => {
+            if let Ok(dict) = v.cast::<PyDict>() {
+                let mut table = dict_to_table(dict, "")?;
+                table
+                    .entry("preset")
+                    .or_insert_with(|| toml::Value::String(preset.into()));
+                return waveglider_sim::Config::from_overrides(&mut table).map_err(config_error);
+            }
+            config_from_py(Some(v))
+        }
+    }
+}
+
 fn task_config(
+    id: EnvId,
     task: Option<&Bound<'_, PyDict>>,
     vehicle: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<EnvConfig> {
-    let vehicle = config_from_py(vehicle)?;
+    let vehicle = vehicle_config(id, vehicle)?;
     let table = match task {
         Some(d) => dict_to_table(d, "")?,
         None => toml::Table::new(),
     };
-    EnvConfig::from_table(table, vehicle).map_err(config_error)
+    EnvConfig::for_id(id, table, vehicle).map_err(config_error)
 }
 
-fn reset_options(
-    amplitude: Option<f64>,
-    frequency: Option<f64>,
-    phase: Option<f64>,
-) -> ResetOptions {
-    ResetOptions {
-        amplitude,
-        frequency,
-        phase,
+/// Reset options from `options` (a dict of the task's option names to floats).
+fn reset_options(task: TaskId, options: Option<&Bound<'_, PyDict>>) -> PyResult<ResetOptions> {
+    let mut o = ResetOptions::default();
+    let Some(options) = options else {
+        return Ok(o);
+    };
+    let names = reset_option_names(task);
+    for (k, v) in options.iter() {
+        let key: String = k
+            .extract()
+            .map_err(|_| invalid_input("reset options must have string keys".into()))?;
+        if !names.contains(&key.as_str()) {
+            return Err(invalid_input(format!(
+                "unknown reset option {key:?}; expected some of {names:?}"
+            )));
+        }
+        let value: f64 = v.extract().map_err(|_| {
+            invalid_input(format!(
+                "options[{key:?}] must be a number, got {}",
+                crate::config::type_name(&v)
+            ))
+        })?;
+        let slot = match key.as_str() {
+            "amplitude" => &mut o.amplitude,
+            "frequency" => &mut o.frequency,
+            "phase" => &mut o.phase,
+            "significant_height_m" => &mut o.significant_height_m,
+            "peak_period_s" => &mut o.peak_period_s,
+            "direction_deg" => &mut o.direction_deg,
+            "spreading_s" => &mut o.spreading_s,
+            "current_speed_m_s" => &mut o.current_speed_m_s,
+            _ => &mut o.current_direction_deg,
+        };
+        *slot = Some(value);
     }
+    Ok(o)
 }
 
-fn info_dict<'py>(py: Python<'py>, info: &StepInfo, weight: f64) -> PyResult<Bound<'py, PyDict>> {
+fn info_dict<'py>(py: Python<'py>, task: TaskId, info: &StepInfo) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("progress_m", info.progress_m)?;
     d.set_item("energy_j", info.energy_j)?;
-    d.set_item("reward_progress", info.progress_m)?;
-    d.set_item("reward_energy", -weight * info.energy_j)?;
+    for (name, value) in task.reward_terms().iter().zip(info.terms) {
+        d.set_item(*name, value)?;
+    }
     d.set_item("termination", info.termination.as_str())?;
     d.set_item("elapsed_steps", info.elapsed_steps)?;
+    if task.has_goal() {
+        d.set_item("distance_m", info.distance_m)?;
+    }
+    if task == TaskId::WaypointV0 {
+        d.set_item("waypoint", info.waypoint)?;
+    }
     Ok(d)
 }
 
-/// (low, high) observation bounds of a vehicle.
+/// What a reset drew, for `info`: the sea, the current, the goals and the model factors.
+fn reset_info<'py>(py: Python<'py>, env: &Env) -> PyResult<Bound<'py, PyDict>> {
+    let info = PyDict::new(py);
+    let task = env.config().task;
+    if task == TaskId::UpwaveV0 {
+        let sea = env.sea();
+        info.set_item("amplitude_m", sea.amplitude)?;
+        info.set_item("frequency_rad_s", sea.frequency)?;
+        info.set_item("phase_rad", sea.phase)?;
+        info.set_item(
+            "wavenumber_rad_m",
+            env.simulator().sea().params().wavenumber(),
+        )?;
+        return Ok(info);
+    }
+    let e = env.episode();
+    info.set_item("significant_height_m", e.significant_height_m)?;
+    info.set_item("peak_period_s", e.peak_period_s)?;
+    info.set_item("direction_deg", e.direction_deg)?;
+    info.set_item("spreading_s", e.spreading_s)?;
+    info.set_item("current_speed_m_s", e.current_speed_m_s)?;
+    info.set_item("current_direction_deg", e.current_direction_deg)?;
+    info.set_item("sea_seed", e.sea_seed)?;
+    if task.has_goal() {
+        let goals: Vec<(f64, f64)> = e.waypoints[..e.waypoint_count as usize]
+            .iter()
+            .map(|w| (w[0], w[1]))
+            .collect();
+        info.set_item("waypoints", goals)?;
+    }
+    let randomized = PyDict::new(py);
+    for (name, value) in Perturbation::NAMES.iter().zip(e.perturbation.to_array()) {
+        if env.config().randomize.contains_key(*name) {
+            randomized.set_item(*name, value)?;
+        }
+    }
+    info.set_item("randomized", randomized)?;
+    Ok(info)
+}
+
+/// (low, high) observation bounds of an env.
 fn bounds<'py>(
     py: Python<'py>,
-    config: &EnvConfig,
+    env: &Env,
 ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
-    let (low, high) = observation::bounds(config.vehicle.propeller.max_thrust_n);
+    let (low, high) = env.bounds();
     (
         PyArray1::from_slice(py, &low),
         PyArray1::from_slice(py, &high),
     )
 }
 
+/// The layout of an env's observation: a list of dicts (name, unit, low, high, noise).
+fn observation_layout<'py>(py: Python<'py>, env: &Env) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let (low, high) = env.bounds();
+    let noise: Vec<f64> = if env.sensed_layout().is_empty() {
+        vec![0.0; low.len()]
+    } else {
+        env.sensed_layout().iter().map(|e| e.noise).collect()
+    };
+    let units: Vec<&str> = if env.sensed_layout().is_empty() {
+        waveglider_env::observation::LAYOUT
+            .iter()
+            .map(|e| e.unit)
+            .collect()
+    } else {
+        env.sensed_layout().iter().map(|e| e.entry.unit).collect()
+    };
+    env.observation_names()
+        .into_iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let d = PyDict::new(py);
+            d.set_item("name", name)?;
+            d.set_item("unit", units[i])?;
+            d.set_item("low", low[i])?;
+            d.set_item("high", high[i])?;
+            d.set_item("noise", noise[i])?;
+            Ok(d)
+        })
+        .collect()
+}
+
+/// Everything about an env's task, as plain data (see `waveglider.spec`).
+fn spec_dict<'py>(py: Python<'py>, id: EnvId, env: &Env) -> PyResult<Bound<'py, PyDict>> {
+    let c = env.config();
+    let d = PyDict::new(py);
+    d.set_item("id", id.id)?;
+    d.set_item("task", format!("{:?}", c.task))?;
+    d.set_item("observation", observation_layout(py, env)?)?;
+    let actions: Vec<Bound<'py, PyDict>> = action_layout(c)
+        .iter()
+        .map(|a| {
+            let e = PyDict::new(py);
+            e.set_item("name", a.name)?;
+            e.set_item("description", a.description)?;
+            e.set_item("low", a.low)?;
+            e.set_item("high", a.high)?;
+            e.set_item("unit", a.unit)?;
+            Ok(e)
+        })
+        .collect::<PyResult<_>>()?;
+    d.set_item("actions", actions)?;
+    d.set_item("reward_terms", c.task.reward_terms().to_vec())?;
+    d.set_item("info_keys", c.task.info_keys().to_vec())?;
+    d.set_item("termination_names", TERMINATION_NAMES.to_vec())?;
+    d.set_item("reset_options", reset_option_names(c.task).to_vec())?;
+    let (metric, lower) = c.task.metric();
+    d.set_item("metric", metric)?;
+    d.set_item("lower_is_better", lower)?;
+    d.set_item("default_vehicle", c.task.default_vehicle())?;
+    d.set_item("control_dt", c.control_dt)?;
+    d.set_item("physics_dt", c.physics_dt)?;
+    d.set_item("max_episode_steps", c.max_episode_steps)?;
+    d.set_item("arguments", c.task.keys())?;
+    let defaults = EnvConfig::defaults(id);
+    let table = match toml::Value::try_from(&defaults) {
+        Ok(toml::Value::Table(t)) => t,
+        _ => toml::Table::new(),
+    };
+    d.set_item("defaults", crate::config::table_to_py(py, &table)?)?;
+    let args = match toml::Value::try_from(c) {
+        Ok(toml::Value::Table(t)) => t,
+        _ => toml::Table::new(),
+    };
+    d.set_item("config", crate::config::table_to_py(py, &args)?)?;
+    Ok(d)
+}
+
+/// The spec of a registered id with its default arguments: observation layout (names, units,
+/// bounds, noise), actions, reward terms, info keys, termination names, reset options, the
+/// main metric and the defaults.
+#[pyfunction]
+pub fn spec<'py>(py: Python<'py>, env_id: &str) -> PyResult<Bound<'py, PyDict>> {
+    let id = self::env_id(env_id)?;
+    let env = Env::new(std::sync::Arc::new(task_config(id, None, None)?)).map_err(env_error)?;
+    spec_dict(py, id, &env)
+}
+
+/// The ids of every registered env, in order.
+#[pyfunction]
+pub fn env_ids() -> Vec<&'static str> {
+    waveglider_env::task::ENV_IDS.iter().map(|e| e.id).collect()
+}
+
+fn snapshot_dict<'py>(
+    py: Python<'py>,
+    env: &Env,
+    surface_x: Option<Vec<f64>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let sim = env.simulator();
+    let s = sim.state();
+    let m = sim.model();
+    let d = PyDict::new(py);
+    d.set_item("time", s.time)?;
+    d.set_item("position", (s.position.x, s.position.y, s.position.z))?;
+    d.set_item("rpy", s.rpy().to_vec())?;
+    d.set_item("joints", s.joints.to_vec())?;
+    d.set_item("limits", s.limits.to_vec())?;
+    d.set_item("thrust", s.thrust)?;
+    d.set_item("rudder", s.rudder)?;
+    let sea = sim.sea();
+    let wave = sea.regular().copied().unwrap_or(Wave::CALM);
+    d.set_item("amplitude", wave.amplitude)?;
+    d.set_item("frequency", wave.frequency)?;
+    d.set_item("wavenumber", wave.wavenumber)?;
+    d.set_item("phase", wave.phase)?;
+    let surface: Vec<f64> = surface_x
+        .unwrap_or_default()
+        .iter()
+        .map(|&x| sea.height(x, s.position.y, s.time))
+        .collect();
+    d.set_item("surface", surface)?;
+    d.set_item(
+        "semi_axes",
+        m.hull.semi_axes.iter().copied().collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "hinge",
+        m.wings[0].hinge.iter().copied().collect::<Vec<_>>(),
+    )?;
+    d.set_item("chord", m.config.wing.chord_m)?;
+    d.set_item("hinge_chord_fraction", m.config.wing.hinge_chord_fraction)?;
+    d.set_item("elapsed_steps", env.elapsed_steps())?;
+    let e = env.episode();
+    let goals: Vec<(f64, f64)> = e.waypoints[..e.waypoint_count as usize]
+        .iter()
+        .map(|w| (w[0], w[1]))
+        .collect();
+    d.set_item("waypoints", goals)?;
+    d.set_item("active_waypoint", e.active)?;
+    let current = sea.current_params();
+    d.set_item("current", (current.speed_m_s, current.direction_deg))?;
+    Ok(d)
+}
+
 /// One WaveGlider environment (the Rust task; see `waveglider.WaveGliderEnv`).
 #[pyclass(name = "Env", module = "waveglider._core")]
 pub struct PyEnv {
     inner: Env,
-    obs: [f32; OBS_DIM],
+    id: EnvId,
+    obs: Vec<f32>,
 }
 
 #[pymethods]
 impl PyEnv {
     #[new]
-    #[pyo3(signature = (task=None, vehicle=None))]
-    fn new(task: Option<&Bound<'_, PyDict>>, vehicle: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
-        let config = task_config(task, vehicle)?;
+    #[pyo3(signature = (task=None, vehicle=None, env_id="WaveGlider-v0"))]
+    fn new(
+        task: Option<&Bound<'_, PyDict>>,
+        vehicle: Option<&Bound<'_, PyAny>>,
+        env_id: &str,
+    ) -> PyResult<Self> {
+        let id = self::env_id(env_id)?;
+        let config = task_config(id, task, vehicle)?;
         let inner = Env::new(std::sync::Arc::new(config)).map_err(env_error)?;
-        Ok(PyEnv {
-            inner,
-            obs: [0.0; OBS_DIM],
-        })
+        let obs = vec![0.0; inner.obs_dim()];
+        Ok(PyEnv { inner, id, obs })
     }
 
-    #[pyo3(signature = (seed=None, amplitude=None, frequency=None, phase=None))]
+    #[pyo3(signature = (seed=None, options=None))]
     fn reset<'py>(
         slf: &Bound<'py, Self>,
         py: Python<'py>,
         seed: Option<&Bound<'py, PyAny>>,
-        amplitude: Option<f64>,
-        frequency: Option<f64>,
-        phase: Option<f64>,
+        options: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<(Bound<'py, PyArray1<f32>>, Bound<'py, PyDict>)> {
         let seed = optional_integer("seed", seed, 0, u64::MAX)?;
         let mut this = slf.try_borrow_mut().map_err(|_| busy("environment"))?;
         let this = &mut *this;
-        let options = reset_options(amplitude, frequency, phase);
+        let options = reset_options(this.inner.config().task, options)?;
         this.inner
             .reset(seed, &options, &mut this.obs)
             .map_err(env_error)?;
-        let sea = this.inner.sea();
-        let info = PyDict::new(py);
-        info.set_item("amplitude_m", sea.amplitude)?;
-        info.set_item("frequency_rad_s", sea.frequency)?;
-        info.set_item("phase_rad", sea.phase)?;
-        info.set_item(
-            "wavenumber_rad_m",
-            this.inner.simulator().sea().params().wavenumber(),
-        )?;
+        let info = reset_info(py, &this.inner)?;
         Ok((PyArray1::from_slice(py, &this.obs), info))
     }
 
@@ -144,13 +401,13 @@ impl PyEnv {
             return Err(err);
         }
         let info = result.map_err(env_error)?;
-        let weight = this.inner.config().energy_weight;
+        let task = this.inner.config().task;
         Ok((
             PyArray1::from_slice(py, &this.obs),
             info.reward,
             info.terminated,
             info.truncated,
-            info_dict(py, &info, weight)?,
+            info_dict(py, task, &info)?,
         ))
     }
 
@@ -159,7 +416,18 @@ impl PyEnv {
         &self,
         py: Python<'py>,
     ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
-        bounds(py, self.inner.config())
+        bounds(py, &self.inner)
+    }
+
+    /// The spec of this env (its layout and arguments as configured).
+    fn spec<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        spec_dict(py, self.id, &self.inner)
+    }
+
+    /// The control period (s).
+    #[getter]
+    fn control_dt(&self) -> f64 {
+        self.inner.config().control_dt
     }
 
     #[getter]
@@ -201,40 +469,7 @@ impl PyEnv {
         py: Python<'py>,
         surface_x: Option<Vec<f64>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let sim = self.inner.simulator();
-        let s = sim.state();
-        let m = sim.model();
-        let d = PyDict::new(py);
-        d.set_item("time", s.time)?;
-        d.set_item("position", (s.position.x, s.position.y, s.position.z))?;
-        d.set_item("rpy", s.rpy().to_vec())?;
-        d.set_item("joints", s.joints.to_vec())?;
-        d.set_item("limits", s.limits.to_vec())?;
-        d.set_item("thrust", s.thrust)?;
-        let sea = sim.sea();
-        let wave = sea.regular().copied().unwrap_or(Wave::CALM);
-        d.set_item("amplitude", wave.amplitude)?;
-        d.set_item("frequency", wave.frequency)?;
-        d.set_item("wavenumber", wave.wavenumber)?;
-        d.set_item("phase", wave.phase)?;
-        let surface: Vec<f64> = surface_x
-            .unwrap_or_default()
-            .iter()
-            .map(|&x| sea.height(x, s.position.y, s.time))
-            .collect();
-        d.set_item("surface", surface)?;
-        d.set_item(
-            "semi_axes",
-            m.hull.semi_axes.iter().copied().collect::<Vec<_>>(),
-        )?;
-        d.set_item(
-            "hinge",
-            m.wings[0].hinge.iter().copied().collect::<Vec<_>>(),
-        )?;
-        d.set_item("chord", m.config.wing.chord_m)?;
-        d.set_item("hinge_chord_fraction", m.config.wing.hinge_chord_fraction)?;
-        d.set_item("elapsed_steps", self.inner.elapsed_steps())?;
-        Ok(d)
+        snapshot_dict(py, &self.inner, surface_x)
     }
 }
 
@@ -242,6 +477,7 @@ impl PyEnv {
 #[pyclass(name = "Batch", module = "waveglider._core")]
 pub struct PyBatch {
     inner: Batch,
+    id: EnvId,
     energy_weight: f64,
     /// The actions, copied here under the GIL before it is released (another Python thread
     /// could write the caller's array meanwhile); reused, so a step does not allocate.
@@ -251,18 +487,20 @@ pub struct PyBatch {
 #[pymethods]
 impl PyBatch {
     #[new]
-    #[pyo3(signature = (num_envs, num_threads=None, same_step=false, task=None, vehicle=None))]
+    #[pyo3(signature = (num_envs, num_threads=None, same_step=false, task=None, vehicle=None, env_id="WaveGlider-v0"))]
     fn new(
         num_envs: &Bound<'_, PyAny>,
         num_threads: Option<&Bound<'_, PyAny>>,
         same_step: bool,
         task: Option<&Bound<'_, PyDict>>,
         vehicle: Option<&Bound<'_, PyAny>>,
+        env_id: &str,
     ) -> PyResult<Self> {
         let num_envs = integer("num_envs", num_envs, 1, MAX_ENVS as u64)? as usize;
         let num_threads =
             optional_integer("num_threads", num_threads, 0, 1024)?.unwrap_or(0) as usize;
-        let config = task_config(task, vehicle)?;
+        let id = self::env_id(env_id)?;
+        let config = task_config(id, task, vehicle)?;
         let energy_weight = config.energy_weight;
         let mode = if same_step {
             AutoresetMode::SameStep
@@ -272,6 +510,7 @@ impl PyBatch {
         let inner = Batch::new(config, num_envs, num_threads, mode).map_err(env_error)?;
         Ok(PyBatch {
             inner,
+            id,
             energy_weight,
             actions: Vec::new(),
         })
@@ -302,18 +541,80 @@ impl PyBatch {
         &self,
         py: Python<'py>,
     ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
-        bounds(py, self.inner.envs()[0].config())
+        bounds(py, &self.inner.envs()[0])
+    }
+
+    /// The spec of the batch's envs (their layout and arguments as configured).
+    fn spec<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        spec_dict(py, self.id, &self.inner.envs()[0])
+    }
+
+    /// Observation length per env.
+    #[getter]
+    fn obs_dim(&self) -> usize {
+        self.inner.obs_dim()
+    }
+
+    /// The control period (s).
+    #[getter]
+    fn control_dt(&self) -> f64 {
+        self.inner.envs()[0].config().control_dt
+    }
+
+    /// The full state of env `index` (as `Env.get_state`).
+    fn get_state<'py>(&self, py: Python<'py>, index: usize) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.inner.len();
+        let env = self
+            .inner
+            .envs()
+            .get(index)
+            .ok_or_else(|| invalid_input(format!("index must be in [0, {n}), got {index}")))?;
+        env_state_to_dict(py, &env.state())
+    }
+
+    /// Restores env `index` from a state of `get_state`.
+    fn set_state(slf: &Bound<'_, Self>, index: usize, state: &Bound<'_, PyDict>) -> PyResult<()> {
+        let s = env_state_from_dict(state)?;
+        let mut this = slf
+            .try_borrow_mut()
+            .map_err(|_| busy("vector environment"))?;
+        this.inner.set_env_state(index, &s).map_err(env_error)
+    }
+
+    /// The current observations (N × obs_dim), a new array.
+    fn observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        observations(
+            py,
+            self.inner.observations(),
+            self.inner.len(),
+            self.inner.obs_dim(),
+        )
+    }
+
+    /// The pose and sea of env `index`, for rendering (as `Env.snapshot`).
+    #[pyo3(signature = (index, surface_x=None))]
+    fn snapshot<'py>(
+        &self,
+        py: Python<'py>,
+        index: usize,
+        surface_x: Option<Vec<f64>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.inner.len();
+        let env = self
+            .inner
+            .envs()
+            .get(index)
+            .ok_or_else(|| invalid_input(format!("index must be in [0, {n}), got {index}")))?;
+        snapshot_dict(py, env, surface_x)
     }
 
     /// Resets the envs (those where `mask` is true, or all); env i gets seed + i.
-    #[pyo3(signature = (seed=None, amplitude=None, frequency=None, phase=None, mask=None))]
+    #[pyo3(signature = (seed=None, options=None, mask=None))]
     fn reset<'py>(
         slf: &Bound<'py, Self>,
         py: Python<'py>,
         seed: Option<&Bound<'py, PyAny>>,
-        amplitude: Option<f64>,
-        frequency: Option<f64>,
-        phase: Option<f64>,
+        options: Option<&Bound<'py, PyDict>>,
         mask: Option<Vec<bool>>,
     ) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
         let seed = optional_integer("seed", seed, 0, u64::MAX)?;
@@ -321,7 +622,7 @@ impl PyBatch {
             .try_borrow_mut()
             .map_err(|_| busy("vector environment"))?;
         let this = &mut *this;
-        let options = reset_options(amplitude, frequency, phase);
+        let options = reset_options(this.inner.envs()[0].config().task, options)?;
         let inner = &mut this.inner;
         // Ctrl-C between chunks of envs undoes the reset and raises.
         match py.detach(|| {
@@ -331,18 +632,38 @@ impl PyBatch {
             other => other.map_err(env_error)?,
         }
         let n = this.inner.len();
-        let sea = this.inner.envs().iter().map(|e| e.sea());
+        let d = this.inner.obs_dim();
+        // Per-env reset infos stacked into arrays, key by key (the keys of env 0).
+        let infos: Vec<Bound<'py, PyDict>> = this
+            .inner
+            .envs()
+            .iter()
+            .map(|e| reset_info(py, e))
+            .collect::<PyResult<_>>()?;
         let info = PyDict::new(py);
-        info.set_item(
-            "amplitude_m",
-            PyArray1::from_iter(py, sea.clone().map(|s| s.amplitude)),
-        )?;
-        info.set_item(
-            "frequency_rad_s",
-            PyArray1::from_iter(py, sea.clone().map(|s| s.frequency)),
-        )?;
-        info.set_item("phase_rad", PyArray1::from_iter(py, sea.map(|s| s.phase)))?;
-        Ok((observations(py, this.inner.observations(), n)?, info))
+        for key in infos[0].keys() {
+            let column: Vec<Bound<'py, PyAny>> = infos
+                .iter()
+                .map(|i| {
+                    i.get_item(&key)
+                        .map(|v| v.unwrap_or_else(|| py.None().into_bound(py)))
+                })
+                .collect::<PyResult<_>>()?;
+            let numpy = py.import("numpy")?;
+            let scalar = column[0].is_instance_of::<pyo3::types::PyFloat>()
+                || column[0].is_instance_of::<pyo3::types::PyInt>();
+            let value = if scalar {
+                numpy.call_method1("asarray", (column,))?
+            } else {
+                let arr = numpy.call_method1("empty", (n, "object"))?;
+                for (i, v) in column.into_iter().enumerate() {
+                    arr.set_item(i, v)?;
+                }
+                arr
+            };
+            info.set_item(key, value)?;
+        }
+        Ok((observations(py, this.inner.observations(), n, d)?, info))
     }
 
     /// Steps all envs. Returns (obs, rewards, terminated, truncated, arrays) where arrays is a
@@ -370,6 +691,7 @@ impl PyBatch {
             .map_err(|_| busy("vector environment"))?;
         let this = &mut *this;
         let n = this.inner.len();
+        let d = this.inner.obs_dim();
         // `as_slice` also accepts Fortran order, whose memory is not row-major.
         if !actions.is_c_contiguous() {
             return Err(invalid_input("actions must be a C-contiguous array".into()));
@@ -388,7 +710,7 @@ impl PyBatch {
         };
         let obs = match obs_out {
             Some(out) => {
-                let out = observation_buffer(out, n)?;
+                let out = observation_buffer(out, n, d)?;
                 let mut view = out.try_readwrite().map_err(|e| {
                     invalid_input(format!("obs_out must be writable and unshared: {e}"))
                 })?;
@@ -405,19 +727,29 @@ impl PyBatch {
                 interrupted(
                     py.detach(|| catch(|| inner.step_interruptible(actions, &mut signalled)))?,
                 )?;
-                observations(py, this.inner.observations(), n)?
+                observations(py, this.inner.observations(), n, d)?
             }
         };
         let slots = this.inner.slots();
-        let w = this.energy_weight;
+        let task = this.inner.envs()[0].config().task;
         let arrays = PyDict::new(py);
         let column = |f: &dyn Fn(&StepInfo) -> f64| {
             PyArray1::from_iter(py, slots.iter().map(|s| f(&s.info)))
         };
         arrays.set_item("progress_m", column(&|i| i.progress_m))?;
         arrays.set_item("energy_j", column(&|i| i.energy_j))?;
-        arrays.set_item("reward_progress", column(&|i| i.progress_m))?;
-        arrays.set_item("reward_energy", column(&|i| -w * i.energy_j))?;
+        for (k, name) in task.reward_terms().iter().enumerate() {
+            arrays.set_item(*name, column(&|i| i.terms[k]))?;
+        }
+        if task.has_goal() {
+            arrays.set_item("distance_m", column(&|i| i.distance_m))?;
+        }
+        if task == TaskId::WaypointV0 {
+            arrays.set_item(
+                "waypoint",
+                PyArray1::from_iter(py, slots.iter().map(|s| i64::from(s.info.waypoint))),
+            )?;
+        }
         arrays.set_item(
             "termination_code",
             PyArray1::from_iter(py, slots.iter().map(|s| s.info.termination.code())),
@@ -435,7 +767,7 @@ impl PyBatch {
         if slots.iter().any(|s| s.has_final) {
             arrays.set_item(
                 "final_obs",
-                observations(py, this.inner.final_observations(), n)?,
+                observations(py, this.inner.final_observations(), n, d)?,
             )?;
         }
         Ok((
@@ -448,21 +780,22 @@ impl PyBatch {
     }
 }
 
-/// `out` as a float32 array of shape (n, OBS_DIM), or an error naming `obs_out`.
+/// `out` as a float32 array of shape (n, d), or an error naming `obs_out`.
 fn observation_buffer<'py>(
     out: &Bound<'py, PyAny>,
     n: usize,
+    d: usize,
 ) -> PyResult<Bound<'py, PyArray2<f32>>> {
     let array = out.cast::<PyArray2<f32>>().map_err(|_| {
         invalid_input(format!(
-            "obs_out must be a float32 numpy array of shape ({n}, {OBS_DIM}), got {}",
+            "obs_out must be a float32 numpy array of shape ({n}, {d}), got {}",
             out.repr().map(|r| r.to_string()).unwrap_or_default()
         ))
     })?;
     let shape = array.shape();
-    if shape != [n, OBS_DIM] {
+    if shape != [n, d] {
         return Err(invalid_input(format!(
-            "obs_out must have shape ({n}, {OBS_DIM}), got {shape:?}"
+            "obs_out must have shape ({n}, {d}), got {shape:?}"
         )));
     }
     if !array.is_c_contiguous() {
@@ -475,8 +808,9 @@ fn observations<'py>(
     py: Python<'py>,
     flat: &[f32],
     n: usize,
+    d: usize,
 ) -> PyResult<Bound<'py, PyArray2<f32>>> {
     PyArray1::from_slice(py, flat)
-        .reshape([n, OBS_DIM])
+        .reshape([n, d])
         .map_err(|e| invalid_input(e.to_string()))
 }

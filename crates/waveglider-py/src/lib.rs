@@ -25,6 +25,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(errors::_panic_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(config::resolve_config, m)?)?;
     m.add_function(wrap_pyfunction!(config::config_ranges, m)?)?;
+    m.add_function(wrap_pyfunction!(env::spec, m)?)?;
+    m.add_function(wrap_pyfunction!(env::env_ids, m)?)?;
     m.add("DEFAULT_DT", waveglider_sim::DEFAULT_DT)?;
     let envelope = pyo3::types::PyDict::new(m.py());
     for (name, value) in waveglider_sim::state::envelope::BOUNDS {

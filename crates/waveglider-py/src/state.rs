@@ -3,7 +3,7 @@
 use nalgebra::{Quaternion, Vector3, Vector6};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use waveglider_env::env::{EnvState, SeaState};
+use waveglider_env::env::{EnvState, Episode, SeaState};
 use waveglider_env::rng::StreamPosition;
 use waveglider_sim::{Command, State};
 
@@ -103,6 +103,9 @@ pub fn env_state_to_dict<'py>(py: Python<'py>, s: &EnvState) -> PyResult<Bound<'
     d.set_item("rng_seed", s.rng.seed)?;
     d.set_item("rng_draws", s.rng.draws)?;
     d.set_item("sea", (s.sea.amplitude, s.sea.frequency, s.sea.phase))?;
+    d.set_item("episode", s.episode.to_array().to_vec())?;
+    d.set_item("noise_seed", s.noise.seed)?;
+    d.set_item("noise_draws", s.noise.draws)?;
     d.set_item("elapsed_steps", s.elapsed_steps)?;
     d.set_item("ready", s.ready)?;
     Ok(d)
@@ -129,6 +132,20 @@ pub fn env_state_from_dict(d: &Bound<'_, PyDict>) -> PyResult<EnvState> {
             amplitude,
             frequency,
             phase,
+        },
+        // States saved before the irregular-sea tasks existed have no episode: the default.
+        episode: match d.get_item("episode")? {
+            Some(e) => {
+                let values: Vec<f64> = e.extract().map_err(|_| {
+                    invalid_input("state[`episode`] must be a list of floats".into())
+                })?;
+                Episode::from_array(&values).map_err(invalid_input)?
+            }
+            None => Episode::default(),
+        },
+        noise: StreamPosition {
+            seed: get_or(d, "noise_seed", 0)?,
+            draws: get_or(d, "noise_draws", 0)?,
         },
         elapsed_steps: get(d, "elapsed_steps")?,
         ready: get(d, "ready")?,

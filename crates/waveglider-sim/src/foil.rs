@@ -102,6 +102,8 @@ fn interpolate(nodes: &[(f64, f64)], x: f64) -> f64 {
 pub struct Foil {
     lift: CoefficientTable,
     drag: CoefficientTable,
+    /// Factors on C_L and C_D (1 by default; domain randomisation changes them in place).
+    scales: [f64; 2],
 }
 
 impl Default for Foil {
@@ -109,6 +111,7 @@ impl Default for Foil {
         Foil {
             lift: CoefficientTable::from_csv(LIFT_CSV, Column::Lift),
             drag: CoefficientTable::from_csv(DRAG_CSV, Column::Drag),
+            scales: [1.0, 1.0],
         }
     }
 }
@@ -131,8 +134,17 @@ impl Foil {
     #[inline]
     pub fn coefficients(&self, alpha: f64) -> (f64, f64) {
         let p = GridPoint::of(alpha.abs());
-        let cl = self.lift.at(p);
-        (if alpha < 0.0 { -cl } else { cl }, self.drag.at(p))
+        // × 1 (the default scales) is exact: the nominal tables' values, bit for bit.
+        let cl = self.lift.at(p) * self.scales[0];
+        (
+            if alpha < 0.0 { -cl } else { cl },
+            self.drag.at(p) * self.scales[1],
+        )
+    }
+
+    /// Sets the factors on the lift and drag coefficients (both 1 for the tables as given).
+    pub fn set_scales(&mut self, lift: f64, drag: f64) {
+        self.scales = [lift, drag];
     }
 
     /// Force of the water flowing at `relative_velocity` (wing axes; spanwise part ignored)

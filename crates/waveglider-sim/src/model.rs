@@ -226,7 +226,94 @@ pub struct Model {
     pub foil: Foil,
 }
 
+/// Factors on model parameters that can change in place, without rebuilding the model: the
+/// ones an env's domain randomisation draws per episode (docs/model.md §8). Each factor
+/// multiplies the configured value; all 1 is the configured model, bit for bit. Parameters
+/// that enter the mass matrix (mass, added mass, reserve buoyancy) are not among them: the
+/// model's structured inertia is derived from them once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perturbation {
+    /// Hull linear and quadratic damping.
+    pub hull_damping: f64,
+    /// Lift coefficient of every foil (wings, rudder, fin).
+    pub foil_lift: f64,
+    /// Drag coefficient of every foil.
+    pub foil_drag: f64,
+    /// Joint viscous friction.
+    pub joint_friction: f64,
+    /// Stop stiffness.
+    pub stop_stiffness: f64,
+    /// Propeller propulsive efficiency.
+    pub propeller_efficiency: f64,
+}
+
+impl Perturbation {
+    /// No change.
+    pub const NONE: Perturbation = Perturbation {
+        hull_damping: 1.0,
+        foil_lift: 1.0,
+        foil_drag: 1.0,
+        joint_friction: 1.0,
+        stop_stiffness: 1.0,
+        propeller_efficiency: 1.0,
+    };
+
+    /// The factors in a fixed order (the order of [`Perturbation::NAMES`]).
+    pub fn to_array(&self) -> [f64; 6] {
+        [
+            self.hull_damping,
+            self.foil_lift,
+            self.foil_drag,
+            self.joint_friction,
+            self.stop_stiffness,
+            self.propeller_efficiency,
+        ]
+    }
+
+    /// The factors from [`Perturbation::to_array`]'s order.
+    pub fn from_array(a: [f64; 6]) -> Self {
+        Perturbation {
+            hull_damping: a[0],
+            foil_lift: a[1],
+            foil_drag: a[2],
+            joint_friction: a[3],
+            stop_stiffness: a[4],
+            propeller_efficiency: a[5],
+        }
+    }
+
+    /// Names of the factors, in order.
+    pub const NAMES: [&'static str; 6] = [
+        "hull_damping",
+        "foil_lift",
+        "foil_drag",
+        "joint_friction",
+        "stop_stiffness",
+        "propeller_efficiency",
+    ];
+}
+
+impl Default for Perturbation {
+    fn default() -> Self {
+        Perturbation::NONE
+    }
+}
+
 impl Model {
+    /// Applies `p` to the configured values (not cumulative: each call starts from the
+    /// config). Allocates nothing.
+    pub fn perturb(&mut self, p: &Perturbation) {
+        let h = &self.config.hull;
+        for k in 0..6 {
+            self.hull.linear_damping[k] = h.linear_damping[k] * p.hull_damping;
+            self.hull.quadratic_damping[k] = h.quadratic_damping[k] * p.hull_damping;
+        }
+        self.foil.set_scales(p.foil_lift, p.foil_drag);
+        self.joint.friction = self.config.joint.friction_n_m_s_rad * p.joint_friction;
+        self.joint.stop_stiffness = self.config.joint.stop_stiffness_n_m_rad * p.stop_stiffness;
+        self.propeller.efficiency = self.config.propeller.efficiency * p.propeller_efficiency;
+    }
+
     /// Validates `config` and derives the model.
     pub fn new(config: Config) -> Result<Self, ConfigError> {
         config.validate()?;

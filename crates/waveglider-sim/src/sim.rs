@@ -9,7 +9,7 @@ use crate::error::{ConfigError, SimError};
 use crate::integrate::rk4;
 use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized, Loads};
-use crate::model::Model;
+use crate::model::{Model, Perturbation};
 use crate::params::{Config, CurrentParams, SeaParams};
 use crate::sea::Sea;
 use crate::state::State;
@@ -52,6 +52,7 @@ pub struct Simulator {
     command: Command,
     dt: f64,
     path: DynamicsPath,
+    perturbation: Perturbation,
 }
 
 impl Simulator {
@@ -90,6 +91,7 @@ impl Simulator {
             state,
             dt,
             path: DynamicsPath::Fast,
+            perturbation: Perturbation::NONE,
         })
     }
 
@@ -158,8 +160,44 @@ impl Simulator {
             let model = Model::new(config)?;
             self.sea.set(&sea, &current)?;
             self.model = model;
+            let p = self.perturbation;
+            self.model.perturb(&p);
         }
         Ok(())
+    }
+
+    /// Changes the model's in-place parameters by `p` (from the configured values; see
+    /// [`Perturbation`]). Allocates nothing. Checked as at construction (the physics step
+    /// against the stiffest mode, the stops against the wings' loads); on error nothing
+    /// changes.
+    pub fn perturb(&mut self, p: &Perturbation) -> Result<(), ConfigError> {
+        self.model.perturb(p);
+        let checked = check_stops_hold(&self.model).and_then(|()| {
+            let stiffest = stiffest_mode(&self.model);
+            let max_dt = stiffest.max_dt();
+            if max_dt.is_nan() || self.dt > max_dt {
+                Err(ConfigError::OutOfRange {
+                    field: "dt".into(),
+                    value: self.dt,
+                    range: stiffest.stable_range(),
+                })
+            } else {
+                Ok(())
+            }
+        });
+        if checked.is_err() {
+            // Back to the perturbation in effect (each application starts from the config).
+            let previous = self.perturbation;
+            self.model.perturb(&previous);
+        } else {
+            self.perturbation = *p;
+        }
+        checked
+    }
+
+    /// The perturbation in effect (all 1 unless [`Simulator::perturb`] changed it).
+    pub fn perturbation(&self) -> Perturbation {
+        self.perturbation
     }
 
     /// Replaces the state (after checking it is finite). A later `step` is bitwise what it
