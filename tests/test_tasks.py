@@ -300,3 +300,28 @@ def test_sb3_vecenv_contract(tmp_path):
     assert list(tmp_path.glob("*.mp4"))
     with pytest.raises(waveglider.ResetNeededError):
         venv.step(np.zeros((2, 4), np.float32))
+
+
+def test_replay_writes_a_map_and_a_gif(tmp_path):
+    pytest.importorskip("moviepy")
+    from waveglider.cli import main
+
+    out = tmp_path / "rollout.gif"
+    code = main(["replay", "--env", "WaveGliderWaypoint-v0", "--steps", "6", "--out", str(out)])
+    assert code == 0
+    assert out.stat().st_size > 0 and out.with_suffix(".png").stat().st_size > 0
+    assert main(["replay", "--env", "WaveGlider-v9", "--no-video", "--out", str(out)]) == 2
+
+
+def test_scripted_replay_is_the_env_rollout():
+    from waveglider.replay import rollout, scripted_policy
+
+    a = rollout("WaveGlider-v1", seed=2, steps=15, frames=False)
+    env = gym.make("WaveGlider-v1")
+    act = scripted_policy(env)
+    obs, _ = env.reset(seed=2)
+    total = 0.0
+    for _ in range(15):
+        obs, r, *_ = env.step(act(obs))
+        total += r
+    assert a["reward"] == total

@@ -227,24 +227,39 @@ def resolve_config(config: ConfigLike = None) -> dict[str, Any]:
 def _panic_for_tests() -> None:
     """Panics in Rust inside the binding's guard: raises ``waveglider.InternalError``."""
 
+def spec(env_id: str) -> dict[str, Any]:
+    """Everything about a registered id with its default arguments (see ``waveglider.spec``):
+    ``observation`` (list of dicts: name, unit, low, high, noise), ``actions`` (name,
+    description, low, high, unit), ``reward_terms``, ``info_keys``, ``termination_names``,
+    ``reset_options``, ``metric``, ``lower_is_better``, ``default_vehicle``, ``control_dt``,
+    ``physics_dt``, ``max_episode_steps``, ``arguments``, ``defaults`` and ``config``."""
+
+def env_ids() -> list[str]:
+    """Every registered id, in order."""
+
 class Env:
-    """One environment of the Rust task (wrapped by ``waveglider.WaveGliderEnv``).
+    """One environment of a Rust task (wrapped by ``waveglider.WaveGliderEnv`` and the
+    classes of ``waveglider.tasks``).
 
     Args:
-        task: task parameters by their field names (``control_dt``, ``energy_weight``,
-            ``amplitude_range_m``, ...; see ``WaveGliderEnv``).
-        vehicle: the vehicle config, as for :class:`Simulator`.
+        task: the arguments the user set, by their field names (``control_dt``,
+            ``energy_weight``, ...; the id's spec lists them); the core fills in the rest.
+        vehicle: the vehicle config, as for :class:`Simulator` (default: the id's preset;
+            a dict of overrides applies onto it).
+        env_id: the registered id whose task and defaults to build.
     """
 
-    def __init__(self, task: dict[str, Any] | None = None, vehicle: ConfigLike = None) -> None: ...
-    def reset(
+    def __init__(
         self,
-        seed: int | None = None,
-        amplitude: float | None = None,
-        frequency: float | None = None,
-        phase: float | None = None,
-    ) -> tuple[npt.NDArray[np.float32], dict[str, float]]:
-        """Starts an episode (reseeded when ``seed`` is given); returns (obs, sea info)."""
+        task: dict[str, Any] | None = None,
+        vehicle: ConfigLike = None,
+        env_id: str = "WaveGlider-v0",
+    ) -> None: ...
+    def reset(
+        self, seed: int | None = None, options: dict[str, float] | None = None
+    ) -> tuple[npt.NDArray[np.float32], dict[str, Any]]:
+        """Starts an episode (reseeded when ``seed`` is given; ``options`` fixes some of the
+        task's ``reset_options``); returns (obs, what the reset drew)."""
     def step(
         self, action: npt.NDArray[np.float32]
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
@@ -252,20 +267,26 @@ class Env:
         length or a non-finite entry, ``ResetNeededError`` when not reset."""
     def observation_bounds(self) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]:
         """(low, high) of the observation."""
+    def spec(self) -> dict[str, Any]:
+        """This env's spec (as :func:`spec`, for its own arguments)."""
+    @property
+    def control_dt(self) -> float: ...
     @property
     def action_dim(self) -> int: ...
     @property
     def energy_weight(self) -> float: ...
     def snapshot(self, surface_x: list[float] | None = None) -> dict[str, Any]:
-        """Pose, wings, stops, thrust, sea and geometry, for rendering; ``surface`` is the
-        sea's surface height (m, NED) at the points ``surface_x`` along the hull's y."""
+        """Pose, wings, stops, thrust, rudder, sea, current, goals and geometry, for
+        rendering; ``surface`` is the sea's surface height (m, NED) at the points
+        ``surface_x`` along the hull's y."""
     def get_state(self) -> dict[str, Any]:
         """The full state as plain data: ``sim`` (as ``Simulator.state``), ``rng_seed``,
-        ``rng_draws``, ``sea`` (A, ω, φ₀), ``elapsed_steps``, ``ready``."""
+        ``rng_draws``, ``sea`` (A, ω, φ₀), ``episode`` (the irregular-sea tasks' draws),
+        ``noise_seed``, ``noise_draws``, ``elapsed_steps``, ``ready``."""
     def set_state(self, state: dict[str, Any]) -> None:
         """Restores a state from :meth:`get_state`; stepping on is bitwise identical."""
     def observe(self) -> npt.NDArray[np.float32]:
-        """The observation of the current state."""
+        """The latest observation again (its sensor noise replayed)."""
 
 class Batch:
     """``num_envs`` environments stepped in parallel on ``num_threads`` threads (0: one per
@@ -279,6 +300,7 @@ class Batch:
         same_step: bool = False,
         task: dict[str, Any] | None = None,
         vehicle: ConfigLike = None,
+        env_id: str = "WaveGlider-v0",
     ) -> None: ...
     @property
     def num_envs(self) -> int: ...
@@ -287,17 +309,30 @@ class Batch:
     @property
     def action_dim(self) -> int: ...
     @property
+    def obs_dim(self) -> int: ...
+    @property
+    def control_dt(self) -> float: ...
+    @property
     def energy_weight(self) -> float: ...
     def observation_bounds(self) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]: ...
+    def spec(self) -> dict[str, Any]:
+        """The envs' spec (as :func:`spec`, for their arguments)."""
+    def get_state(self, index: int) -> dict[str, Any]:
+        """The full state of env ``index`` (as ``Env.get_state``)."""
+    def set_state(self, index: int, state: dict[str, Any]) -> None:
+        """Restores env ``index``; an env between episodes waits for its autoreset."""
+    def observations(self) -> npt.NDArray[np.float32]:
+        """The current observations (N, obs_dim), a new array."""
+    def snapshot(self, index: int, surface_x: list[float] | None = None) -> dict[str, Any]:
+        """Env ``index``'s pose and sea, as ``Env.snapshot``."""
     def reset(
         self,
         seed: int | None = None,
-        amplitude: float | None = None,
-        frequency: float | None = None,
-        phase: float | None = None,
+        options: dict[str, float] | None = None,
         mask: list[bool] | None = None,
-    ) -> tuple[npt.NDArray[np.float32], dict[str, npt.NDArray[np.float64]]]:
-        """Resets the envs selected by ``mask`` (all by default); returns (obs (N, 22), sea)."""
+    ) -> tuple[npt.NDArray[np.float32], dict[str, npt.NDArray[Any]]]:
+        """Resets the envs selected by ``mask`` (all by default); returns (obs (N, obs_dim),
+        what each reset drew, key by key)."""
     def step(
         self,
         actions: npt.NDArray[np.float32],
@@ -311,12 +346,13 @@ class Batch:
     ]:
         """Steps every env with its row of ``actions`` (N, action_dim); releases the GIL.
         Returns (obs, rewards, terminated, truncated, arrays) where arrays holds
-        ``progress_m``, ``energy_j``, ``reward_progress``, ``reward_energy``,
-        ``termination_code``, ``elapsed_steps``, ``was_reset``, ``has_final`` and, when some
-        episode ended in a same-step batch, ``final_obs`` (N, 22).
+        ``progress_m``, ``energy_j``, the task's reward terms, ``distance_m`` and
+        ``waypoint`` where the task has goals, ``termination_code``, ``elapsed_steps``,
+        ``was_reset``, ``has_final`` and, when some episode ended in a same-step batch,
+        ``final_obs`` (N, obs_dim).
 
         The actions are copied (under the GIL) into a buffer the batch reuses. With
-        ``obs_out`` (writable, C-contiguous float32, shape (N, 22)) the worker threads write
+        ``obs_out`` (writable, C-contiguous float32, shape (N, obs_dim)) the worker threads write
         the observations straight into it while the GIL is released, so no other thread may
         touch it during the call, and it is returned as ``obs``; otherwise ``obs`` is a new
         array."""

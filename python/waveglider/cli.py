@@ -54,7 +54,54 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     _add_cases_command(commands)
     _add_bench_command(commands)
+    _add_replay_command(commands)
     return parser
+
+
+def _add_replay_command(commands: argparse._SubParsersAction) -> None:
+    replay = commands.add_parser(
+        "replay",
+        help="render one rollout of a policy as a video and a map",
+        description="One episode of --policy on --env: a video (MP4, or GIF by the suffix; "
+        "needs the video extra) and, beside it, a PNG map of the track with the waypoints, "
+        "the mean waves and the current.",
+    )
+    replay.add_argument("--env", default="WaveGlider-v1", help="env id (default WaveGlider-v1)")
+    replay.add_argument(
+        "--policy", default="scripted", help="'scripted' or a directory with an SB3 model.zip"
+    )
+    replay.add_argument("--out", default="rollout.mp4", help="video path (.mp4 or .gif)")
+    replay.add_argument("--seed", type=int, default=0, help="episode seed")
+    replay.add_argument("--steps", type=int, default=None, help="at most this many steps")
+    replay.add_argument("--no-video", action="store_true", help="only the map")
+    replay.set_defaults(handler=_run_replay_command)
+
+
+def _run_replay_command(args: argparse.Namespace) -> int:
+    import gymnasium
+
+    from waveglider.replay import plot_map, rollout, write_video
+
+    try:
+        result = rollout(
+            args.env, args.policy, seed=args.seed, steps=args.steps, frames=not args.no_video
+        )
+    except (waveglider.ConfigError, waveglider.InvalidInputError, gymnasium.error.Error) as err:
+        print(f"waveglider: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    map_path = out.with_suffix(".png")
+    plot_map(result, map_path)
+    if not args.no_video:
+        try:
+            write_video(result["frames"], out, fps=1.0 / result["dt"])
+        except waveglider.InvalidInputError as err:
+            print(f"waveglider: {err}", file=sys.stderr)
+            return EXIT_USAGE
+        print(f"wrote {out}")
+    print(f"wrote {map_path} (return {result['reward']:.3f})")
+    return EXIT_OK
 
 
 def _add_bench_command(commands: argparse._SubParsersAction) -> None:

@@ -93,6 +93,33 @@ fn physics_env_and_batch_steps_do_not_allocate() {
     });
     assert_eq!(count, 0, "Env::step");
 
+    // Every irregular-sea task, with sensor noise and randomisation, through resets (after
+    // the first, which sizes the sea's components).
+    for id in &waveglider_env::task::ENV_IDS[2..] {
+        let mut config = EnvConfig::defaults(*id);
+        config.max_episode_steps = 4;
+        config.sensor_noise = 1.0;
+        config.randomize.insert("foil_lift".into(), [0.8, 1.2]);
+        config.randomize.insert("stop_stiffness".into(), [0.9, 1.1]);
+        let mut env = Env::new(Arc::new(config)).unwrap();
+        let mut obs = [0.0f32; 32];
+        let n = env.obs_dim();
+        env.reset(Some(3), &ResetOptions::default(), &mut obs[..n])
+            .unwrap();
+        let action = vec![0.2f32; env.config().action_dim()];
+        env.step(&action, &mut obs[..n]).unwrap();
+        let count = allocations_here(|| {
+            for _ in 0..12 {
+                let info = env.step(&action, &mut obs[..n]).unwrap();
+                if info.terminated || info.truncated {
+                    env.reset(None, &ResetOptions::default(), &mut obs[..n])
+                        .unwrap();
+                }
+            }
+        });
+        assert_eq!(count, 0, "{} step and reset", id.id);
+    }
+
     // The env again through episode ends (3-step episodes and their resets).
     let short = EnvConfig {
         max_episode_steps: 3,

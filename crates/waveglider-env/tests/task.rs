@@ -374,3 +374,71 @@ fn an_interrupted_batch_reset_is_undone_and_a_completed_one_is_bitwise_the_plain
         assert_eq!(p, c);
     }
 }
+
+#[test]
+fn episodes_round_trip_and_bad_ones_are_refused() {
+    use waveglider_env::env::Episode;
+    let id = waveglider_env::task::TaskId::env_id("WaveGliderWaypoint-v0").unwrap();
+    let mut config = EnvConfig::defaults(id);
+    config.randomize.insert("hull_damping".into(), [0.5, 1.5]);
+    let mut env = Env::new(Arc::new(config)).unwrap();
+    let mut obs = vec![0.0f32; env.obs_dim()];
+    env.reset(Some(9), &ResetOptions::default(), &mut obs)
+        .unwrap();
+    let e = *env.episode();
+    assert_eq!(e.waypoint_count, 4);
+    assert!(e.sea_seed > 0 && e.perturbation.hull_damping != 1.0);
+    assert_eq!(Episode::from_array(&e.to_array()).unwrap(), e);
+    let mut bad = e.to_array();
+    bad[8] = 65536.0 * 9.0;
+    assert!(
+        Episode::from_array(&bad)
+            .unwrap_err()
+            .contains("episode[8]")
+    );
+    // A saved env continues bitwise.
+    let action = [0.1f32, -0.3, 0.2, 0.4];
+    for _ in 0..3 {
+        env.step(&action, &mut obs).unwrap();
+    }
+    let saved = env.state();
+    let mut other = env.clone();
+    let a: Vec<_> = (0..5)
+        .map(|_| env.step(&action, &mut obs).unwrap())
+        .collect();
+    other.set_state(&saved).unwrap();
+    let mut obs2 = vec![0.0f32; other.obs_dim()];
+    let b: Vec<_> = (0..5)
+        .map(|_| other.step(&action, &mut obs2).unwrap())
+        .collect();
+    assert_eq!(a, b);
+    assert_eq!(obs, obs2);
+}
+
+#[test]
+fn bad_randomisation_and_unknown_arguments_are_refused_by_name() {
+    let id = waveglider_env::task::TaskId::env_id("WaveGlider-v1").unwrap();
+    let mut config = EnvConfig::defaults(id);
+    config
+        .randomize
+        .insert("stop_stiffness".into(), [0.5, 20.0]);
+    let e = Env::new(Arc::new(config.clone())).unwrap_err().to_string();
+    assert!(e.contains("randomize.stop_stiffness[1]"), "{e}");
+    config.randomize.clear();
+    config.randomize.insert("added_mass".into(), [0.9, 1.1]);
+    let e = Env::new(Arc::new(config)).unwrap_err().to_string();
+    assert!(e.contains("randomize") && e.contains("added_mass"), "{e}");
+    let mut t = toml::Table::new();
+    t.insert("amplitude_range_m".into(), toml::Value::Array(vec![]));
+    let e = EnvConfig::for_id(id, t, waveglider_sim::Config::stabilised())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("amplitude_range_m") && e.contains("WaveGlider-v1"),
+        "{e}"
+    );
+    // The v0 ids take none of the new arguments.
+    let mut t = toml::Table::new();
+    t.insert("sensor_noise".into(), toml::Value::Float(1.0));
+    assert!(EnvConfig::from_table(t, waveglider_sim::Config::default()).is_err());
+}
