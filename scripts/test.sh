@@ -10,7 +10,7 @@ echo "== cargo test (release: the physics tests integrate minutes of simulated t
 cargo test --release
 cargo bench --no-run -p waveglider-sim -p waveglider-env
 echo "== python set-up"
-bash scripts/setup.sh test
+bash scripts/setup.sh test,ray
 # shellcheck disable=SC1091
 . .venv/bin/activate
 echo "== ruff"
