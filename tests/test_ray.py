@@ -103,6 +103,12 @@ def test_train_checkpoint_restore_continue_and_evaluate(cluster, tmp_path):
     assert on_disk["action_shape"] == [2]
     assert on_disk["evaluation"]["iteration"] == 1
 
+    other_task = [a if a != json.dumps(ENV_KWARGS) else '{"max_episode_steps": 8}' for a in common]
+    with pytest.raises(SystemExit, match="checkpoint trained"):
+        rllib.main([*other_task, "--timesteps", "128", "--restore", str(ckpt1)])
+    with pytest.raises(SystemExit, match="seed 5, not 6"):
+        rllib.main([*common, "--seed", "6", "--timesteps", "128", "--restore", str(ckpt1)])
+
     second = rllib.main([*common, "--timesteps", "128", "--restore", str(ckpt1)])
     assert [s["segment"] for s in second["segments"]] == [0, 1]
     assert second["segments"][1]["iteration"] == 2

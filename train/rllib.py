@@ -210,6 +210,7 @@ def build_config(
     """The ``PPOConfig`` of a run (new API stack, the Rust batch on every EnvRunner)."""
     from ray.rllib.algorithms.ppo import PPOConfig
 
+    stream_seed(seed, 0, segment)  # a seed out of range fails here, not in the workers
     kwargs = dict(env_kwargs or {})
     threads = int(kwargs.pop("num_threads", env_threads))
     return (
@@ -356,7 +357,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--num-envs-per-runner", type=int, default=8)
     p.add_argument("--env-threads", type=int, default=1, help="threads of each runner's batch")
     p.add_argument("--timesteps", type=int, default=200_000, help="env steps in total")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=None, help="default 0, or the restored run's")
     p.add_argument(
         "--hyperparameters", type=json.loads, default={}, help="JSON: PPOConfig.training kwargs"
     )
@@ -393,7 +394,14 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
                     f"--restore: the checkpoint trained {previous['env_id']} with "
                     f"{previous['env_kwargs']}, not {args.env} with {args.env_kwargs}"
                 )
+            if args.seed is not None and args.seed != previous["seed"]:
+                sys.exit(f"--restore: the run has seed {previous['seed']}, not {args.seed}")
+            args.seed = previous["seed"]
             segment = len(previous["segments"])
+        else:
+            segment = 1  # no record of the run: at least not the first segment's streams
+    if args.seed is None:
+        args.seed = 0
     out = Path(args.out or (ckpt.parent.parent if args.restore else "rllib-out"))
     config = build_config(
         args.env,
