@@ -16,7 +16,7 @@ How the env reaches the EnvRunners
 The env is registered with ``ray.tune.registry.register_env`` (Gymnasium's registry is per
 process, so it does not reach Ray workers) under ``waveglider_rllib`` with
 :func:`make_env` as creator, and the config asks for Gymnasium's ``VECTOR_ENTRY_POINT``
-vectorize mode. The installed RLlib's ``SingleAgentEnvRunner.make_env`` then registers a
+vectorize mode. The installed RLlib's single-env EnvRunner (its ``make_env``) then registers a
 temporary Gymnasium id whose ``vector_entry_point`` is our creator and calls
 ``gym.make_vec(..., num_envs=num_envs_per_env_runner,
 vectorization_mode=VECTOR_ENTRY_POINT)``; the creator itself calls ``gym.make_vec`` on the
