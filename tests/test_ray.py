@@ -187,6 +187,44 @@ def test_same_seed_same_first_sample_batch_and_one_stream_per_env(cluster):
     assert len({row.tobytes() for row in starts}) == len(starts) == 4
 
 
+def test_rl_sweep_runs_trials_under_asha_and_writes_the_table(cluster, tmp_path):
+    args = [
+        "--kind",
+        "rl",
+        "--env",
+        ENV_ID,
+        "--env-kwargs",
+        json.dumps(ENV_KWARGS),
+        "--lr",
+        "1e-4,1e-3",
+        "--entropy-coeff",
+        "0.01",
+        "--timesteps",
+        "128",
+        "--grace-period",
+        "1",
+        "--num-envs-per-runner",
+        "2",
+        "--hyperparameters",
+        json.dumps(TINY),
+        "--out",
+        str(tmp_path),
+    ]
+    with pytest.raises(SystemExit, match="fewer than an episode"):
+        sweep.main([*args[:-2], "--env-kwargs", "{}", "--out", str(tmp_path)])
+    rows = sweep.main(args)
+    assert sorted(r["lr"] for r in rows) == [1e-4, 1e-3]
+    assert all(r["entropy_coeff"] == 0.01 and r["error"] == "" for r in rows)
+    # ASHA may stop the trailing trial at its first rung; the leading one runs to the end.
+    assert max(r["iterations"] for r in rows) == 2
+    for r in rows:
+        assert r["env_steps"] == 64 * r["iterations"]
+        assert r["stopped_early"] == (r["iterations"] < 2)
+        assert math.isfinite(r["episode_return_mean"])
+    with open(tmp_path / "rl.csv") as f:
+        assert len(f.read().splitlines()) == 3
+
+
 # --- design sweeps ------------------------------------------------------------------------------
 
 SETTINGS = {"duration": 6.0, "window": 4.0, "dt": None, "dispersion": False}

@@ -196,6 +196,18 @@ def env_spaces(env_id: str, env_kwargs: dict[str, Any] | None = None) -> tuple[A
         env.close()
 
 
+def episode_steps(env_id: str, env_kwargs: dict[str, Any] | None = None) -> int:
+    """The episode length (steps) of ``env_id`` with ``env_kwargs``."""
+    import waveglider
+
+    waveglider.register_envs()
+    spec = gym.spec(env_id)
+    for source in (env_kwargs or {}, spec.kwargs):
+        if "max_episode_steps" in source:
+            return int(source["max_episode_steps"])
+    return int(spec.max_episode_steps or 240)
+
+
 def build_config(
     env_id: str,
     env_kwargs: dict[str, Any] | None = None,

@@ -338,7 +338,7 @@ def rl_main(args: argparse.Namespace) -> list[dict[str, Any]]:
     from ray.rllib.algorithms.ppo import PPO
     from ray.tune.schedulers import ASHAScheduler
 
-    from train.rllib import PPO_DEFAULTS, init_ray
+    from train.rllib import PPO_DEFAULTS, episode_steps, init_ray
 
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     init_ray(args.address, args.num_cpus)
@@ -348,6 +348,14 @@ def rl_main(args: argparse.Namespace) -> list[dict[str, Any]]:
         )
     )
     max_iterations = max(1, math.ceil(args.timesteps / batch))
+    per_env = batch // (max(1, args.num_env_runners) * args.num_envs_per_runner)
+    length = episode_steps(args.env, args.env_kwargs)
+    if per_env < length:
+        # RLlib reports no episode return before an episode ends, and ASHA needs one.
+        raise SystemExit(
+            f"--kind rl: each env samples {per_env} steps per iteration, fewer than an "
+            f"episode ({length}); raise train_batch_size_per_learner or use fewer envs"
+        )
     out = Path(args.out)
     tuner = tune.Tuner(
         PPO,
