@@ -339,12 +339,6 @@ def test_vector_env_rebuilds_inside_a_worker_from_its_config_and_steps_as_locall
     assert any(u.any() for *_, u in remote_steps)  # an episode ended and autoreset
 
 
-@pytest.mark.xfail(
-    raises=TypeError,
-    strict=True,
-    reason="WaveGliderVectorEnv defines no __getstate__ and its Rust batch (_core.Batch) "
-    "neither pickles nor exposes its state; RLlib rebuilds it in each worker instead",
-)
 def test_vector_env_pickles_into_a_worker_and_steps_as_locally(cluster):
     env = WaveGliderVectorEnv(2, num_threads=1, propeller=False, **ENV_KWARGS)
     env.reset(seed=7)

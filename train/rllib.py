@@ -288,7 +288,9 @@ def harness_kwargs(env_id: str, env_kwargs: dict[str, Any]) -> dict[str, Any] | 
     for key in ("num_threads", "autoreset_mode", "copy", "render_mode"):
         kwargs.pop(key, None)
     kwargs.setdefault("max_episode_steps", spec.max_episode_steps or 240)
-    kwargs["propeller"] = bool(kwargs.get("propeller", True))
+    # The id's own default (the core's spec) when the kwargs do not set it.
+    has_thrust = any(a["name"] == "thrust" for a in waveglider.spec(env_id)["actions"])
+    kwargs["propeller"] = bool(kwargs.get("propeller", has_thrust))
     return kwargs
 
 
