@@ -17,9 +17,6 @@ ENTRY_POINTS = {
 ENV_IDS = tuple(_core.env_ids())
 """Every registered id, in the core's order."""
 
-# The episode lengths, from the core's defaults (read once per id at registration).
-_MAX_EPISODE_STEPS: dict[str, int] = {}
-
 
 def register_envs() -> None:
     """Registers every id (idempotent), with the Rust batch as its vector entry point.
@@ -36,12 +33,10 @@ def register_envs() -> None:
     for env_id in ENV_IDS:
         if env_id in gymnasium.registry:
             continue
-        if env_id not in _MAX_EPISODE_STEPS:
-            _MAX_EPISODE_STEPS[env_id] = int(_core.spec(env_id)["max_episode_steps"])
         gymnasium.register(
             id=env_id,
             entry_point=ENTRY_POINTS[env_id],
             vector_entry_point="waveglider.vector:WaveGliderVectorEnv",
-            max_episode_steps=_MAX_EPISODE_STEPS[env_id],
+            max_episode_steps=int(_core.spec(env_id)["max_episode_steps"]),
             kwargs={"env_id": env_id},
         )

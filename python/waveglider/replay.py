@@ -141,25 +141,24 @@ def plot_map(result: dict[str, Any], path: str | Path) -> None:
         ax.plot(y, x, "s", color="C3")
         ax.annotate(str(k + 1), (y, x), textcoords="offset points", xytext=(5, 5))
     span = max(5.0, float(np.ptp(p[:, :2], axis=0).max()))
-    ref = np.array([p[0, 1] - 0.3 * span, p[0, 0] + 0.3 * span])
+    origin = np.array([p[0, 1] - 0.3 * span, p[0, 0] + 0.3 * span])
+
+    def arrow(at: np.ndarray, toward_deg: float, text: str, color: str) -> None:
+        d = math.radians(toward_deg)
+        tip = at + 0.15 * span * np.array([math.sin(d), math.cos(d)])
+        ax.annotate("", tip, at, arrowprops={"arrowstyle": "->", "color": color})
+        ax.text(*at, text, color=color)
+
     if "direction_deg" in info:
-        d = math.radians(info["direction_deg"])
-        ax.annotate(
-            "",
-            ref + 0.15 * span * np.array([math.sin(d), math.cos(d)]),
-            ref,
-            arrowprops={"arrowstyle": "->", "color": "C2"},
+        arrow(
+            origin, info["direction_deg"], f"waves, Hs {info['significant_height_m']:.2f} m", "C2"
         )
-        ax.text(*ref, f"waves, Hs {info['significant_height_m']:.2f} m", color="C2")
-        c = math.radians(info["current_direction_deg"])
-        ref2 = ref - np.array([0, 0.1 * span])
-        ax.annotate(
-            "",
-            ref2 + 0.15 * span * np.array([math.sin(c), math.cos(c)]),
-            ref2,
-            arrowprops={"arrowstyle": "->", "color": "C1"},
+        arrow(
+            origin - np.array([0, 0.1 * span]),
+            info["current_direction_deg"],
+            f"current {info['current_speed_m_s']:.2f} m/s",
+            "C1",
         )
-        ax.text(*ref2, f"current {info['current_speed_m_s']:.2f} m/s", color="C1")
     ax.set_xlabel("y, east (m)")
     ax.set_ylabel("x, north (m)")
     ax.set_aspect("equal", adjustable="datalim")

@@ -33,13 +33,16 @@ fn unit(a: f32) -> f64 {
     ((f64::from(a).clamp(-1.0, 1.0)) + 1.0) * 0.5
 }
 
-/// The simulator command for a validated action (propeller off when the action has 2 entries).
+/// The simulator command for a validated action: the stops from entries 0 and 1, the thrust
+/// from entry 2 when the agent commands the `propeller` (otherwise none). Later entries (the
+/// rudder's) are the task's.
 #[inline]
-pub fn to_command(model: &Model, action: &[f32]) -> Command {
+pub fn to_command(model: &Model, action: &[f32], propeller: bool) -> Command {
     let limit_max = model.joint.limit_max;
-    let thrust = action
-        .get(2)
-        .map_or(0.0, |a| unit(*a) * model.propeller.max_thrust);
+    let thrust = match action.get(2) {
+        Some(a) if propeller => unit(*a) * model.propeller.max_thrust,
+        _ => 0.0,
+    };
     Command {
         limits: [unit(action[0]) * limit_max, unit(action[1]) * limit_max],
         thrust,
@@ -74,17 +77,18 @@ mod tests {
     #[test]
     fn map_is_linear_clipped_and_invertible() {
         let model = Model::new(Config::default()).unwrap();
-        let c = to_command(&model, &[-1.0, 1.0, 0.0]);
+        let c = to_command(&model, &[-1.0, 1.0, 0.0], true);
         assert_eq!(c.limits[0], 0.0);
         assert!((c.limits[1] - 70f64.to_radians()).abs() < 1e-12);
         assert!((c.thrust - 1.0).abs() < 1e-12);
         assert_eq!(
-            to_command(&model, &[5.0, -7.0, 3.0]),
-            to_command(&model, &[1.0, -1.0, 1.0])
+            to_command(&model, &[5.0, -7.0, 3.0], true),
+            to_command(&model, &[1.0, -1.0, 1.0], true)
         );
         let back = from_command(&model, &c, true);
-        assert_eq!(to_command(&model, &back), c);
-        assert_eq!(to_command(&model, &[0.0, 0.0]).thrust, 0.0);
+        assert_eq!(to_command(&model, &back, true), c);
+        assert_eq!(to_command(&model, &[0.0, 0.0], false).thrust, 0.0);
+        assert_eq!(to_command(&model, &[0.0, 0.0, 1.0], false).thrust, 0.0);
     }
 
     #[test]

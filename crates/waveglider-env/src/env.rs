@@ -13,7 +13,7 @@ use crate::action;
 use crate::config::{AMPLITUDE_VALID_M, EnvConfig, FREQUENCY_VALID_RAD_S, MAX_WAYPOINTS};
 use crate::episode::{self, Termination};
 use crate::error::EnvError;
-use crate::observation::{self, OBS_DIM};
+use crate::observation::{self, Entry, OBS_DIM};
 use crate::rng::{Stream, StreamPosition};
 use crate::sensed::{self, Context, SensedEntry};
 use crate::task::{RudderMode, TaskId};
@@ -146,6 +146,13 @@ impl Episode {
     pub fn goal(&self) -> Option<[f64; 2]> {
         (self.active < self.waypoint_count).then(|| self.waypoints[self.active as usize])
     }
+
+    /// The goal the glider is measured against: the active one, or after the last waypoint
+    /// the last (None without goals).
+    pub fn target(&self) -> Option<[f64; 2]> {
+        let last = self.waypoint_count.min(self.active + 1).checked_sub(1)?;
+        Some(self.waypoints[last as usize])
+    }
 }
 
 /// The sea of one episode.
@@ -182,19 +189,82 @@ pub struct ResetOptions {
     pub current_direction_deg: Option<f64>,
 }
 
-/// The reset options of a task, in order (the keys of `reset(options=...)`).
-pub fn reset_option_names(task: TaskId) -> &'static [&'static str] {
-    match task {
-        TaskId::UpwaveV0 => &["amplitude", "frequency", "phase"],
-        _ => &[
-            "significant_height_m",
-            "peak_period_s",
-            "direction_deg",
-            "spreading_s",
-            "current_speed_m_s",
-            "current_direction_deg",
-        ],
+/// A reset option's name and accepted range.
+type OptionRange = (&'static str, [f64; 2]);
+
+/// The v0 tasks' reset options with their ranges, in order.
+const V0_OPTIONS: [OptionRange; 3] = [
+    ("amplitude", AMPLITUDE_VALID_M),
+    ("frequency", FREQUENCY_VALID_RAD_S),
+    ("phase", [-1e6, 1e6]),
+];
+
+/// The irregular-sea tasks' reset options with their ranges, in order.
+const SEA_OPTIONS: [OptionRange; 6] = [
+    ("significant_height_m", [0.0, 3.0]),
+    ("peak_period_s", [1.5, 15.0]),
+    ("direction_deg", [-360.0, 360.0]),
+    ("spreading_s", [1.0, 1000.0]),
+    ("current_speed_m_s", [0.0, 1.5]),
+    ("current_direction_deg", [-360.0, 360.0]),
+];
+
+impl ResetOptions {
+    /// The v0 options, in [`V0_OPTIONS`] order.
+    fn v0_values(&self) -> [Option<f64>; 3] {
+        [self.amplitude, self.frequency, self.phase]
     }
+
+    /// The irregular-sea options, in [`SEA_OPTIONS`] order.
+    fn sea_values(&self) -> [Option<f64>; 6] {
+        [
+            self.significant_height_m,
+            self.peak_period_s,
+            self.direction_deg,
+            self.spreading_s,
+            self.current_speed_m_s,
+            self.current_direction_deg,
+        ]
+    }
+}
+
+/// The options a task takes (`own`, checked against their ranges) from all it was given:
+/// one of the other group's (`other`) is refused, `why` saying so.
+fn checked_options<const N: usize, const M: usize>(
+    own: ([Option<f64>; N], &[OptionRange; N]),
+    other: ([Option<f64>; M], &[OptionRange; M]),
+    why: &str,
+) -> Result<[Option<f64>; N], EnvError> {
+    if let Some((value, (name, _))) = other.0.iter().zip(other.1).find(|(v, _)| v.is_some()) {
+        return Err(EnvError::ResetOption {
+            name,
+            value: value.unwrap_or(f64::NAN),
+            range: why.into(),
+        });
+    }
+    let mut values = own.0;
+    for (value, (name, range)) in values.iter_mut().zip(own.1) {
+        *value = value.map(|v| check_option(name, v, *range)).transpose()?;
+    }
+    Ok(values)
+}
+
+/// The reset options of a task, in order (the keys of `reset(options=...)`).
+pub fn reset_option_names(task: TaskId) -> Vec<&'static str> {
+    match task {
+        TaskId::UpwaveV0 => V0_OPTIONS.iter().map(|o| o.0).collect(),
+        _ => SEA_OPTIONS.iter().map(|o| o.0).collect(),
+    }
+}
+
+/// The start noise, drawn in this order: height (m), yaw (rad), the two joint angles (rad).
+fn start_noise(rng: &mut Stream, c: &EnvConfig) -> (f64, f64, [f64; 2]) {
+    let dz = rng.uniform(-1.0, 1.0) * c.start_noise_z_m;
+    let dyaw = rng.uniform(-1.0, 1.0) * c.start_noise_yaw_deg.to_radians();
+    let joint_noise = c.start_noise_joint_deg.to_radians();
+    let q1 = rng.uniform(-1.0, 1.0) * joint_noise;
+    let q2 = rng.uniform(-1.0, 1.0) * joint_noise;
+    (dz, dyaw, [q1, q2])
 }
 
 /// What one env step produced (besides the observation).
@@ -348,26 +418,41 @@ impl Env {
         &self.layout
     }
 
+    /// The observation's entries in order (name, unit, bounds as clipped) with each one's
+    /// noise σ at `sensor_noise = 1` (0 on the v0 tasks, which have none).
+    pub fn observation_entries(&self) -> Vec<(Entry, f64)> {
+        if self.config.task == TaskId::UpwaveV0 {
+            let (_, high) = observation::bounds(self.config.vehicle.propeller.max_thrust_n);
+            observation::LAYOUT
+                .iter()
+                .zip(high)
+                .map(|(e, hi)| {
+                    let entry = Entry {
+                        high: f64::from(hi),
+                        ..*e
+                    };
+                    (entry, 0.0)
+                })
+                .collect()
+        } else {
+            self.layout.iter().map(|e| (e.entry, e.noise)).collect()
+        }
+    }
+
     /// (low, high) observation bounds.
     pub fn bounds(&self) -> (Vec<f32>, Vec<f32>) {
-        if self.config.task == TaskId::UpwaveV0 {
-            let (lo, hi) = observation::bounds(self.config.vehicle.propeller.max_thrust_n);
-            (lo.to_vec(), hi.to_vec())
-        } else {
-            self.layout
-                .iter()
-                .map(|e| (e.entry.low as f32, e.entry.high as f32))
-                .unzip()
-        }
+        self.observation_entries()
+            .iter()
+            .map(|(e, _)| (e.low as f32, e.high as f32))
+            .unzip()
     }
 
     /// The names of the observation entries, in order.
     pub fn observation_names(&self) -> Vec<&'static str> {
-        if self.config.task == TaskId::UpwaveV0 {
-            observation::LAYOUT.iter().map(|e| e.name).collect()
-        } else {
-            self.layout.iter().map(|e| e.entry.name).collect()
-        }
+        self.observation_entries()
+            .iter()
+            .map(|(e, _)| e.name)
+            .collect()
     }
 
     /// The current episode (irregular-sea tasks).
@@ -419,35 +504,11 @@ impl Env {
         if self.config.task != TaskId::UpwaveV0 {
             return self.reset_sensed(seed, options, obs);
         }
-        let sensed_option = [
-            ("significant_height_m", options.significant_height_m),
-            ("peak_period_s", options.peak_period_s),
-            ("direction_deg", options.direction_deg),
-            ("spreading_s", options.spreading_s),
-            ("current_speed_m_s", options.current_speed_m_s),
-            ("current_direction_deg", options.current_direction_deg),
-        ]
-        .into_iter()
-        .find(|(_, v)| v.is_some());
-        if let Some((name, value)) = sensed_option {
-            return Err(EnvError::ResetOption {
-                name,
-                value: value.unwrap_or(f64::NAN),
-                range: "none: a v0 task's options are amplitude, frequency and phase".into(),
-            });
-        }
-        let amplitude = options
-            .amplitude
-            .map(|a| check_option("amplitude", a, AMPLITUDE_VALID_M))
-            .transpose()?;
-        let frequency = options
-            .frequency
-            .map(|w| check_option("frequency", w, FREQUENCY_VALID_RAD_S))
-            .transpose()?;
-        let phase = options
-            .phase
-            .map(|p| check_option("phase", p, [-1e6, 1e6]))
-            .transpose()?;
+        let [amplitude, frequency, phase] = checked_options(
+            (options.v0_values(), &V0_OPTIONS),
+            (options.sea_values(), &SEA_OPTIONS),
+            "none: a v0 task's options are amplitude, frequency and phase",
+        )?;
         if let Some(s) = seed {
             self.seed(s);
         }
@@ -456,11 +517,7 @@ impl Env {
         let drawn_a = rng.uniform(c.amplitude_range_m[0], c.amplitude_range_m[1]);
         let drawn_w = rng.uniform(c.frequency_range_rad_s[0], c.frequency_range_rad_s[1]);
         let drawn_phase = rng.uniform(0.0, TAU);
-        let dz = rng.uniform(-1.0, 1.0) * c.start_noise_z_m;
-        let dyaw = rng.uniform(-1.0, 1.0) * c.start_noise_yaw_deg.to_radians();
-        let joint_noise = c.start_noise_joint_deg.to_radians();
-        let q1 = rng.uniform(-1.0, 1.0) * joint_noise;
-        let q2 = rng.uniform(-1.0, 1.0) * joint_noise;
+        let (dz, dyaw, [q1, q2]) = start_noise(rng, c);
         self.sea = SeaState {
             amplitude: amplitude.unwrap_or(drawn_a),
             frequency: frequency.unwrap_or(drawn_w),
@@ -496,47 +553,21 @@ impl Env {
         options: &ResetOptions,
         obs: &mut [f32],
     ) -> Result<(), EnvError> {
-        let v0_option = [
-            ("amplitude", options.amplitude),
-            ("frequency", options.frequency),
-            ("phase", options.phase),
-        ]
-        .into_iter()
-        .find(|(_, v)| v.is_some());
-        if let Some((name, value)) = v0_option {
-            return Err(EnvError::ResetOption {
-                name,
-                value: value.unwrap_or(f64::NAN),
-                range: "none: only the v0 tasks take it (this task's sea is irregular)".into(),
-            });
-        }
+        let [
+            hs,
+            tp,
+            direction,
+            spreading,
+            current_speed,
+            current_direction,
+        ] = checked_options(
+            (options.sea_values(), &SEA_OPTIONS),
+            (options.v0_values(), &V0_OPTIONS),
+            "none: only the v0 tasks take it (this task's sea is irregular)",
+        )?;
         let config = Arc::clone(&self.config);
         let c = &*config;
         let g = c.vehicle.sea.gravity_m_s2;
-        let hs = options
-            .significant_height_m
-            .map(|v| check_option("significant_height_m", v, [0.0, 3.0]))
-            .transpose()?;
-        let tp = options
-            .peak_period_s
-            .map(|v| check_option("peak_period_s", v, [1.5, 15.0]))
-            .transpose()?;
-        let direction = options
-            .direction_deg
-            .map(|v| check_option("direction_deg", v, [-360.0, 360.0]))
-            .transpose()?;
-        let spreading = options
-            .spreading_s
-            .map(|v| check_option("spreading_s", v, [1.0, 1000.0]))
-            .transpose()?;
-        let current_speed = options
-            .current_speed_m_s
-            .map(|v| check_option("current_speed_m_s", v, [0.0, 1.5]))
-            .transpose()?;
-        let current_direction = options
-            .current_direction_deg
-            .map(|v| check_option("current_direction_deg", v, [-360.0, 360.0]))
-            .transpose()?;
         if let Some(s) = seed {
             self.seed(s);
         }
@@ -554,11 +585,7 @@ impl Env {
         let drawn_cd = rng.uniform(0.0, 360.0);
         // The sea takes seeds below 2⁶³.
         let sea_seed = rng.next_u64() >> 1;
-        let dz = rng.uniform(-1.0, 1.0) * c.start_noise_z_m;
-        let dyaw = rng.uniform(-1.0, 1.0) * c.start_noise_yaw_deg.to_radians();
-        let joint_noise = c.start_noise_joint_deg.to_radians();
-        let q1 = rng.uniform(-1.0, 1.0) * joint_noise;
-        let q2 = rng.uniform(-1.0, 1.0) * joint_noise;
+        let (dz, dyaw, [q1, q2]) = start_noise(rng, c);
         let mut e = Episode {
             significant_height_m: hs.unwrap_or(drawn_hs),
             peak_period_s: tp.unwrap_or(drawn_tp),
@@ -645,10 +672,7 @@ impl Env {
     fn context(&self) -> Context {
         let e = &self.episode;
         Context {
-            goal: e.goal().or_else(|| {
-                // After the last waypoint the observation keeps pointing at it.
-                (e.waypoint_count > 0).then(|| e.waypoints[e.waypoint_count as usize - 1])
-            }),
+            goal: e.target(),
             waypoints_left: f64::from(e.waypoint_count - e.active),
             significant_height: e.significant_height_m,
             peak_period: e.peak_period_s,
@@ -672,8 +696,8 @@ impl Env {
     /// Distance from the hull to the active goal (m), 0 without one.
     fn goal_distance(&self) -> f64 {
         let p = self.sim.state().position;
-        self.context()
-            .goal
+        self.episode
+            .target()
             .map_or(0.0, |g| (g[0] - p.x).hypot(g[1] - p.y))
     }
 
@@ -681,10 +705,7 @@ impl Env {
     fn step_sensed(&mut self, action: &[f32], obs: &mut [f32]) -> StepInfo {
         let c = &self.config;
         let model = self.sim.model();
-        let mut command = action::to_command(model, action);
-        if !c.propeller {
-            command.thrust = 0.0;
-        }
+        let mut command = action::to_command(model, action, c.propeller);
         let steer = action.get(2 + usize::from(c.propeller)).copied();
         let state = self.sim.state();
         let yaw = state.rpy()[2];
@@ -692,8 +713,8 @@ impl Env {
         command.rudder = match c.rudder {
             RudderMode::Action => f64::from(steer.unwrap_or(0.0)).clamp(-1.0, 1.0) * max_rudder,
             RudderMode::Autopilot => {
-                let target = match self.context().goal {
-                    Some(g) if c.task.has_goal() => {
+                let target = match self.episode.target() {
+                    Some(g) => {
                         let bearing = (g[1] - state.position.y).atan2(g[0] - state.position.x);
                         bearing + f64::from(steer.unwrap_or(0.0)).clamp(-1.0, 1.0) * PI
                     }
@@ -724,6 +745,7 @@ impl Env {
         let c = &self.config;
         let energy_term = -(c.energy_weight * energy_j);
         let distance_after = self.goal_distance();
+        let mut distance_m = distance_after;
         let (progress_m, terms) = match c.task {
             TaskId::WaypointV0 => {
                 let progress = distance_before - distance_after;
@@ -731,6 +753,7 @@ impl Env {
                 if distance_after <= c.arrival_radius_m && self.episode.goal().is_some() {
                     bonus = c.arrival_bonus;
                     self.episode.active += 1;
+                    distance_m = self.goal_distance();
                     if self.episode.goal().is_none() && termination == Termination::None {
                         termination = Termination::Completed;
                     }
@@ -763,7 +786,7 @@ impl Env {
             progress_m,
             energy_j,
             terms,
-            distance_m: self.goal_distance(),
+            distance_m,
             waypoint: self.episode.active,
             terminated,
             truncated,
@@ -787,7 +810,7 @@ impl Env {
         if self.config.task != TaskId::UpwaveV0 {
             return self.step_sensed(action, obs);
         }
-        let command = action::to_command(self.sim.model(), action);
+        let command = action::to_command(self.sim.model(), action, self.config.propeller);
         let before = *self.sim.state();
         let mut termination = match self
             .sim

@@ -188,30 +188,16 @@ fn bounds<'py>(
 
 /// The layout of an env's observation: a list of dicts (name, unit, low, high, noise).
 fn observation_layout<'py>(py: Python<'py>, env: &Env) -> PyResult<Vec<Bound<'py, PyDict>>> {
-    let (low, high) = env.bounds();
-    let noise: Vec<f64> = if env.sensed_layout().is_empty() {
-        vec![0.0; low.len()]
-    } else {
-        env.sensed_layout().iter().map(|e| e.noise).collect()
-    };
-    let units: Vec<&str> = if env.sensed_layout().is_empty() {
-        waveglider_env::observation::LAYOUT
-            .iter()
-            .map(|e| e.unit)
-            .collect()
-    } else {
-        env.sensed_layout().iter().map(|e| e.entry.unit).collect()
-    };
-    env.observation_names()
+    env.observation_entries()
         .into_iter()
-        .enumerate()
-        .map(|(i, name)| {
+        .map(|(e, noise)| {
             let d = PyDict::new(py);
-            d.set_item("name", name)?;
-            d.set_item("unit", units[i])?;
-            d.set_item("low", low[i])?;
-            d.set_item("high", high[i])?;
-            d.set_item("noise", noise[i])?;
+            d.set_item("name", e.name)?;
+            d.set_item("unit", e.unit)?;
+            // As the observation space holds them (float32).
+            d.set_item("low", e.low as f32)?;
+            d.set_item("high", e.high as f32)?;
+            d.set_item("noise", noise)?;
             Ok(d)
         })
         .collect()
@@ -563,13 +549,7 @@ impl PyBatch {
 
     /// The full state of env `index` (as `Env.get_state`).
     fn get_state<'py>(&self, py: Python<'py>, index: usize) -> PyResult<Bound<'py, PyDict>> {
-        let n = self.inner.len();
-        let env = self
-            .inner
-            .envs()
-            .get(index)
-            .ok_or_else(|| invalid_input(format!("index must be in [0, {n}), got {index}")))?;
-        env_state_to_dict(py, &env.state())
+        env_state_to_dict(py, &self.env_at(index)?.state())
     }
 
     /// Restores env `index` from a state of `get_state`.
@@ -599,13 +579,7 @@ impl PyBatch {
         index: usize,
         surface_x: Option<Vec<f64>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let n = self.inner.len();
-        let env = self
-            .inner
-            .envs()
-            .get(index)
-            .ok_or_else(|| invalid_input(format!("index must be in [0, {n}), got {index}")))?;
-        snapshot_dict(py, env, surface_x)
+        snapshot_dict(py, self.env_at(index)?, surface_x)
     }
 
     /// Resets the envs (those where `mask` is true, or all); env i gets seed + i.
@@ -641,6 +615,7 @@ impl PyBatch {
             .map(|e| reset_info(py, e))
             .collect::<PyResult<_>>()?;
         let info = PyDict::new(py);
+        let numpy = py.import("numpy")?;
         for key in infos[0].keys() {
             let column: Vec<Bound<'py, PyAny>> = infos
                 .iter()
@@ -649,7 +624,6 @@ impl PyBatch {
                         .map(|v| v.unwrap_or_else(|| py.None().into_bound(py)))
                 })
                 .collect::<PyResult<_>>()?;
-            let numpy = py.import("numpy")?;
             let scalar = column[0].is_instance_of::<pyo3::types::PyFloat>()
                 || column[0].is_instance_of::<pyo3::types::PyInt>();
             let value = if scalar {
@@ -777,6 +751,17 @@ impl PyBatch {
             PyArray1::from_iter(py, slots.iter().map(|s| s.info.truncated)),
             arrays,
         ))
+    }
+}
+
+impl PyBatch {
+    /// Env `index`, or an error naming the index and the range.
+    fn env_at(&self, index: usize) -> PyResult<&Env> {
+        let n = self.inner.len();
+        self.inner
+            .envs()
+            .get(index)
+            .ok_or_else(|| invalid_input(format!("index must be in [0, {n}), got {index}")))
     }
 }
 
