@@ -18,7 +18,12 @@ class TrainConfig:
     algo: str = "ppo"
     """``ppo`` (default) or ``sac``."""
     propeller: bool = False
-    """Train on ``WaveGlider-v0`` (True) or ``WaveGliderWings-v0`` (False)."""
+    """Without ``env_id``: train on ``WaveGlider-v0`` (True) or ``WaveGliderWings-v0`` (False)."""
+    env_id: str = ""
+    """The env id to train on (any of ``waveglider.env_ids()``); empty: the v0 id that
+    ``propeller`` names (the committed v0 runs were trained that way)."""
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    """Arguments of the env (``gymnasium.make(env_id, **env_kwargs)``)."""
     timesteps: int = 400_000
     """Environment steps of training."""
     num_envs: int = 16
@@ -43,8 +48,17 @@ class TrainConfig:
     """Overrides of the algorithm's hyperparameters (SB3 keyword arguments)."""
 
     @property
+    def resolved_env_id(self) -> str:
+        """The id trained on."""
+        return self.env_id or ("WaveGlider-v0" if self.propeller else "WaveGliderWings-v0")
+
+    @property
     def run_name(self) -> str:
-        return self.name or f"{self.algo}_{'propeller' if self.propeller else 'wings'}"
+        if self.name:
+            return self.name
+        if not self.env_id:
+            return f"{self.algo}_{'propeller' if self.propeller else 'wings'}"
+        return f"{self.algo}_{run_suffix(self.env_id)}"
 
     @property
     def run_dir(self) -> Path:
@@ -75,11 +89,32 @@ SAC_DEFAULTS: dict[str, Any] = {
 }
 
 
+def run_suffix(env_id: str) -> str:
+    """``WaveGliderWaypoint-v0`` → ``waypoint_v0``, ``WaveGlider-v1`` → ``propeller_v1``,
+    ``WaveGliderWings-v1`` → ``wings_v1``: the run-name part of an id."""
+    name, version = env_id.removeprefix("WaveGlider").split("-")
+    return f"{(name or 'propeller').lower()}_{version}"
+
+
+HYPERPARAMETERS = Path(__file__).parent / "hyperparams"
+"""RL Zoo-style files, one per algorithm (``ppo.yml``, ``sac.yml``): per env id, the tuned
+hyperparameters and the budget (``n_timesteps``, ``n_envs``, ``frame_stack`` ...)."""
+
+
+def zoo_entry(algo: str, env_id: str) -> dict[str, Any]:
+    """The entry of ``env_id`` in ``train/hyperparams/<algo>.yml`` (empty if none)."""
+    path = HYPERPARAMETERS / f"{algo}.yml"
+    if not path.exists():
+        return {}
+    return dict((yaml.safe_load(path.read_text()) or {}).get(env_id, {}))
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description="Train an SB3 agent on WaveGlider.")
     p.add_argument("--config", help="YAML file with TrainConfig fields")
     p.add_argument("--algo", choices=["ppo", "sac"])
     p.add_argument("--propeller", action=argparse.BooleanOptionalAction, default=None)
+    p.add_argument("--env", dest="env_id", help="env id (default: the v0 id of --propeller)")
     p.add_argument("--timesteps", type=int)
     p.add_argument("--num-envs", type=int)
     p.add_argument("--seed", type=int)

@@ -16,7 +16,10 @@ from pathlib import Path
 
 import yaml
 
-from train.config import PPO_DEFAULTS, SAC_DEFAULTS, TrainConfig, load
+from train.config import PPO_DEFAULTS, SAC_DEFAULTS, TrainConfig, load, zoo_entry
+
+ZOO_BUDGET_KEYS = ("n_timesteps", "n_envs")
+"""Keys of a ``train/hyperparams`` entry that set the budget, not the algorithm."""
 
 
 def configure_threads(torch_threads: int) -> None:
@@ -32,10 +35,29 @@ def make_venv(config: TrainConfig, seed: int, num_envs: int):
 
     from waveglider.sb3 import WaveGliderVecEnv
 
-    venv = WaveGliderVecEnv(
-        num_envs, num_threads=config.env_threads, seed=seed, propeller=config.propeller
-    )
-    return VecNormalize(VecMonitor(venv), norm_obs=True, norm_reward=True, gamma=0.99)
+    if config.env_id:
+        venv = WaveGliderVecEnv(
+            num_envs,
+            env_id=config.env_id,
+            num_threads=config.env_threads,
+            seed=seed,
+            **config.env_kwargs,
+        )
+    else:
+        venv = WaveGliderVecEnv(
+            num_envs, num_threads=config.env_threads, seed=seed, propeller=config.propeller
+        )
+    gamma = hyperparameters(config).get("gamma", 0.99)
+    return VecNormalize(VecMonitor(venv), norm_obs=True, norm_reward=True, gamma=gamma)
+
+
+def hyperparameters(config: TrainConfig) -> dict:
+    """The algorithm's keyword arguments: the defaults, then the id's entry in
+    ``train/hyperparams/<algo>.yml`` (ids given explicitly only), then the run's overrides."""
+    defaults = {"ppo": PPO_DEFAULTS, "sac": SAC_DEFAULTS}[config.algo]
+    zoo = zoo_entry(config.algo, config.env_id) if config.env_id else {}
+    zoo = {k: v for k, v in zoo.items() if k not in ZOO_BUDGET_KEYS}
+    return {**defaults, **zoo, **config.hyperparameters}
 
 
 def build_model(config: TrainConfig, venv):
@@ -44,7 +66,7 @@ def build_model(config: TrainConfig, venv):
     # TensorBoard logs when the package is installed (the `train` extra has it).
     has_tensorboard = importlib.util.find_spec("tensorboard") is not None
     tensorboard = str(config.run_dir / "tensorboard") if has_tensorboard else None
-    algo, defaults = {"ppo": (PPO, PPO_DEFAULTS), "sac": (SAC, SAC_DEFAULTS)}[config.algo]
+    algo = {"ppo": PPO, "sac": SAC}[config.algo]
     return algo(
         "MlpPolicy",
         venv,
@@ -52,7 +74,7 @@ def build_model(config: TrainConfig, venv):
         device="cpu",
         tensorboard_log=tensorboard,
         verbose=0,
-        **{**defaults, **config.hyperparameters},
+        **hyperparameters(config),
     )
 
 
@@ -118,7 +140,49 @@ def train(config: TrainConfig) -> Path:
     )
     model.save(config.run_dir / "model.zip")
     venv.save(str(config.run_dir / "vecnormalize.pkl"))
+    write_run_json(config, num_envs)
     return config.run_dir
+
+
+def commit() -> str:
+    """The checkout's commit (with ``-dirty`` when files differ), or ``unknown``."""
+    import subprocess
+
+    root = Path(__file__).parents[1]
+    try:
+        head = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=root,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return head + ("-dirty" if dirty else "")
+
+
+def write_run_json(config: TrainConfig, num_envs: int) -> None:
+    """``run.json``: what the model is and how to make it again."""
+    import json
+
+    import waveglider
+
+    run = {
+        "env_id": config.resolved_env_id,
+        "env_kwargs": config.env_kwargs if config.env_id else {"propeller": config.propeller},
+        "algorithm": config.algo,
+        "timesteps": config.timesteps,
+        "num_envs": num_envs,
+        "seed": config.seed,
+        "hyperparameters": hyperparameters(config),
+        "commit": commit(),
+        "waveglider": waveglider.__version__,
+    }
+    (config.run_dir / "run.json").write_text(json.dumps(run, indent=1, default=str) + "\n")
 
 
 def main(argv: list[str] | None = None) -> None:
