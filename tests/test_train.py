@@ -51,6 +51,60 @@ def test_short_training_saves_reloads_and_evaluates_deterministically(tmp_path):
     assert first == again
 
 
+def test_short_training_on_an_irregular_sea_id_with_frame_stacking(tmp_path):
+    # A new id, frames stacked: run.json records what the model is; the reloaded policy
+    # plays the same held-out episodes twice with the same result, and stacks like SB3.
+    from train import episodes
+
+    config = TrainConfig(
+        env_id="WaveGliderStation-v0",
+        env_kwargs={"max_episode_steps": 16},
+        frame_stack=3,
+        timesteps=512,
+        num_envs=4,
+        eval_freq=0,
+        checkpoint_freq=0,
+        out=str(tmp_path),
+        progress=False,
+        hyperparameters={"n_steps": 64, "batch_size": 128, "n_epochs": 1},
+    )
+    assert config.run_name == "ppo_station_v0_stack3"
+    run_dir = train(config)
+    run = json.loads((run_dir / "run.json").read_text())
+    assert run["env_id"] == "WaveGliderStation-v0" and run["frame_stack"] == 3
+    assert run["timesteps"] == 512 and run["seed"] == 0 and run["algorithm"] == "ppo"
+    assert run["hyperparameters"]["gamma"] == 0.99  # the id's entry in train/hyperparams
+    first = episodes.run(
+        evaluate_module.load_policy(run_dir), config.env_id, 2, max_episode_steps=16
+    )
+    again = episodes.run(
+        evaluate_module.load_policy(run_dir), config.env_id, 2, max_episode_steps=16
+    )
+    assert [e.reward for e in first] == [e.reward for e in again]
+    # The harness's stack equals SB3's VecFrameStack + VecNormalize on the same env.
+    import pickle
+
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecFrameStack
+
+    from waveglider.sb3 import WaveGliderVecEnv
+
+    model = PPO.load(run_dir / "model.zip", device="cpu")
+    with open(run_dir / "vecnormalize.pkl", "rb") as f:
+        norm = pickle.load(f)
+    venv = VecFrameStack(
+        WaveGliderVecEnv(2, env_id=config.env_id, max_episode_steps=16, seed=900_000), 3
+    )
+    obs = venv.reset()
+    total = np.zeros(2)
+    for _ in range(16):
+        x = np.clip((obs - norm.obs_rms.mean) / np.sqrt(norm.obs_rms.var + norm.epsilon), -10, 10)
+        action, _ = model.predict(x.astype(np.float32), deterministic=True)
+        obs, reward, done, _ = venv.step(action)
+        total += reward
+    np.testing.assert_allclose(total, [e.reward for e in first], rtol=1e-6)
+
+
 def test_harness_equals_the_simulators_own_rollout():
     # One episode of a fixed 30° policy, without start noise: the harness's progress is the
     # simulator's displacement over the same 60 s in the same sea.

@@ -24,6 +24,9 @@ class TrainConfig:
     ``propeller`` names (the committed v0 runs were trained that way)."""
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     """Arguments of the env (``gymnasium.make(env_id, **env_kwargs)``)."""
+    frame_stack: int = 1
+    """Observations stacked into each policy input (SB3 ``VecFrameStack``; 1: none), the
+    memory a feed-forward policy gets in irregular seas."""
     timesteps: int = 400_000
     """Environment steps of training."""
     num_envs: int = 16
@@ -58,7 +61,8 @@ class TrainConfig:
             return self.name
         if not self.env_id:
             return f"{self.algo}_{'propeller' if self.propeller else 'wings'}"
-        return f"{self.algo}_{run_suffix(self.env_id)}"
+        stack = f"_stack{self.frame_stack}" if self.frame_stack > 1 else ""
+        return f"{self.algo}_{run_suffix(self.env_id)}{stack}"
 
     @property
     def run_dir(self) -> Path:
@@ -116,6 +120,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--propeller", action=argparse.BooleanOptionalAction, default=None)
     p.add_argument("--env", dest="env_id", help="env id (default: the v0 id of --propeller)")
     p.add_argument("--timesteps", type=int)
+    p.add_argument("--frame-stack", type=int)
     p.add_argument("--num-envs", type=int)
     p.add_argument("--seed", type=int)
     p.add_argument("--env-threads", type=int)
@@ -145,6 +150,6 @@ def load(argv: list[str] | None = None) -> TrainConfig:
         if key != "config" and value is not None:
             values[key] = value
     config = TrainConfig(**values)
-    if config.timesteps <= 0 or config.num_envs <= 0:
-        raise SystemExit("--timesteps and --num-envs must be positive")
+    if config.timesteps <= 0 or config.num_envs <= 0 or config.frame_stack <= 0:
+        raise SystemExit("--timesteps, --num-envs and --frame-stack must be positive")
     return config

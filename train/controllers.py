@@ -122,18 +122,19 @@ def score(g: Gains, propeller: bool, seas, episodes: int) -> tuple[float, dict]:
     return (s["reward"] if propeller else s["mean_speed_m_s"]), s
 
 
-def tune(kind: str, propeller: bool, budget: int, seed: int = 0, episodes: int = 2):
-    """Random search (60 % of the budget) then coordinate refinement on the training seas.
-    Returns (best gains, its training score, evaluations used)."""
-    space = list(SPACES[kind])
-    if propeller:
-        space += [("thrust_n", 0.0, 2.0), ("thrust_per_speed_n_s_m", 0.0, 4.0)]
-    seas = training_sea_states()
+def search(objective, start, space, budget: int, seed: int = 0, score_start: bool = False):
+    """Maximises ``objective(gains)`` over the dataclass ``start``'s fields named in
+    ``space`` ((field, low, high) triples): a seeded random search (60 % of the budget; the
+    start point itself is its first candidate when ``score_start``), then a coordinate
+    refinement from the best point found, halving the step whenever a sweep finds nothing
+    better. Returns (best gains, its score, evaluations used)."""
     rng = np.random.default_rng(seed)
-    best, best_score, used = Gains(), -math.inf, 0
-    for _ in range(int(budget * 0.6)):
-        g = Gains(**{f: float(rng.uniform(lo, hi)) for f, lo, hi in space})
-        s, _ = score(g, propeller, seas, episodes)
+    best, best_score, used = start, -math.inf, 0
+    if score_start:
+        best_score, used = objective(start), 1
+    for _ in range(int(budget * 0.6) - used):
+        g = replace(start, **{f: float(rng.uniform(lo, hi)) for f, lo, hi in space})
+        s = objective(g)
         used += 1
         if s > best_score:
             best, best_score = g, s
@@ -146,13 +147,23 @@ def tune(kind: str, propeller: bool, budget: int, seed: int = 0, episodes: int =
                     break
                 value = float(np.clip(getattr(best, f) + sign * step * (hi - lo), lo, hi))
                 g = replace(best, **{f: value})
-                s, _ = score(g, propeller, seas, episodes)
+                s = objective(g)
                 used += 1
                 if s > best_score:
                     best, best_score, improved = g, s, True
         if not improved:
             step /= 2
     return best, best_score, used
+
+
+def tune(kind: str, propeller: bool, budget: int, seed: int = 0, episodes: int = 2):
+    """The search of :func:`search` on the training seas. Returns (best gains, its training
+    score, evaluations used)."""
+    space = list(SPACES[kind])
+    if propeller:
+        space += [("thrust_n", 0.0, 2.0), ("thrust_per_speed_n_s_m", 0.0, 4.0)]
+    seas = training_sea_states()
+    return search(lambda g: score(g, propeller, seas, episodes)[0], Gains(), space, budget, seed)
 
 
 def main(argv: list[str] | None = None) -> int:

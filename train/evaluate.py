@@ -1,14 +1,24 @@
-"""Evaluates trained models and the baselines on the held-out sea states.
+"""Evaluates trained models and the baselines on every id's held-out set.
 
-    python -m train.evaluate --out DIR [--models train/results] [--episodes 4]
+    python -m train.evaluate --out DIR [--models train/results] [--env ID ...] [--episodes 4]
 
-Writes ``DIR/summary.json`` (mean countercurrent speed with 95 % interval, energy and reward
-per policy), ``DIR/speed_per_sea.png`` and ``DIR/learned_limits.png``, and prints the table.
-Models are ``<models>/<run>/model.zip`` with ``vecnormalize.pkl`` beside it, for the runs
-``ppo_wings`` and ``ppo_propeller`` (missing ones are skipped with a note). The classical
-controllers of :mod:`train.controllers` are evaluated with the gains tuned on the training
-seas, from ``<models>/controllers.json`` or else the committed ``train/results`` one
-(``python -m train.controllers`` re-tunes them).
+Writes ``DIR/summary.json``, with per env id the main metric, its 95 % interval, the energy
+and the reward of every policy, learned and classical (``summary["envs"][id]``), the plots
+(``speed_per_sea.png``, ``learned_limits.png`` for the v0 ids, ``metric_per_episode.png``
+and ``learned_vs_controller.png`` for the others), and prints one table per id.
+
+- Learned runs are the folders ``<models>/<run>/`` with ``model.zip``, ``vecnormalize.pkl``
+  and ``run.json`` (which names the env id); the v0 runs ``ppo_wings`` and
+  ``ppo_propeller``.
+- The v0 ids are scored on six held-out sea states (:mod:`train.harness`), ``--episodes``
+  each, against the fixed settings (:mod:`train.baselines`) and the heading holds of
+  :mod:`train.controllers` (gains from ``<models>/controllers.json`` or the committed one).
+- The other ids are scored on held-out seeds 900 000 … (:mod:`train.episodes`; 32 transit,
+  16 waypoint and 16 station episodes) against the tuned controllers of
+  :mod:`train.guidance` (gains from ``<models>/guidance.json`` or the committed one) and, for
+  transit, the best fixed stop limit and its per-episode oracle.
+
+``--env`` limits the evaluation to some ids (the v0 ids are evaluated together).
 """
 
 from __future__ import annotations
@@ -16,11 +26,15 @@ from __future__ import annotations
 import argparse
 import json
 import pickle
+import time
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+import waveglider
+from train import episodes as task_episodes
+from train import guidance
 from train.baselines import baseline_summaries
 from train.controllers import Gains, policy_of
 from train.harness import EpisodeStats, Policy, evaluate, held_out_sea_states, summarize
@@ -33,17 +47,31 @@ LEARNED_RUNS = {"ppo_wings": False, "ppo_propeller": True}
 
 
 def load_policy(run_dir: Path) -> Policy:
-    """The deterministic policy of a saved run, with its observation normalisation."""
+    """The deterministic policy of a saved run, with its observation normalisation and, when
+    the run stacked frames (``run.json``), a frame stack of its own: the policy then expects
+    to be called from each env's reset on, once per step, as the harnesses do."""
     from stable_baselines3 import PPO, SAC
 
-    algo = SAC if run_dir.name.startswith("sac") else PPO
-    model = algo.load(run_dir / "model.zip", device="cpu")
+    run_json = run_dir / "run.json"
+    run = json.loads(run_json.read_text()) if run_json.exists() else {}
+    name = run.get("algorithm", "sac" if run_dir.name.startswith("sac") else "ppo")
+    model = {"ppo": PPO, "sac": SAC}[name].load(run_dir / "model.zip", device="cpu")
     with open(run_dir / "vecnormalize.pkl", "rb") as f:
         normalizer = pickle.load(f)
     mean, var = normalizer.obs_rms.mean, normalizer.obs_rms.var
     clip, eps = normalizer.clip_obs, normalizer.epsilon
+    stack = int(run.get("frame_stack", 1))
+    frames: list[np.ndarray] = []
 
     def policy(obs: np.ndarray) -> np.ndarray:
+        if stack > 1:
+            # VecFrameStack's layout: oldest first, zeros before the first observation.
+            if not frames:
+                frames.extend(np.zeros_like(obs) for _ in range(stack - 1))
+            else:
+                frames.pop(0)
+            frames.append(np.asarray(obs, dtype=np.float32))
+            obs = np.concatenate(frames, axis=1)
         normalized = np.clip((obs - mean) / np.sqrt(var + eps), -clip, clip)
         actions, _ = model.predict(normalized.astype(np.float32), deterministic=True)
         return actions
@@ -61,8 +89,145 @@ def tuned_controllers(models: Path) -> dict[str, dict]:
     return {}
 
 
+V0_IDS = ("WaveGliderWings-v0", "WaveGlider-v0")
+
+HELD_OUT_EPISODES = {
+    "WaveGliderWings-v1": 32,
+    "WaveGlider-v1": 32,
+    "WaveGliderWaypoint-v0": 16,
+    "WaveGliderStation-v0": 16,
+}
+"""Held-out episodes of each irregular-sea id (seeds 900 000 …)."""
+
+FIXED_LIMITS_DEG = tuple(range(0, 71, 10))
+"""The grid of the transit ids' fixed-limit baseline (deg, no thrust)."""
+
+
+def learned_runs(models: Path) -> dict[str, str]:
+    """Run name → env id, for every saved run under ``models`` that has a ``run.json``."""
+    runs = {}
+    for run_json in sorted(models.glob("*/run.json")):
+        run_dir = run_json.parent
+        if (run_dir / "model.zip").exists() and (run_dir / "vecnormalize.pkl").exists():
+            runs[run_dir.name] = json.loads(run_json.read_text())["env_id"]
+    return runs
+
+
+def tuned_guidance(models: Path) -> dict[str, dict]:
+    """Env id → its tuned controller entry, from ``models`` or the committed results."""
+    for path in (models / "guidance.json", COMMITTED / "guidance.json"):
+        if path.exists():
+            return json.loads(path.read_text())
+    print("note: no tuned guidance controllers found, skipped")
+    return {}
+
+
+def say(message: str) -> None:
+    print(message, flush=True)
+
+
+def evaluate_task(
+    env_id: str, models: Path, episodes: int | None = None
+) -> tuple[dict[str, Any], dict[str, list[task_episodes.TaskEpisode]]]:
+    """(the id's entry of ``summary["envs"]``, the recorded episodes of its learned runs and
+    its controller)."""
+    spec = waveglider.spec(env_id)
+    n = episodes or HELD_OUT_EPISODES[env_id]
+    policies: dict[str, dict[str, Any]] = {}
+    recorded: dict[str, list[task_episodes.TaskEpisode]] = {}
+    seas: list[dict[str, float]] = []
+
+    def play(name: str, policy: Policy, learned: bool, record: bool = False, **extra: Any):
+        started = time.perf_counter()
+        stats = task_episodes.run(policy, env_id, n, record=record)
+        if not seas:
+            seas.extend(e.sea for e in stats)
+        policies[name] = {"learned": learned, **task_episodes.summarize(stats), **extra}
+        if record:
+            recorded[name] = stats
+        p = policies[name]
+        say(
+            f"  {env_id} {name}: {p['metric']:.4f} [{p['ci95'][0]:.4f}, {p['ci95'][1]:.4f}]"
+            f" ({time.perf_counter() - started:.0f} s)"
+        )
+        return stats
+
+    say(f"evaluating {env_id}: {n} held-out episodes per policy")
+    for run, run_env in learned_runs(models).items():
+        if run_env == env_id:
+            play(run, load_policy(models / run), True, record=True)
+    tuned = tuned_guidance(models).get(env_id)
+    if tuned:
+        gains = guidance.gains_from(tuned["gains"])
+        play(
+            tuned["controller"],
+            guidance.controller_policy(env_id, gains),
+            False,
+            record=True,
+            gains=tuned["gains"],
+            evaluations=tuned["evaluations"],
+        )
+    if spec["task"] == "TransitV1":
+        grid = {
+            limit: task_episodes.run(guidance.fixed_policy(env_id, limit), env_id, n)
+            for limit in FIXED_LIMITS_DEG
+        }
+        speeds = {k: task_episodes.summarize(v)["metric"] for k, v in grid.items()}
+        best = max(speeds, key=speeds.__getitem__)
+        policies["best_fixed"] = {
+            "learned": False,
+            **task_episodes.summarize(grid[best]),
+            "limit_deg": best,
+            "grid_metric": {str(k): v for k, v in speeds.items()},
+        }
+        oracle = [max((grid[k][i] for k in grid), key=lambda e: e.metric) for i in range(n)]
+        policies["best_fixed_per_episode"] = {
+            "learned": False,
+            **task_episodes.summarize(oracle),
+            "note": "the best grid limit of each episode, chosen after the fact (an oracle)",
+        }
+        say(f"  {env_id} best_fixed: {speeds[best]:.4f} at {best}°")
+    entry = {
+        "metric": spec["metric"],
+        "lower_is_better": spec["lower_is_better"],
+        "held_out": f"seeds {task_episodes.HELD_OUT_SEED}–{task_episodes.HELD_OUT_SEED + n - 1}",
+        "policies": policies,
+    }
+    entry.update(comparison(entry, spec["task"] == "WaypointV0"))
+    entry["significant_height_m"] = [s["significant_height_m"] for s in seas]
+    entry["peak_period_s"] = [s["peak_period_s"] for s in seas]
+    return entry, recorded
+
+
+def comparison(entry: dict[str, Any], waypoints: bool = False) -> dict[str, Any]:
+    """The best learned and the best classical policy of an id, and the learned one's gain
+    on the main metric (positive: learning is better)."""
+    lower = entry["lower_is_better"]
+    ps = entry["policies"]
+
+    def best(learned: bool) -> str | None:
+        names = [
+            k
+            for k, p in ps.items()
+            if p["learned"] == learned and "oracle" not in p.get("note", "")
+        ]
+        winner = None
+        for k in names:
+            if winner is None or task_episodes.better(ps[k], ps[winner], lower, waypoints):
+                winner = k
+        return winner
+
+    learned, classical = best(True), best(False)
+    out: dict[str, Any] = {"best_learned": learned, "best_classical": classical}
+    if learned and classical:
+        a, b = ps[learned]["metric"], ps[classical]["metric"]
+        gain = (b - a) / abs(b) if lower else (a - b) / abs(b)
+        out["learned_gain"] = gain if b != 0 else None
+    return out
+
+
 def evaluate_all(models: Path, episodes: int, sea_count: int = 6) -> tuple[dict, dict]:
-    """(summary, learned episode stats by run)."""
+    """The v0 ids: (summary, learned episode stats by run)."""
     seas = held_out_sea_states(sea_count)
     policies: dict[str, Any] = {}
     learned: dict[str, list[EpisodeStats]] = {}
@@ -76,11 +241,14 @@ def evaluate_all(models: Path, episodes: int, sea_count: int = 6) -> tuple[dict,
         )
         learned[run] = stats
         policies[run] = summarize(stats)
+        say(f"  {run}: {policies[run]['mean_speed_m_s']:.4f} m/s")
     for name, entry in tuned_controllers(models).items():
         gains = Gains(**entry["gains"])
         propeller = name.endswith("_propeller")
         stats = evaluate(policy_of(gains, propeller), seas, episodes, propeller=propeller)
         policies[name] = {**summarize(stats), "gains": entry["gains"]}
+        say(f"  {name}: {policies[name]['mean_speed_m_s']:.4f} m/s")
+    say("  the fixed settings (a grid of 15 limits, 3 thrusts)")
     baselines = baseline_summaries(seas, episodes)
     grid = baselines.pop("grid_mean_speed_m_s")
     policies.update(baselines)
@@ -91,6 +259,9 @@ def evaluate_all(models: Path, episodes: int, sea_count: int = 6) -> tuple[dict,
         "fixed_limit_grid_mean_speed_m_s": grid,
     }
     summary["envs"] = by_env(policies)
+    for entry in summary["envs"].values():
+        entry["held_out"] = f"{sea_count} sea states × {episodes} episodes (train.harness)"
+        entry.update(comparison(entry))
     best = policies["best_fixed"]["mean_speed_m_s"]
     if "ppo_wings" in policies and best > 0:
         summary["ppo_wings_gain_over_best_fixed"] = (
@@ -114,7 +285,7 @@ def by_env(policies: dict[str, Any]) -> dict[str, Any]:
         entry = envs.setdefault(
             env_id,
             {
-                "metric": "mean speed made good against the waves (m/s)",
+                "metric": waveglider.spec(env_id)["metric"],
                 "lower_is_better": False,
                 "policies": {},
             },
@@ -126,6 +297,8 @@ def by_env(policies: dict[str, Any]) -> dict[str, Any]:
             "energy_j": p["energy_j"],
             "reward": p["reward"],
         }
+        if name == "best_fixed_per_sea":
+            entry["policies"][name]["note"] = "the best grid limit of each sea, an oracle"
     return envs
 
 
@@ -196,6 +369,113 @@ def plot(summary: dict[str, Any], learned: dict[str, list[EpisodeStats]], out: P
     fig.savefig(out / "learned_limits.png")
 
 
+def task_table(env_id: str, entry: dict[str, Any]) -> str:
+    """One id's policies: metric, interval, energy, reward."""
+    lower = " (lower is better)" if entry["lower_is_better"] else ""
+    rows = [
+        f"{env_id}: {entry['metric']}{lower}, held-out {entry['held_out']}",
+        f"  {'policy':<28} {'metric':>9}   {'95 % interval':<21} {'energy (J)':>10}  {'reward':>8}",
+    ]
+    for name, p in entry["policies"].items():
+        lo, hi = p["ci95"]
+        tag = " (learned)" if p["learned"] else ""
+        extra = (
+            f"  completed {100 * p['completion_rate']:.0f} %, {p['time_s']:.0f} s"
+            if "time_s" in p
+            else ""
+        )
+        rows.append(
+            f"  {name + tag:<28} {p['metric']:9.4f}   [{lo:8.4f}, {hi:8.4f}]  "
+            f"{p['energy_j']:10.1f}  {p['reward']:8.2f}{extra}"
+        )
+    if entry.get("learned_gain") is not None:
+        rows.append(
+            f"  best learned ({entry['best_learned']}) vs best classical "
+            f"({entry['best_classical']}): {100 * entry['learned_gain']:+.1f} %"
+        )
+    return "\n".join(rows)
+
+
+def plot_tasks(
+    summary: dict[str, Any],
+    recorded: dict[str, dict[str, list[task_episodes.TaskEpisode]]],
+    out: Path,
+) -> list[Path]:
+    """The main metric per held-out episode (ordered by Hs) for every policy of every
+    irregular-sea id, and what the learned policy commands against the sensed heave rate
+    beside the tuned controller."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    ids = [i for i in task_episodes.TASK_IDS if i in summary["envs"]]
+    if not ids:
+        return []
+    written = []
+    fig = Figure(figsize=(12, 3.2 * len(ids)), dpi=110)
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(len(ids), 1, squeeze=False)[:, 0]
+    for ax, env_id in zip(axes, ids, strict=True):
+        entry = summary["envs"][env_id]
+        heights = np.asarray(entry["significant_height_m"])
+        order = np.argsort(heights)
+        for name, p in entry["policies"].items():
+            values = np.asarray(p["metric_per_episode"])[order]
+            style = "-o" if p["learned"] else "--."
+            ax.plot(np.arange(len(values)), values, style, ms=3, lw=1, label=name)
+        ax.set_xticks(np.arange(len(order)), [f"{heights[k]:.2f}" for k in order], fontsize=6)
+        ax.set_xlabel("held-out episode, by its significant wave height Hs (m)")
+        ax.set_ylabel(entry["metric"], fontsize=8)
+        ax.set_title(env_id, fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, ncol=4)
+    fig.tight_layout()
+    fig.savefig(out / "metric_per_episode.png")
+    written.append(out / "metric_per_episode.png")
+
+    pairs = [
+        (i, r)
+        for i in ids
+        for r in recorded.get(i, {})
+        if summary["envs"][i]["policies"][r]["learned"]
+    ]
+    if not pairs:
+        return written
+    fig = Figure(figsize=(4 * len(pairs), 3.6), dpi=110)
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(1, len(pairs), squeeze=False)[0]
+    for ax, (env_id, run) in zip(axes, pairs, strict=True):
+        ix = guidance.layout(env_id)
+        for name, color in (
+            (run, "C0"),
+            (
+                next(
+                    (
+                        k
+                        for k, p in summary["envs"][env_id]["policies"].items()
+                        if not p["learned"] and k in recorded[env_id]
+                    ),
+                    None,
+                ),
+                "C1",
+            ),
+        ):
+            if name is None:
+                continue
+            eps = recorded[env_id][name][:4]
+            heave = np.concatenate([[o[ix["heave_rate"]] for o in e.observations] for e in eps])
+            limit = np.concatenate([[(a[0] + 1) * 35.0 for a in e.actions] for e in eps])
+            ax.scatter(heave, limit, s=2, alpha=0.4, color=color, label=name)
+        ax.set_xlabel("sensed heave rate (m/s)")
+        ax.set_ylabel("commanded stop of wing 1 (deg)")
+        ax.set_title(env_id, fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, markerscale=4)
+    fig.tight_layout()
+    fig.savefig(out / "learned_vs_controller.png")
+    written.append(out / "learned_vs_controller.png")
+    return written
+
+
 def main(argv: list[str] | None = None) -> dict[str, Any]:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--out", required=True, help="output folder")
@@ -204,16 +484,41 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         default=str(Path(__file__).parent / "results"),
         help="folder of trained runs (default: the committed train/results)",
     )
-    p.add_argument("--episodes", type=int, default=4, help="episodes per sea state")
+    p.add_argument(
+        "--env",
+        action="append",
+        choices=[*V0_IDS, *task_episodes.TASK_IDS],
+        help="evaluate only this id (repeatable; default: every id)",
+    )
+    p.add_argument("--episodes", type=int, default=4, help="v0: episodes per sea state")
+    p.add_argument(
+        "--task-episodes", type=int, help="other ids: held-out episodes (default: per id)"
+    )
     args = p.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    summary, learned = evaluate_all(Path(args.models), args.episodes)
+    models = Path(args.models)
+    wanted = args.env or [*V0_IDS, *task_episodes.TASK_IDS]
+    summary: dict[str, Any] = {"envs": {}}
+    learned: dict[str, list[EpisodeStats]] = {}
+    if any(i in V0_IDS for i in wanted):
+        say("evaluating the v0 ids on 6 held-out sea states")
+        summary, learned = evaluate_all(models, args.episodes)
+    recorded = {}
+    for env_id in task_episodes.TASK_IDS:
+        if env_id in wanted:
+            entry, recorded[env_id] = evaluate_task(env_id, models, args.task_episodes)
+            summary["envs"][env_id] = entry
     with open(out / "summary.json", "w") as f:
         json.dump(summary, f, indent=2)
-    plot(summary, learned, out)
-    print(table(summary))
-    print(f"wrote {out / 'summary.json'}, {out / 'speed_per_sea.png'}")
+    if "policies" in summary:
+        plot(summary, learned, out)
+        print(table(summary))
+    for env_id in task_episodes.TASK_IDS:
+        if env_id in summary["envs"]:
+            print(task_table(env_id, summary["envs"][env_id]))
+    written = plot_tasks(summary, recorded, out)
+    print(f"wrote {out / 'summary.json'} and the plots {', '.join(str(w) for w in written)}")
     return summary
 
 

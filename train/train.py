@@ -31,7 +31,7 @@ def configure_threads(torch_threads: int) -> None:
 
 
 def make_venv(config: TrainConfig, seed: int, num_envs: int):
-    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+    from stable_baselines3.common.vec_env import VecFrameStack, VecMonitor, VecNormalize
 
     from waveglider.sb3 import WaveGliderVecEnv
 
@@ -48,7 +48,10 @@ def make_venv(config: TrainConfig, seed: int, num_envs: int):
             num_envs, num_threads=config.env_threads, seed=seed, propeller=config.propeller
         )
     gamma = hyperparameters(config).get("gamma", 0.99)
-    return VecNormalize(VecMonitor(venv), norm_obs=True, norm_reward=True, gamma=gamma)
+    venv = VecMonitor(venv)
+    if config.frame_stack > 1:
+        venv = VecFrameStack(venv, config.frame_stack)
+    return VecNormalize(venv, norm_obs=True, norm_reward=True, gamma=gamma)
 
 
 def hyperparameters(config: TrainConfig) -> dict:
@@ -177,6 +180,7 @@ def write_run_json(config: TrainConfig, num_envs: int) -> None:
         "algorithm": config.algo,
         "timesteps": config.timesteps,
         "num_envs": num_envs,
+        "frame_stack": config.frame_stack,
         "seed": config.seed,
         "hyperparameters": hyperparameters(config),
         "commit": commit(),

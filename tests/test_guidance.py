@@ -1,0 +1,174 @@
+"""The irregular-sea controllers of train/guidance.py and the harness of train/episodes.py:
+readable commands, the harness equal to each controller's own scripted rollout, the tuning
+seeds apart from the held-out ones, and the committed results in the documented shape."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import waveglider
+from train import episodes, guidance
+
+RESULTS = Path(__file__).parents[1] / "train" / "results"
+
+
+def obs_of(env_id: str, **values: float) -> np.ndarray:
+    ix = guidance.layout(env_id)
+    obs = np.zeros((1, len(ix)), np.float32)
+    for name, value in values.items():
+        obs[0, ix[name]] = value
+    return obs
+
+
+def commands(env_id: str, action: np.ndarray) -> dict[str, float]:
+    return {
+        name: float(low + (a + 1.0) / 2.0 * (high - low))
+        for (name, low, high), a in zip(guidance.action_table(env_id), action[0], strict=True)
+    }
+
+
+def test_line_of_sight_steers_the_course_over_ground_onto_the_goal():
+    env_id = "WaveGliderWaypoint-v0"
+    g = guidance.Gains(base_deg=30.0, thrust_n=0.5, kp=1.0, kd_s=0.0, crab=1.0)
+    # The goal dead ahead and no drift: rudder centred, stops at the base limit.
+    ahead = commands(env_id, guidance.waypoint(obs_of(env_id, goal_forward=20.0), g))
+    assert ahead["rudder"] == pytest.approx(0.0, abs=1e-4)
+    assert ahead["limit1"] == pytest.approx(30.0, abs=1e-4) == ahead["limit2"]
+    assert ahead["thrust"] == pytest.approx(0.5, abs=1e-5)
+    # A goal 10° to starboard: 10° of starboard (positive) rudder.
+    b = math.radians(10.0)
+    right = obs_of(env_id, goal_forward=20 * math.cos(b), goal_starboard=20 * math.sin(b))
+    assert commands(env_id, guidance.waypoint(right, g))["rudder"] == pytest.approx(10.0, abs=1e-3)
+    # Dead ahead but a current sets the track 10° to starboard: steer 10° to port.
+    c = math.radians(10.0)
+    drift = obs_of(
+        env_id,
+        goal_forward=20.0,
+        ground_forward=0.3 * math.cos(c),
+        ground_starboard=0.3 * math.sin(c),
+    )
+    assert commands(env_id, guidance.waypoint(drift, g))["rudder"] == pytest.approx(-10.0, abs=1e-3)
+    # Without the crab term it steers the heading only; the rudder saturates at ±35°.
+    heading_only = guidance.Gains(kp=1.0, crab=0.0)
+    assert commands(env_id, guidance.waypoint(drift, heading_only))["rudder"] == pytest.approx(
+        0.0, abs=1e-4
+    )
+    behind = obs_of(env_id, goal_forward=-1.0, goal_starboard=0.1)
+    assert commands(env_id, guidance.waypoint(behind, g))["rudder"] == pytest.approx(35.0)
+
+
+def test_station_keeping_idles_inside_the_dead_band_and_drives_outside():
+    env_id = "WaveGliderStation-v0"
+    g = guidance.Gains(base_deg=40.0, thrust_n=1.0, dead_band_m=3.0, ramp_m=4.0)
+    inside = commands(env_id, guidance.station(obs_of(env_id, goal_forward=2.0), g))
+    assert inside["limit1"] == pytest.approx(0.0, abs=1e-4) and inside["thrust"] == pytest.approx(
+        0.0, abs=1e-5
+    )
+    half = commands(env_id, guidance.station(obs_of(env_id, goal_forward=5.0), g))
+    assert half["limit1"] == pytest.approx(20.0, abs=1e-3)
+    assert half["thrust"] == pytest.approx(0.5, abs=1e-5)
+    far = commands(env_id, guidance.station(obs_of(env_id, goal_forward=30.0), g))
+    assert far["limit2"] == pytest.approx(40.0, abs=1e-3) and far["thrust"] == pytest.approx(1.0)
+
+
+def test_transit_schedules_the_stops_on_the_sensed_heave_rate():
+    env_id = "WaveGlider-v1"
+    g = guidance.Gains(
+        base_deg=30.0, heave_deg_per_m_s=20.0, thrust_n=1.0, thrust_per_speed_n_s_m=2.0
+    )
+    up = commands(env_id, guidance.transit(obs_of(env_id, heave_rate=0.5, ground_forward=0.25), g))
+    assert up["limit1"] == pytest.approx(40.0, abs=1e-3) == up["limit2"]
+    assert up["thrust"] == pytest.approx(0.5, abs=1e-5)
+    # Wings-only: two actions, the same stops.
+    wings = guidance.transit(obs_of("WaveGliderWings-v1", heave_rate=0.5), g, "WaveGliderWings-v1")
+    assert wings.shape == (1, 2)
+    assert commands("WaveGliderWings-v1", wings)["limit1"] == pytest.approx(40.0, abs=1e-3)
+
+
+@pytest.mark.parametrize(
+    "env_id", ["WaveGlider-v1", "WaveGliderWaypoint-v0", "WaveGliderStation-v0"]
+)
+def test_the_harness_equals_the_controllers_own_rollout(env_id):
+    kind = waveglider.spec(env_id)["task"]
+    g = guidance.START[kind]
+    steps = 40
+    policy = guidance.controller_policy(env_id, g)
+    (stats,) = episodes.run(policy, env_id, 1, seed=episodes.HELD_OUT_SEED, max_episode_steps=steps)
+    env = gym.make(env_id, max_episode_steps=steps)
+    obs, _ = env.reset(seed=episodes.HELD_OUT_SEED)
+    progress = energy = reward = distance = 0.0
+    for _ in range(steps):
+        obs, r, terminated, truncated, info = env.step(policy(obs[None, :])[0])
+        progress += info["progress_m"]
+        energy += info["energy_j"]
+        reward += r
+        distance += info.get("distance_m", 0.0)
+        if terminated or truncated:
+            break
+    assert stats.progress_m == progress
+    assert stats.energy_j == energy
+    assert stats.reward == pytest.approx(reward, rel=1e-12, abs=1e-12)
+    if kind == "StationV0":
+        assert stats.mean_distance_m == pytest.approx(distance / steps, rel=1e-12)
+        assert stats.metric == stats.mean_distance_m
+    if kind == "TransitV1":
+        assert stats.metric == pytest.approx(progress / (steps * 0.25))
+
+
+def test_the_tuning_seeds_are_not_the_held_out_seeds():
+    from train.evaluate import HELD_OUT_EPISODES
+
+    for env_id, (_, tuning_episodes) in guidance.TUNING.items():
+        tuning = set(range(episodes.TUNING_SEED, episodes.TUNING_SEED + tuning_episodes))
+        held_out = set(
+            range(episodes.HELD_OUT_SEED, episodes.HELD_OUT_SEED + HELD_OUT_EPISODES[env_id])
+        )
+        assert not tuning & held_out, env_id
+
+
+def test_a_different_seed_gives_a_different_sea_and_the_same_seed_the_same():
+    policy = guidance.fixed_policy("WaveGliderWings-v1", 30.0)
+    a = episodes.run(policy, "WaveGliderWings-v1", 2, seed=7, max_episode_steps=8)
+    b = episodes.run(policy, "WaveGliderWings-v1", 2, seed=7, max_episode_steps=8)
+    assert [e.sea for e in a] == [e.sea for e in b]
+    assert [e.progress_m for e in a] == [e.progress_m for e in b]
+    assert a[0].sea != a[1].sea
+
+
+def test_committed_guidance_gains_are_in_their_search_space():
+    path = RESULTS / "guidance.json"
+    tuned = json.loads(path.read_text())
+    assert set(tuned) == set(episodes.TASK_IDS)
+    for env_id, entry in tuned.items():
+        assert entry["evaluations"] == guidance.TUNING[env_id][0]
+        for name, low, high in guidance.search_space(env_id):
+            assert low <= entry["gains"][name] <= high, (env_id, name)
+
+
+def test_committed_summary_covers_every_id_in_the_documented_shape():
+    summary = json.loads((RESULTS / "summary.json").read_text())
+    from waveglider import _core
+
+    assert set(summary["envs"]) == set(_core.env_ids())
+    for env_id, env in summary["envs"].items():
+        spec = waveglider.spec(env_id)
+        assert env["lower_is_better"] is spec["lower_is_better"], env_id
+        assert env["metric"] == spec["metric"], env_id
+        learned = [k for k, p in env["policies"].items() if p["learned"]]
+        classical = [k for k, p in env["policies"].items() if not p["learned"]]
+        assert learned and classical, env_id
+        for p in env["policies"].values():
+            assert {"metric", "ci95", "energy_j", "reward"} <= set(p)
+            assert p["ci95"][0] <= p["metric"] + 1e-12 and p["metric"] <= p["ci95"][1] + 1e-12
+        assert env["best_learned"] in learned and env["best_classical"] in classical
+        # Every learned model has its run.json naming this id.
+        for run in learned:
+            run_json = json.loads((RESULTS / run / "run.json").read_text())
+            assert run_json["env_id"] == env_id
+            assert {"env_kwargs", "algorithm", "timesteps", "seed", "commit"} <= set(run_json)
