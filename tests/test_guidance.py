@@ -172,3 +172,46 @@ def test_committed_summary_covers_every_id_in_the_documented_shape():
             run_json = json.loads((RESULTS / run / "run.json").read_text())
             assert run_json["env_id"] == env_id
             assert {"env_kwargs", "algorithm", "timesteps", "seed", "commit"} <= set(run_json)
+
+
+def test_the_committed_summary_is_reproduced_by_train_evaluate(tmp_path):
+    # `python -m train.evaluate --out DIR` from the committed models and gains gives the
+    # committed numbers (the station id: the cheapest to play in full).
+    pytest.importorskip("stable_baselines3")
+    from train import evaluate
+
+    env_id = "WaveGliderStation-v0"
+    fresh = evaluate.main(["--out", str(tmp_path), "--env", env_id])["envs"][env_id]
+    committed = json.loads((RESULTS / "summary.json").read_text())["envs"][env_id]
+    assert set(fresh["policies"]) == set(committed["policies"])
+    for name, p in fresh["policies"].items():
+        c = committed["policies"][name]
+        for key in ("metric", "energy_j", "reward"):
+            assert p[key] == pytest.approx(c[key], rel=1e-6, abs=1e-9), (name, key)
+    assert fresh["best_learned"] == committed["best_learned"]
+    assert fresh["best_classical"] == committed["best_classical"]
+    assert (tmp_path / "summary.json").exists() and (tmp_path / "metric_per_episode.png").exists()
+
+
+def test_the_long_job_trains_every_committed_model_as_its_run_json_says():
+    from train.main import long_configs
+    from train.train import hyperparameters
+
+    configs = long_configs("out", False)
+    runs = sorted(p.parent.name for p in RESULTS.glob("*/run.json"))
+    assert sorted(c.name for c in configs) == runs
+    for c in configs:
+        run = json.loads((RESULTS / c.name / "run.json").read_text())
+        assert c.resolved_env_id == run["env_id"]
+        assert (c.timesteps, c.seed, c.algo) == (run["timesteps"], run["seed"], run["algorithm"])
+        assert json.loads(json.dumps(hyperparameters(c))) == run["hyperparameters"], c.name
+
+
+def test_the_readme_training_table_is_written_from_the_committed_summary():
+    from train import report
+
+    readme = (Path(__file__).parents[1] / "README.md").read_text()
+    begin, end = "<!-- training-table:begin -->\n", "<!-- training-table:end -->"
+    block = readme[readme.index(begin) + len(begin) : readme.index(end)].strip()
+    summary = json.loads((RESULTS / "summary.json").read_text())
+    assert block == report.block(summary).strip()

@@ -100,7 +100,7 @@ def test_short_training_on_an_irregular_sea_id_with_frame_stacking(tmp_path):
     for _ in range(16):
         x = np.clip((obs - norm.obs_rms.mean) / np.sqrt(norm.obs_rms.var + norm.epsilon), -10, 10)
         action, _ = model.predict(x.astype(np.float32), deterministic=True)
-        obs, reward, done, _ = venv.step(action)
+        obs, reward, _, _ = venv.step(action)
         total += reward
     np.testing.assert_allclose(total, [e.reward for e in first], rtol=1e-6)
 

@@ -24,6 +24,10 @@ class TrainConfig:
     ``propeller`` names (the committed v0 runs were trained that way)."""
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     """Arguments of the env (``gymnasium.make(env_id, **env_kwargs)``)."""
+    residual: float = 0.0
+    """When > 0: residual learning on the id's tuned classical controller (``train.guidance``,
+    gains of ``train/results/guidance.json``) — the env plays controller + ``residual`` ×
+    policy output (clipped to [−1, 1]), so learning starts from the controller's behaviour."""
     frame_stack: int = 1
     """Observations stacked into each policy input (SB3 ``VecFrameStack``; 1: none), the
     memory a feed-forward policy gets in irregular seas."""
@@ -62,7 +66,8 @@ class TrainConfig:
         if not self.env_id:
             return f"{self.algo}_{'propeller' if self.propeller else 'wings'}"
         stack = f"_stack{self.frame_stack}" if self.frame_stack > 1 else ""
-        return f"{self.algo}_{run_suffix(self.env_id)}{stack}"
+        residual = "_residual" if self.residual > 0 else ""
+        return f"{self.algo}_{run_suffix(self.env_id)}{residual}{stack}"
 
     @property
     def run_dir(self) -> Path:
@@ -121,6 +126,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--env", dest="env_id", help="env id (default: the v0 id of --propeller)")
     p.add_argument("--timesteps", type=int)
     p.add_argument("--frame-stack", type=int)
+    p.add_argument("--residual", type=float, help="residual scale on the tuned controller")
     p.add_argument("--num-envs", type=int)
     p.add_argument("--seed", type=int)
     p.add_argument("--env-threads", type=int)

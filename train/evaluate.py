@@ -15,8 +15,9 @@ and ``learned_vs_controller.png`` for the others), and prints one table per id.
   :mod:`train.controllers` (gains from ``<models>/controllers.json`` or the committed one).
 - The other ids are scored on held-out seeds 900 000 … (:mod:`train.episodes`; 32 transit,
   16 waypoint and 16 station episodes) against the tuned controllers of
-  :mod:`train.guidance` (gains from ``<models>/guidance.json`` or the committed one) and, for
-  transit, the best fixed stop limit and its per-episode oracle.
+  :mod:`train.guidance` (gains from ``<models>/guidance.json`` or the committed one), the same
+  controllers at the search's starting point (``*_first_guess``) and, for transit, the best
+  fixed stop limit and its per-episode oracle.
 
 ``--env`` limits the evaluation to some ids (the v0 ids are evaluated together).
 """
@@ -24,6 +25,7 @@ and ``learned_vs_controller.png`` for the others), and prints one table per id.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import pickle
 import time
@@ -47,9 +49,10 @@ LEARNED_RUNS = {"ppo_wings": False, "ppo_propeller": True}
 
 
 def load_policy(run_dir: Path) -> Policy:
-    """The deterministic policy of a saved run, with its observation normalisation and, when
-    the run stacked frames (``run.json``), a frame stack of its own: the policy then expects
-    to be called from each env's reset on, once per step, as the harnesses do."""
+    """The deterministic policy of a saved run, with its observation normalisation; when the
+    run stacked frames (``run.json``), with a frame stack of its own (the policy then expects
+    to be called from each env's reset on, once per step, as the harnesses do); for residual
+    runs, on top of the controller with the gains recorded in ``run.json``."""
     from stable_baselines3 import PPO, SAC
 
     run_json = run_dir / "run.json"
@@ -61,9 +64,15 @@ def load_policy(run_dir: Path) -> Policy:
     mean, var = normalizer.obs_rms.mean, normalizer.obs_rms.var
     clip, eps = normalizer.clip_obs, normalizer.epsilon
     stack = int(run.get("frame_stack", 1))
+    residual = float(run.get("residual", 0.0))
+    if residual > 0:
+        from train.train import base_controller, residual_actions
+
+        base = base_controller(run["env_id"], run["residual_base_gains"])
     frames: list[np.ndarray] = []
 
     def policy(obs: np.ndarray) -> np.ndarray:
+        raw = obs
         if stack > 1:
             # VecFrameStack's layout: oldest first, zeros before the first observation.
             if not frames:
@@ -74,6 +83,8 @@ def load_policy(run_dir: Path) -> Policy:
             obs = np.concatenate(frames, axis=1)
         normalized = np.clip((obs - mean) / np.sqrt(var + eps), -clip, clip)
         actions, _ = model.predict(normalized.astype(np.float32), deterministic=True)
+        if residual > 0:
+            return residual_actions(base, residual, raw, actions)
         return actions
 
     return policy
@@ -167,6 +178,16 @@ def evaluate_task(
             gains=tuned["gains"],
             evaluations=tuned["evaluations"],
         )
+    # The engineer's first guess, where the search starts: a tuned controller that does
+    # worse on the held-out set than its starting point overfitted its tuning episodes, and
+    # the learners are measured against the better of the two.
+    first = guidance.START[spec["task"]]
+    play(
+        f"{guidance.CONTROLLERS[spec['task']].__name__}_first_guess",
+        guidance.controller_policy(env_id, first),
+        False,
+        gains=dataclasses.asdict(first),
+    )
     if spec["task"] == "TransitV1":
         grid = {
             limit: task_episodes.run(guidance.fixed_policy(env_id, limit), env_id, n)
@@ -231,11 +252,21 @@ def evaluate_all(models: Path, episodes: int, sea_count: int = 6) -> tuple[dict,
     seas = held_out_sea_states(sea_count)
     policies: dict[str, Any] = {}
     learned: dict[str, list[EpisodeStats]] = {}
-    for run, propeller in LEARNED_RUNS.items():
+    env_of: dict[str, str] = {}
+    runs = dict(LEARNED_RUNS)
+    runs.update(
+        {
+            run: env_id == "WaveGlider-v0"
+            for run, env_id in learned_runs(models).items()
+            if env_id in V0_IDS
+        }
+    )
+    for run, propeller in runs.items():
         run_dir = models / run
         if not (run_dir / "model.zip").exists():
             print(f"note: no model at {run_dir}, skipped")
             continue
+        env_of[run] = "WaveGlider-v0" if propeller else "WaveGliderWings-v0"
         stats = evaluate(
             load_policy(run_dir), seas, episodes, propeller=propeller, record_actions=True
         )
@@ -258,7 +289,7 @@ def evaluate_all(models: Path, episodes: int, sea_count: int = 6) -> tuple[dict,
         "episodes_per_sea": episodes,
         "fixed_limit_grid_mean_speed_m_s": grid,
     }
-    summary["envs"] = by_env(policies)
+    summary["envs"] = by_env(policies, env_of)
     for entry in summary["envs"].values():
         entry["held_out"] = f"{sea_count} sea states × {episodes} episodes (train.harness)"
         entry.update(comparison(entry))
@@ -274,14 +305,15 @@ PROPELLER_POLICIES = {"ppo_propeller", "propeller_only"}
 """Policies that command the propeller (the others are wings-only), besides `*_propeller`."""
 
 
-def by_env(policies: dict[str, Any]) -> dict[str, Any]:
-    """The policies grouped per env id in the project's summary shape: the main metric (mean
-    speed made good against the waves), and per policy whether it was learned, the metric
-    with its 95 % interval, the propeller energy and the reward per episode."""
+def by_env(policies: dict[str, Any], learned: dict[str, str]) -> dict[str, Any]:
+    """The v0 policies grouped per env id in the project's summary shape: the main metric
+    (mean speed made good against the waves), and per policy whether it was learned, the
+    metric with its 95 % interval, the propeller energy and the reward per episode.
+    ``learned`` maps each learned run to its env id."""
     envs: dict[str, Any] = {}
     for name, p in policies.items():
         propeller = name in PROPELLER_POLICIES or name.endswith("_propeller")
-        env_id = "WaveGlider-v0" if propeller else "WaveGliderWings-v0"
+        env_id = learned.get(name, "WaveGlider-v0" if propeller else "WaveGliderWings-v0")
         entry = envs.setdefault(
             env_id,
             {
@@ -291,7 +323,7 @@ def by_env(policies: dict[str, Any]) -> dict[str, Any]:
             },
         )
         entry["policies"][name] = {
-            "learned": name in LEARNED_RUNS,
+            "learned": name in learned,
             "metric": p["mean_speed_m_s"],
             "ci95": p["ci95"],
             "energy_j": p["energy_j"],
@@ -495,6 +527,11 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         "--task-episodes", type=int, help="other ids: held-out episodes (default: per id)"
     )
     args = p.parse_args(argv)
+    import torch
+
+    # One torch thread: the env batch takes the cores, and the policies' numbers do not
+    # depend on how a matrix product is split between threads.
+    torch.set_num_threads(1)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     models = Path(args.models)

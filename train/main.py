@@ -8,11 +8,11 @@ Default (about 10 minutes on a 2-core machine): ``train.evaluate`` of the commit
 ``WaveGliderWings-v1`` for 100 000 steps into ``DIR/<run>``, scored on the same held-out
 episodes beside the committed model of that id (``DIR/short_run.json``).
 
-``--long`` instead trains every committed model again with its recorded budget and seed (the
-v0 runs 1 000 000 and 600 000 steps, the others ``n_timesteps`` of
-``train/hyperparams/ppo.yml``; about 75 minutes) into ``DIR`` and evaluates those. Training is
-deterministic for a given seed, so ``--long`` reproduces the committed models. The committed
-``train/results`` are never written unless ``--out train/results`` is given.
+``--long`` instead trains every committed model again from its ``run.json`` (id, algorithm,
+budget, seed, hyperparameters, frame stack; the residual runs on the committed controller
+gains; about two hours on 2 cores) into ``DIR`` and evaluates those.
+Training is deterministic for a given seed, so ``--long`` reproduces the committed models.
+The committed ``train/results`` are never written unless ``--out train/results`` is given.
 """
 
 from __future__ import annotations
@@ -24,40 +24,35 @@ from pathlib import Path
 
 from train import episodes as task_episodes
 from train import evaluate
-from train.config import TrainConfig, zoo_entry
+from train.config import TrainConfig
+from train.evaluate import COMMITTED
 from train.train import train
-
-V0_BUDGETS = {"ppo_wings": 1_000_000, "ppo_propeller": 600_000}
-"""The committed v0 runs' budgets (their run.json)."""
 
 SHORT_ENV = "WaveGliderWings-v1"
 SHORT_TIMESTEPS = 100_000
 
 
-def long_configs(out: str, seed: int, progress: bool) -> list[TrainConfig]:
-    """The configurations of every committed model."""
-    configs = [
-        TrainConfig(
-            propeller=run.endswith("propeller"),
-            timesteps=steps,
-            seed=seed,
-            out=out,
-            progress=progress,
-        )
-        for run, steps in V0_BUDGETS.items()
-    ]
-    for env_id in task_episodes.TASK_IDS:
-        zoo = zoo_entry("ppo", env_id)
+def long_configs(out: str, progress: bool, results: Path = COMMITTED) -> list[TrainConfig]:
+    """The configuration of every committed model, from its ``run.json``."""
+    configs = []
+    for run_json in sorted(results.glob("*/run.json")):
+        run = json.loads(run_json.read_text())
+        legacy = run_json.parent.name in evaluate.LEARNED_RUNS  # trained before env ids
         configs.append(
             TrainConfig(
-                env_id=env_id,
-                timesteps=int(zoo["n_timesteps"]),
-                num_envs=int(zoo["n_envs"]),
-                env_threads=1,
-                eval_freq=100_000,
-                checkpoint_freq=0,
-                seed=seed,
+                algo=run["algorithm"],
+                env_id="" if legacy else run["env_id"],
+                propeller=bool(run["env_kwargs"].get("propeller", False)) if legacy else False,
+                env_kwargs={} if legacy else run["env_kwargs"],
+                timesteps=int(run["timesteps"]),
+                num_envs=int(run["num_envs"]),
+                seed=int(run["seed"]),
+                frame_stack=int(run.get("frame_stack", 1)),
+                residual=float(run.get("residual", 0.0)),
+                hyperparameters=run["hyperparameters"],
+                env_threads=1 if not legacy else 2,
                 out=out,
+                name=run_json.parent.name,
                 progress=progress,
             )
         )
@@ -108,7 +103,7 @@ def main(argv: list[str] | None = None) -> None:
     args = p.parse_args(argv)
     Path(args.out).mkdir(parents=True, exist_ok=True)
     if args.long:
-        for config in long_configs(args.out, args.seed, args.progress):
+        for config in long_configs(args.out, args.progress):
             print(f"training {config.run_name}: {config.timesteps:,} steps", flush=True)
             train(config)
         evaluate.main(["--out", args.out, "--models", args.out])

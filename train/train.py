@@ -47,11 +47,77 @@ def make_venv(config: TrainConfig, seed: int, num_envs: int):
         venv = WaveGliderVecEnv(
             num_envs, num_threads=config.env_threads, seed=seed, propeller=config.propeller
         )
+    if config.residual > 0:
+        base = base_controller(config.env_id, base_gains(config.env_id))
+        venv = ResidualVecEnv(venv, base, config.residual)
     gamma = hyperparameters(config).get("gamma", 0.99)
     venv = VecMonitor(venv)
     if config.frame_stack > 1:
         venv = VecFrameStack(venv, config.frame_stack)
     return VecNormalize(venv, norm_obs=True, norm_reward=True, gamma=gamma)
+
+
+V0_IDS = {"WaveGliderWings-v0": False, "WaveGlider-v0": True}
+"""The v0 ids and whether they have the propeller."""
+
+
+def base_gains(env_id: str) -> dict:
+    """The committed tuned gains of ``env_id``'s classical controller, the base of residual
+    learning: ``train/results/guidance.json``, or for the v0 ids the heading hold of
+    ``train/results/controllers.json`` with the best *training* score."""
+    import json
+
+    results = Path(__file__).parent / "results"
+    if env_id in V0_IDS:
+        tuned = json.loads((results / "controllers.json").read_text())[env_id]
+        return max(tuned.values(), key=lambda e: e["training_score"])["gains"]
+    return json.loads((results / "guidance.json").read_text())[env_id]["gains"]
+
+
+def base_controller(env_id: str, gains: dict):
+    """``env_id``'s classical controller with ``gains``, as a batch policy."""
+    from train import controllers, guidance
+
+    if env_id in V0_IDS:
+        return controllers.policy_of(controllers.Gains(**gains), V0_IDS[env_id])
+    return guidance.controller_policy(env_id, guidance.gains_from(gains))
+
+
+def residual_actions(base, scale: float, obs, actions):
+    """The residual policy's action: the controller's plus ``scale`` × the learned one."""
+    import numpy as np
+
+    return np.clip(base(obs) + scale * np.asarray(actions), -1.0, 1.0).astype(np.float32)
+
+
+def _residual_wrapper():
+    from stable_baselines3.common.vec_env import VecEnvWrapper
+
+    class ResidualVecEnv(VecEnvWrapper):
+        """Plays ``base(obs) + scale × action``: the agent learns a correction of ``base``."""
+
+        def __init__(self, venv, base, scale: float) -> None:
+            super().__init__(venv)
+            self.base, self.scale, self._obs = base, scale, None
+
+        def reset(self):
+            self._obs = self.venv.reset()
+            return self._obs
+
+        def step_async(self, actions) -> None:
+            self.venv.step_async(residual_actions(self.base, self.scale, self._obs, actions))
+
+        def step_wait(self):
+            obs, rewards, dones, infos = self.venv.step_wait()
+            self._obs = obs  # after an autoreset: the new episode's first observation
+            return obs, rewards, dones, infos
+
+    return ResidualVecEnv
+
+
+def ResidualVecEnv(venv, base, scale: float):
+    """The residual-learning wrapper (SB3 imported only when used)."""
+    return _residual_wrapper()(venv, base, scale)
 
 
 def hyperparameters(config: TrainConfig) -> dict:
@@ -127,6 +193,7 @@ def sync_eval_normalization(callbacks_list, venv) -> None:
 def train(config: TrainConfig) -> Path:
     """Trains, saves and returns the run folder."""
     configure_threads(config.torch_threads)
+    source = commit()  # the code as training starts
     num_envs = config.num_envs if config.algo == "ppo" else min(config.num_envs, 4)
     venv = make_venv(config, seed=config.seed, num_envs=num_envs)
     model = build_model(config, venv)
@@ -143,7 +210,7 @@ def train(config: TrainConfig) -> Path:
     )
     model.save(config.run_dir / "model.zip")
     venv.save(str(config.run_dir / "vecnormalize.pkl"))
-    write_run_json(config, num_envs)
+    write_run_json(config, num_envs, source)
     return config.run_dir
 
 
@@ -168,7 +235,7 @@ def commit() -> str:
     return head + ("-dirty" if dirty else "")
 
 
-def write_run_json(config: TrainConfig, num_envs: int) -> None:
+def write_run_json(config: TrainConfig, num_envs: int, source: str) -> None:
     """``run.json``: what the model is and how to make it again."""
     import json
 
@@ -181,9 +248,11 @@ def write_run_json(config: TrainConfig, num_envs: int) -> None:
         "timesteps": config.timesteps,
         "num_envs": num_envs,
         "frame_stack": config.frame_stack,
+        "residual": config.residual,
+        "residual_base_gains": base_gains(config.env_id) if config.residual > 0 else None,
         "seed": config.seed,
         "hyperparameters": hyperparameters(config),
-        "commit": commit(),
+        "commit": source,
         "waveglider": waveglider.__version__,
     }
     (config.run_dir / "run.json").write_text(json.dumps(run, indent=1, default=str) + "\n")

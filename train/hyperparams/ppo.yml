@@ -2,9 +2,10 @@
 # (stable-baselines3 names) beside the budget of the committed model (n_timesteps, n_envs).
 # `python -m train.train --env ID` reads the entry of ID; flags and a --config file override.
 # Observations and rewards are normalised (VecNormalize, gamma as below) for every entry.
-# How these were chosen: train/README.md ("Hyperparameters").
+# How these were chosen: README.md, section "Training" (the search of train/search.py).
 
-WaveGliderWings-v1: &transit
+# The defaults of the transit ids (and the base of the others).
+.transit: &transit
   n_timesteps: 300000
   n_envs: 16
   n_steps: 256
@@ -16,6 +17,15 @@ WaveGliderWings-v1: &transit
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs: {net_arch: [64, 64]}
+
+# From the search `python -m train.search --env WaveGliderWings-v1 --trials 4 --timesteps
+# 100000` (4 trials; this one scored 8.26 against 7.51 for the defaults on the tuning seeds).
+WaveGliderWings-v1:
+  <<: *transit
+  gamma: 0.995
+  gae_lambda: 0.98
+  ent_coef: 0.001
+  policy_kwargs: {net_arch: [128, 128]}
 
 WaveGlider-v1:
   <<: *transit

@@ -1,0 +1,17 @@
+algo: ppo
+checkpoint_freq: 0
+env_id: WaveGliderWaypoint-v0
+env_kwargs: {}
+env_threads: 1
+eval_freq: 100000
+frame_stack: 1
+hyperparameters: {}
+name: ''
+num_envs: 16
+out: /tmp/runs
+progress: false
+propeller: false
+residual: 0.3
+seed: 0
+timesteps: 600000
+torch_threads: 1

@@ -1,0 +1,17 @@
+algo: sac
+checkpoint_freq: 0
+env_id: WaveGliderWings-v1
+env_kwargs: {}
+env_threads: 1
+eval_freq: 0
+frame_stack: 1
+hyperparameters: {}
+name: ''
+num_envs: 16
+out: /tmp/runs
+progress: false
+propeller: false
+residual: 0.0
+seed: 0
+timesteps: 150000
+torch_threads: 1
