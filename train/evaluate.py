@@ -477,25 +477,17 @@ def plot_tasks(
     axes = fig.subplots(1, len(pairs), squeeze=False)[0]
     for ax, (env_id, run) in zip(axes, pairs, strict=True):
         ix = guidance.layout(env_id)
-        for name, color in (
-            (run, "C0"),
-            (
-                next(
-                    (
-                        k
-                        for k, p in summary["envs"][env_id]["policies"].items()
-                        if not p["learned"] and k in recorded[env_id]
-                    ),
-                    None,
-                ),
-                "C1",
-            ),
-        ):
+        _, low, high = guidance.action_table(env_id)[0]  # limit1
+        policies = summary["envs"][env_id]["policies"]
+        controller = next((k for k in recorded[env_id] if not policies[k]["learned"]), None)
+        for name, color in ((run, "C0"), (controller, "C1")):
             if name is None:
                 continue
             eps = recorded[env_id][name][:4]
             heave = np.concatenate([[o[ix["heave_rate"]] for o in e.observations] for e in eps])
-            limit = np.concatenate([[(a[0] + 1) * 35.0 for a in e.actions] for e in eps])
+            limit = np.concatenate(
+                [[low + (a[0] + 1) / 2 * (high - low) for a in e.actions] for e in eps]
+            )
             ax.scatter(heave, limit, s=2, alpha=0.4, color=color, label=name)
         ax.set_xlabel("sensed heave rate (m/s)")
         ax.set_ylabel("commanded stop of wing 1 (deg)")

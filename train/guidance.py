@@ -130,15 +130,7 @@ def transit(obs: np.ndarray, g: Gains, env_id: str = "WaveGlider-v1") -> np.ndar
 
 def waypoint(obs: np.ndarray, g: Gains, env_id: str = "WaveGliderWaypoint-v0") -> np.ndarray:
     """Line-of-sight guidance onto the active waypoint, scheduled stops and thrust."""
-    ix = layout(env_id)
-    limit, thrust = stops_and_thrust(obs, ix, g)
-    commands = {
-        "limit1": limit,
-        "limit2": limit,
-        "thrust": thrust,
-        "rudder": rudder_deg(obs, ix, g),
-    }
-    return to_actions(env_id, commands, obs.shape[0])
+    return steered(obs, g, env_id, 1.0)
 
 
 def station(obs: np.ndarray, g: Gains, env_id: str = "WaveGliderStation-v0") -> np.ndarray:
@@ -147,13 +139,15 @@ def station(obs: np.ndarray, g: Gains, env_id: str = "WaveGliderStation-v0") -> 
     ix = layout(env_id)
     distance = np.hypot(obs[:, ix["goal_forward"]], obs[:, ix["goal_starboard"]])
     drive = np.clip((distance - g.dead_band_m) / max(g.ramp_m, 1e-6), 0.0, 1.0)
+    return steered(obs, g, env_id, drive)
+
+
+def steered(obs: np.ndarray, g: Gains, env_id: str, drive: Any) -> np.ndarray:
+    """The rudder on the line of sight, the scheduled stops and thrust scaled by ``drive``."""
+    ix = layout(env_id)
     limit, thrust = stops_and_thrust(obs, ix, g, drive)
-    commands = {
-        "limit1": limit,
-        "limit2": limit,
-        "thrust": thrust,
-        "rudder": rudder_deg(obs, ix, g),
-    }
+    rudder = rudder_deg(obs, ix, g)
+    commands = {"limit1": limit, "limit2": limit, "thrust": thrust, "rudder": rudder}
     return to_actions(env_id, commands, obs.shape[0])
 
 
