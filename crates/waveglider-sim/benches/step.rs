@@ -11,6 +11,7 @@ use waveglider_sim::kinematics::Kinematics;
 use waveglider_sim::loads::{self, Actuation};
 use waveglider_sim::params::{SeaKind, Spreading};
 use waveglider_sim::sim::{DynamicsPath, velocity_of};
+use waveglider_sim::simd::kernel::{self, Isa};
 use waveglider_sim::{Config, DEFAULT_DT, Simulator};
 
 fn warmed_up_in(config: Config) -> Simulator {
@@ -36,7 +37,47 @@ fn irregular() -> Config {
     c
 }
 
+/// 20 physics steps (one env step of the default task) for four envs: one by one on the scalar
+/// path, and as one pack on each instruction set this CPU has. Divide by 80 for the time per
+/// physics step per env.
+fn pack_benches(c: &mut Criterion) {
+    for (name, config) in [("regular", Config::default()), ("jonswap_32", irregular())] {
+        let sim = warmed_up_in(config);
+        let four: Vec<Simulator> = (0..4).map(|_| sim.clone()).collect();
+        c.bench_function(&format!("four_envs_20_steps_{name}_scalar"), |b| {
+            b.iter_batched_ref(
+                || four.clone(),
+                |sims| {
+                    for s in sims.iter_mut() {
+                        s.step(20).unwrap();
+                    }
+                },
+                BatchSize::SmallInput,
+            )
+        });
+        for isa in [Isa::Portable, Isa::Avx2] {
+            if !isa.available() {
+                continue;
+            }
+            c.bench_function(&format!("four_envs_20_steps_{name}_{}", isa.name()), |b| {
+                b.iter_batched_ref(
+                    || four.clone(),
+                    |sims| {
+                        let mut refs: [Option<&mut Simulator>; 4] = {
+                            let mut it = sims.iter_mut();
+                            std::array::from_fn(|_| it.next())
+                        };
+                        black_box(kernel::step_pack_on(isa, &mut refs, 20));
+                    },
+                    BatchSize::SmallInput,
+                )
+            });
+        }
+    }
+}
+
 fn benches(c: &mut Criterion) {
+    pack_benches(c);
     let sim = warmed_up();
     c.bench_function("rk4_step_full_model", |b| {
         b.iter_batched_ref(

@@ -17,6 +17,8 @@
 
 use nalgebra::Vector3;
 
+use crate::simd::{F64x4, Lane, Pack, Select, if_else};
+
 const LIFT_CSV: &str = include_str!("../data/naca0012_re160k.csv");
 const DRAG_CSV: &str = include_str!("../data/naca0015_re160k.csv");
 
@@ -56,12 +58,12 @@ impl CoefficientTable {
     }
 
     /// The coefficient at |α| = `alpha_abs` radians, 0 ≤ α ≤ π, linearly interpolated.
-    #[inline]
+    #[inline(always)]
     pub fn at_abs(&self, alpha_abs: f64) -> f64 {
         self.at(GridPoint::of(alpha_abs))
     }
 
-    #[inline]
+    #[inline(always)]
     fn at(&self, p: GridPoint) -> f64 {
         self.values[p.index] + p.fraction * (self.values[p.index + 1] - self.values[p.index])
     }
@@ -76,7 +78,7 @@ struct GridPoint {
 }
 
 impl GridPoint {
-    #[inline]
+    #[inline(always)]
     fn of(alpha_abs: f64) -> Self {
         let deg = alpha_abs.to_degrees().clamp(0.0, 180.0);
         let index = (deg as usize).min(179);
@@ -97,79 +99,135 @@ fn interpolate(nodes: &[(f64, f64)], x: f64) -> f64 {
     y0 + (x - x0) / (x1 - x0) * (y1 - y0)
 }
 
-/// The lift (NACA 0012) and drag (NACA 0015) tables of the paper.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Foil {
+/// The two coefficient tables, built once per process from the embedded data.
+#[derive(Debug, PartialEq)]
+pub struct FoilTables {
     lift: CoefficientTable,
     drag: CoefficientTable,
+}
+
+fn tables() -> &'static FoilTables {
+    static TABLES: std::sync::OnceLock<FoilTables> = std::sync::OnceLock::new();
+    TABLES.get_or_init(|| FoilTables {
+        lift: CoefficientTable::from_csv(LIFT_CSV, Column::Lift),
+        drag: CoefficientTable::from_csv(DRAG_CSV, Column::Drag),
+    })
+}
+
+/// The lift (NACA 0012) and drag (NACA 0015) tables of the paper, with a factor on each, for
+/// one env or per lane of a pack.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Foil<T: Lane = f64> {
+    tables: &'static FoilTables,
     /// Factors on C_L and C_D (1 by default; domain randomisation changes them in place).
-    scales: [f64; 2],
+    scales: [T; 2],
 }
 
 impl Default for Foil {
     fn default() -> Self {
         Foil {
-            lift: CoefficientTable::from_csv(LIFT_CSV, Column::Lift),
-            drag: CoefficientTable::from_csv(DRAG_CSV, Column::Drag),
+            tables: tables(),
             scales: [1.0, 1.0],
         }
     }
 }
 
+impl Pack for Foil {
+    type Packed = Foil<F64x4>;
+    fn pack(l: [&Self; 4]) -> Foil<F64x4> {
+        Foil {
+            tables: l[0].tables,
+            scales: Pack::pack(l.map(|f| &f.scales)),
+        }
+    }
+}
+
 /// The hydrodynamic force on one wing, in wing axes.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct FoilForce {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FoilForce<T: Lane = f64> {
     /// Force on the wing (N), wing axes.
-    pub force: Vector3<f64>,
+    pub force: Vector3<T>,
     /// α, angle of attack (rad), in (−π, π].
-    pub angle_of_attack: f64,
+    pub angle_of_attack: T,
     /// Signed lift ½ρ S C_L |v|² (N).
-    pub lift: f64,
+    pub lift: T,
     /// Drag ½ρ S C_D |v|² (N), ≥ 0.
-    pub drag: f64,
+    pub drag: T,
+}
+
+impl<T: Lane> Default for FoilForce<T> {
+    fn default() -> Self {
+        FoilForce {
+            force: crate::simd::zeros(),
+            angle_of_attack: T::zero(),
+            lift: T::zero(),
+            drag: T::zero(),
+        }
+    }
+}
+
+impl<T: Lane> Select<T> for FoilForce<T> {
+    #[inline(always)]
+    fn select(m: T::Mask, a: Self, b: Self) -> Self {
+        FoilForce {
+            force: Select::select(m, a.force, b.force),
+            angle_of_attack: T::select(m, a.angle_of_attack, b.angle_of_attack),
+            lift: T::select(m, a.lift, b.lift),
+            drag: T::select(m, a.drag, b.drag),
+        }
+    }
 }
 
 impl Foil {
-    /// (C_L, C_D) at a signed angle of attack α ∈ (−π, π] (rad).
-    #[inline]
-    pub fn coefficients(&self, alpha: f64) -> (f64, f64) {
-        let p = GridPoint::of(alpha.abs());
-        // × 1 (the default scales) is exact: the nominal tables' values, bit for bit.
-        let cl = self.lift.at(p) * self.scales[0];
-        (
-            if alpha < 0.0 { -cl } else { cl },
-            self.drag.at(p) * self.scales[1],
-        )
-    }
-
     /// Sets the factors on the lift and drag coefficients (both 1 for the tables as given).
     pub fn set_scales(&mut self, lift: f64, drag: f64) {
         self.scales = [lift, drag];
     }
+}
+
+impl<T: Lane> Foil<T> {
+    /// (C_L, C_D) at a signed angle of attack α ∈ (−π, π] (rad). The table lookup is a
+    /// gather: lane by lane.
+    #[inline(always)]
+    pub fn coefficients(&self, alpha: T) -> (T, T) {
+        let lift = T::from_lanes(|l| self.tables.lift.at(GridPoint::of(alpha.lane(l).abs())));
+        let drag = T::from_lanes(|l| self.tables.drag.at(GridPoint::of(alpha.lane(l).abs())));
+        // × 1 (the default scales) is exact: the nominal tables' values, bit for bit.
+        let cl = lift * self.scales[0];
+        (
+            T::select(alpha.lt(T::zero()), -cl, cl),
+            drag * self.scales[1],
+        )
+    }
 
     /// Force of the water flowing at `relative_velocity` (wing axes; spanwise part ignored)
     /// on a foil of area `area` in water of density `density`.
-    #[inline]
-    pub fn force(&self, relative_velocity: &Vector3<f64>, area: f64, density: f64) -> FoilForce {
+    #[inline(always)]
+    pub fn force(&self, relative_velocity: &Vector3<T>, area: T, density: T) -> FoilForce<T> {
         let (vx, vz) = (relative_velocity.x, relative_velocity.z);
         let speed2 = vx * vx + vz * vz;
-        if speed2 < 1e-24 || area == 0.0 {
-            return FoilForce::default();
-        }
-        let speed = speed2.sqrt();
-        let alpha = crate::trig::atan2(vz, -vx);
-        let (cl, cd) = self.coefficients(alpha);
-        let q = 0.5 * density * area;
-        FoilForce {
-            force: Vector3::new(
-                q * speed * (cd * vx + cl * vz),
-                0.0,
-                q * speed * (cd * vz - cl * vx),
-            ),
-            angle_of_attack: alpha,
-            lift: q * cl * speed2,
-            drag: q * cd * speed2,
-        }
+        let still = speed2.lt(T::splat(1e-24)) | area.eq_mask(T::zero());
+        if_else(
+            still,
+            FoilForce::default,
+            #[inline(always)]
+            || {
+                let speed = speed2.sqrt();
+                let alpha = vz.atan2(-vx);
+                let (cl, cd) = self.coefficients(alpha);
+                let q = T::splat(0.5) * density * area;
+                FoilForce {
+                    force: Vector3::new(
+                        q * speed * (cd * vx + cl * vz),
+                        T::zero(),
+                        q * speed * (cd * vz - cl * vx),
+                    ),
+                    angle_of_attack: alpha,
+                    lift: q * cl * speed2,
+                    drag: q * cd * speed2,
+                }
+            },
+        )
     }
 }
 

@@ -18,14 +18,26 @@
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 use crate::sea::Sea;
+use crate::simd::{Lane, Select, if_else};
 
 /// Submerged volume and its centroid.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Hydrostatics {
+pub struct Hydrostatics<T: Lane = f64> {
     /// V_sub, submerged volume (m³).
-    pub volume: f64,
+    pub volume: T,
     /// r_B, centre of buoyancy in the body frame (m); the body origin when nothing is wet.
-    pub centroid: Vector3<f64>,
+    pub centroid: Vector3<T>,
+}
+
+impl<T: Lane> Hydrostatics<T> {
+    /// Nothing wet.
+    #[inline(always)]
+    pub fn dry() -> Self {
+        Hydrostatics {
+            volume: T::zero(),
+            centroid: crate::simd::zeros(),
+        }
+    }
 }
 
 impl Hydrostatics {
@@ -35,25 +47,42 @@ impl Hydrostatics {
     };
 }
 
+impl<T: Lane> Select<T> for Hydrostatics<T> {
+    #[inline(always)]
+    fn select(m: T::Mask, a: Self, b: Self) -> Self {
+        Hydrostatics {
+            volume: T::select(m, a.volume, b.volume),
+            centroid: Select::select(m, a.centroid, b.centroid),
+        }
+    }
+}
+
 /// Exact ellipsoid/plane cut. `down_in_body` = Rᵀ e_z (unit), `depth_of_surface` = h − z_hull
 /// (m, NED: positive when the surface is below the hull centre).
-pub fn ellipsoid_below_plane(
-    semi_axes: &Vector3<f64>,
-    down_in_body: &Vector3<f64>,
-    depth_of_surface: f64,
-) -> Hydrostatics {
+#[inline(always)]
+pub fn ellipsoid_below_plane<T: Lane>(
+    semi_axes: &Vector3<T>,
+    down_in_body: &Vector3<T>,
+    depth_of_surface: T,
+) -> Hydrostatics<T> {
     let m = semi_axes.component_mul(down_in_body);
-    let mu = m.norm();
+    // |m| as nalgebra's `norm` computes it (0 + the dot product, then the root).
+    let mu = (T::zero() + m.dot(&m)).sqrt();
     let s = depth_of_surface / mu;
-    if s >= 1.0 {
-        return Hydrostatics::DRY;
-    }
-    let h = (1.0 - s).min(2.0);
-    let unit_volume = std::f64::consts::PI * h * h * (3.0 - h) / 3.0;
-    let centroid_distance = 3.0 * (2.0 - h) * (2.0 - h) / (4.0 * (3.0 - h));
-    let volume = semi_axes.x * semi_axes.y * semi_axes.z * unit_volume;
-    let centroid = semi_axes.component_mul(&m) * (centroid_distance / mu);
-    Hydrostatics { volume, centroid }
+    let c = T::splat;
+    if_else(
+        s.ge(c(1.0)),
+        Hydrostatics::dry,
+        #[inline(always)]
+        || {
+            let h = (c(1.0) - s).min(c(2.0));
+            let unit_volume = c(std::f64::consts::PI) * h * h * (c(3.0) - h) / c(3.0);
+            let centroid_distance = c(3.0) * (c(2.0) - h) * (c(2.0) - h) / (c(4.0) * (c(3.0) - h));
+            let volume = semi_axes.x * semi_axes.y * semi_axes.z * unit_volume;
+            let centroid = semi_axes.component_mul(&m) * (centroid_distance / mu);
+            Hydrostatics { volume, centroid }
+        },
+    )
 }
 
 /// Area and centroid of the part of the ellipse y²/B² + z²/C² ≤ 1 where
@@ -149,14 +178,14 @@ pub fn pose_hydrostatics(
 
 /// Hull damping wrench (eq. 9), in the body frame, Fossen order [force; moment]:
 /// −α (D_l ν_r + D_q |ν_r| ν_r), α = V_sub / V_dry.
-#[inline]
-pub fn damping(
-    linear: &Vector6<f64>,
-    quadratic: &Vector6<f64>,
-    relative_twist: &Vector6<f64>,
-    wet_fraction: f64,
-) -> Vector6<f64> {
-    let mut out = Vector6::zeros();
+#[inline(always)]
+pub fn damping<T: Lane>(
+    linear: &Vector6<T>,
+    quadratic: &Vector6<T>,
+    relative_twist: &Vector6<T>,
+    wet_fraction: T,
+) -> Vector6<T> {
+    let mut out = crate::simd::zeros();
     for i in 0..6 {
         let v = relative_twist[i];
         out[i] = -wet_fraction * (linear[i] * v + quadratic[i] * v.abs() * v);

@@ -3,6 +3,8 @@
 
 use nalgebra::SVector;
 
+use crate::simd::Lane;
+
 /// One RK4 step of y' = f(t, y) from (t, y) over h. Returns None if any stage fails.
 #[inline]
 pub fn rk4<const N: usize>(
@@ -11,12 +13,42 @@ pub fn rk4<const N: usize>(
     h: f64,
     mut f: impl FnMut(f64, &SVector<f64, N>) -> Option<SVector<f64, N>>,
 ) -> Option<SVector<f64, N>> {
-    let half = 0.5 * h;
-    let k1 = f(t, y)?;
-    let k2 = f(t + half, &(y + k1 * half))?;
-    let k3 = f(t + half, &(y + k2 * half))?;
-    let k4 = f(t + h, &(y + k3 * h))?;
-    Some(y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0))
+    let (y1, ok) = rk4_lanes(t, y, h, |t, y| match f(t, y) {
+        Some(dy) => (dy, true),
+        None => (SVector::zeros(), false),
+    });
+    ok.then_some(y1)
+}
+
+/// [`rk4`] per lane: `f` returns the derivative and where it is valid; the step is valid in
+/// the lanes where all four stages were. Stops early (returning no valid lane) once no lane
+/// is valid, as the scalar form stops at its first failed stage.
+#[inline(always)]
+pub fn rk4_lanes<T: Lane, const N: usize>(
+    t: T,
+    y: &SVector<T, N>,
+    h: T,
+    mut f: impl FnMut(T, &SVector<T, N>) -> (SVector<T, N>, T::Mask),
+) -> (SVector<T, N>, T::Mask) {
+    let half = T::splat(0.5) * h;
+    let (k1, ok) = f(t, y);
+    if !T::any(ok) {
+        return (*y, ok);
+    }
+    let (k2, ok2) = f(t + half, &(y + k1 * half));
+    let ok = ok & ok2;
+    if !T::any(ok) {
+        return (*y, ok);
+    }
+    let (k3, ok3) = f(t + half, &(y + k2 * half));
+    let ok = ok & ok3;
+    if !T::any(ok) {
+        return (*y, ok);
+    }
+    let (k4, ok4) = f(t + h, &(y + k3 * h));
+    let ok = ok & ok4;
+    let six = h / T::splat(6.0);
+    (y + (k1 + (k2 + k3) * T::splat(2.0) + k4) * six, ok)
 }
 
 #[cfg(test)]

@@ -5,25 +5,25 @@
 
 use nalgebra::{Matrix3, Quaternion, Vector3};
 
-use crate::model::Model;
+use crate::model::Physics;
+use crate::simd::Lane;
 use crate::spatial::Transform;
-use crate::trig::sin_cos;
 
 /// Configuration-dependent frames.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Kinematics {
+pub struct Kinematics<T: Lane = f64> {
     /// Hull position, inertial (m).
-    pub position: Vector3<f64>,
+    pub position: Vector3<T>,
     /// R, body-to-inertial rotation.
-    pub rotation: Matrix3<f64>,
+    pub rotation: Matrix3<T>,
     /// Each wing frame in the body frame.
-    pub wings: [Transform; 2],
+    pub wings: [Transform<T>; 2],
     /// (q₁, q₂), joint angles (rad).
-    pub joints: [f64; 2],
+    pub joints: [T; 2],
 }
 
 /// Rotation about +y by `angle` (rad): positive moves an aft point (−x) down (+z).
-#[inline]
+#[inline(always)]
 pub fn rotation_about_y(angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
     Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
@@ -31,42 +31,44 @@ pub fn rotation_about_y(angle: f64) -> Matrix3<f64> {
 
 /// The rotation of the unit quaternion q/|q|, without forming it: with s = 2/|q|², R has
 /// entries 1 − s(y² + z²), s(xy − wz), … (one division, no square root).
-#[inline]
-pub fn rotation_of(q: &Quaternion<f64>) -> Matrix3<f64> {
-    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
-    let s = 2.0 / (w * w + x * x + y * y + z * z);
+#[inline(always)]
+pub fn rotation_of<T: Lane>(q: &Quaternion<T>) -> Matrix3<T> {
+    let c = &q.coords;
+    let (w, x, y, z) = (c[3], c[0], c[1], c[2]);
+    let s = T::splat(2.0) / (w * w + x * x + y * y + z * z);
     let (xs, ys, zs) = (x * s, y * s, z * s);
     let (wx, wy, wz) = (w * xs, w * ys, w * zs);
     let (xx, xy, xz) = (x * xs, x * ys, x * zs);
     let (yy, yz, zz) = (y * ys, y * zs, z * zs);
+    let one = T::one();
     Matrix3::new(
-        1.0 - (yy + zz),
+        one - (yy + zz),
         xy - wz,
         xz + wy,
         xy + wz,
-        1.0 - (xx + zz),
+        one - (xx + zz),
         yz - wx,
         xz - wy,
         yz + wx,
-        1.0 - (xx + yy),
+        one - (xx + yy),
     )
 }
 
-impl Kinematics {
+impl<T: Lane> Kinematics<T> {
     /// Frames for hull pose (`position`, `attitude`) and joint angles `joints`. The quaternion
     /// need not be exactly unit (RK4 stages drift slightly); it is normalised here.
-    #[inline]
+    #[inline(always)]
     pub fn new(
-        model: &Model,
-        position: &Vector3<f64>,
-        attitude: &Quaternion<f64>,
-        joints: &[f64; 2],
+        model: &Physics<T>,
+        position: &Vector3<T>,
+        attitude: &Quaternion<T>,
+        joints: &[T; 2],
     ) -> Self {
         let rotation = rotation_of(attitude);
         // Each joint's (sin, cos), computed once here and used by everything that turns
         // about that joint (loads, inverse dynamics, mass matrix).
         let wing = |i: usize| {
-            let (sin, cos) = sin_cos(joints[i]);
+            let (sin, cos) = joints[i].sin_cos();
             Transform {
                 sin,
                 cos,
@@ -82,15 +84,16 @@ impl Kinematics {
     }
 
     /// A point given in wing `i`'s axes, in inertial coordinates.
-    #[inline]
-    pub fn wing_point_inertial(&self, i: usize, p: &Vector3<f64>) -> Vector3<f64> {
+    #[inline(always)]
+    pub fn wing_point_inertial(&self, i: usize, p: &Vector3<T>) -> Vector3<T> {
         self.position + self.rotation * self.wings[i].point_to_parent(p)
     }
 
     /// Inertial "down" expressed in body axes, Rᵀ e_z.
-    #[inline]
-    pub fn down_in_body(&self) -> Vector3<f64> {
-        self.rotation.row(2).transpose()
+    #[inline(always)]
+    pub fn down_in_body(&self) -> Vector3<T> {
+        let r = &self.rotation;
+        Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)])
     }
 }
 

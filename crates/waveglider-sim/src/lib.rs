@@ -31,6 +31,7 @@ pub mod params;
 pub mod record;
 pub mod sea;
 pub mod sim;
+pub mod simd;
 pub mod spatial;
 pub mod state;
 pub mod trig;

@@ -10,72 +10,98 @@ use nalgebra::{Vector3, Vector6};
 use crate::foil::FoilForce;
 use crate::hull::{self, Hydrostatics};
 use crate::kinematics::Kinematics;
-use crate::model::{JOINT_AXIS, JointModel, Model, PropellerModel, VerticalFoilModel};
+use crate::model::{JOINT_AXIS, JointModel, Physics, PropellerModel, VerticalFoilModel};
 use crate::params::BuoyancyModel;
-use crate::sea::Sea;
+use crate::sea::Water;
+use crate::simd::{Lane, if_else};
 use crate::spatial::{ang, cross_force, join, lin};
 
 /// Generalised velocity or acceleration: [ν (6, body), q̇₁, q̇₂].
 pub type Generalized = nalgebra::SVector<f64, 8>;
 
+/// [`Generalized`] for one env or a pack of envs.
+pub type GeneralizedOf<T> = nalgebra::SVector<T, 8>;
+
 /// The actuators' present values (not their commands).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Actuation {
+pub struct Actuation<T: Lane = f64> {
     /// Stop angles L₁, L₂ (rad).
-    pub limits: [f64; 2],
+    pub limits: [T; 2],
     /// Propeller thrust (N).
-    pub thrust: f64,
+    pub thrust: T,
     /// Rudder deflection δ (rad).
-    pub rudder: f64,
+    pub rudder: T,
     /// Rudder deflection rate over the step (rad/s), for the actuator's power.
-    pub rudder_rate: f64,
+    pub rudder_rate: T,
 }
 
 /// The load on a vertical foil of the hull (rudder or fin).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct VerticalFoilLoad {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VerticalFoilLoad<T: Lane = f64> {
     /// Force on the hull (N), body axes.
-    pub force: Vector3<f64>,
+    pub force: Vector3<T>,
     /// The foil law's lift, drag and angle of attack (in the foil's own axes).
-    pub foil: FoilForce,
+    pub foil: FoilForce<T>,
     /// Moment of the force about the stock, along z_B (N m): what the actuator holds.
-    pub hinge_torque: f64,
+    pub hinge_torque: T,
+}
+
+impl<T: Lane> Default for VerticalFoilLoad<T> {
+    fn default() -> Self {
+        VerticalFoilLoad {
+            force: crate::simd::zeros(),
+            foil: FoilForce::default(),
+            hinge_torque: T::zero(),
+        }
+    }
 }
 
 /// External loads and the quantities they came from.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Loads {
+pub struct Loads<T: Lane = f64> {
     /// Wrench on the hull at the body origin, body axes, Fossen order.
-    pub hull: Vector6<f64>,
+    pub hull: Vector6<T>,
     /// Wrench on each wing at its hinge, wing axes.
-    pub wings: [Vector6<f64>; 2],
+    pub wings: [Vector6<T>; 2],
     /// Torque on each joint from friction and the stops (N m).
-    pub joints: [f64; 2],
+    pub joints: [T; 2],
     /// Submerged volume and centre of buoyancy.
-    pub hydrostatics: Hydrostatics,
+    pub hydrostatics: Hydrostatics<T>,
     /// Wave height above the hull centre (m, NED).
-    pub surface_height: f64,
+    pub surface_height: T,
     /// ν_r, hull twist relative to the water.
-    pub relative_twist: Vector6<f64>,
+    pub relative_twist: Vector6<T>,
     /// Foil forces of each wing.
-    pub foils: [FoilForce; 2],
+    pub foils: [FoilForce<T>; 2],
     /// Spatial velocity of each wing in its own axes (X_i ν + S q̇_i), reused by the
     /// inverse dynamics at the same velocity.
-    pub wing_velocities: [Vector6<f64>; 2],
+    pub wing_velocities: [Vector6<T>; 2],
     /// Propeller electrical power (W).
-    pub propeller_power: f64,
+    pub propeller_power: T,
     /// The rudder's load (zero without a rudder).
-    pub rudder: VerticalFoilLoad,
+    pub rudder: VerticalFoilLoad<T>,
     /// The fin's load (zero without a fin).
-    pub fin: VerticalFoilLoad,
+    pub fin: VerticalFoilLoad<T>,
     /// Rudder actuator electrical power |τ δ̇| / η (W).
-    pub rudder_power: f64,
+    pub rudder_power: T,
+}
+
+/// The hull's twist ν, the first six generalised velocities (built element by element: a
+/// view's `into_owned` goes through an iterator that is slow for packed lanes).
+#[inline(always)]
+pub fn twist_of<T: Lane>(velocity: &GeneralizedOf<T>) -> Vector6<T> {
+    let v = velocity;
+    Vector6::new(v[0], v[1], v[2], v[3], v[4], v[5])
 }
 
 /// Spatial velocity of wing `i` in its own axes: X_i ν + S q̇_i.
-#[inline]
-pub fn wing_velocity(kin: &Kinematics, velocity: &Generalized, i: usize) -> Vector6<f64> {
-    let twist = velocity.fixed_rows::<6>(0).into_owned();
+#[inline(always)]
+pub fn wing_velocity<T: Lane>(
+    kin: &Kinematics<T>,
+    velocity: &GeneralizedOf<T>,
+    i: usize,
+) -> Vector6<T> {
+    let twist = twist_of(velocity);
     let mut v = kin.wings[i].motion_to_child(&twist);
     v[JOINT_AXIS] += velocity[6 + i];
     v
@@ -83,15 +109,16 @@ pub fn wing_velocity(kin: &Kinematics, velocity: &Generalized, i: usize) -> Vect
 
 /// All external loads at the given configuration and velocity. With `gravity` false, weight
 /// and buoyancy are left out (Algorithm 1's "g ← 0").
-pub fn compute(
-    model: &Model,
-    sea: &Sea,
-    kin: &Kinematics,
-    velocity: &Generalized,
-    actuation: &Actuation,
-    time: f64,
+#[inline(always)]
+pub fn compute<T: Lane, W: Water<T>>(
+    model: &Physics<T>,
+    sea: &W,
+    kin: &Kinematics<T>,
+    velocity: &GeneralizedOf<T>,
+    actuation: &Actuation<T>,
+    time: T,
     gravity: bool,
-) -> Loads {
+) -> Loads<T> {
     let wave_at_hull = sea.sample(&kin.position, time);
     let down = kin.down_in_body();
     let hydrostatics = match model.hull.buoyancy_model {
@@ -100,20 +127,19 @@ pub fn compute(
             &down,
             wave_at_hull.height - kin.position.z,
         ),
-        BuoyancyModel::Strip => hull::ellipsoid_strips(
+        BuoyancyModel::Strip => sea.strip_hydrostatics(
             &model.hull.semi_axes,
             &kin.rotation,
             &kin.position,
-            sea,
             time,
             model.hull.strip_slices,
         ),
     };
-    let wet_fraction = (hydrostatics.volume / model.hull.dry_volume).clamp(0.0, 1.0);
+    let wet_fraction = (hydrostatics.volume / model.hull.dry_volume).clamp(T::zero(), T::one());
 
-    let twist = velocity.fixed_rows::<6>(0).into_owned();
+    let twist = twist_of(velocity);
     let current_body = kin.rotation.tr_mul(&wave_at_hull.velocity);
-    let relative_twist = twist - join(&current_body, &Vector3::zeros());
+    let relative_twist = twist - join(&current_body, &crate::simd::zeros());
 
     let mut hull_wrench = hull::damping(
         &model.hull.linear_damping,
@@ -123,20 +149,29 @@ pub fn compute(
     );
     let added_momentum = model.hull.added_mass.component_mul(&relative_twist);
     hull_wrench -= cross_force(&relative_twist, &added_momentum);
-    if sea.current().is_flowing() {
-        // M_A ν̇_c: the added mass reacts to the acceleration relative to the water, and a
-        // constant inertial current turns in the body frame at ν̇_c = −ω × ν_c (sea/current.rs).
-        let current_rate = -ang(&twist).cross(&kin.rotation.tr_mul(&sea.current().velocity));
-        for k in 0..3 {
-            hull_wrench[k] += model.hull.added_mass[k] * current_rate[k];
-        }
-    }
+    hull_wrench = if_else(
+        sea.current_flowing(),
+        #[inline(always)]
+        || {
+            // M_A ν̇_c: the added mass reacts to the acceleration relative to the water, and a
+            // constant inertial current turns in the body frame at ν̇_c = −ω × ν_c
+            // (sea/current.rs).
+            let current_rate = -ang(&twist).cross(&kin.rotation.tr_mul(&sea.current_velocity()));
+            let mut w = hull_wrench;
+            for k in 0..3 {
+                w[k] += model.hull.added_mass[k] * current_rate[k];
+            }
+            w
+        },
+        #[inline(always)]
+        || hull_wrench,
+    );
     if gravity {
         hull_wrench += weight_and_buoyancy(model, &down, &hydrostatics);
     }
     hull_wrench += propeller_wrench(&model.propeller, actuation.thrust);
     let mut rudder = VerticalFoilLoad::default();
-    let mut rudder_power = 0.0;
+    let mut rudder_power = T::zero();
     if model.rudder.enabled {
         let (wrench, load) = vertical_foil_load(
             model,
@@ -153,7 +188,8 @@ pub fn compute(
     }
     let mut fin = VerticalFoilLoad::default();
     if model.fin.enabled {
-        let (wrench, load) = vertical_foil_load(model, sea, kin, &twist, &model.fin, 0.0, time);
+        let (wrench, load) =
+            vertical_foil_load(model, sea, kin, &twist, &model.fin, T::zero(), time);
         hull_wrench += wrench;
         fin = load;
     }
@@ -198,8 +234,12 @@ pub fn compute(
 }
 
 /// Weight m g at r_G and buoyancy ρ g V_sub at r_B, body axes.
-#[inline]
-fn weight_and_buoyancy(model: &Model, down: &Vector3<f64>, hydro: &Hydrostatics) -> Vector6<f64> {
+#[inline(always)]
+fn weight_and_buoyancy<T: Lane>(
+    model: &Physics<T>,
+    down: &Vector3<T>,
+    hydro: &Hydrostatics<T>,
+) -> Vector6<T> {
     let weight = down * (model.hull.mass * model.gravity);
     let buoyancy = -down * (model.density * model.gravity * hydro.volume);
     join(
@@ -209,22 +249,33 @@ fn weight_and_buoyancy(model: &Model, down: &Vector3<f64>, hydro: &Hydrostatics)
 }
 
 /// Thrust T along +x_B at the propeller's position.
-#[inline]
-fn propeller_wrench(propeller: &PropellerModel, thrust: f64) -> Vector6<f64> {
-    let force = Vector3::new(thrust, 0.0, 0.0);
+#[inline(always)]
+fn propeller_wrench<T: Lane>(propeller: &PropellerModel<T>, thrust: T) -> Vector6<T> {
+    let force = Vector3::new(thrust, T::zero(), T::zero());
     join(&force, &propeller.position.cross(&force))
 }
 
 /// Electrical power from actuator-disk theory: P = T (u_a + v_i)/η_p with
 /// v_i = ½(−u_a + √(u_a² + 2T/(ρ A))), u_a = max(0, surge speed through the water).
-#[inline]
-pub fn propeller_power(propeller: &PropellerModel, thrust: f64, surge: f64, density: f64) -> f64 {
-    if thrust <= 0.0 {
-        return 0.0;
-    }
-    let ua = surge.max(0.0);
-    let induced = 0.5 * (-ua + (ua * ua + 2.0 * thrust / (density * propeller.disk_area)).sqrt());
-    thrust * (ua + induced) / propeller.efficiency
+#[inline(always)]
+pub fn propeller_power<T: Lane>(
+    propeller: &PropellerModel<T>,
+    thrust: T,
+    surge: T,
+    density: T,
+) -> T {
+    let c = T::splat;
+    if_else(
+        thrust.le(T::zero()),
+        T::zero,
+        #[inline(always)]
+        || {
+            let ua = surge.max(T::zero());
+            let induced = c(0.5)
+                * (-ua + (ua * ua + c(2.0) * thrust / (density * propeller.disk_area)).sqrt());
+            thrust * (ua + induced) / propeller.efficiency
+        },
+    )
 }
 
 /// Joint friction plus the stop spring–damper outside ±limit. The stop only pushes.
@@ -232,34 +283,46 @@ pub fn propeller_power(propeller: &PropellerModel, thrust: f64, surge: f64, dens
 /// The spring engages smoothly over the first `transition` of penetration δ (its stiffness
 /// ramps up as smoothstep(δ/w) = 3x² − 2x³), so the torque is C² in δ and RK4 keeps its order
 /// through a contact; past w it is −k (δ − w/2). The damping is weighted the same way.
-#[inline]
-pub fn joint_torque(joint: &JointModel, rate: f64, limit: f64, angle: f64) -> f64 {
+#[inline(always)]
+pub fn joint_torque<T: Lane>(joint: &JointModel<T>, rate: T, limit: T, angle: T) -> T {
     let friction = -joint.friction * rate;
     let over = angle.abs() - limit;
-    if over <= 0.0 {
-        return friction;
-    }
-    let side = angle.signum();
-    let (spring, engagement) = stop_ramp(over, joint.stop_transition);
-    let push = joint.stop_stiffness * spring + joint.stop_damping * engagement * rate * side;
-    friction - side * push.max(0.0)
+    if_else(
+        over.le(T::zero()),
+        #[inline(always)]
+        || friction,
+        #[inline(always)]
+        || {
+            let side = angle.signum();
+            let (spring, engagement) = stop_ramp(over, joint.stop_transition);
+            let push =
+                joint.stop_stiffness * spring + joint.stop_damping * engagement * rate * side;
+            friction - side * push.max(T::zero())
+        },
+    )
 }
 
 /// (r(δ), r'(δ)) of the C² stop ramp: r = w (x³ − x⁴/2) for x = δ/w < 1, δ − w/2 beyond.
-#[inline]
-fn stop_ramp(over: f64, transition: f64) -> (f64, f64) {
-    if over >= transition {
-        return (over - 0.5 * transition, 1.0);
-    }
-    let x = over / transition;
-    (
-        transition * x * x * x * (1.0 - 0.5 * x),
-        x * x * (3.0 - 2.0 * x),
+#[inline(always)]
+fn stop_ramp<T: Lane>(over: T, transition: T) -> (T, T) {
+    let c = T::splat;
+    if_else(
+        over.ge(transition),
+        #[inline(always)]
+        || (over - c(0.5) * transition, T::one()),
+        #[inline(always)]
+        || {
+            let x = over / transition;
+            (
+                transition * x * x * x * (c(1.0) - c(0.5) * x),
+                x * x * (c(3.0) - c(2.0) * x),
+            )
+        },
     )
 }
 
 /// Elastic energy stored in a stop penetrated by δ (J): ∫ k r(δ) dδ.
-#[inline]
+#[inline(always)]
 pub fn stop_energy(joint: &JointModel, limit: f64, angle: f64) -> f64 {
     let over = angle.abs() - limit;
     if over <= 0.0 {
@@ -281,19 +344,19 @@ pub fn stop_energy(joint: &JointModel, limit: f64, angle: f64) -> f64 {
 ///
 /// The foil's own axes, for the wings' force law (span along y): x_f along the chord toward
 /// the leading edge, (cos δ, −sin δ, 0) in the body; y_f = z_B along the span; z_f = x_f × y_f.
-#[inline]
-pub fn vertical_foil_load(
-    model: &Model,
-    sea: &Sea,
-    kin: &Kinematics,
-    twist: &Vector6<f64>,
-    part: &VerticalFoilModel,
-    deflection: f64,
-    time: f64,
-) -> (Vector6<f64>, VerticalFoilLoad) {
-    let (s, c) = crate::trig::sin_cos(deflection);
-    let chord = Vector3::new(c, -s, 0.0);
-    let normal = Vector3::new(-s, -c, 0.0);
+#[inline(always)]
+pub fn vertical_foil_load<T: Lane, W: Water<T>>(
+    model: &Physics<T>,
+    sea: &W,
+    kin: &Kinematics<T>,
+    twist: &Vector6<T>,
+    part: &VerticalFoilModel<T>,
+    deflection: T,
+    time: T,
+) -> (Vector6<T>, VerticalFoilLoad<T>) {
+    let (s, c) = deflection.sin_cos();
+    let chord = Vector3::new(c, -s, T::zero());
+    let normal = Vector3::new(-s, -c, T::zero());
     let offset = chord * part.pressure_centre_ahead;
     let r = part.stock + offset;
     let point_velocity = lin(twist) + ang(twist).cross(&r);
@@ -315,25 +378,30 @@ pub fn vertical_foil_load(
 }
 
 /// Lift and drag on wing `i` at its centre of pressure, as a wrench at the hinge (wing axes).
-#[inline]
-fn wing_load(
-    model: &Model,
-    sea: &Sea,
-    kin: &Kinematics,
-    v: &Vector6<f64>,
+#[inline(always)]
+fn wing_load<T: Lane, W: Water<T>>(
+    model: &Physics<T>,
+    sea: &W,
+    kin: &Kinematics<T>,
+    v: &Vector6<T>,
     i: usize,
-    time: f64,
-) -> (Vector6<f64>, FoilForce) {
+    time: T,
+) -> (Vector6<T>, FoilForce<T>) {
     let wing = &model.wings[i];
-    if wing.area == 0.0 {
-        return (Vector6::zeros(), FoilForce::default());
-    }
-    let r = wing.pressure_centre;
-    let point_velocity = lin(v) + ang(v).cross(&r);
-    let point = kin.wing_point_inertial(i, &r);
-    let water = sea.sample(&point, time).velocity;
-    let water_in_body = kin.rotation.tr_mul(&water);
-    let relative = kin.wings[i].to_child_axes(&water_in_body) - point_velocity;
-    let foil = model.foil.force(&relative, wing.area, model.density);
-    (join(&foil.force, &r.cross(&foil.force)), foil)
+    if_else(
+        wing.area.eq_mask(T::zero()),
+        #[inline(always)]
+        || (crate::simd::zeros(), FoilForce::default()),
+        #[inline(always)]
+        || {
+            let r = wing.pressure_centre;
+            let point_velocity = lin(v) + ang(v).cross(&r);
+            let point = kin.wing_point_inertial(i, &r);
+            let water = sea.sample(&point, time).velocity;
+            let water_in_body = kin.rotation.tr_mul(&water);
+            let relative = kin.wings[i].to_child_axes(&water_in_body) - point_velocity;
+            let foil = model.foil.force(&relative, wing.area, model.density);
+            (join(&foil.force, &r.cross(&foil.force)), foil)
+        },
+    )
 }

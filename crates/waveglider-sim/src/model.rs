@@ -7,6 +7,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use crate::error::ConfigError;
 use crate::foil::Foil;
 use crate::params::{BuoyancyModel, Config};
+use crate::simd::{F64x4, Lane, Pack};
 use crate::spatial::{RigidInertia, Transform, skew};
 
 /// Index of the joint axis (+y of the wing frame) in a Fossen-order spatial vector.
@@ -14,35 +15,35 @@ pub const JOINT_AXIS: usize = 4;
 
 /// Hull quantities.
 #[derive(Debug, Clone, PartialEq)]
-pub struct HullModel {
+pub struct HullModel<T: Lane = f64> {
     /// (a, b, c) semi-axes (m).
-    pub semi_axes: Vector3<f64>,
+    pub semi_axes: Vector3<T>,
     /// V_dry (m³).
-    pub dry_volume: f64,
+    pub dry_volume: T,
     /// m (kg).
-    pub mass: f64,
+    pub mass: T,
     /// r_G (m, body).
-    pub centre_of_gravity: Vector3<f64>,
+    pub centre_of_gravity: Vector3<T>,
     /// M_RB at the body origin (Fossen order).
-    pub rigid_inertia: Matrix6<f64>,
+    pub rigid_inertia: Matrix6<T>,
     /// M_A diagonal.
-    pub added_mass: Vector6<f64>,
+    pub added_mass: Vector6<T>,
     /// M_RB + M_A: the hull's inertia against acceleration.
-    pub total_inertia: Matrix6<f64>,
+    pub total_inertia: Matrix6<T>,
     /// The part of the vehicle's composite inertia at the body origin that does not depend on
     /// the joint angles: M_RB + M_A plus both wings' masses in the linear block.
-    pub fixed_vehicle_inertia: Matrix6<f64>,
+    pub fixed_vehicle_inertia: Matrix6<T>,
     /// D⁻¹: the inverse of that matrix's linear block, which is diagonal
     /// ((m + Σ m_i) + X_u̇, ... ; kg⁻¹).
-    pub linear_inertia_inverse: Vector3<f64>,
+    pub linear_inertia_inverse: Vector3<T>,
     /// h₀ with S(h₀) its lower-left block: the hull's first moment of mass m r_G (kg m).
-    pub fixed_first_moment: Vector3<f64>,
+    pub fixed_first_moment: Vector3<T>,
     /// Its rotational block: the hull's inertia at the origin plus the rotational added mass.
-    pub fixed_rotational: Matrix3<f64>,
+    pub fixed_rotational: Matrix3<T>,
     /// D_l diagonal.
-    pub linear_damping: Vector6<f64>,
+    pub linear_damping: Vector6<T>,
     /// D_q diagonal.
-    pub quadratic_damping: Vector6<f64>,
+    pub quadratic_damping: Vector6<T>,
     /// Buoyancy model.
     pub buoyancy_model: BuoyancyModel,
     /// Slices of the strip model.
@@ -52,19 +53,19 @@ pub struct HullModel {
 /// One wing's quantities (wing frame: origin on the hinge at mid-span, x toward the leading
 /// edge at q = 0, y along the hinge axis = y_B).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WingModel {
+pub struct WingModel<T: Lane = f64> {
     /// Hinge point in the body frame (m).
-    pub hinge: Vector3<f64>,
+    pub hinge: Vector3<T>,
     /// The wing as a rigid body, in wing axes.
-    pub body: RigidInertia,
+    pub body: RigidInertia<T>,
     /// Its 6×6 spatial inertia at the hinge, wing axes.
-    pub inertia: Matrix6<f64>,
+    pub inertia: Matrix6<T>,
     /// The wing's contributions to the mass matrix as polynomials in (cos q, sin q).
-    pub inertia_in_body: WingInertiaInBody,
+    pub inertia_in_body: WingInertiaInBody<T>,
     /// Centre of pressure in wing axes (m).
-    pub pressure_centre: Vector3<f64>,
+    pub pressure_centre: Vector3<T>,
     /// S used by the foil forces (m²).
-    pub area: f64,
+    pub area: T,
 }
 
 /// A wing's contributions to M(q), body frame, as exact polynomials in (c, s) = (cos q, sin q):
@@ -74,13 +75,13 @@ pub struct WingModel {
 /// general formulas (which are these polynomials) at (c, s) ∈ {0, ±1}², so that a mass matrix
 /// costs a few multiply–adds per entry instead of rotating and translating an inertia.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WingInertiaInBody {
+pub struct WingInertiaInBody<T: Lane = f64> {
     /// m p = a₀ + c a₁ + s a₂ (kg m).
-    pub first_moment: [Vector3<f64>; 3],
+    pub first_moment: [Vector3<T>; 3],
     /// K₀ … K₅ (kg m²).
-    pub rotational: [Matrix3<f64>; 6],
+    pub rotational: [Matrix3<T>; 6],
     /// F = f₀ + c f₁ + s f₂.
-    pub coupling: [Vector6<f64>; 3],
+    pub coupling: [Vector6<T>; 3],
 }
 
 impl WingInertiaInBody {
@@ -116,10 +117,12 @@ impl WingInertiaInBody {
             coupling: [f0, fc - f0, fs - f0],
         }
     }
+}
 
+impl<T: Lane> WingInertiaInBody<T> {
     /// (m p, rotational inertia about the body origin, F) at joint angle q, from (sin q, cos q).
-    #[inline]
-    pub fn at(&self, sin: f64, cos: f64) -> (Vector3<f64>, Matrix3<f64>, Vector6<f64>) {
+    #[inline(always)]
+    pub fn at(&self, sin: T, cos: T) -> (Vector3<T>, Matrix3<T>, Vector6<T>) {
         let (c, s) = (cos, sin);
         let [a0, a1, a2] = &self.first_moment;
         let [k0, k1, k2, k3, k4, k5] = &self.rotational;
@@ -134,58 +137,58 @@ impl WingInertiaInBody {
 
 /// Joint and stop quantities, in SI and radians.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JointModel {
+pub struct JointModel<T: Lane = f64> {
     /// Viscous friction (N m s/rad).
-    pub friction: f64,
+    pub friction: T,
     /// Configured stop angle (rad).
-    pub limit: f64,
+    pub limit: T,
     /// Largest commandable stop angle (rad).
-    pub limit_max: f64,
+    pub limit_max: T,
     /// Stop rate (rad/s).
-    pub limit_rate: f64,
+    pub limit_rate: T,
     /// Stop stiffness (N m/rad).
-    pub stop_stiffness: f64,
+    pub stop_stiffness: T,
     /// Stop damping (N m s/rad).
-    pub stop_damping: f64,
+    pub stop_damping: T,
     /// Penetration over which the stop engages smoothly (rad).
-    pub stop_transition: f64,
+    pub stop_transition: T,
 }
 
 /// Propeller quantities.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PropellerModel {
+pub struct PropellerModel<T: Lane = f64> {
     /// T_max (N).
-    pub max_thrust: f64,
+    pub max_thrust: T,
     /// Lag time constant (s).
-    pub time_constant: f64,
+    pub time_constant: T,
     /// Disk area π D²/4 (m²).
-    pub disk_area: f64,
+    pub disk_area: T,
     /// η_p.
-    pub efficiency: f64,
+    pub efficiency: T,
     /// Point of application (m, body).
-    pub position: Vector3<f64>,
+    pub position: Vector3<T>,
 }
 
 /// A vertical foil on the hull (rudder or fin): its span along z_B, its chord in the x–y
 /// plane at the deflection δ (0 for the fin).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct VerticalFoilModel {
+pub struct VerticalFoilModel<T: Lane = f64> {
     /// Whether the part is fitted.
     pub enabled: bool,
     /// The stock (rudder) or the quarter-chord point (fin) at mid-span, body frame (m).
-    pub stock: Vector3<f64>,
+    pub stock: Vector3<T>,
     /// Signed distance along the chord (toward the leading edge) from the stock to the centre
     /// of pressure (m): (stock fraction − 1/4) × chord; negative when the centre of pressure
     /// is behind the stock.
-    pub pressure_centre_ahead: f64,
+    pub pressure_centre_ahead: T,
     /// Planform area S = chord × span (m²).
-    pub area: f64,
+    pub area: T,
     /// Largest deflection (rad); 0 for the fin.
-    pub max_deflection: f64,
+    pub max_deflection: T,
     /// Deflection rate (rad/s); 0 for the fin.
-    pub rate: f64,
+    pub rate: T,
     /// Actuator efficiency (–).
-    pub efficiency: f64,
+    pub efficiency: T,
 }
 
 impl VerticalFoilModel {
@@ -201,29 +204,128 @@ impl VerticalFoilModel {
     };
 }
 
-/// The complete derived model.
+/// Every number the physics reads, for one env (`T = f64`) or for a pack of envs side by
+/// side ([`crate::simd::F64x4`]). The structural choices (buoyancy model, strip count, which
+/// vertical foils are fitted) are plain values: a pack holds envs that agree on them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Physics<T: Lane = f64> {
+    /// ρ (kg/m³).
+    pub density: T,
+    /// g (m/s²).
+    pub gravity: T,
+    /// The hull.
+    pub hull: HullModel<T>,
+    /// Wing 1 (starboard, +y) and wing 2 (port, −y).
+    pub wings: [WingModel<T>; 2],
+    /// Joints.
+    pub joint: JointModel<T>,
+    /// Propeller.
+    pub propeller: PropellerModel<T>,
+    /// The rudder.
+    pub rudder: VerticalFoilModel<T>,
+    /// The fin.
+    pub fin: VerticalFoilModel<T>,
+    /// Lift and drag tables.
+    pub foil: Foil<T>,
+}
+
+/// The complete derived model: the configuration and the physics derived from it. Its
+/// fields read through to [`Physics`] (`model.hull`, `model.joint`, …).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
     /// The configuration it was built from.
     pub config: Config,
-    /// ρ (kg/m³).
-    pub density: f64,
-    /// g (m/s²).
-    pub gravity: f64,
-    /// The hull.
-    pub hull: HullModel,
-    /// Wing 1 (starboard, +y) and wing 2 (port, −y).
-    pub wings: [WingModel; 2],
-    /// Joints.
-    pub joint: JointModel,
-    /// Propeller.
-    pub propeller: PropellerModel,
-    /// The rudder.
-    pub rudder: VerticalFoilModel,
-    /// The fin.
-    pub fin: VerticalFoilModel,
-    /// Lift and drag tables.
-    pub foil: Foil,
+    /// The numbers the physics reads.
+    pub physics: Physics,
+}
+
+impl std::ops::Deref for Model {
+    type Target = Physics;
+    #[inline(always)]
+    fn deref(&self) -> &Physics {
+        &self.physics
+    }
+}
+
+impl std::ops::DerefMut for Model {
+    #[inline(always)]
+    fn deref_mut(&mut self) -> &mut Physics {
+        &mut self.physics
+    }
+}
+
+macro_rules! pack_fields {
+    ($ty:ident { $($f:ident),* } $(keep { $($k:ident),* })?) => {
+        impl Pack for $ty {
+            type Packed = $ty<F64x4>;
+            #[inline(always)]
+            fn pack(l: [&Self; 4]) -> Self::Packed {
+                $ty {
+                    $($f: Pack::pack(l.map(|x| &x.$f)),)*
+                    $($($k: l[0].$k,)*)?
+                }
+            }
+        }
+    };
+}
+
+pack_fields!(HullModel {
+    semi_axes, dry_volume, mass, centre_of_gravity, rigid_inertia, added_mass, total_inertia,
+    fixed_vehicle_inertia, linear_inertia_inverse, fixed_first_moment, fixed_rotational,
+    linear_damping, quadratic_damping
+} keep { buoyancy_model, strip_slices });
+pack_fields!(WingModel {
+    hinge,
+    body,
+    inertia,
+    inertia_in_body,
+    pressure_centre,
+    area
+});
+pack_fields!(WingInertiaInBody {
+    first_moment,
+    rotational,
+    coupling
+});
+pack_fields!(JointModel {
+    friction,
+    limit,
+    limit_max,
+    limit_rate,
+    stop_stiffness,
+    stop_damping,
+    stop_transition
+});
+pack_fields!(PropellerModel {
+    max_thrust,
+    time_constant,
+    disk_area,
+    efficiency,
+    position
+});
+pack_fields!(VerticalFoilModel {
+    stock, pressure_centre_ahead, area, max_deflection, rate, efficiency
+} keep { enabled });
+pack_fields!(Physics {
+    density,
+    gravity,
+    hull,
+    wings,
+    joint,
+    propeller,
+    rudder,
+    fin,
+    foil
+});
+
+impl Physics {
+    /// True when `other` makes the same structural choices, so that the two can share a pack.
+    pub fn same_structure(&self, other: &Physics) -> bool {
+        self.hull.buoyancy_model == other.hull.buoyancy_model
+            && self.hull.strip_slices == other.hull.strip_slices
+            && self.rudder.enabled == other.rudder.enabled
+            && self.fin.enabled == other.fin.enabled
+    }
 }
 
 /// Factors on model parameters that can change in place, without rebuilding the model: the
@@ -303,15 +405,16 @@ impl Model {
     /// Applies `p` to the configured values (not cumulative: each call starts from the
     /// config). Allocates nothing.
     pub fn perturb(&mut self, p: &Perturbation) {
-        let h = &self.config.hull;
+        let (config, physics) = (&self.config, &mut self.physics);
+        let h = &config.hull;
         for k in 0..6 {
-            self.hull.linear_damping[k] = h.linear_damping[k] * p.hull_damping;
-            self.hull.quadratic_damping[k] = h.quadratic_damping[k] * p.hull_damping;
+            physics.hull.linear_damping[k] = h.linear_damping[k] * p.hull_damping;
+            physics.hull.quadratic_damping[k] = h.quadratic_damping[k] * p.hull_damping;
         }
-        self.foil.set_scales(p.foil_lift, p.foil_drag);
-        self.joint.friction = self.config.joint.friction_n_m_s_rad * p.joint_friction;
-        self.joint.stop_stiffness = self.config.joint.stop_stiffness_n_m_rad * p.stop_stiffness;
-        self.propeller.efficiency = self.config.propeller.efficiency * p.propeller_efficiency;
+        physics.foil.set_scales(p.foil_lift, p.foil_drag);
+        physics.joint.friction = config.joint.friction_n_m_s_rad * p.joint_friction;
+        physics.joint.stop_stiffness = config.joint.stop_stiffness_n_m_rad * p.stop_stiffness;
+        physics.propeller.efficiency = config.propeller.efficiency * p.propeller_efficiency;
     }
 
     /// Validates `config` and derives the model.
@@ -377,15 +480,17 @@ impl Model {
             ..VerticalFoilModel::NONE
         };
         Ok(Model {
-            rudder,
-            fin,
-            density: config.sea.density_kg_m3,
-            gravity: config.sea.gravity_m_s2,
-            hull,
-            wings,
-            joint,
-            propeller,
-            foil: Foil::default(),
+            physics: Physics {
+                rudder,
+                fin,
+                density: config.sea.density_kg_m3,
+                gravity: config.sea.gravity_m_s2,
+                hull,
+                wings,
+                joint,
+                propeller,
+                foil: Foil::default(),
+            },
             config,
         })
     }
@@ -492,7 +597,7 @@ mod tests {
     #[test]
     fn fixed_inertia_has_the_block_structure_the_solve_assumes() {
         for config in [Config::calibrated(), Config::paper_literal()] {
-            let hull = Model::new(config).unwrap().hull;
+            let hull = Model::new(config).unwrap().physics.hull;
             let s = skew(&hull.fixed_first_moment);
             let mut rebuilt = Matrix6::zeros();
             for k in 0..3 {

@@ -6,12 +6,13 @@ use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
 use crate::dynamics::forward;
 use crate::dynamics::mass_matrix::{self, Matrix8};
 use crate::error::{ConfigError, SimError};
-use crate::integrate::rk4;
+use crate::integrate::rk4_lanes;
 use crate::kinematics::Kinematics;
-use crate::loads::{self, Actuation, Generalized, Loads};
-use crate::model::{Model, Perturbation};
+use crate::loads::{self, Actuation, Generalized, GeneralizedOf, Loads};
+use crate::model::{Model, Perturbation, Physics};
 use crate::params::{Config, CurrentParams, SeaParams};
-use crate::sea::Sea;
+use crate::sea::{Sea, SeaPack, Water};
+use crate::simd::{F64x4, Lane, Mask4, Pack, WIDTH, lane_of};
 use crate::state::State;
 
 /// Default physics step (s): resolves the stop contacts and the foil stall (docs/model.md §6).
@@ -19,7 +20,7 @@ pub const DEFAULT_DT: f64 = 0.001;
 
 /// The integrated coordinates: [η₁ (3), quaternion w x y z (4), q (2), ν (6), q̇ (2),
 /// thrust (1), propeller energy (1), rudder energy (1)].
-type Coordinates = SVector<f64, 20>;
+type Coordinates<T = f64> = SVector<T, 20>;
 
 /// The actuators' commands, held between calls.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -296,9 +297,12 @@ impl Simulator {
             rudder,
             rudder_rate: (rudder - state.rudder) / dt,
         };
-        let y1 = rk4(state.time, &y, dt, |t, y| {
+        let (y1, ok) = rk4_lanes(state.time, &y, dt, |t, y| {
             derivative(model, sea, path, t, y, &actuators)
-        })?;
+        });
+        if !ok {
+            return None;
+        }
         let next = unpack(&y1, state.time + dt, limits, rudder);
         self.accepted(state, next)
     }
@@ -444,19 +448,20 @@ fn toward(current: f64, command: f64, max_move: f64) -> f64 {
 }
 
 /// The actuators through one physics step.
-struct Actuators {
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Actuators<T: Lane = f64> {
     /// Stop angles (rad), held.
-    limits: [f64; 2],
+    pub(crate) limits: [T; 2],
     /// Thrust command (N), which the thrust lags.
-    thrust_cmd: f64,
+    pub(crate) thrust_cmd: T,
     /// Rudder deflection (rad), held.
-    rudder: f64,
+    pub(crate) rudder: T,
     /// Rudder rate over the step (rad/s).
-    rudder_rate: f64,
+    pub(crate) rudder_rate: T,
 }
 
-/// ẏ at (t, y), with the stops and the rudder held and the thrust lagging its command.
-#[inline]
+/// ẏ at (t, y) for one env, on the chosen dynamics path, and whether it is valid.
+#[inline(never)]
 fn derivative(
     model: &Model,
     sea: &Sea,
@@ -464,12 +469,46 @@ fn derivative(
     t: f64,
     y: &Coordinates,
     actuators: &Actuators,
-) -> Option<Coordinates> {
+) -> (Coordinates, bool) {
+    match path {
+        DynamicsPath::Fast => {
+            let physics = &model.physics;
+            derivative_lanes(physics, sea, t, y, actuators, |kin, v, l, _| {
+                forward::accelerations_lanes(physics, kin, v, l)
+            })
+        }
+        DynamicsPath::Algorithm1 => {
+            derivative_lanes(&model.physics, sea, t, y, actuators, |kin, v, l, a| {
+                match forward::accelerations_algorithm1(model, sea, kin, v, l, a, t) {
+                    Some(acc) => (acc, true),
+                    None => (Generalized::zeros(), false),
+                }
+            })
+        }
+    }
+}
+
+/// ẏ at (t, y), with the stops and the rudder held and the thrust lagging its command, for
+/// one env or a pack; `accelerations` solves the dynamics. Also where it is valid.
+#[inline(always)]
+pub(crate) fn derivative_lanes<T: Lane, W: Water<T>>(
+    model: &Physics<T>,
+    sea: &W,
+    t: T,
+    y: &Coordinates<T>,
+    actuators: &Actuators<T>,
+    accelerations: impl Fn(
+        &Kinematics<T>,
+        &GeneralizedOf<T>,
+        &Loads<T>,
+        &Actuation<T>,
+    ) -> (GeneralizedOf<T>, T::Mask),
+) -> (Coordinates<T>, T::Mask) {
     let (limits, thrust_cmd) = (actuators.limits, actuators.thrust_cmd);
-    let position = y.fixed_rows::<3>(0).into_owned();
-    let attitude = Quaternion::new(y[3], y[4], y[5], y[6]);
+    let position = Vector3::new(y[0], y[1], y[2]);
+    let attitude = Quaternion::from_vector(nalgebra::Vector4::new(y[4], y[5], y[6], y[3]));
     let joints = [y[7], y[8]];
-    let velocity: Generalized = y.fixed_rows::<8>(9).into_owned();
+    let velocity = GeneralizedOf::<T>::from_fn(|i, _| y[9 + i]);
     let thrust = y[17];
     let kin = Kinematics::new(model, &position, &attitude, &joints);
     let actuation = Actuation {
@@ -479,29 +518,196 @@ fn derivative(
         rudder_rate: actuators.rudder_rate,
     };
     let l = loads::compute(model, sea, &kin, &velocity, &actuation, t, true);
-    let acc = match path {
-        DynamicsPath::Fast => forward::accelerations(model, &kin, &velocity, &l)?,
-        DynamicsPath::Algorithm1 => {
-            forward::accelerations_algorithm1(model, sea, &kin, &velocity, &l, &actuation, t)?
-        }
-    };
+    let (acc, ok) = accelerations(&kin, &velocity, &l, &actuation);
     let linear = Vector3::new(velocity[0], velocity[1], velocity[2]);
-    let omega = Quaternion::new(0.0, velocity[3], velocity[4], velocity[5]);
-    let q_dot = attitude * omega * 0.5;
-    let mut dy = Coordinates::zeros();
+    // q̇ = q ⊗ (0, ω) / 2, as nalgebra's quaternion product writes it (coordinates i, j, k, w).
+    let (a0, a1, a2, a3) = (y[4], y[5], y[6], y[3]);
+    let (b0, b1, b2, b3) = (velocity[3], velocity[4], velocity[5], T::zero());
+    let half = T::splat(0.5);
+    let q_w = (a3 * b3 - a0 * b0 - a1 * b1 - a2 * b2) * half;
+    let q_i = (a3 * b0 + a0 * b3 + a1 * b2 - a2 * b1) * half;
+    let q_j = (a3 * b1 - a0 * b2 + a1 * b3 + a2 * b0) * half;
+    let q_k = (a3 * b2 + a0 * b1 - a1 * b0 + a2 * b3) * half;
+    let mut dy = crate::simd::zeros::<T, 20, 1>();
     dy.fixed_rows_mut::<3>(0)
         .copy_from(&(kin.rotation * linear));
-    dy[3] = q_dot.w;
-    dy[4] = q_dot.i;
-    dy[5] = q_dot.j;
-    dy[6] = q_dot.k;
+    dy[3] = q_w;
+    dy[4] = q_i;
+    dy[5] = q_j;
+    dy[6] = q_k;
     dy[7] = velocity[6];
     dy[8] = velocity[7];
     dy.fixed_rows_mut::<8>(9).copy_from(&acc);
     dy[17] = (thrust_cmd - thrust) / model.propeller.time_constant;
     dy[18] = l.propeller_power;
     dy[19] = l.rudder_power;
-    Some(dy)
+    (dy, ok)
+}
+
+/// One physics step of the lane kernel: RK4 for a pack of envs on the fast path, and where
+/// it is valid ([`crate::simd::kernel`] compiles it once per instruction set).
+pub(crate) type PackStep = fn(
+    &Physics<F64x4>,
+    &SeaPack<'_>,
+    F64x4,
+    &Coordinates<F64x4>,
+    F64x4,
+    &Actuators<F64x4>,
+) -> (Coordinates<F64x4>, Mask4);
+
+/// ẏ for a pack on the fast path: [`derivative_lanes`] for [`F64x4`].
+#[inline(always)]
+pub(crate) fn derivative_pack(
+    model: &Physics<F64x4>,
+    sea: &SeaPack<'_>,
+    t: F64x4,
+    y: &Coordinates<F64x4>,
+    actuators: &Actuators<F64x4>,
+) -> (Coordinates<F64x4>, Mask4) {
+    derivative_lanes(
+        model,
+        sea,
+        t,
+        y,
+        actuators,
+        #[inline(always)]
+        |kin, v, l, _| forward::accelerations_lanes(model, kin, v, l),
+    )
+}
+
+/// The RK4 step of a pack around a derivative `f` (which the kernel compiles separately).
+#[inline(always)]
+pub(crate) fn rk4_pack(
+    t: F64x4,
+    y: &Coordinates<F64x4>,
+    h: F64x4,
+    f: impl FnMut(F64x4, &Coordinates<F64x4>) -> (Coordinates<F64x4>, Mask4),
+) -> (Coordinates<F64x4>, Mask4) {
+    rk4_lanes(t, y, h, f)
+}
+
+/// The outcome of a pack step for each lane: None for a lane that held no simulator.
+pub type PackResults = [Option<Result<(), SimError>>; WIDTH];
+
+impl Simulator {
+    /// True when this simulator and `other` can be stepped in one pack: both on the fast
+    /// dynamics path, with the same structural choices (buoyancy model, strip count, fitted
+    /// vertical foils). Every number may differ.
+    pub fn packable_with(&self, other: &Simulator) -> bool {
+        self.path == DynamicsPath::Fast
+            && other.path == DynamicsPath::Fast
+            && self.model.physics.same_structure(&other.model.physics)
+    }
+}
+
+/// [`Simulator::step`]`(n)` for up to [`WIDTH`] simulators at once, in lanes, with `stage`
+/// computing the derivatives. Each lane's result and final state are bitwise those of its
+/// own `step(n)`: a lane that diverges keeps its last accepted state and stops while the
+/// others go on. Simulators that cannot share a pack ([`Simulator::packable_with`]) are
+/// stepped one by one.
+pub(crate) fn step_pack_with(
+    sims: &mut [Option<&mut Simulator>; WIDTH],
+    n: usize,
+    stage: PackStep,
+) -> PackResults {
+    let Some(first) = sims.iter().position(Option::is_some) else {
+        return [const { None }; WIDTH];
+    };
+    let active: [bool; WIDTH] = std::array::from_fn(|l| sims[l].is_some());
+    let packable = {
+        let lead = sims[first].as_deref().expect("the first active lane");
+        sims.iter().flatten().all(|s| lead.packable_with(s))
+    };
+    if !packable || active.iter().filter(|a| **a).count() < 2 {
+        return std::array::from_fn(|l| sims[l].as_deref_mut().map(|s| s.step(n)));
+    }
+    let mut results: PackResults = std::array::from_fn(|l| active[l].then_some(Ok(())));
+    let mut states: [State; WIDTH];
+    {
+        let lead: &Simulator = sims[first].as_deref().expect("the first active lane");
+        // Empty lanes compute a copy of the first simulator; their results are dropped.
+        let refs: [&Simulator; WIDTH] = std::array::from_fn(|l| sims[l].as_deref().unwrap_or(lead));
+        states = refs.map(|s| s.state);
+        let physics = Physics::pack(refs.map(|s| &s.model.physics));
+        let sea = SeaPack::new(refs.map(|s| &s.sea));
+        let mut live = active;
+        let dt = F64x4(refs.map(|s| s.dt));
+        let thrust_cmd = F64x4(refs.map(|s| s.command.thrust));
+        for _ in 0..n {
+            if crate::interrupt::requested() {
+                for l in 0..WIDTH {
+                    if live[l] {
+                        results[l] = Some(Err(SimError::Interrupted {
+                            time: states[l].time,
+                        }));
+                    }
+                }
+                break;
+            }
+            let mut limits = [[0.0; 2]; WIDTH];
+            let mut rudder = [0.0; WIDTH];
+            let mut ys = [Coordinates::zeros(); WIDTH];
+            for l in 0..WIDTH {
+                let (sim, state) = (refs[l], &states[l]);
+                let stop_move = sim.model.joint.limit_rate * sim.dt;
+                let (commanded, held) = (sim.command.limits, state.limits);
+                limits[l] = [
+                    toward(held[0], commanded[0], stop_move),
+                    toward(held[1], commanded[1], stop_move),
+                ];
+                rudder[l] = toward(
+                    state.rudder,
+                    sim.command.rudder,
+                    sim.model.rudder.rate * sim.dt,
+                );
+                ys[l] = pack(state);
+            }
+            let y = Coordinates::<F64x4>::from_fn(|i, _| F64x4(std::array::from_fn(|l| ys[l][i])));
+            let actuators = Actuators {
+                limits: [F64x4(limits.map(|x| x[0])), F64x4(limits.map(|x| x[1]))],
+                thrust_cmd,
+                rudder: F64x4(rudder),
+                rudder_rate: F64x4(std::array::from_fn(|l| {
+                    (rudder[l] - states[l].rudder) / refs[l].dt
+                })),
+            };
+            let time = F64x4(states.map(|s| s.time));
+            let (y1, ok) = stage(&physics, &sea, time, &y, dt, &actuators);
+            for l in 0..WIDTH {
+                if !live[l] {
+                    continue;
+                }
+                let state = &states[l];
+                let next = ok.0[l]
+                    .then(|| {
+                        let next = unpack(
+                            &lane_of(&y1, l),
+                            state.time + refs[l].dt,
+                            limits[l],
+                            rudder[l],
+                        );
+                        refs[l].accepted(state, next)
+                    })
+                    .flatten();
+                match next {
+                    Some(next) => states[l] = next,
+                    None => {
+                        results[l] = Some(Err(SimError::Diverged { time: state.time }));
+                        live[l] = false;
+                    }
+                }
+            }
+            if !live.iter().any(|l| *l) {
+                break;
+            }
+        }
+    }
+    for (sim, state) in sims.iter_mut().zip(states) {
+        if let Some(sim) = sim {
+            sim.state = state;
+        }
+    }
+    results
 }
 
 /// Bound of one accepted physics step relative to the envelope: the hull moves at most this

@@ -1,31 +1,34 @@
 //! Spatial (6-D) vector algebra in Fossen's order: a motion vector is [v; ω] (linear, then
 //! angular), a force vector is [f; n] (force, then moment about the frame's origin).
 //!
-//! Only the few operations the dynamics needs; all fixed-size, no allocation.
+//! Only the few operations the dynamics needs; all fixed-size, no allocation. Generic over
+//! the [`Lane`] type (one env or a pack of envs).
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
+use crate::simd::{F64x4, Lane, Pack};
+
 /// Linear part of a spatial vector.
-#[inline]
-pub fn lin(x: &Vector6<f64>) -> Vector3<f64> {
+#[inline(always)]
+pub fn lin<T: Lane>(x: &Vector6<T>) -> Vector3<T> {
     Vector3::new(x[0], x[1], x[2])
 }
 
 /// Angular part of a spatial vector.
-#[inline]
-pub fn ang(x: &Vector6<f64>) -> Vector3<f64> {
+#[inline(always)]
+pub fn ang<T: Lane>(x: &Vector6<T>) -> Vector3<T> {
     Vector3::new(x[3], x[4], x[5])
 }
 
 /// Builds a spatial vector from its linear and angular parts.
-#[inline]
-pub fn join(l: &Vector3<f64>, a: &Vector3<f64>) -> Vector6<f64> {
+#[inline(always)]
+pub fn join<T: Lane>(l: &Vector3<T>, a: &Vector3<T>) -> Vector6<T> {
     Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z)
 }
 
 /// Motion cross product v ×ₘ m = [ω × m_v + v × m_ω; ω × m_ω].
-#[inline]
-pub fn cross_motion(v: &Vector6<f64>, m: &Vector6<f64>) -> Vector6<f64> {
+#[inline(always)]
+pub fn cross_motion<T: Lane>(v: &Vector6<T>, m: &Vector6<T>) -> Vector6<T> {
     let (vl, va) = (lin(v), ang(v));
     let (ml, ma) = (lin(m), ang(m));
     join(&(va.cross(&ml) + vl.cross(&ma)), &va.cross(&ma))
@@ -33,17 +36,18 @@ pub fn cross_motion(v: &Vector6<f64>, m: &Vector6<f64>) -> Vector6<f64> {
 
 /// Force cross product v ×* f = [ω × f; ω × n + v × f]. For a body of spatial inertia I,
 /// v ×* (I v) is Fossen's C(ν)ν.
-#[inline]
-pub fn cross_force(v: &Vector6<f64>, f: &Vector6<f64>) -> Vector6<f64> {
+#[inline(always)]
+pub fn cross_force<T: Lane>(v: &Vector6<T>, f: &Vector6<T>) -> Vector6<T> {
     let (vl, va) = (lin(v), ang(v));
     let (fl, fa) = (lin(f), ang(f));
     join(&va.cross(&fl), &(va.cross(&fa) + vl.cross(&fl)))
 }
 
 /// Skew-symmetric matrix S(r) with S(r) x = r × x.
-#[inline]
-pub fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
+#[inline(always)]
+pub fn skew<T: Lane>(r: &Vector3<T>) -> Matrix3<T> {
+    let zero = T::zero();
+    Matrix3::new(zero, -r.z, r.y, r.z, zero, -r.x, -r.y, r.x, zero)
 }
 
 /// A child frame in its parent, turned about the y axis they share (every joint of this tree
@@ -51,13 +55,13 @@ pub fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
 /// `origin` is the child's origin in parent coordinates. Kept as (sin, cos) so that each
 /// rotation of a vector costs 4 multiplications instead of a 3×3 product's 9.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Transform {
+pub struct Transform<T: Lane = f64> {
     /// sin of the angle about y.
-    pub sin: f64,
+    pub sin: T,
     /// cos of the angle about y.
-    pub cos: f64,
+    pub cos: T,
     /// r, child origin in the parent frame (m).
-    pub origin: Vector3<f64>,
+    pub origin: Vector3<T>,
 }
 
 impl Transform {
@@ -68,45 +72,47 @@ impl Transform {
     }
 
     /// E as a matrix.
-    #[inline]
+    #[inline(always)]
     pub fn rotation(&self) -> Matrix3<f64> {
         let (s, c) = (self.sin, self.cos);
         Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
     }
+}
 
+impl<T: Lane> Transform<T> {
     /// E v: a child vector in parent axes.
-    #[inline]
-    pub fn to_parent_axes(&self, v: &Vector3<f64>) -> Vector3<f64> {
+    #[inline(always)]
+    pub fn to_parent_axes(&self, v: &Vector3<T>) -> Vector3<T> {
         let (s, c) = (self.sin, self.cos);
         Vector3::new(c * v.x + s * v.z, v.y, c * v.z - s * v.x)
     }
 
     /// Eᵀ v: a parent vector in child axes.
-    #[inline]
-    pub fn to_child_axes(&self, v: &Vector3<f64>) -> Vector3<f64> {
+    #[inline(always)]
+    pub fn to_child_axes(&self, v: &Vector3<T>) -> Vector3<T> {
         let (s, c) = (self.sin, self.cos);
         Vector3::new(c * v.x - s * v.z, v.y, c * v.z + s * v.x)
     }
 
     /// A parent motion vector expressed in the child frame: [Eᵀ(v + ω × r); Eᵀ ω].
-    #[inline]
-    pub fn motion_to_child(&self, m: &Vector6<f64>) -> Vector6<f64> {
+    #[inline(always)]
+    pub fn motion_to_child(&self, m: &Vector6<T>) -> Vector6<T> {
         let w = ang(m);
         let v = lin(m) + w.cross(&self.origin);
         join(&self.to_child_axes(&v), &self.to_child_axes(&w))
     }
 
     /// A child force vector expressed in the parent frame: [E f; E n + r × E f].
-    #[inline]
-    pub fn force_to_parent(&self, f: &Vector6<f64>) -> Vector6<f64> {
+    #[inline(always)]
+    pub fn force_to_parent(&self, f: &Vector6<T>) -> Vector6<T> {
         let fp = self.to_parent_axes(&lin(f));
         let np = self.to_parent_axes(&ang(f)) + self.origin.cross(&fp);
         join(&fp, &np)
     }
 
     /// A child point in parent coordinates.
-    #[inline]
-    pub fn point_to_parent(&self, p: &Vector3<f64>) -> Vector3<f64> {
+    #[inline(always)]
+    pub fn point_to_parent(&self, p: &Vector3<T>) -> Vector3<T> {
         self.origin + self.to_parent_axes(p)
     }
 }
@@ -114,13 +120,35 @@ impl Transform {
 /// A rigid body's inertia by mass, centre of mass and rotational inertia about the centre of
 /// mass, all in one frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RigidInertia {
+pub struct RigidInertia<T: Lane = f64> {
     /// m (kg).
-    pub mass: f64,
+    pub mass: T,
     /// c, centre of mass (m).
-    pub com: Vector3<f64>,
+    pub com: Vector3<T>,
     /// I_c, rotational inertia about the centre of mass (kg m²).
-    pub inertia_com: Matrix3<f64>,
+    pub inertia_com: Matrix3<T>,
+}
+
+impl Pack for RigidInertia {
+    type Packed = RigidInertia<F64x4>;
+    fn pack(l: [&Self; 4]) -> Self::Packed {
+        RigidInertia {
+            mass: f64::pack(l.map(|b| &b.mass)),
+            com: Pack::pack(l.map(|b| &b.com)),
+            inertia_com: Pack::pack(l.map(|b| &b.inertia_com)),
+        }
+    }
+}
+
+impl<T: Lane> RigidInertia<T> {
+    /// I v for a motion vector v = [v; ω], without forming the 6×6 matrix:
+    /// [p; I_c ω + c × p] with p = m (v + ω × c). About 40 flops instead of 66.
+    #[inline(always)]
+    pub fn apply(&self, v: &Vector6<T>) -> Vector6<T> {
+        let w = ang(v);
+        let p = (lin(v) + w.cross(&self.com)) * self.mass;
+        join(&p, &(self.inertia_com * w + self.com.cross(&p)))
+    }
 }
 
 impl RigidInertia {
@@ -139,18 +167,9 @@ impl RigidInertia {
         out
     }
 
-    /// I v for a motion vector v = [v; ω], without forming the 6×6 matrix:
-    /// [p; I_c ω + c × p] with p = m (v + ω × c). About 40 flops instead of 66.
-    #[inline]
-    pub fn apply(&self, v: &Vector6<f64>) -> Vector6<f64> {
-        let w = ang(v);
-        let p = (lin(v) + w.cross(&self.com)) * self.mass;
-        join(&p, &(self.inertia_com * w + self.com.cross(&p)))
-    }
-
     /// The rotational block of the spatial inertia at the frame's origin,
     /// I_c − m S(c) S(c) = I_c + m (|c|² 1 − c cᵀ).
-    #[inline]
+    #[inline(always)]
     pub fn rotational_at_origin(&self) -> Matrix3<f64> {
         let c = &self.com;
         let mut out = self.inertia_com - c * c.transpose() * self.mass;
@@ -164,7 +183,7 @@ impl RigidInertia {
     /// The same body seen from the parent of `x`: its centre of mass moved, its rotational
     /// inertia turned, E I_c Eᵀ, with the zeros of the rotation about y skipped (about 40
     /// flops instead of a 3×3 product's 120).
-    #[inline]
+    #[inline(always)]
     pub fn to_parent(&self, x: &Transform) -> RigidInertia {
         let (s, c) = (x.sin, x.cos);
         let j = &self.inertia_com;

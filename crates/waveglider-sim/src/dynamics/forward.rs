@@ -9,15 +9,16 @@ use nalgebra::Cholesky;
 use crate::dynamics::mass_matrix::{self, Matrix8};
 use crate::dynamics::rnea::{self, inverse_dynamics};
 use crate::kinematics::Kinematics;
-use crate::loads::{Actuation, Generalized, Loads};
-use crate::model::Model;
+use crate::loads::{Actuation, Generalized, GeneralizedOf, Loads};
+use crate::model::{Model, Physics};
 use crate::sea::Sea;
+use crate::simd::Lane;
 
 /// The bias force τ_n: what the motion needs at zero acceleration (`loads` computed at
 /// `velocity`).
-#[inline]
+#[inline(always)]
 pub fn bias(model: &Model, kin: &Kinematics, velocity: &Generalized, loads: &Loads) -> Generalized {
-    rnea::bias(model, kin, velocity, loads)
+    rnea::bias(&model.physics, kin, velocity, loads)
 }
 
 /// τ_n by the general inverse dynamics, as the paper's Algorithm 1 computes it.
@@ -31,15 +32,27 @@ pub fn bias_reference(
 }
 
 /// Accelerations by composite rigid bodies and the structured solve. None if M is singular.
-#[inline]
+#[inline(always)]
 pub fn accelerations(
     model: &Model,
     kin: &Kinematics,
     velocity: &Generalized,
     loads: &Loads,
 ) -> Option<Generalized> {
-    let tau_n = bias(model, kin, velocity, loads);
-    mass_matrix::solve(model, kin, &(-tau_n))
+    let (a, ok) = accelerations_lanes(&model.physics, kin, velocity, loads);
+    ok.then_some(a)
+}
+
+/// [`accelerations`] per lane, with whether each lane's mass matrix was positive definite.
+#[inline(always)]
+pub fn accelerations_lanes<T: Lane>(
+    model: &Physics<T>,
+    kin: &Kinematics<T>,
+    velocity: &GeneralizedOf<T>,
+    loads: &Loads<T>,
+) -> (GeneralizedOf<T>, T::Mask) {
+    let tau_n = rnea::bias(model, kin, velocity, loads);
+    mass_matrix::solve_lanes(model, kin, &(-tau_n))
 }
 
 /// Accelerations by the paper's Algorithm 1 (reference path). None if M is not positive

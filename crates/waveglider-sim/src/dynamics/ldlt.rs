@@ -8,11 +8,20 @@
 
 use nalgebra::{SMatrix, SVector};
 
+use crate::simd::Lane;
+
 /// A 5×5 matrix.
-pub type Matrix5 = SMatrix<f64, 5, 5>;
+pub type Matrix5<T = f64> = SMatrix<T, 5, 5>;
 
 /// A 5-vector.
-pub type Vector5 = SVector<f64, 5>;
+pub type Vector5<T = f64> = SVector<T, 5>;
+
+/// x with A x = b, or None if a pivot is not positive: [`solve_spd5_lanes`] for one env.
+#[inline(always)]
+pub fn solve_spd5(a: &Matrix5, b: &Vector5) -> Option<Vector5> {
+    let (x, ok) = solve_spd5_lanes(a, b);
+    ok.then_some(x)
+}
 
 /// x with A x = b, or None if a pivot is not positive (A not positive definite, or not finite).
 ///
@@ -22,39 +31,42 @@ pub type Vector5 = SVector<f64, 5>;
 /// l_ij (i > j) are the multipliers, d_j the pivots, w_jk = l_jk d_k. The pivots are tested
 /// once, at the end (with `is_finite` per pivot the optimiser classified each by integer bit
 /// tests, about 30 instructions apiece).
-#[inline]
+///
+/// Per lane: the solution and whether it is valid (for a pack, each lane's own test).
+#[inline(always)]
 #[rustfmt::skip]
-pub fn solve_spd5(a: &Matrix5, b: &Vector5) -> Option<Vector5> {
+pub fn solve_spd5_lanes<T: Lane>(a: &Matrix5<T>, b: &Vector5<T>) -> (Vector5<T>, T::Mask) {
+    let one = T::one();
     let d0 = a[(0, 0)];
-    let inv0 = 1.0 / d0;
+    let inv0 = one / d0;
     let l10 = (a[(1, 0)]) * inv0;
     let l20 = (a[(2, 0)]) * inv0;
     let l30 = (a[(3, 0)]) * inv0;
     let l40 = (a[(4, 0)]) * inv0;
     let w10 = l10 * d0;
     let d1 = a[(1, 1)] - w10 * l10;
-    let inv1 = 1.0 / d1;
+    let inv1 = one / d1;
     let l21 = (a[(2, 1)] - l20 * w10) * inv1;
     let l31 = (a[(3, 1)] - l30 * w10) * inv1;
     let l41 = (a[(4, 1)] - l40 * w10) * inv1;
     let w20 = l20 * d0;
     let w21 = l21 * d1;
     let d2 = a[(2, 2)] - w20 * l20 - w21 * l21;
-    let inv2 = 1.0 / d2;
+    let inv2 = one / d2;
     let l32 = (a[(3, 2)] - l30 * w20 - l31 * w21) * inv2;
     let l42 = (a[(4, 2)] - l40 * w20 - l41 * w21) * inv2;
     let w30 = l30 * d0;
     let w31 = l31 * d1;
     let w32 = l32 * d2;
     let d3 = a[(3, 3)] - w30 * l30 - w31 * l31 - w32 * l32;
-    let inv3 = 1.0 / d3;
+    let inv3 = one / d3;
     let l43 = (a[(4, 3)] - l40 * w30 - l41 * w31 - l42 * w32) * inv3;
     let w40 = l40 * d0;
     let w41 = l41 * d1;
     let w42 = l42 * d2;
     let w43 = l43 * d3;
     let d4 = a[(4, 4)] - w40 * l40 - w41 * l41 - w42 * l42 - w43 * l43;
-    let inv4 = 1.0 / d4;
+    let inv4 = one / d4;
     let y0 = b[0];
     let y1 = b[1] - l10 * y0;
     let y2 = b[2] - l20 * y0 - l21 * y1;
@@ -70,15 +82,23 @@ pub fn solve_spd5(a: &Matrix5, b: &Vector5) -> Option<Vector5> {
     let x2 = z2 - l32 * x3 - l42 * x4;
     let x1 = z1 - l21 * x2 - l31 * x3 - l41 * x4;
     let x0 = z0 - l10 * x1 - l20 * x2 - l30 * x3 - l40 * x4;
-    let x = SVector::<f64, 5>::new(x0, x1, x2, x3, x4);
+    let x = SVector::<T, 5>::new(x0, x1, x2, x3, x4);
     // One test at the end instead of one per pivot (which cost about 15 instructions each):
     // no pivot has its sign bit set, their sum is finite (so each is), and the solution is
     // finite (a zero or NaN pivot, or an inf or NaN anywhere, reaches it: its sum is then inf
     // or NaN).
     let total = x0 + x1 + x2 + x3 + x4;
-    let signs = d0.to_bits() | d1.to_bits() | d2.to_bits() | d3.to_bits() | d4.to_bits();
-    let finite = d0 + d1 + d2 + d3 + d4 < f64::INFINITY && total.abs() < f64::INFINITY;
-    (signs >> 63 == 0 && finite).then_some(x)
+    let pivot_sum = d0 + d1 + d2 + d3 + d4;
+    let ok = T::mask_from_lanes(|l| {
+        let signs = d0.lane(l).to_bits()
+            | d1.lane(l).to_bits()
+            | d2.lane(l).to_bits()
+            | d3.lane(l).to_bits()
+            | d4.lane(l).to_bits();
+        let finite = pivot_sum.lane(l) < f64::INFINITY && total.lane(l).abs() < f64::INFINITY;
+        signs >> 63 == 0 && finite
+    });
+    (x, ok)
 }
 
 #[cfg(test)]

@@ -21,12 +21,13 @@
 
 use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
-use crate::dynamics::ldlt::{Matrix5, Vector5, solve_spd5};
+use crate::dynamics::ldlt::{Vector5, solve_spd5_lanes};
 use crate::dynamics::rnea::inverse_dynamics;
 use crate::kinematics::Kinematics;
-use crate::loads::{self, Actuation, Generalized};
-use crate::model::{JOINT_AXIS, Model};
+use crate::loads::{self, Actuation, Generalized, GeneralizedOf};
+use crate::model::{JOINT_AXIS, Model, Physics};
 use crate::sea::Sea;
+use crate::simd::Lane;
 use crate::spatial::{ang, join, lin, skew};
 
 /// The dense 8×8 mass matrix.
@@ -45,25 +46,25 @@ pub struct ArrowMassMatrix {
 
 /// The parts of M(q) that depend on the joint angles.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct WingTerms {
+struct WingTerms<T: Lane> {
     /// Σ m_i c_i, the wings' first moment of mass at the body origin (kg m).
-    first_moment: Vector3<f64>,
+    first_moment: Vector3<T>,
     /// Σ (I_c,i − m_i S(c_i) S(c_i)), their rotational inertia about the body origin.
-    rotational: Matrix3<f64>,
+    rotational: Matrix3<T>,
     /// F_i.
-    coupling: [Vector6<f64>; 2],
+    coupling: [Vector6<T>; 2],
     /// d_i.
-    joint: [f64; 2],
+    joint: [T; 2],
 }
 
 /// Each wing's inertia in the hull frame at its joint angle, from the polynomials in
 /// (cos q, sin q) of [`crate::model::WingInertiaInBody`].
-#[inline]
-fn wing_terms(model: &Model, kin: &Kinematics) -> WingTerms {
-    let mut first_moment = Vector3::zeros();
-    let mut rotational = Matrix3::zeros();
-    let mut coupling = [Vector6::zeros(); 2];
-    let mut joint = [0.0; 2];
+#[inline(always)]
+fn wing_terms<T: Lane>(model: &Physics<T>, kin: &Kinematics<T>) -> WingTerms<T> {
+    let mut first_moment = crate::simd::zeros();
+    let mut rotational = crate::simd::zeros();
+    let mut coupling = [crate::simd::zeros(); 2];
+    let mut joint = [T::zero(); 2];
     for i in 0..2 {
         let wing = &model.wings[i];
         let frame = &kin.wings[i];
@@ -102,8 +103,19 @@ pub fn composite(model: &Model, kin: &Kinematics) -> ArrowMassMatrix {
 
 /// Solves M(q) a = b (M by composite rigid bodies) by eliminating the linear accelerations
 /// and a 5×5 LDLᵀ (see the module notes); None if M is not positive definite.
-#[inline]
+#[inline(always)]
 pub fn solve(model: &Model, kin: &Kinematics, b: &Generalized) -> Option<Generalized> {
+    let (a, ok) = solve_lanes(model, kin, b);
+    ok.then_some(a)
+}
+
+/// [`solve`] per lane: the accelerations and whether each lane's M was positive definite.
+#[inline(always)]
+pub fn solve_lanes<T: Lane>(
+    model: &Physics<T>,
+    kin: &Kinematics<T>,
+    b: &GeneralizedOf<T>,
+) -> (GeneralizedOf<T>, T::Mask) {
     let hull = &model.hull;
     let w = wing_terms(model, kin);
     let h = hull.fixed_first_moment + w.first_moment;
@@ -121,7 +133,7 @@ pub fn solve(model: &Model, kin: &Kinematics, b: &Generalized) -> Option<General
         d_inv.component_mul(&f_lin[1]),
     ];
 
-    let mut k = Matrix5::zeros();
+    let mut k = crate::simd::zeros::<T, 5, 5>();
     // J − Sᵀ D⁻¹ S, S = S(h), lower triangle.
     let (hx, hy, hz) = (h.x, h.y, h.z);
     k[(0, 0)] = j[(0, 0)] - (d_inv.y * hz * hz + d_inv.z * hy * hy);
@@ -147,15 +159,15 @@ pub fn solve(model: &Model, kin: &Kinematics, b: &Generalized) -> Option<General
         b[6] - f_lin[0].dot(&u),
         b[7] - f_lin[1].dot(&u),
     );
-    let y = solve_spd5(&k, &rhs)?;
+    let (y, ok) = solve_spd5_lanes(&k, &rhs);
     let angular = Vector3::new(y[0], y[1], y[2]);
     let linear =
         d_inv.component_mul(&(b_lin + h.cross(&angular) - f_lin[0] * y[3] - f_lin[1] * y[4]));
-    let mut a = Generalized::zeros();
+    let mut a = crate::simd::zeros::<T, 8, 1>();
     a.fixed_rows_mut::<6>(0).copy_from(&join(&linear, &angular));
     a[6] = y[3];
     a[7] = y[4];
-    Some(a)
+    (a, ok)
 }
 
 impl ArrowMassMatrix {

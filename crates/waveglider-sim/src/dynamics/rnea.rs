@@ -13,8 +13,9 @@
 use nalgebra::Vector6;
 
 use crate::kinematics::Kinematics;
-use crate::loads::{Generalized, Loads, wing_velocity};
-use crate::model::{JOINT_AXIS, Model};
+use crate::loads::{Generalized, GeneralizedOf, Loads, wing_velocity};
+use crate::model::{JOINT_AXIS, Model, Physics};
+use crate::simd::Lane;
 use crate::spatial::{cross_force, cross_motion};
 
 /// The generalised force needed for `acceleration` at `velocity`, given the external `loads`
@@ -61,15 +62,20 @@ pub fn inverse_dynamics(
 /// `inverse_dynamics(model, kin, velocity, &0, Some(loads))` without its multiplications by
 /// the zero acceleration; the wing inertias are applied in their structured form
 /// ([`crate::spatial::RigidInertia::apply`]) where the reference uses the 6×6 matrices.
-#[inline]
-pub fn bias(model: &Model, kin: &Kinematics, velocity: &Generalized, loads: &Loads) -> Generalized {
-    let twist = velocity.fixed_rows::<6>(0).into_owned();
+#[inline(always)]
+pub fn bias<T: Lane>(
+    model: &Physics<T>,
+    kin: &Kinematics<T>,
+    velocity: &GeneralizedOf<T>,
+    loads: &Loads<T>,
+) -> GeneralizedOf<T> {
+    let twist = crate::loads::twist_of(velocity);
     let hull = &model.hull;
     let mut hull_force = cross_force(&twist, &(hull.rigid_inertia * twist)) - loads.hull;
-    let mut out = Generalized::zeros();
+    let mut out = crate::simd::zeros::<T, 8, 1>();
     for i in 0..2 {
         let v = &loads.wing_velocities[i];
-        let mut joint_rate = Vector6::zeros();
+        let mut joint_rate = crate::simd::zeros::<T, 6, 1>();
         joint_rate[JOINT_AXIS] = velocity[6 + i];
         let a = cross_motion(v, &joint_rate);
         let body = &model.wings[i].body;

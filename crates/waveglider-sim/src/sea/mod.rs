@@ -17,10 +17,12 @@ pub mod current;
 pub mod regular;
 pub mod spectrum;
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::error::ConfigError;
+use crate::hull::{self, Hydrostatics};
 use crate::params::{CurrentParams, SeaKind, SeaParams};
+use crate::simd::{F64x4, Lane, Mask4, Pack, if_else};
 use wide::f64x4;
 
 use crate::trig::lanes::{exp_neg4, sin_cos4};
@@ -125,23 +127,12 @@ impl Sea {
     /// included) at time t.
     #[inline]
     pub fn sample(&self, p: &Vector3<f64>, t: f64) -> WaveSample {
-        let mut out = if self.params.kind.is_spectral() {
+        let out = if self.params.kind.is_spectral() {
             self.spectral(p, t, true)
-        } else if self.along_x {
-            self.regular.sample(p, t)
         } else {
-            let (s, c) = self.direction;
-            let along = Vector3::new(p.x * c + p.y * s, 0.0, p.z);
-            let mut w = self.regular.sample(&along, t);
-            let u = w.velocity.x;
-            w.velocity.x = u * c;
-            w.velocity.y = u * s;
-            w
+            regular_sample(&self.regular, self.direction, self.along_x, p, t)
         };
-        if self.current.is_flowing() {
-            out.velocity += self.current.velocity;
-        }
-        out
+        with_current(out, &self.current.velocity, self.current.is_flowing())
     }
 
     /// The sum over the components: one sin/cos pair and (when `velocity`) one exp each,
@@ -202,6 +193,187 @@ fn spectral_sum(
     WaveSample {
         height: -sum(elevation),
         velocity: Vector3::new(sum(vx), sum(vy), sum(vz)),
+    }
+}
+
+/// A regular wave along its direction: the paper's path when it travels toward +x, else the
+/// same wave at the point's distance along the direction, its horizontal velocity turned.
+#[inline(always)]
+fn regular_sample<T: Lane>(
+    wave: &Wave<T>,
+    direction: (T, T),
+    along_x: T::Mask,
+    p: &Vector3<T>,
+    t: T,
+) -> WaveSample<T> {
+    if_else(
+        along_x,
+        #[inline(always)]
+        || wave.sample(p, t),
+        #[inline(always)]
+        || {
+            let (s, c) = direction;
+            let along = Vector3::new(p.x * c + p.y * s, T::zero(), p.z);
+            let mut w = wave.sample(&along, t);
+            let u = w.velocity.x;
+            w.velocity.x = u * c;
+            w.velocity.y = u * s;
+            w
+        },
+    )
+}
+
+/// The current added to a sample's velocity where it flows (still water adds nothing, bit
+/// for bit).
+#[inline(always)]
+fn with_current<T: Lane>(
+    out: WaveSample<T>,
+    current: &Vector3<T>,
+    flowing: T::Mask,
+) -> WaveSample<T> {
+    if_else(
+        flowing,
+        #[inline(always)]
+        || WaveSample {
+            height: out.height,
+            velocity: out.velocity + current,
+        },
+        #[inline(always)]
+        || out,
+    )
+}
+
+/// What the loads read of the water, for one env ([`Sea`]) or a pack of envs ([`SeaPack`]).
+pub trait Water<T: Lane> {
+    /// [`Sea::sample`].
+    fn sample(&self, p: &Vector3<T>, t: T) -> WaveSample<T>;
+    /// The strip model's hydrostatics ([`hull::ellipsoid_strips`]).
+    fn strip_hydrostatics(
+        &self,
+        semi_axes: &Vector3<T>,
+        rotation: &Matrix3<T>,
+        position: &Vector3<T>,
+        time: T,
+        slices: usize,
+    ) -> Hydrostatics<T>;
+    /// The current's velocity (inertial).
+    fn current_velocity(&self) -> Vector3<T>;
+    /// Where the current flows.
+    fn current_flowing(&self) -> T::Mask;
+}
+
+impl Water<f64> for Sea {
+    #[inline(always)]
+    fn sample(&self, p: &Vector3<f64>, t: f64) -> WaveSample {
+        Sea::sample(self, p, t)
+    }
+    #[inline]
+    fn strip_hydrostatics(
+        &self,
+        semi_axes: &Vector3<f64>,
+        rotation: &Matrix3<f64>,
+        position: &Vector3<f64>,
+        time: f64,
+        slices: usize,
+    ) -> Hydrostatics {
+        hull::ellipsoid_strips(semi_axes, rotation, position, self, time, slices)
+    }
+    #[inline(always)]
+    fn current_velocity(&self) -> Vector3<f64> {
+        self.current.velocity
+    }
+    #[inline(always)]
+    fn current_flowing(&self) -> bool {
+        self.current.is_flowing()
+    }
+}
+
+/// The seas of a pack of envs. Regular seas are sampled in lanes (each lane its own wave,
+/// direction and current); spectral seas lane by lane by [`Sea::sample`], whose sum over
+/// the components is already four components wide.
+#[derive(Debug, Clone, Copy)]
+pub struct SeaPack<'a> {
+    seas: [&'a Sea; 4],
+    regular: Option<(Wave<F64x4>, (F64x4, F64x4), Mask4)>,
+    current: Vector3<F64x4>,
+    flowing: Mask4,
+}
+
+impl<'a> SeaPack<'a> {
+    /// The pack of `seas` (lane l: `seas[l]`).
+    pub fn new(seas: [&'a Sea; 4]) -> Self {
+        let regular = seas.iter().all(|s| !s.params.kind.is_spectral()).then(|| {
+            (
+                Wave::pack(seas.map(|s| &s.regular)),
+                (
+                    f64::pack(seas.map(|s| &s.direction.0)),
+                    f64::pack(seas.map(|s| &s.direction.1)),
+                ),
+                Mask4(seas.map(|s| s.along_x)),
+            )
+        });
+        SeaPack {
+            seas,
+            regular,
+            current: Pack::pack(seas.map(|s| &s.current.velocity)),
+            flowing: Mask4(seas.map(|s| s.current.is_flowing())),
+        }
+    }
+}
+
+/// Lane `l` of a packed vector.
+#[inline(always)]
+fn lane3(v: &Vector3<F64x4>, l: usize) -> Vector3<f64> {
+    Vector3::new(v.x.0[l], v.y.0[l], v.z.0[l])
+}
+
+impl Water<F64x4> for SeaPack<'_> {
+    #[inline(always)]
+    fn sample(&self, p: &Vector3<F64x4>, t: F64x4) -> WaveSample<F64x4> {
+        if let Some((wave, direction, along_x)) = &self.regular {
+            let out = regular_sample(wave, *direction, *along_x, p, t);
+            return with_current(out, &self.current, self.flowing);
+        }
+        let w: [WaveSample; 4] = std::array::from_fn(|l| self.seas[l].sample(&lane3(p, l), t.0[l]));
+        WaveSample {
+            height: F64x4(w.map(|s| s.height)),
+            velocity: Vector3::new(
+                F64x4(w.map(|s| s.velocity.x)),
+                F64x4(w.map(|s| s.velocity.y)),
+                F64x4(w.map(|s| s.velocity.z)),
+            ),
+        }
+    }
+    fn strip_hydrostatics(
+        &self,
+        semi_axes: &Vector3<F64x4>,
+        rotation: &Matrix3<F64x4>,
+        position: &Vector3<F64x4>,
+        time: F64x4,
+        slices: usize,
+    ) -> Hydrostatics<F64x4> {
+        let h: [Hydrostatics; 4] = std::array::from_fn(|l| {
+            hull::ellipsoid_strips(
+                &lane3(semi_axes, l),
+                &crate::simd::lane_of(rotation, l),
+                &lane3(position, l),
+                self.seas[l],
+                time.0[l],
+                slices,
+            )
+        });
+        Hydrostatics {
+            volume: F64x4(h.map(|x| x.volume)),
+            centroid: Pack::pack(h.each_ref().map(|x| &x.centroid)),
+        }
+    }
+    #[inline(always)]
+    fn current_velocity(&self) -> Vector3<F64x4> {
+        self.current
+    }
+    #[inline(always)]
+    fn current_flowing(&self) -> Mask4 {
+        self.flowing
     }
 }
 

@@ -10,27 +10,71 @@
 use nalgebra::Vector3;
 
 use crate::params::SeaParams;
+use crate::simd::{F64x4, Lane, Pack, Select};
 
 /// A regular wave travelling toward +x (for k > 0), with its derived wavenumber.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Wave {
+pub struct Wave<T: Lane = f64> {
     /// A, amplitude (m).
-    pub amplitude: f64,
+    pub amplitude: T,
     /// ω_w, angular frequency (rad/s).
-    pub frequency: f64,
+    pub frequency: T,
     /// k, wavenumber (rad/m).
-    pub wavenumber: f64,
+    pub wavenumber: T,
     /// φ₀, phase at x = 0, t = 0 (rad).
-    pub phase: f64,
+    pub phase: T,
+}
+
+impl Pack for Wave {
+    type Packed = Wave<F64x4>;
+    #[inline(always)]
+    fn pack(l: [&Self; 4]) -> Wave<F64x4> {
+        Wave {
+            amplitude: f64::pack(l.map(|w| &w.amplitude)),
+            frequency: f64::pack(l.map(|w| &w.frequency)),
+            wavenumber: f64::pack(l.map(|w| &w.wavenumber)),
+            phase: f64::pack(l.map(|w| &w.phase)),
+        }
+    }
 }
 
 /// The wave's state at one point and time.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WaveSample {
+pub struct WaveSample<T: Lane = f64> {
     /// Surface height h (m, NED: negative is a crest above the mean level).
-    pub height: f64,
+    pub height: T,
     /// Water particle velocity at the point, inertial frame (m/s).
-    pub velocity: Vector3<f64>,
+    pub velocity: Vector3<T>,
+}
+
+impl<T: Lane> Select<T> for WaveSample<T> {
+    #[inline(always)]
+    fn select(m: T::Mask, a: Self, b: Self) -> Self {
+        WaveSample {
+            height: T::select(m, a.height, b.height),
+            velocity: Select::select(m, a.velocity, b.velocity),
+        }
+    }
+}
+
+impl<T: Lane> Wave<T> {
+    /// The phase θ = k x − ω_w t + φ₀ (rad).
+    #[inline(always)]
+    pub fn phase_at(&self, x: T, t: T) -> T {
+        self.wavenumber * x - self.frequency * t + self.phase
+    }
+
+    /// Height above the point's x and the water velocity at the point `p` (inertial, NED).
+    #[inline(always)]
+    pub fn sample(&self, p: &Vector3<T>, t: T) -> WaveSample<T> {
+        let (s, c) = self.phase_at(p.x, t).sin_cos();
+        let decay = (-self.wavenumber * p.z.max(T::zero())).exp();
+        let speed = self.amplitude * self.frequency * decay;
+        WaveSample {
+            height: -self.amplitude * c,
+            velocity: Vector3::new(speed * c, T::zero(), -speed * s),
+        }
+    }
 }
 
 impl Wave {
@@ -44,12 +88,6 @@ impl Wave {
         }
     }
 
-    /// The phase θ = k x − ω_w t + φ₀ (rad).
-    #[inline]
-    pub fn phase_at(&self, x: f64, t: f64) -> f64 {
-        self.wavenumber * x - self.frequency * t + self.phase
-    }
-
     /// Calm water.
     pub const CALM: Wave = Wave {
         amplitude: 0.0,
@@ -59,21 +97,9 @@ impl Wave {
     };
 
     /// Surface height h(x, t) (m, NED).
-    #[inline]
+    #[inline(always)]
     pub fn height(&self, x: f64, t: f64) -> f64 {
         -self.amplitude * self.phase_at(x, t).cos()
-    }
-
-    /// Height above the point's x and the water velocity at the point `p` (inertial, NED).
-    #[inline]
-    pub fn sample(&self, p: &Vector3<f64>, t: f64) -> WaveSample {
-        let (s, c) = crate::trig::sin_cos(self.phase_at(p.x, t));
-        let decay = (-self.wavenumber * p.z.max(0.0)).exp();
-        let speed = self.amplitude * self.frequency * decay;
-        WaveSample {
-            height: -self.amplitude * c,
-            velocity: Vector3::new(speed * c, 0.0, -speed * s),
-        }
     }
 
     /// Wavelength λ = 2π/k (m); infinite for k = 0.

@@ -1,0 +1,348 @@
+//! [`F64x4`]: four f64 lanes as a plain array, every operation written lane by lane with the
+//! scalar operation. Compiled for the baseline target the optimiser packs them into SSE2
+//! pairs; inside the AVX2 build of the kernel ([`super::kernel`]) into one 256-bit register.
+//! Either way each lane is computed by the scalar IEEE operation (no fused multiply–add: Rust
+//! never contracts, and the kernel does not enable FMA).
+
+use std::fmt::Debug;
+use std::ops::{
+    Add, AddAssign, BitAnd, BitOr, Div, DivAssign, Mul, MulAssign, Neg, Not, Sub, SubAssign,
+};
+
+use nalgebra::SMatrix;
+use num_traits::{One, Zero};
+
+use super::Lane;
+use crate::trig::BRANCHLESS_LIMIT;
+use crate::trig::lanes::sin_cos4;
+
+/// Lanes per pack.
+pub const WIDTH: usize = 4;
+
+/// Four f64 lanes: lane *l* belongs to env *l* of a pack.
+#[derive(Clone, Copy, PartialEq, Debug, Default)]
+#[repr(C, align(32))]
+pub struct F64x4(pub [f64; WIDTH]);
+
+/// A truth value per lane of an [`F64x4`].
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
+pub struct Mask4(pub [bool; WIDTH]);
+
+/// `[f(0), f(1), f(2), f(3)]`, written out: the optimiser keeps it in registers (an
+/// iterator or `array::from_fn` goes through memory one lane at a time).
+macro_rules! each {
+    (|$i:ident| $e:expr) => {
+        [
+            {
+                let $i = 0;
+                $e
+            },
+            {
+                let $i = 1;
+                $e
+            },
+            {
+                let $i = 2;
+                $e
+            },
+            {
+                let $i = 3;
+                $e
+            },
+        ]
+    };
+}
+
+macro_rules! lanewise {
+    ($a:expr, $b:expr, $op:tt) => {
+        F64x4([
+            $a.0[0] $op $b.0[0],
+            $a.0[1] $op $b.0[1],
+            $a.0[2] $op $b.0[2],
+            $a.0[3] $op $b.0[3],
+        ])
+    };
+}
+
+macro_rules! binary {
+    ($trait:ident, $f:ident, $assign:ident, $af:ident, $op:tt) => {
+        impl $trait for F64x4 {
+            type Output = F64x4;
+            #[inline(always)]
+            fn $f(self, o: F64x4) -> F64x4 {
+                lanewise!(self, o, $op)
+            }
+        }
+        impl $assign for F64x4 {
+            #[inline(always)]
+            fn $af(&mut self, o: F64x4) {
+                *self = lanewise!(*self, o, $op);
+            }
+        }
+    };
+}
+
+binary!(Add, add, AddAssign, add_assign, +);
+binary!(Sub, sub, SubAssign, sub_assign, -);
+binary!(Mul, mul, MulAssign, mul_assign, *);
+binary!(Div, div, DivAssign, div_assign, /);
+
+impl Neg for F64x4 {
+    type Output = F64x4;
+    #[inline(always)]
+    fn neg(self) -> F64x4 {
+        F64x4(each!(|i| -self.0[i]))
+    }
+}
+
+impl Zero for F64x4 {
+    #[inline(always)]
+    fn zero() -> Self {
+        F64x4([0.0; WIDTH])
+    }
+    #[inline(always)]
+    fn is_zero(&self) -> bool {
+        self.0.iter().all(|v| *v == 0.0)
+    }
+}
+
+impl One for F64x4 {
+    #[inline(always)]
+    fn one() -> Self {
+        F64x4([1.0; WIDTH])
+    }
+}
+
+impl BitAnd for Mask4 {
+    type Output = Mask4;
+    #[inline(always)]
+    fn bitand(self, o: Mask4) -> Mask4 {
+        Mask4([
+            self.0[0] & o.0[0],
+            self.0[1] & o.0[1],
+            self.0[2] & o.0[2],
+            self.0[3] & o.0[3],
+        ])
+    }
+}
+
+impl BitOr for Mask4 {
+    type Output = Mask4;
+    #[inline(always)]
+    fn bitor(self, o: Mask4) -> Mask4 {
+        Mask4([
+            self.0[0] | o.0[0],
+            self.0[1] | o.0[1],
+            self.0[2] | o.0[2],
+            self.0[3] | o.0[3],
+        ])
+    }
+}
+
+impl Not for Mask4 {
+    type Output = Mask4;
+    #[inline(always)]
+    fn not(self) -> Mask4 {
+        Mask4(each!(|i| !self.0[i]))
+    }
+}
+
+impl F64x4 {
+    #[inline(always)]
+    fn zip(self, o: F64x4, f: impl Fn(f64, f64) -> f64) -> F64x4 {
+        F64x4(each!(|i| f(self.0[i], o.0[i])))
+    }
+
+    #[inline(always)]
+    fn compare(self, o: F64x4, f: impl Fn(f64, f64) -> bool) -> Mask4 {
+        Mask4([
+            f(self.0[0], o.0[0]),
+            f(self.0[1], o.0[1]),
+            f(self.0[2], o.0[2]),
+            f(self.0[3], o.0[3]),
+        ])
+    }
+}
+
+impl Lane for F64x4 {
+    type Mask = Mask4;
+    const LANES: usize = WIDTH;
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        F64x4([v; WIDTH])
+    }
+    #[inline(always)]
+    fn lane(self, i: usize) -> f64 {
+        self.0[i]
+    }
+    #[inline(always)]
+    fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
+        F64x4(each!(|i| f(i)))
+    }
+    #[inline(always)]
+    fn mask_from_lanes(mut f: impl FnMut(usize) -> bool) -> Mask4 {
+        Mask4(each!(|i| f(i)))
+    }
+    #[inline(always)]
+    fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        F64x4(each!(|i| f(self.0[i])))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        F64x4(each!(|i| f64::sqrt(self.0[i])))
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        F64x4(each!(|i| f64::abs(self.0[i])))
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        self.zip(other, f64::max)
+    }
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        self.zip(other, f64::min)
+    }
+    #[inline(always)]
+    fn clamp(self, lo: Self, hi: Self) -> Self {
+        F64x4(each!(|i| self.0[i].clamp(lo.0[i], hi.0[i])))
+    }
+    #[inline(always)]
+    fn signum(self) -> Self {
+        F64x4(each!(|i| f64::signum(self.0[i])))
+    }
+    #[inline(always)]
+    fn lt(self, other: Self) -> Mask4 {
+        self.compare(other, |a, b| a < b)
+    }
+    #[inline(always)]
+    fn le(self, other: Self) -> Mask4 {
+        self.compare(other, |a, b| a <= b)
+    }
+    #[inline(always)]
+    fn ge(self, other: Self) -> Mask4 {
+        self.compare(other, |a, b| a >= b)
+    }
+    #[inline(always)]
+    fn eq_mask(self, other: Self) -> Mask4 {
+        self.compare(other, |a, b| a == b)
+    }
+    #[inline(always)]
+    fn select(mask: Mask4, a: Self, b: Self) -> Self {
+        F64x4([
+            if mask.0[0] { a.0[0] } else { b.0[0] },
+            if mask.0[1] { a.0[1] } else { b.0[1] },
+            if mask.0[2] { a.0[2] } else { b.0[2] },
+            if mask.0[3] { a.0[3] } else { b.0[3] },
+        ])
+    }
+    #[inline(always)]
+    fn all(mask: Mask4) -> bool {
+        mask.0[0] & mask.0[1] & mask.0[2] & mask.0[3]
+    }
+    #[inline(always)]
+    fn any(mask: Mask4) -> bool {
+        mask.0[0] | mask.0[1] | mask.0[2] | mask.0[3]
+    }
+    #[inline(always)]
+    fn mask_lane(mask: Mask4, i: usize) -> bool {
+        mask.0[i]
+    }
+    /// The branch-free four-lane form when every lane is inside its range (its bits are the
+    /// scalar function's, tested in `trig::lanes`), else the scalar function lane by lane.
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        let inside = self.0.iter().all(|x| x.abs() < BRANCHLESS_LIMIT);
+        if inside {
+            let (s, c) = sin_cos4(wide::f64x4::from(self.0));
+            (F64x4(s.to_array()), F64x4(c.to_array()))
+        } else {
+            let pairs = each!(|i| crate::trig::sin_cos(self.0[i]));
+            (F64x4(each!(|i| pairs[i].0)), F64x4(each!(|i| pairs[i].1)))
+        }
+    }
+    #[inline(always)]
+    fn atan2(self, x: Self) -> Self {
+        self.zip(x, crate::trig::atan2)
+    }
+    #[inline(always)]
+    fn exp(self) -> Self {
+        F64x4(each!(|i| f64::exp(self.0[i])))
+    }
+    #[inline(always)]
+    fn to_degrees(self) -> Self {
+        F64x4(each!(|i| f64::to_degrees(self.0[i])))
+    }
+}
+
+/// Scalar data packed into lanes: lane *l* of the result is `lanes[l]`.
+pub trait Pack {
+    /// The packed form.
+    type Packed;
+    /// Packs four values.
+    fn pack(lanes: [&Self; WIDTH]) -> Self::Packed;
+}
+
+impl Pack for f64 {
+    type Packed = F64x4;
+    #[inline(always)]
+    fn pack(l: [&f64; WIDTH]) -> F64x4 {
+        F64x4([*l[0], *l[1], *l[2], *l[3]])
+    }
+}
+
+impl<const R: usize, const C: usize> Pack for SMatrix<f64, R, C> {
+    type Packed = SMatrix<F64x4, R, C>;
+    #[inline(always)]
+    fn pack(l: [&Self; WIDTH]) -> Self::Packed {
+        SMatrix::from_fn(|i, j| F64x4([l[0][(i, j)], l[1][(i, j)], l[2][(i, j)], l[3][(i, j)]]))
+    }
+}
+
+impl<X: Pack, const N: usize> Pack for [X; N] {
+    type Packed = [X::Packed; N];
+    #[inline(always)]
+    fn pack(l: [&Self; WIDTH]) -> Self::Packed {
+        std::array::from_fn(|k| X::pack([&l[0][k], &l[1][k], &l[2][k], &l[3][k]]))
+    }
+}
+
+/// Lane `l` of a packed matrix.
+#[inline(always)]
+pub fn lane_of<const R: usize, const C: usize>(
+    m: &SMatrix<F64x4, R, C>,
+    l: usize,
+) -> SMatrix<f64, R, C> {
+    m.map(|v| v.0[l])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_operation_is_the_scalar_one_per_lane() {
+        let a = F64x4([1.5, -0.0, f64::NAN, 3e300]);
+        let b = F64x4([0.25, 0.0, 2.0, -1e-300]);
+        for (r, f) in [
+            (a + b, (|x: f64, y: f64| x + y) as fn(f64, f64) -> f64),
+            (a - b, |x, y| x - y),
+            (a * b, |x, y| x * y),
+            (a / b, |x, y| x / y),
+            (a.max(b), f64::max),
+            (a.min(b), f64::min),
+        ] {
+            for l in 0..WIDTH {
+                assert_eq!(r.0[l].to_bits(), f(a.0[l], b.0[l]).to_bits(), "lane {l}");
+            }
+        }
+        let (s, c) = F64x4([0.3, -2.0, 1e7, 5.5]).sin_cos();
+        for (l, x) in [0.3, -2.0, 1e7, 5.5].into_iter().enumerate() {
+            let (ss, cc) = crate::trig::sin_cos(x);
+            assert_eq!(
+                (s.0[l].to_bits(), c.0[l].to_bits()),
+                (ss.to_bits(), cc.to_bits())
+            );
+        }
+    }
+}
