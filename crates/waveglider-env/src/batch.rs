@@ -7,13 +7,20 @@
 //! - `SameStep`: an env whose episode ends is reset in the same step; the returned observation
 //!   is the new episode's first, and the last one of the ended episode is kept in
 //!   [`Batch::final_observations`] with [`Slot::has_final`] set.
+//!
+//! The physics of each step runs on the [`Kernel`] chosen: `Auto` (the default) steps the
+//! envs four at a time in SIMD lanes (`waveglider_sim::simd`), `Scalar` one by one. Both
+//! give the same bits for every env; an env whose episode ends, is reset or diverges simply
+//! leaves its lane for that step.
 
 use std::sync::Arc;
 
 use rayon::prelude::*;
 
 use crate::config::EnvConfig;
-use crate::env::{Env, EnvState, ResetOptions, StepInfo};
+use waveglider_sim::simd::kernel;
+
+use crate::env::{Env, EnvState, Pending, ResetOptions, StepInfo};
 use crate::error::EnvError;
 use crate::observation::OBS_DIM;
 use crate::sensed::MAX_SENSED;
@@ -52,9 +59,52 @@ pub struct Slot {
     pub was_reset: bool,
 }
 
+/// How a batch steps the physics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Kernel {
+    /// Four envs per SIMD pack, on the best instruction set of this CPU
+    /// ([`waveglider_sim::simd::kernel::selected`]).
+    #[default]
+    Auto,
+    /// One env at a time.
+    Scalar,
+}
+
+impl Kernel {
+    /// Every kernel's name, as the Python package spells it.
+    pub const NAMES: [&'static str; 2] = ["auto", "scalar"];
+
+    /// The kernel called `name`.
+    pub fn from_name(name: &str) -> Option<Kernel> {
+        match name {
+            "auto" => Some(Kernel::Auto),
+            "scalar" => Some(Kernel::Scalar),
+            _ => None,
+        }
+    }
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kernel::Auto => "auto",
+            Kernel::Scalar => "scalar",
+        }
+    }
+
+    /// What it runs on this machine: `"scalar"`, or the lane kernel's instruction set with
+    /// its width (`"avx2 x4"`, `"portable x4"`).
+    pub fn resolved(self) -> String {
+        match self {
+            Kernel::Scalar => "scalar".into(),
+            Kernel::Auto => format!("{} x{}", kernel::selected().name(), kernel::LANES),
+        }
+    }
+}
+
 /// A batch of environments.
 pub struct Batch {
     envs: Vec<Env>,
+    kernel: Kernel,
     pool: rayon::ThreadPool,
     observations: Vec<f32>,
     final_observations: Vec<f32>,
@@ -137,6 +187,7 @@ impl Batch {
             .map_err(|e| EnvError::InvalidState(format!("cannot start threads: {e}")))?;
         let threads = pool.current_num_threads().max(1);
         Ok(Batch {
+            kernel: Kernel::Auto,
             obs_dim,
             action_dim: config.action_dim(),
             min_chunk: (num_envs / (4 * threads)).max(1),
@@ -151,6 +202,16 @@ impl Batch {
             saved_final,
             saved_slots,
         })
+    }
+
+    /// The kernel the physics runs on.
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
+    /// Chooses the kernel (results are the same bits on either).
+    pub fn set_kernel(&mut self, kernel: Kernel) {
+        self.kernel = kernel;
     }
 
     /// Bytes a batch reserves per env (the env, its observation rows, results and the
@@ -455,8 +516,10 @@ impl Batch {
                 &mut self.slots[start..end],
             );
             let acts = &actions[start * a..end * a];
-            self.pool.install(|| {
-                envs.par_iter_mut()
+            let kernel = self.kernel;
+            self.pool.install(|| match kernel {
+                Kernel::Scalar => envs
+                    .par_iter_mut()
                     .zip(obs.par_chunks_mut(d))
                     .zip(fin.par_chunks_mut(d))
                     .zip(slots.par_iter_mut())
@@ -464,7 +527,19 @@ impl Batch {
                     .with_min_len(min_len)
                     .for_each(|((((env, o), f), slot), act)| {
                         step_one(env, mode, act, o, f, slot);
-                    })
+                    }),
+                Kernel::Auto => {
+                    const W: usize = kernel::LANES;
+                    envs.par_chunks_mut(W)
+                        .zip(obs.par_chunks_mut(W * d))
+                        .zip(fin.par_chunks_mut(W * d))
+                        .zip(slots.par_chunks_mut(W))
+                        .zip(acts.par_chunks(W * a))
+                        .with_min_len(min_len.div_ceil(W))
+                        .for_each(|((((envs, o), f), slots), acts)| {
+                            step_pack(envs, mode, acts, o, f, slots, a, d);
+                        })
+                }
             });
             start = end;
             if start < n && stop() {
@@ -502,6 +577,93 @@ impl Batch {
 
 fn ended(slot: &Slot) -> bool {
     slot.info.terminated || slot.info.truncated
+}
+
+/// Up to [`kernel::LANES`] envs' step with autoreset, their physics in one pack: bitwise
+/// [`step_one`] for each env.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn step_pack(
+    envs: &mut [Env],
+    mode: AutoresetMode,
+    actions: &[f32],
+    obs: &mut [f32],
+    final_obs: &mut [f32],
+    slots: &mut [Slot],
+    a: usize,
+    d: usize,
+) {
+    const W: usize = kernel::LANES;
+    let substeps = envs[0].substeps();
+    if envs.len() < 2 || envs.iter().any(|e| e.substeps() != substeps) {
+        for (i, env) in envs.iter_mut().enumerate() {
+            step_one(
+                env,
+                mode,
+                &actions[i * a..(i + 1) * a],
+                &mut obs[i * d..(i + 1) * d],
+                &mut final_obs[i * d..(i + 1) * d],
+                &mut slots[i],
+            );
+        }
+        return;
+    }
+    // The first part of each env's step; NextStep resets take no physics.
+    let mut pending: [Option<Pending>; W] = [const { None }; W];
+    for (i, env) in envs.iter_mut().enumerate() {
+        let o = &mut obs[i * d..(i + 1) * d];
+        if mode == AutoresetMode::NextStep && !env.is_ready() {
+            // Options are validated and the sea is within the config's ranges: cannot fail.
+            let _ = env.reset(None, &ResetOptions::default(), o);
+            slots[i] = Slot {
+                was_reset: true,
+                ..Slot::default()
+            };
+        } else {
+            pending[i] = Some(env.begin_step(&actions[i * a..(i + 1) * a]));
+        }
+    }
+    // The physics of every env whose command was accepted, in one pack.
+    let mut results: kernel::PackResults = [const { None }; W];
+    {
+        let mut it = envs.iter_mut();
+        let mut sims: [Option<&mut waveglider_sim::Simulator>; W] = std::array::from_fn(|i| {
+            let env = it.next()?;
+            let stepping = pending[i].as_ref().is_some_and(|p| p.commanded.is_ok());
+            stepping.then(|| env.simulator_mut())
+        });
+        let stepped = kernel::step_pack(&mut sims, substeps);
+        for (i, r) in stepped.into_iter().enumerate() {
+            results[i] = r.or_else(|| pending[i].as_ref().map(|p| p.commanded.clone()));
+        }
+    }
+    // The rest of each step, and SameStep's resets.
+    for (i, env) in envs.iter_mut().enumerate() {
+        let Some(p) = pending[i].take() else {
+            continue;
+        };
+        let physics = results[i].take().unwrap_or(Ok(()));
+        let o = &mut obs[i * d..(i + 1) * d];
+        let info = env.finish_step(p, physics, o);
+        slots[i] = match mode {
+            AutoresetMode::NextStep => Slot {
+                info,
+                ..Slot::default()
+            },
+            AutoresetMode::SameStep => {
+                let done = info.terminated || info.truncated;
+                if done {
+                    final_obs[i * d..(i + 1) * d].copy_from_slice(o);
+                    let _ = env.reset(None, &ResetOptions::default(), o);
+                }
+                Slot {
+                    info,
+                    has_final: done,
+                    was_reset: false,
+                }
+            }
+        };
+    }
 }
 
 /// One env's step with autoreset.

@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 use waveglider_sim::autopilot::HeadingHold;
 use waveglider_sim::model::Perturbation;
 use waveglider_sim::params::{CurrentParams, SeaKind, SeaParams, Spreading};
-use waveglider_sim::{Command, ConfigError, Simulator, State};
+use waveglider_sim::{Command, ConfigError, SimError, Simulator, State};
 
 use crate::action;
 use crate::config::{AMPLITUDE_VALID_M, EnvConfig, FREQUENCY_VALID_RAD_S, MAX_WAYPOINTS};
@@ -331,6 +331,17 @@ pub struct Env {
     elapsed_steps: u32,
     ready: bool,
     substeps: usize,
+}
+
+/// What a step keeps between its command and its physics ([`Env::begin_step`]).
+#[derive(Debug, Clone)]
+pub(crate) struct Pending {
+    /// The simulator's state before the physics.
+    before: State,
+    /// The distance to the goal before the physics (the irregular-sea tasks).
+    distance_before: f64,
+    /// Whether the simulator accepted the command; the physics runs only if it did.
+    pub(crate) commanded: Result<(), SimError>,
 }
 
 fn check_option(name: &'static str, value: f64, range: [f64; 2]) -> Result<f64, EnvError> {
@@ -701,8 +712,9 @@ impl Env {
             .map_or(0.0, |g| (g[0] - p.x).hypot(g[1] - p.y))
     }
 
-    /// One step of an irregular-sea task (action validated).
-    fn step_sensed(&mut self, action: &[f32], obs: &mut [f32]) -> StepInfo {
+    /// The start of an irregular-sea task's step (action validated): the command, from the
+    /// action and the autopilot, set on the simulator.
+    fn begin_sensed(&mut self, action: &[f32]) -> Pending {
         let c = &self.config;
         let model = self.sim.model();
         let mut command = action::to_command(model, action, c.propeller);
@@ -728,11 +740,27 @@ impl Env {
         };
         let before = *self.sim.state();
         let distance_before = self.goal_distance();
-        let mut termination = match self
-            .sim
-            .set_command(command)
-            .and_then(|()| self.sim.step(self.substeps))
-        {
+        let commanded = self.sim.set_command(command);
+        Pending {
+            before,
+            distance_before,
+            commanded,
+        }
+    }
+
+    /// The rest of an irregular-sea task's step, once the physics ran (`physics`: its result).
+    fn finish_sensed(
+        &mut self,
+        pending: Pending,
+        physics: Result<(), SimError>,
+        obs: &mut [f32],
+    ) -> StepInfo {
+        let Pending {
+            before,
+            distance_before,
+            ..
+        } = pending;
+        let mut termination = match physics {
             Ok(()) => Termination::None,
             Err(_) => Termination::Diverged,
         };
@@ -807,16 +835,46 @@ impl Env {
     /// [`Env::step`] for an action already validated (length and finiteness).
     #[inline]
     pub(crate) fn step_validated(&mut self, action: &[f32], obs: &mut [f32]) -> StepInfo {
+        let pending = self.begin_step(action);
+        let physics = pending
+            .commanded
+            .clone()
+            .and_then(|()| self.sim.step(self.substeps));
+        self.finish_step(pending, physics, obs)
+    }
+
+    /// The first part of a step (action validated): the command set on the simulator. The
+    /// physics ([`Simulator::step`] of [`Env::substeps`], only when the command was accepted)
+    /// and [`Env::finish_step`] follow; a batch runs the physics of several envs in one pack.
+    #[inline]
+    pub(crate) fn begin_step(&mut self, action: &[f32]) -> Pending {
         if self.config.task != TaskId::UpwaveV0 {
-            return self.step_sensed(action, obs);
+            return self.begin_sensed(action);
         }
         let command = action::to_command(self.sim.model(), action, self.config.propeller);
         let before = *self.sim.state();
-        let mut termination = match self
-            .sim
-            .set_command(command)
-            .and_then(|()| self.sim.step(self.substeps))
-        {
+        let commanded = self.sim.set_command(command);
+        Pending {
+            before,
+            distance_before: 0.0,
+            commanded,
+        }
+    }
+
+    /// The last part of a step: termination, reward and the next observation, from the
+    /// physics' result.
+    #[inline]
+    pub(crate) fn finish_step(
+        &mut self,
+        pending: Pending,
+        physics: Result<(), SimError>,
+        obs: &mut [f32],
+    ) -> StepInfo {
+        if self.config.task != TaskId::UpwaveV0 {
+            return self.finish_sensed(pending, physics, obs);
+        }
+        let before = pending.before;
+        let mut termination = match physics {
             Ok(()) => Termination::None,
             // The env never installs an interrupt check, so the only step error is a
             // divergence.
@@ -848,6 +906,19 @@ impl Env {
             termination,
             elapsed_steps: self.elapsed_steps,
         }
+    }
+
+    /// Physics steps per env step.
+    #[inline]
+    pub(crate) fn substeps(&self) -> usize {
+        self.substeps
+    }
+
+    /// The simulator, for a batch's pack step between [`Env::begin_step`] and
+    /// [`Env::finish_step`].
+    #[inline]
+    pub(crate) fn simulator_mut(&mut self) -> &mut Simulator {
+        &mut self.sim
     }
 
     /// (|progress| bound in m, energy bound in J) of one env step: what the vehicle can do

@@ -21,9 +21,8 @@
 
 use crate::model::Physics;
 use crate::sea::SeaPack;
-use crate::sim::{
-    Actuators, PackResults, PackStep, Simulator, derivative_pack, rk4_pack, step_pack_with,
-};
+pub use crate::sim::PackResults;
+use crate::sim::{Actuators, PackStep, Simulator, derivative_pack, rk4_pack, step_pack_with};
 
 use super::{F64x4, Mask4, WIDTH};
 
