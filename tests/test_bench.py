@@ -13,6 +13,9 @@ def test_measurements_are_positive_rates():
     assert bench.single_env_steps_per_s(3, 1) > 0
     assert bench.vector_env_steps_per_s(4, 2, 2, 1) > 0
     assert bench.vector_env_steps_per_s(4, 2, 2, 1, copy=False) > 0
+    assert bench.vector_env_steps_per_s(5, 1, 2, 1, kernel="scalar") > 0
+    for kernel in ("scalar", "auto"):
+        assert bench.physics_us_per_step(kernel, 4, 2, 1) > 0
     assert bench.env_physics_dt() == 0.002
     assert 0.0 <= bench.python_share(4, 1, 2, 1) < 1.0
     pytest.importorskip("stable_baselines3")

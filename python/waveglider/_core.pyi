@@ -291,7 +291,9 @@ class Env:
 class Batch:
     """``num_envs`` environments stepped in parallel on ``num_threads`` threads (0: one per
     core), autoreset in Rust (``same_step``: in the step that ends an episode; otherwise on
-    the next step). Env i is seeded ``seed + i``."""
+    the next step). Env i is seeded ``seed + i``. ``kernel``: ``"auto"`` (default; the
+    physics of four envs at a time in SIMD lanes) or ``"scalar"`` (one at a time): the same
+    bits either way."""
 
     def __init__(
         self,
@@ -301,11 +303,16 @@ class Batch:
         task: dict[str, Any] | None = None,
         vehicle: ConfigLike = None,
         env_id: str = "WaveGlider-v0",
+        kernel: str | None = None,
     ) -> None: ...
     @property
     def num_envs(self) -> int: ...
     @property
     def num_threads(self) -> int: ...
+    @property
+    def kernel(self) -> str: ...
+    @property
+    def kernel_resolved(self) -> str: ...
     @property
     def action_dim(self) -> int: ...
     @property

@@ -12,7 +12,11 @@ Measures, on this machine:
 - the Python-side share of a batched step (wrapper time over the Rust batch's own time),
   with and without ``copy``;
 - with ``--ppo``, the environment's share of the wall time of an SB3 PPO run on the native
-  VecEnv.
+  VecEnv;
+- the two physics kernels side by side (``kernel="scalar"`` and ``"auto"``, the SIMD lanes):
+  batched env steps/s per core at N = 16, 64, 256 and 1024 on 1 and 2 threads, their ratio,
+  and the physics time per physics step per env amortised over a batch of 256 on one thread
+  (with ``--ppo``, the PPO share on each kernel too).
 
 Every figure is the best of several repeats of a fixed number of steps (seeded, random
 actions drawn before timing).
@@ -67,9 +71,14 @@ def single_env_steps_per_s(steps: int, repeats: int) -> float:
 
 
 def vector_env_steps_per_s(
-    num_envs: int, threads: int, steps: int, repeats: int, copy: bool = True
+    num_envs: int,
+    threads: int,
+    steps: int,
+    repeats: int,
+    copy: bool = True,
+    kernel: str = "auto",
 ) -> float:
-    venv = WaveGliderVectorEnv(num_envs, num_threads=threads, copy=copy)
+    venv = WaveGliderVectorEnv(num_envs, num_threads=threads, copy=copy, kernel=kernel)
     venv.reset(seed=0)
     actions = np.random.default_rng(0).uniform(-1, 1, (steps, num_envs, 3)).astype(np.float32)
 
@@ -78,6 +87,56 @@ def vector_env_steps_per_s(
             venv.step(a)
 
     return num_envs * steps / best_time(run, repeats)
+
+
+def physics_us_per_step(kernel: str, num_envs: int, steps: int, repeats: int) -> float:
+    """Wall time of the Rust batch's step on one thread, per physics step per env (µs):
+    the physics amortised over the batch, with the env's own per-step work included."""
+    batch = _core.Batch(num_envs, 1, kernel=kernel)
+    batch.reset(0)
+    actions = np.random.default_rng(0).uniform(-1, 1, (steps, num_envs, 3)).astype(np.float32)
+
+    def core() -> None:
+        for a in actions:
+            batch.step(a)
+
+    substeps = round(float(_core.spec("WaveGlider-v0")["control_dt"]) / env_physics_dt())
+    return 1e6 * best_time(core, repeats) / (steps * num_envs * substeps)
+
+
+def kernel_comparison(
+    env_steps: int, repeats: int, rows: list[tuple[str, str]]
+) -> dict[str, Any]:
+    """Both kernels in one run: env steps/s per core and the physics time per step."""
+    out: dict[str, Any] = {"lanes": _core.Batch(4, 1).kernel_resolved}
+    per_core: dict[str, dict[str, float]] = {"scalar": {}, "auto": {}}
+    for n in (16, 64, 256, 1024):
+        for threads in (1, 2):
+            steps = max(2, int(env_steps * 16 / max(n, 16)))
+            key = f"n{n}_t{threads}"
+            for kernel in ("scalar", "auto"):
+                rate = vector_env_steps_per_s(n, threads, steps, repeats, kernel=kernel)
+                per_core[kernel][key] = rate / threads
+            ratio = per_core["auto"][key] / per_core["scalar"][key]
+            rows.append(
+                (
+                    f"per core, N={n} threads={threads}: scalar / auto",
+                    f"{per_core['scalar'][key]:,.0f} / {per_core['auto'][key]:,.0f}"
+                    f"  ({ratio:.2f}x)",
+                )
+            )
+    out["env_steps_per_s_per_core"] = per_core
+    out["ratio"] = {k: per_core["auto"][k] / per_core["scalar"][k] for k in per_core["auto"]}
+    steps = max(2, env_steps // 16)
+    physics = {k: physics_us_per_step(k, 256, steps, repeats) for k in ("scalar", "auto")}
+    out["physics_us_per_step_per_env_n256_t1"] = physics
+    rows.append(
+        (
+            "physics µs per physics step per env (N=256, 1 thread): scalar / auto",
+            f"{physics['scalar']:.3f} / {physics['auto']:.3f}",
+        )
+    )
+    return out
 
 
 def python_share(num_envs: int, threads: int, steps: int, repeats: int, copy: bool = True) -> float:
@@ -116,7 +175,7 @@ def sb3_steps_per_s(num_envs: int, threads: int, steps: int, repeats: int) -> fl
     return num_envs * steps / best_time(run, repeats)
 
 
-def ppo_env_share(timesteps: int) -> float | None:
+def ppo_env_share(timesteps: int, kernel: str = "auto") -> float | None:
     """Share of an SB3 PPO run's wall time spent inside the environment (step and reset)."""
     try:
         from stable_baselines3 import PPO
@@ -146,7 +205,7 @@ def ppo_env_share(timesteps: int) -> float | None:
     import torch
 
     torch.set_num_threads(1)
-    venv = Timed(WaveGliderVecEnv(16, num_threads=2, seed=0))
+    venv = Timed(WaveGliderVecEnv(16, num_threads=2, seed=0, kernel=kernel))
     model = PPO("MlpPolicy", venv, n_steps=256, batch_size=512, seed=0, device="cpu")
     start = time.perf_counter()
     model.learn(total_timesteps=timesteps)
@@ -239,15 +298,19 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         sb3_steps_per_s, "SB3 WaveGliderVecEnv", env_steps, repeats, rows
     )
 
+    rows.append((f"kernels (auto runs {_core.Batch(4, 1).kernel_resolved})", ""))
+    results["kernels"] = kernel_comparison(env_steps, repeats, rows)
+
     if args.ppo:
-        share = ppo_env_share(int(20_480 * scale))
-        results["ppo_env_share"] = share
-        rows.append(
-            (
-                "env share of SB3 PPO wall time (N=16, 2 threads)",
-                "n/a" if share is None else f"{100 * share:.0f} %",
+        for kernel in ("scalar", "auto"):
+            share = ppo_env_share(int(20_480 * scale), kernel)
+            results["ppo_env_share" if kernel == "auto" else "ppo_env_share_scalar"] = share
+            rows.append(
+                (
+                    f"env share of SB3 PPO wall time (N=16, 2 threads, kernel={kernel})",
+                    "n/a" if share is None else f"{100 * share:.0f} %",
+                )
             )
-        )
 
     width = max(len(name) for name, _ in rows)
     print(

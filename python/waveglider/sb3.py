@@ -59,6 +59,8 @@ class WaveGliderVecEnv(VecEnv):
         num_envs: number of environments.
         env_id: the registered id whose task the envs run.
         num_threads: threads of the batch; None uses one per core.
+        kernel: ``"auto"`` (default; four envs per SIMD pack) or ``"scalar"``: the same bits
+            either way (:attr:`kernel_resolved` says what runs).
         seed: seed of the first reset (None: from the OS entropy).
         max_episode_steps: episode length (steps); None: the id's default.
         render_mode: None or ``"rgb_array"``.
@@ -72,6 +74,7 @@ class WaveGliderVecEnv(VecEnv):
         *,
         env_id: str = "WaveGlider-v0",
         num_threads: int | None = None,
+        kernel: str = "auto",
         seed: int | None = None,
         max_episode_steps: int | None = None,
         render_mode: str | None = None,
@@ -83,7 +86,9 @@ class WaveGliderVecEnv(VecEnv):
         if max_episode_steps is not None:
             task["max_episode_steps"] = max_episode_steps
         self._task = task_kwargs(**task)
-        self._batch = _core.Batch(num_envs, num_threads or 0, True, self._task, vehicle, env_id)
+        self._batch = _core.Batch(
+            num_envs, num_threads or 0, True, self._task, vehicle, env_id, kernel
+        )
         self.task_spec: dict[str, Any] = self._batch.spec()
         low, high = self._batch.observation_bounds()
         observation_space = spaces.Box(low, high, dtype=np.float32)
@@ -100,6 +105,16 @@ class WaveGliderVecEnv(VecEnv):
         self._seeded = False
         if seed is not None:
             self.seed(seed)
+
+    @property
+    def kernel(self) -> str:
+        """The kernel asked for: ``"auto"`` or ``"scalar"``."""
+        return self._batch.kernel
+
+    @property
+    def kernel_resolved(self) -> str:
+        """What the kernel runs on this machine (``"scalar"``, ``"avx2 x4"``, ...)."""
+        return self._batch.kernel_resolved
 
     # -- the VecEnv protocol ------------------------------------------------------------------
 

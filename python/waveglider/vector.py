@@ -53,6 +53,10 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
     Args:
         num_envs: number of environments (≥ 1).
         num_threads: threads of the batch; None uses one per core.
+        kernel: ``"auto"`` (default): the physics of four envs at a time in SIMD lanes, on
+            the best instruction set of this CPU (AVX2 where there is one); ``"scalar"``: one
+            env at a time. Every env gets the same bits on both (:attr:`kernel_resolved` says
+            what runs).
         autoreset_mode: ``AutoresetMode.NEXT_STEP`` or ``SAME_STEP`` (or their strings).
         max_episode_steps: episode length (steps); None: the id's default.
         copy: if True (default, Gymnasium's convention), every ``reset`` and ``step`` returns a
@@ -77,6 +81,7 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         *,
         env_id: str = "WaveGlider-v0",
         num_threads: int | None = None,
+        kernel: str = "auto",
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         max_episode_steps: int | None = None,
         copy: bool = True,
@@ -90,6 +95,7 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             "num_envs": num_envs,
             "env_id": env_id,
             "num_threads": num_threads,
+            "kernel": kernel,
             "autoreset_mode": autoreset_mode,
             "max_episode_steps": max_episode_steps,
             "copy": copy,
@@ -121,6 +127,7 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             task_kwargs(**task),
             vehicle,
             env_id,
+            kernel,
         )
         self.num_envs = self._batch.num_envs
         self.render_mode = render_mode
@@ -153,6 +160,17 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
     def num_threads(self) -> int:
         """Threads the batch steps on."""
         return self._batch.num_threads
+
+    @property
+    def kernel(self) -> str:
+        """The kernel asked for: ``"auto"`` or ``"scalar"``."""
+        return self._batch.kernel
+
+    @property
+    def kernel_resolved(self) -> str:
+        """What the kernel runs on this machine: ``"scalar"``, ``"avx2 x4"`` or
+        ``"portable x4"`` (four lanes compiled for the baseline CPU)."""
+        return self._batch.kernel_resolved
 
     def reset(
         self,
@@ -289,8 +307,10 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
 
     def close_extras(self, **kwargs: Any) -> None:
         """Marks the batch closed; stepping afterwards raises ``ResetNeededError``."""
-        if self._renderer is not None:
-            self._renderer.close()
+        # A constructor that raised leaves no renderer (and Gymnasium still closes it).
+        renderer = getattr(self, "_renderer", None)
+        if renderer is not None:
+            renderer.close()
             self._renderer = None
         self._closed_env = True
 

@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use waveglider_env::EnvConfig;
 use waveglider_env::batch::MAX_ENVS;
-use waveglider_env::batch::{AutoresetMode, Batch};
+use waveglider_env::batch::{AutoresetMode, Batch, Kernel};
 use waveglider_env::env::{Env, ResetOptions, StepInfo, reset_option_names};
 use waveglider_env::error::EnvError;
 use waveglider_env::task::{EnvId, TERMINATION_NAMES, TaskId, action_layout};
@@ -473,7 +473,8 @@ pub struct PyBatch {
 #[pymethods]
 impl PyBatch {
     #[new]
-    #[pyo3(signature = (num_envs, num_threads=None, same_step=false, task=None, vehicle=None, env_id="WaveGlider-v0"))]
+    #[pyo3(signature = (num_envs, num_threads=None, same_step=false, task=None, vehicle=None, env_id="WaveGlider-v0", kernel=None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         num_envs: &Bound<'_, PyAny>,
         num_threads: Option<&Bound<'_, PyAny>>,
@@ -481,7 +482,9 @@ impl PyBatch {
         task: Option<&Bound<'_, PyDict>>,
         vehicle: Option<&Bound<'_, PyAny>>,
         env_id: &str,
+        kernel: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let kernel = kernel_arg(kernel)?;
         let num_envs = integer("num_envs", num_envs, 1, MAX_ENVS as u64)? as usize;
         let num_threads =
             optional_integer("num_threads", num_threads, 0, 1024)?.unwrap_or(0) as usize;
@@ -493,7 +496,8 @@ impl PyBatch {
         } else {
             AutoresetMode::NextStep
         };
-        let inner = Batch::new(config, num_envs, num_threads, mode).map_err(env_error)?;
+        let mut inner = Batch::new(config, num_envs, num_threads, mode).map_err(env_error)?;
+        inner.set_kernel(kernel);
         Ok(PyBatch {
             inner,
             id,
@@ -510,6 +514,18 @@ impl PyBatch {
     #[getter]
     fn num_threads(&self) -> usize {
         self.inner.num_threads()
+    }
+
+    /// The kernel asked for (`"auto"` or `"scalar"`).
+    #[getter]
+    fn kernel(&self) -> &'static str {
+        self.inner.kernel().name()
+    }
+
+    /// What the kernel runs on this machine (`"scalar"`, `"avx2 x4"`, `"portable x4"`).
+    #[getter]
+    fn kernel_resolved(&self) -> String {
+        self.inner.kernel().resolved()
     }
 
     #[getter]
@@ -798,4 +814,24 @@ fn observations<'py>(
     PyArray1::from_slice(py, flat)
         .reshape([n, d])
         .map_err(|e| invalid_input(e.to_string()))
+}
+
+/// The `kernel` argument: None or one of [`Kernel::NAMES`].
+fn kernel_arg(kernel: Option<&Bound<'_, PyAny>>) -> PyResult<Kernel> {
+    let Some(obj) = kernel else {
+        return Ok(Kernel::Auto);
+    };
+    let expected = Kernel::NAMES
+        .iter()
+        .map(|n| format!("'{n}'"))
+        .collect::<Vec<_>>()
+        .join(" or ");
+    let name: String = obj.extract().map_err(|_| {
+        invalid_input(format!(
+            "kernel must be {expected}, got {}",
+            obj.repr().map(|r| r.to_string()).unwrap_or_default()
+        ))
+    })?;
+    Kernel::from_name(&name)
+        .ok_or_else(|| invalid_input(format!("kernel must be {expected}, got '{name}'")))
 }
