@@ -17,7 +17,7 @@
 
 use nalgebra::Vector3;
 
-use crate::simd::{F64x4, Lane, Pack, Select, if_else};
+use crate::simd::{Lane, Lane4, Pack, Select, if_else};
 
 const LIFT_CSV: &str = include_str!("../data/naca0012_re160k.csv");
 const DRAG_CSV: &str = include_str!("../data/naca0015_re160k.csv");
@@ -133,8 +133,8 @@ impl Default for Foil {
 }
 
 impl Pack for Foil {
-    type Packed = Foil<F64x4>;
-    fn pack(l: [&Self; 4]) -> Foil<F64x4> {
+    type Packed<L: Lane4> = Foil<L>;
+    fn pack<L: Lane4>(l: [&Self; 4]) -> Foil<L> {
         Foil {
             tables: l[0].tables,
             scales: Pack::pack(l.map(|f| &f.scales)),

@@ -67,7 +67,7 @@ pub fn ellipsoid_below_plane<T: Lane>(
 ) -> Hydrostatics<T> {
     let m = semi_axes.component_mul(down_in_body);
     // |m| as nalgebra's `norm` computes it (0 + the dot product, then the root).
-    let mu = (T::zero() + m.dot(&m)).sqrt();
+    let mu = (T::zero() + crate::simd::dot(&m, &m)).sqrt();
     let s = depth_of_surface / mu;
     let c = T::splat;
     if_else(

@@ -31,24 +31,37 @@ pub fn rk4_lanes<T: Lane, const N: usize>(
     mut f: impl FnMut(T, &SVector<T, N>) -> (SVector<T, N>, T::Mask),
 ) -> (SVector<T, N>, T::Mask) {
     let half = T::splat(0.5) * h;
+    // Element by element (the same operations as the vector expressions y + k h etc.; the
+    // optimiser keeps them in registers for packed lanes).
+    let along = |k: &SVector<T, N>, by: T| {
+        let mut out = *y;
+        for i in 0..N {
+            out[i] = y[i] + k[i] * by;
+        }
+        out
+    };
     let (k1, ok) = f(t, y);
     if !T::any(ok) {
         return (*y, ok);
     }
-    let (k2, ok2) = f(t + half, &(y + k1 * half));
+    let (k2, ok2) = f(t + half, &along(&k1, half));
     let ok = ok & ok2;
     if !T::any(ok) {
         return (*y, ok);
     }
-    let (k3, ok3) = f(t + half, &(y + k2 * half));
+    let (k3, ok3) = f(t + half, &along(&k2, half));
     let ok = ok & ok3;
     if !T::any(ok) {
         return (*y, ok);
     }
-    let (k4, ok4) = f(t + h, &(y + k3 * h));
+    let (k4, ok4) = f(t + h, &along(&k3, h));
     let ok = ok & ok4;
-    let six = h / T::splat(6.0);
-    (y + (k1 + (k2 + k3) * T::splat(2.0) + k4) * six, ok)
+    let (two, six) = (T::splat(2.0), h / T::splat(6.0));
+    let mut y1 = *y;
+    for i in 0..N {
+        y1[i] = y[i] + (k1[i] + (k2[i] + k3[i]) * two + k4[i]) * six;
+    }
+    (y1, ok)
 }
 
 #[cfg(test)]

@@ -86,7 +86,7 @@ impl<T: Lane> Kinematics<T> {
     /// A point given in wing `i`'s axes, in inertial coordinates.
     #[inline(always)]
     pub fn wing_point_inertial(&self, i: usize, p: &Vector3<T>) -> Vector3<T> {
-        self.position + self.rotation * self.wings[i].point_to_parent(p)
+        self.position + crate::simd::mat_vec(&self.rotation, &self.wings[i].point_to_parent(p))
     }
 
     /// Inertial "down" expressed in body axes, Rᵀ e_z.

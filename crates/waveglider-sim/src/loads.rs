@@ -13,7 +13,7 @@ use crate::kinematics::Kinematics;
 use crate::model::{JOINT_AXIS, JointModel, Physics, PropellerModel, VerticalFoilModel};
 use crate::params::BuoyancyModel;
 use crate::sea::Water;
-use crate::simd::{Lane, if_else};
+use crate::simd::{Lane, cross, dot, if_else, tr_mul};
 use crate::spatial::{ang, cross_force, join, lin};
 
 /// Generalised velocity or acceleration: [ν (6, body), q̇₁, q̇₂].
@@ -138,7 +138,7 @@ pub fn compute<T: Lane, W: Water<T>>(
     let wet_fraction = (hydrostatics.volume / model.hull.dry_volume).clamp(T::zero(), T::one());
 
     let twist = twist_of(velocity);
-    let current_body = kin.rotation.tr_mul(&wave_at_hull.velocity);
+    let current_body = tr_mul(&kin.rotation, &wave_at_hull.velocity);
     let relative_twist = twist - join(&current_body, &crate::simd::zeros());
 
     let mut hull_wrench = hull::damping(
@@ -156,7 +156,10 @@ pub fn compute<T: Lane, W: Water<T>>(
             // M_A ν̇_c: the added mass reacts to the acceleration relative to the water, and a
             // constant inertial current turns in the body frame at ν̇_c = −ω × ν_c
             // (sea/current.rs).
-            let current_rate = -ang(&twist).cross(&kin.rotation.tr_mul(&sea.current_velocity()));
+            let current_rate = -cross(
+                &ang(&twist),
+                &tr_mul(&kin.rotation, &sea.current_velocity()),
+            );
             let mut w = hull_wrench;
             for k in 0..3 {
                 w[k] += model.hull.added_mass[k] * current_rate[k];
@@ -202,15 +205,12 @@ pub fn compute<T: Lane, W: Water<T>>(
     ];
     let (wing_1, foil_1) = wing_load(model, sea, kin, &wing_velocities[0], 0, time);
     let (wing_2, foil_2) = wing_load(model, sea, kin, &wing_velocities[1], 1, time);
-    let joint = |i: usize| {
-        joint_torque(
-            &model.joint,
-            velocity[6 + i],
-            actuation.limits[i],
-            kin.joints[i],
-        )
-    };
-    let (wings, foils, joints) = ([wing_1, wing_2], [foil_1, foil_2], [joint(0), joint(1)]);
+    let (j, q) = (&model.joint, &kin.joints);
+    let joints = [
+        joint_torque(j, velocity[6], actuation.limits[0], q[0]),
+        joint_torque(j, velocity[7], actuation.limits[1], q[1]),
+    ];
+    let (wings, foils) = ([wing_1, wing_2], [foil_1, foil_2]);
 
     Loads {
         hull: hull_wrench,
@@ -244,7 +244,7 @@ fn weight_and_buoyancy<T: Lane>(
     let buoyancy = -down * (model.density * model.gravity * hydro.volume);
     join(
         &(weight + buoyancy),
-        &(model.hull.centre_of_gravity.cross(&weight) + hydro.centroid.cross(&buoyancy)),
+        &(cross(&model.hull.centre_of_gravity, &weight) + cross(&hydro.centroid, &buoyancy)),
     )
 }
 
@@ -252,7 +252,7 @@ fn weight_and_buoyancy<T: Lane>(
 #[inline(always)]
 fn propeller_wrench<T: Lane>(propeller: &PropellerModel<T>, thrust: T) -> Vector6<T> {
     let force = Vector3::new(thrust, T::zero(), T::zero());
-    join(&force, &propeller.position.cross(&force))
+    join(&force, &cross(&propeller.position, &force))
 }
 
 /// Electrical power from actuator-disk theory: P = T (u_a + v_i)/η_p with
@@ -359,16 +359,16 @@ pub fn vertical_foil_load<T: Lane, W: Water<T>>(
     let normal = Vector3::new(-s, -c, T::zero());
     let offset = chord * part.pressure_centre_ahead;
     let r = part.stock + offset;
-    let point_velocity = lin(twist) + ang(twist).cross(&r);
-    let point = kin.position + kin.rotation * r;
-    let water = kin.rotation.tr_mul(&sea.sample(&point, time).velocity);
+    let point_velocity = lin(twist) + cross(&ang(twist), &r);
+    let point = kin.position + crate::simd::mat_vec(&kin.rotation, &r);
+    let water = tr_mul(&kin.rotation, &sea.sample(&point, time).velocity);
     let relative = water - point_velocity;
-    let in_foil = Vector3::new(chord.dot(&relative), relative.z, normal.dot(&relative));
+    let in_foil = Vector3::new(dot(&chord, &relative), relative.z, dot(&normal, &relative));
     let foil = model.foil.force(&in_foil, part.area, model.density);
     let force = chord * foil.force.x + normal * foil.force.z;
     let hinge_torque = offset.x * force.y - offset.y * force.x;
     (
-        join(&force, &r.cross(&force)),
+        join(&force, &cross(&r, &force)),
         VerticalFoilLoad {
             force,
             foil,
@@ -395,13 +395,13 @@ fn wing_load<T: Lane, W: Water<T>>(
         #[inline(always)]
         || {
             let r = wing.pressure_centre;
-            let point_velocity = lin(v) + ang(v).cross(&r);
+            let point_velocity = lin(v) + cross(&ang(v), &r);
             let point = kin.wing_point_inertial(i, &r);
             let water = sea.sample(&point, time).velocity;
-            let water_in_body = kin.rotation.tr_mul(&water);
+            let water_in_body = tr_mul(&kin.rotation, &water);
             let relative = kin.wings[i].to_child_axes(&water_in_body) - point_velocity;
             let foil = model.foil.force(&relative, wing.area, model.density);
-            (join(&foil.force, &r.cross(&foil.force)), foil)
+            (join(&foil.force, &cross(&r, &foil.force)), foil)
         },
     )
 }

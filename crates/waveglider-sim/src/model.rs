@@ -7,7 +7,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use crate::error::ConfigError;
 use crate::foil::Foil;
 use crate::params::{BuoyancyModel, Config};
-use crate::simd::{F64x4, Lane, Pack};
+use crate::simd::{Lane, Lane4, Pack};
 use crate::spatial::{RigidInertia, Transform, skew};
 
 /// Index of the joint axis (+y of the wing frame) in a Fossen-order spatial vector.
@@ -257,9 +257,9 @@ impl std::ops::DerefMut for Model {
 macro_rules! pack_fields {
     ($ty:ident { $($f:ident),* } $(keep { $($k:ident),* })?) => {
         impl Pack for $ty {
-            type Packed = $ty<F64x4>;
+            type Packed<L: Lane4> = $ty<L>;
             #[inline(always)]
-            fn pack(l: [&Self; 4]) -> Self::Packed {
+            fn pack<L: Lane4>(l: [&Self; 4]) -> $ty<L> {
                 $ty {
                     $($f: Pack::pack(l.map(|x| &x.$f)),)*
                     $($($k: l[0].$k,)*)?

@@ -12,7 +12,7 @@ use crate::loads::{self, Actuation, Generalized, GeneralizedOf, Loads};
 use crate::model::{Model, Perturbation, Physics};
 use crate::params::{Config, CurrentParams, SeaParams};
 use crate::sea::{Sea, SeaPack, Water};
-use crate::simd::{F64x4, Lane, Mask4, Pack, WIDTH, lane_of};
+use crate::simd::{Lane, Lane4, Pack, WIDTH};
 use crate::state::State;
 
 /// Default physics step (s): resolves the stop contacts and the foil stall (docs/model.md §6).
@@ -508,7 +508,9 @@ pub(crate) fn derivative_lanes<T: Lane, W: Water<T>>(
     let position = Vector3::new(y[0], y[1], y[2]);
     let attitude = Quaternion::from_vector(nalgebra::Vector4::new(y[4], y[5], y[6], y[3]));
     let joints = [y[7], y[8]];
-    let velocity = GeneralizedOf::<T>::from_fn(|i, _| y[9 + i]);
+    let velocity = GeneralizedOf::<T>::from_array_storage(nalgebra::ArrayStorage([[
+        y[9], y[10], y[11], y[12], y[13], y[14], y[15], y[16],
+    ]]));
     let thrust = y[17];
     let kin = Kinematics::new(model, &position, &attitude, &joints);
     let actuation = Actuation {
@@ -530,7 +532,7 @@ pub(crate) fn derivative_lanes<T: Lane, W: Water<T>>(
     let q_k = (a3 * b2 + a0 * b1 - a1 * b0 + a2 * b3) * half;
     let mut dy = crate::simd::zeros::<T, 20, 1>();
     dy.fixed_rows_mut::<3>(0)
-        .copy_from(&(kin.rotation * linear));
+        .copy_from(&crate::simd::mat_vec(&kin.rotation, &linear));
     dy[3] = q_w;
     dy[4] = q_i;
     dy[5] = q_j;
@@ -546,24 +548,24 @@ pub(crate) fn derivative_lanes<T: Lane, W: Water<T>>(
 
 /// One physics step of the lane kernel: RK4 for a pack of envs on the fast path, and where
 /// it is valid ([`crate::simd::kernel`] compiles it once per instruction set).
-pub(crate) type PackStep = fn(
-    &Physics<F64x4>,
-    &SeaPack<'_>,
-    F64x4,
-    &Coordinates<F64x4>,
-    F64x4,
-    &Actuators<F64x4>,
-) -> (Coordinates<F64x4>, Mask4);
+pub(crate) type PackStep<L> = fn(
+    &Physics<L>,
+    &SeaPack<'_, L>,
+    L,
+    &Coordinates<L>,
+    L,
+    &Actuators<L>,
+) -> (Coordinates<L>, <L as Lane>::Mask);
 
-/// ẏ for a pack on the fast path: [`derivative_lanes`] for [`F64x4`].
+/// ẏ for a pack on the fast path: [`derivative_lanes`] for a four-lane type.
 #[inline(always)]
-pub(crate) fn derivative_pack(
-    model: &Physics<F64x4>,
-    sea: &SeaPack<'_>,
-    t: F64x4,
-    y: &Coordinates<F64x4>,
-    actuators: &Actuators<F64x4>,
-) -> (Coordinates<F64x4>, Mask4) {
+pub(crate) fn derivative_pack<L: Lane4>(
+    model: &Physics<L>,
+    sea: &SeaPack<'_, L>,
+    t: L,
+    y: &Coordinates<L>,
+    actuators: &Actuators<L>,
+) -> (Coordinates<L>, L::Mask) {
     derivative_lanes(
         model,
         sea,
@@ -577,12 +579,12 @@ pub(crate) fn derivative_pack(
 
 /// The RK4 step of a pack around a derivative `f` (which the kernel compiles separately).
 #[inline(always)]
-pub(crate) fn rk4_pack(
-    t: F64x4,
-    y: &Coordinates<F64x4>,
-    h: F64x4,
-    f: impl FnMut(F64x4, &Coordinates<F64x4>) -> (Coordinates<F64x4>, Mask4),
-) -> (Coordinates<F64x4>, Mask4) {
+pub(crate) fn rk4_pack<L: Lane4>(
+    t: L,
+    y: &Coordinates<L>,
+    h: L,
+    f: impl FnMut(L, &Coordinates<L>) -> (Coordinates<L>, L::Mask),
+) -> (Coordinates<L>, L::Mask) {
     rk4_lanes(t, y, h, f)
 }
 
@@ -605,10 +607,11 @@ impl Simulator {
 /// own `step(n)`: a lane that diverges keeps its last accepted state and stops while the
 /// others go on. Simulators that cannot share a pack ([`Simulator::packable_with`]) are
 /// stepped one by one.
-pub(crate) fn step_pack_with(
+#[inline(always)]
+pub(crate) fn step_pack_with<L: Lane4>(
     sims: &mut [Option<&mut Simulator>; WIDTH],
     n: usize,
-    stage: PackStep,
+    stage: PackStep<L>,
 ) -> PackResults {
     let Some(first) = sims.iter().position(Option::is_some) else {
         return [const { None }; WIDTH];
@@ -628,11 +631,11 @@ pub(crate) fn step_pack_with(
         // Empty lanes compute a copy of the first simulator; their results are dropped.
         let refs: [&Simulator; WIDTH] = std::array::from_fn(|l| sims[l].as_deref().unwrap_or(lead));
         states = refs.map(|s| s.state);
-        let physics = Physics::pack(refs.map(|s| &s.model.physics));
+        let physics: Physics<L> = Physics::pack(refs.map(|s| &s.model.physics));
         let sea = SeaPack::new(refs.map(|s| &s.sea));
         let mut live = active;
-        let dt = F64x4(refs.map(|s| s.dt));
-        let thrust_cmd = F64x4(refs.map(|s| s.command.thrust));
+        let dt = L::from_array(refs.map(|s| s.dt));
+        let thrust_cmd = L::from_array(refs.map(|s| s.command.thrust));
         for _ in 0..n {
             if crate::interrupt::requested() {
                 for l in 0..WIDTH {
@@ -662,26 +665,33 @@ pub(crate) fn step_pack_with(
                 );
                 ys[l] = pack(state);
             }
-            let y = Coordinates::<F64x4>::from_fn(|i, _| F64x4(std::array::from_fn(|l| ys[l][i])));
+            let y =
+                Coordinates::<L>::from_fn(|i, _| L::from_array(std::array::from_fn(|l| ys[l][i])));
             let actuators = Actuators {
-                limits: [F64x4(limits.map(|x| x[0])), F64x4(limits.map(|x| x[1]))],
+                limits: [
+                    L::from_array(limits.map(|x| x[0])),
+                    L::from_array(limits.map(|x| x[1])),
+                ],
                 thrust_cmd,
-                rudder: F64x4(rudder),
-                rudder_rate: F64x4(std::array::from_fn(|l| {
+                rudder: L::from_array(rudder),
+                rudder_rate: L::from_array(std::array::from_fn(|l| {
                     (rudder[l] - states[l].rudder) / refs[l].dt
                 })),
             };
-            let time = F64x4(states.map(|s| s.time));
+            let time = L::from_array(states.map(|s| s.time));
             let (y1, ok) = stage(&physics, &sea, time, &y, dt, &actuators);
+            // Lane by lane, one store per coordinate.
+            let lanes: [[f64; WIDTH]; 20] = std::array::from_fn(|i| y1[i].to_array());
+            let ok = L::mask_to_array(ok);
             for l in 0..WIDTH {
                 if !live[l] {
                     continue;
                 }
                 let state = &states[l];
-                let next = ok.0[l]
+                let next = ok[l]
                     .then(|| {
                         let next = unpack(
-                            &lane_of(&y1, l),
+                            &Coordinates::from_fn(|i, _| lanes[i][l]),
                             state.time + refs[l].dt,
                             limits[l],
                             rudder[l],

@@ -6,7 +6,7 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
-use crate::simd::{F64x4, Lane, Pack};
+use crate::simd::{Lane, Lane4, Pack, cross};
 
 /// Linear part of a spatial vector.
 #[inline(always)]
@@ -31,7 +31,7 @@ pub fn join<T: Lane>(l: &Vector3<T>, a: &Vector3<T>) -> Vector6<T> {
 pub fn cross_motion<T: Lane>(v: &Vector6<T>, m: &Vector6<T>) -> Vector6<T> {
     let (vl, va) = (lin(v), ang(v));
     let (ml, ma) = (lin(m), ang(m));
-    join(&(va.cross(&ml) + vl.cross(&ma)), &va.cross(&ma))
+    join(&(cross(&va, &ml) + cross(&vl, &ma)), &cross(&va, &ma))
 }
 
 /// Force cross product v ×* f = [ω × f; ω × n + v × f]. For a body of spatial inertia I,
@@ -40,7 +40,7 @@ pub fn cross_motion<T: Lane>(v: &Vector6<T>, m: &Vector6<T>) -> Vector6<T> {
 pub fn cross_force<T: Lane>(v: &Vector6<T>, f: &Vector6<T>) -> Vector6<T> {
     let (vl, va) = (lin(v), ang(v));
     let (fl, fa) = (lin(f), ang(f));
-    join(&va.cross(&fl), &(va.cross(&fa) + vl.cross(&fl)))
+    join(&cross(&va, &fl), &(cross(&va, &fa) + cross(&vl, &fl)))
 }
 
 /// Skew-symmetric matrix S(r) with S(r) x = r × x.
@@ -98,7 +98,7 @@ impl<T: Lane> Transform<T> {
     #[inline(always)]
     pub fn motion_to_child(&self, m: &Vector6<T>) -> Vector6<T> {
         let w = ang(m);
-        let v = lin(m) + w.cross(&self.origin);
+        let v = lin(m) + cross(&w, &self.origin);
         join(&self.to_child_axes(&v), &self.to_child_axes(&w))
     }
 
@@ -106,7 +106,7 @@ impl<T: Lane> Transform<T> {
     #[inline(always)]
     pub fn force_to_parent(&self, f: &Vector6<T>) -> Vector6<T> {
         let fp = self.to_parent_axes(&lin(f));
-        let np = self.to_parent_axes(&ang(f)) + self.origin.cross(&fp);
+        let np = self.to_parent_axes(&ang(f)) + cross(&self.origin, &fp);
         join(&fp, &np)
     }
 
@@ -130,8 +130,8 @@ pub struct RigidInertia<T: Lane = f64> {
 }
 
 impl Pack for RigidInertia {
-    type Packed = RigidInertia<F64x4>;
-    fn pack(l: [&Self; 4]) -> Self::Packed {
+    type Packed<L: Lane4> = RigidInertia<L>;
+    fn pack<L: Lane4>(l: [&Self; 4]) -> RigidInertia<L> {
         RigidInertia {
             mass: f64::pack(l.map(|b| &b.mass)),
             com: Pack::pack(l.map(|b| &b.com)),
@@ -146,8 +146,11 @@ impl<T: Lane> RigidInertia<T> {
     #[inline(always)]
     pub fn apply(&self, v: &Vector6<T>) -> Vector6<T> {
         let w = ang(v);
-        let p = (lin(v) + w.cross(&self.com)) * self.mass;
-        join(&p, &(self.inertia_com * w + self.com.cross(&p)))
+        let p = (lin(v) + cross(&w, &self.com)) * self.mass;
+        join(
+            &p,
+            &(crate::simd::mat_vec(&self.inertia_com, &w) + cross(&self.com, &p)),
+        )
     }
 }
 

@@ -89,7 +89,7 @@ pub fn solve_spd5_lanes<T: Lane>(a: &Matrix5<T>, b: &Vector5<T>) -> (Vector5<T>,
     // or NaN).
     let total = x0 + x1 + x2 + x3 + x4;
     let pivot_sum = d0 + d1 + d2 + d3 + d4;
-    let ok = T::mask_from_lanes(|l| {
+    let ok = T::mask_from_lanes(#[inline(always)] |l| {
         let signs = d0.lane(l).to_bits()
             | d1.lane(l).to_bits()
             | d2.lane(l).to_bits()

@@ -27,7 +27,7 @@ use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized, GeneralizedOf};
 use crate::model::{JOINT_AXIS, Model, Physics};
 use crate::sea::Sea;
-use crate::simd::Lane;
+use crate::simd::{Lane, cross, dot};
 use crate::spatial::{ang, join, lin, skew};
 
 /// The dense 8×8 mass matrix.
@@ -143,26 +143,26 @@ pub fn solve_lanes<T: Lane>(
     k[(2, 0)] = j[(2, 0)] + d_inv.y * hx * hz;
     k[(2, 1)] = j[(2, 1)] + d_inv.x * hy * hz;
     for i in 0..2 {
-        let g = f_ang[i] - h.cross(&v[i]);
+        let g = f_ang[i] - cross(&h, &v[i]);
         k[(3 + i, 0)] = g.x;
         k[(3 + i, 1)] = g.y;
         k[(3 + i, 2)] = g.z;
     }
-    k[(3, 3)] = w.joint[0] - f_lin[0].dot(&v[0]);
-    k[(4, 3)] = -f_lin[1].dot(&v[0]);
-    k[(4, 4)] = w.joint[1] - f_lin[1].dot(&v[1]);
-    let rhs_ang = b_ang - h.cross(&u);
+    k[(3, 3)] = w.joint[0] - dot(&f_lin[0], &v[0]);
+    k[(4, 3)] = -dot(&f_lin[1], &v[0]);
+    k[(4, 4)] = w.joint[1] - dot(&f_lin[1], &v[1]);
+    let rhs_ang = b_ang - cross(&h, &u);
     let rhs = Vector5::new(
         rhs_ang.x,
         rhs_ang.y,
         rhs_ang.z,
-        b[6] - f_lin[0].dot(&u),
-        b[7] - f_lin[1].dot(&u),
+        b[6] - dot(&f_lin[0], &u),
+        b[7] - dot(&f_lin[1], &u),
     );
     let (y, ok) = solve_spd5_lanes(&k, &rhs);
     let angular = Vector3::new(y[0], y[1], y[2]);
     let linear =
-        d_inv.component_mul(&(b_lin + h.cross(&angular) - f_lin[0] * y[3] - f_lin[1] * y[4]));
+        d_inv.component_mul(&(b_lin + cross(&h, &angular) - f_lin[0] * y[3] - f_lin[1] * y[4]));
     let mut a = crate::simd::zeros::<T, 8, 1>();
     a.fixed_rows_mut::<6>(0).copy_from(&join(&linear, &angular));
     a[6] = y[3];

@@ -71,7 +71,8 @@ pub fn bias<T: Lane>(
 ) -> GeneralizedOf<T> {
     let twist = crate::loads::twist_of(velocity);
     let hull = &model.hull;
-    let mut hull_force = cross_force(&twist, &(hull.rigid_inertia * twist)) - loads.hull;
+    let mut hull_force =
+        cross_force(&twist, &crate::simd::mat_vec(&hull.rigid_inertia, &twist)) - loads.hull;
     let mut out = crate::simd::zeros::<T, 8, 1>();
     for i in 0..2 {
         let v = &loads.wing_velocities[i];

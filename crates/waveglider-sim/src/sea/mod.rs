@@ -22,7 +22,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::error::ConfigError;
 use crate::hull::{self, Hydrostatics};
 use crate::params::{CurrentParams, SeaKind, SeaParams};
-use crate::simd::{F64x4, Lane, Mask4, Pack, if_else};
+use crate::simd::{Lane, Lane4, Pack, if_else};
 use wide::f64x4;
 
 use crate::trig::lanes::{exp_neg4, sin_cos4};
@@ -292,14 +292,14 @@ impl Water<f64> for Sea {
 /// direction and current); spectral seas lane by lane by [`Sea::sample`], whose sum over
 /// the components is already four components wide.
 #[derive(Debug, Clone, Copy)]
-pub struct SeaPack<'a> {
+pub struct SeaPack<'a, L: Lane4> {
     seas: [&'a Sea; 4],
-    regular: Option<(Wave<F64x4>, (F64x4, F64x4), Mask4)>,
-    current: Vector3<F64x4>,
-    flowing: Mask4,
+    regular: Option<(Wave<L>, (L, L), L::Mask)>,
+    current: Vector3<L>,
+    flowing: L::Mask,
 }
 
-impl<'a> SeaPack<'a> {
+impl<'a, L: Lane4> SeaPack<'a, L> {
     /// The pack of `seas` (lane l: `seas[l]`).
     pub fn new(seas: [&'a Sea; 4]) -> Self {
         let regular = seas.iter().all(|s| !s.params.kind.is_spectral()).then(|| {
@@ -309,70 +309,72 @@ impl<'a> SeaPack<'a> {
                     f64::pack(seas.map(|s| &s.direction.0)),
                     f64::pack(seas.map(|s| &s.direction.1)),
                 ),
-                Mask4(seas.map(|s| s.along_x)),
+                L::mask_from_array(seas.map(|s| s.along_x)),
             )
         });
         SeaPack {
             seas,
             regular,
             current: Pack::pack(seas.map(|s| &s.current.velocity)),
-            flowing: Mask4(seas.map(|s| s.current.is_flowing())),
+            flowing: L::mask_from_array(seas.map(|s| s.current.is_flowing())),
         }
     }
 }
 
 /// Lane `l` of a packed vector.
 #[inline(always)]
-fn lane3(v: &Vector3<F64x4>, l: usize) -> Vector3<f64> {
-    Vector3::new(v.x.0[l], v.y.0[l], v.z.0[l])
+fn lane3<L: Lane4>(v: &Vector3<L>, l: usize) -> Vector3<f64> {
+    Vector3::new(v.x.to_array()[l], v.y.to_array()[l], v.z.to_array()[l])
 }
 
-impl Water<F64x4> for SeaPack<'_> {
+impl<L: Lane4> Water<L> for SeaPack<'_, L> {
     #[inline(always)]
-    fn sample(&self, p: &Vector3<F64x4>, t: F64x4) -> WaveSample<F64x4> {
+    fn sample(&self, p: &Vector3<L>, t: L) -> WaveSample<L> {
         if let Some((wave, direction, along_x)) = &self.regular {
             let out = regular_sample(wave, *direction, *along_x, p, t);
             return with_current(out, &self.current, self.flowing);
         }
-        let w: [WaveSample; 4] = std::array::from_fn(|l| self.seas[l].sample(&lane3(p, l), t.0[l]));
+        let t = t.to_array();
+        let w: [WaveSample; 4] = std::array::from_fn(|l| self.seas[l].sample(&lane3(p, l), t[l]));
         WaveSample {
-            height: F64x4(w.map(|s| s.height)),
+            height: L::from_array(w.map(|s| s.height)),
             velocity: Vector3::new(
-                F64x4(w.map(|s| s.velocity.x)),
-                F64x4(w.map(|s| s.velocity.y)),
-                F64x4(w.map(|s| s.velocity.z)),
+                L::from_array(w.map(|s| s.velocity.x)),
+                L::from_array(w.map(|s| s.velocity.y)),
+                L::from_array(w.map(|s| s.velocity.z)),
             ),
         }
     }
     fn strip_hydrostatics(
         &self,
-        semi_axes: &Vector3<F64x4>,
-        rotation: &Matrix3<F64x4>,
-        position: &Vector3<F64x4>,
-        time: F64x4,
+        semi_axes: &Vector3<L>,
+        rotation: &Matrix3<L>,
+        position: &Vector3<L>,
+        time: L,
         slices: usize,
-    ) -> Hydrostatics<F64x4> {
+    ) -> Hydrostatics<L> {
+        let time = time.to_array();
         let h: [Hydrostatics; 4] = std::array::from_fn(|l| {
             hull::ellipsoid_strips(
                 &lane3(semi_axes, l),
                 &crate::simd::lane_of(rotation, l),
                 &lane3(position, l),
                 self.seas[l],
-                time.0[l],
+                time[l],
                 slices,
             )
         });
         Hydrostatics {
-            volume: F64x4(h.map(|x| x.volume)),
+            volume: L::from_array(h.map(|x| x.volume)),
             centroid: Pack::pack(h.each_ref().map(|x| &x.centroid)),
         }
     }
     #[inline(always)]
-    fn current_velocity(&self) -> Vector3<F64x4> {
+    fn current_velocity(&self) -> Vector3<L> {
         self.current
     }
     #[inline(always)]
-    fn current_flowing(&self) -> Mask4 {
+    fn current_flowing(&self) -> L::Mask {
         self.flowing
     }
 }

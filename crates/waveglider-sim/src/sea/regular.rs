@@ -10,7 +10,7 @@
 use nalgebra::Vector3;
 
 use crate::params::SeaParams;
-use crate::simd::{F64x4, Lane, Pack, Select};
+use crate::simd::{Lane, Lane4, Pack, Select};
 
 /// A regular wave travelling toward +x (for k > 0), with its derived wavenumber.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,9 +26,9 @@ pub struct Wave<T: Lane = f64> {
 }
 
 impl Pack for Wave {
-    type Packed = Wave<F64x4>;
+    type Packed<L: Lane4> = Wave<L>;
     #[inline(always)]
-    fn pack(l: [&Self; 4]) -> Wave<F64x4> {
+    fn pack<L: Lane4>(l: [&Self; 4]) -> Wave<L> {
         Wave {
             amplitude: f64::pack(l.map(|w| &w.amplitude)),
             frequency: f64::pack(l.map(|w| &w.frequency)),

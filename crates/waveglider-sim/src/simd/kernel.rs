@@ -22,7 +22,7 @@
 use crate::model::Physics;
 use crate::sea::SeaPack;
 pub use crate::sim::PackResults;
-use crate::sim::{Actuators, PackStep, Simulator, derivative_pack, rk4_pack, step_pack_with};
+use crate::sim::{Actuators, Simulator, derivative_pack, rk4_pack, step_pack_with};
 
 use super::{F64x4, Mask4, WIDTH};
 
@@ -92,96 +92,417 @@ pub fn step_pack_on(
     sims: &mut [Option<&mut Simulator>; WIDTH],
     n: usize,
 ) -> Option<PackResults> {
-    Some(step_pack_with(sims, n, stage_for(isa)?))
+    step_on(isa, sims, n)
 }
 
-/// The physics step compiled for `isa`, if this CPU can run it.
-fn stage_for(isa: Isa) -> Option<PackStep> {
+/// The physics step compiled for `isa`: the pack step on the lane type of that build.
+fn step_on(isa: Isa, sims: &mut [Option<&mut Simulator>; WIDTH], n: usize) -> Option<PackResults> {
     match isa {
-        Isa::Portable => Some(portable_step),
+        Isa::Portable => Some(portable_run(sims, n)),
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 if avx2_detected() => Some(avx2_checked),
+        Isa::Avx2 if avx2_detected() => Some(avx2::run(sims, n)),
         Isa::Avx2 => None,
     }
 }
 
-type Coordinates = nalgebra::SVector<F64x4, 20>;
+type Coordinates<L> = nalgebra::SVector<L, 20>;
+
+/// The baseline build of the pack step.
+#[inline(never)]
+fn portable_run(sims: &mut [Option<&mut Simulator>; WIDTH], n: usize) -> PackResults {
+    step_pack_with::<F64x4>(sims, n, portable_step)
+}
 
 /// The baseline build of the derivative.
 #[inline(never)]
 fn portable_derivative(
     model: &Physics<F64x4>,
-    sea: &SeaPack<'_>,
+    sea: &SeaPack<'_, F64x4>,
     t: F64x4,
-    y: &Coordinates,
+    y: &Coordinates<F64x4>,
     actuators: &Actuators<F64x4>,
-) -> (Coordinates, Mask4) {
+) -> (Coordinates<F64x4>, Mask4) {
     derivative_pack(model, sea, t, y, actuators)
 }
 
 /// The baseline build of the physics step.
 fn portable_step(
     model: &Physics<F64x4>,
-    sea: &SeaPack<'_>,
+    sea: &SeaPack<'_, F64x4>,
     t: F64x4,
-    y: &Coordinates,
+    y: &Coordinates<F64x4>,
     h: F64x4,
     actuators: &Actuators<F64x4>,
-) -> (Coordinates, Mask4) {
+) -> (Coordinates<F64x4>, Mask4) {
     rk4_pack(t, y, h, |t, y| {
         portable_derivative(model, sea, t, y, actuators)
     })
 }
 
-/// The AVX2 build of the derivative: everything [`derivative_pack`] inlines is compiled
-/// with AVX2.
-///
-/// # Safety
-/// The CPU must support AVX2.
+/// The AVX2 build: [`avx2::Avx4`], four lanes in one 256-bit register, whose operations are
+/// the AVX instructions themselves, and the step and derivative compiled with AVX2.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline(never)]
-unsafe fn avx2_derivative(
-    model: &Physics<F64x4>,
-    sea: &SeaPack<'_>,
-    t: F64x4,
-    y: &Coordinates,
-    actuators: &Actuators<F64x4>,
-) -> (Coordinates, Mask4) {
-    derivative_pack(model, sea, t, y, actuators)
-}
+mod avx2 {
+    use std::arch::x86_64::*;
+    use std::ops::{
+        Add, AddAssign, BitAnd, BitOr, Div, DivAssign, Mul, MulAssign, Neg, Not, Sub, SubAssign,
+    };
 
-/// The AVX2 build of the physics step (RK4 around [`avx2_derivative`]).
-///
-/// # Safety
-/// The CPU must support AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline(never)]
-unsafe fn avx2_step(
-    model: &Physics<F64x4>,
-    sea: &SeaPack<'_>,
-    t: F64x4,
-    y: &Coordinates,
-    h: F64x4,
-    actuators: &Actuators<F64x4>,
-) -> (Coordinates, Mask4) {
-    rk4_pack(t, y, h, |t, y| {
-        // SAFETY: this runs inside `avx2_step`, whose caller guarantees AVX2.
-        unsafe { avx2_derivative(model, sea, t, y, actuators) }
-    })
-}
+    use num_traits::{One, Zero};
 
-/// [`avx2_step`] behind a safe signature; handed out only by [`stage_for`] after the check.
-#[cfg(target_arch = "x86_64")]
-fn avx2_checked(
-    model: &Physics<F64x4>,
-    sea: &SeaPack<'_>,
-    t: F64x4,
-    y: &Coordinates,
-    h: F64x4,
-    actuators: &Actuators<F64x4>,
-) -> (Coordinates, Mask4) {
-    // SAFETY: `stage_for` returns this function only when `avx2_detected()` is true.
-    unsafe { avx2_step(model, sea, t, y, h, actuators) }
+    use super::{Coordinates, PackResults, Simulator, avx2_detected, step_pack_with};
+    use crate::model::Physics;
+    use crate::sea::SeaPack;
+    use crate::sim::{Actuators, derivative_pack, rk4_pack};
+    use crate::simd::{Lane, Lane4, WIDTH};
+    use crate::trig::BRANCHLESS_LIMIT;
+    use crate::trig::lanes::{atan2_x4, sin_cos_x4};
+
+    /// Four f64 lanes in an AVX register. Every operation is the IEEE operation per lane
+    /// (add, sub, mul, div, sqrt are correctly rounded; negation and |x| only touch the sign
+    /// bit, as the scalar ones do); `max`, `min`, `clamp`, `signum`, `exp` and the rest go
+    /// lane by lane through the scalar functions.
+    ///
+    /// # Safety
+    /// Its operations execute AVX instructions, so values of this type exist only inside
+    /// [`step`], which the kernel calls after checking the CPU for AVX2.
+    #[derive(Clone, Copy)]
+    pub struct Avx4(__m256d);
+
+    /// A truth value per lane: all ones or all zeros, as the AVX comparisons give.
+    #[derive(Clone, Copy)]
+    pub struct AvxMask(__m256d);
+
+    impl std::fmt::Debug for Avx4 {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            self.to_array().fmt(f)
+        }
+    }
+
+    impl std::fmt::Debug for AvxMask {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            <Avx4 as Lane4>::mask_to_array(*self).fmt(f)
+        }
+    }
+
+    impl PartialEq for Avx4 {
+        fn eq(&self, other: &Self) -> bool {
+            self.to_array() == other.to_array()
+        }
+    }
+
+    macro_rules! binary {
+        ($trait:ident, $f:ident, $assign:ident, $af:ident, $intrinsic:ident) => {
+            impl $trait for Avx4 {
+                type Output = Avx4;
+                #[inline(always)]
+                fn $f(self, o: Avx4) -> Avx4 {
+                    // SAFETY: see `Avx4`.
+                    Avx4(unsafe { $intrinsic(self.0, o.0) })
+                }
+            }
+            impl $assign for Avx4 {
+                #[inline(always)]
+                fn $af(&mut self, o: Avx4) {
+                    *self = $trait::$f(*self, o);
+                }
+            }
+        };
+    }
+
+    binary!(Add, add, AddAssign, add_assign, _mm256_add_pd);
+    binary!(Sub, sub, SubAssign, sub_assign, _mm256_sub_pd);
+    binary!(Mul, mul, MulAssign, mul_assign, _mm256_mul_pd);
+    binary!(Div, div, DivAssign, div_assign, _mm256_div_pd);
+
+    impl Neg for Avx4 {
+        type Output = Avx4;
+        #[inline(always)]
+        fn neg(self) -> Avx4 {
+            // SAFETY: see `Avx4`. −x flips the sign bit, as f64's negation does.
+            Avx4(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
+        }
+    }
+
+    impl Zero for Avx4 {
+        #[inline(always)]
+        fn zero() -> Self {
+            Avx4::splat(0.0)
+        }
+        fn is_zero(&self) -> bool {
+            self.to_array().iter().all(|v| *v == 0.0)
+        }
+    }
+
+    impl One for Avx4 {
+        #[inline(always)]
+        fn one() -> Self {
+            Avx4::splat(1.0)
+        }
+    }
+
+    impl BitAnd for AvxMask {
+        type Output = AvxMask;
+        #[inline(always)]
+        fn bitand(self, o: AvxMask) -> AvxMask {
+            // SAFETY: see `Avx4`.
+            AvxMask(unsafe { _mm256_and_pd(self.0, o.0) })
+        }
+    }
+
+    impl BitOr for AvxMask {
+        type Output = AvxMask;
+        #[inline(always)]
+        fn bitor(self, o: AvxMask) -> AvxMask {
+            // SAFETY: see `Avx4`.
+            AvxMask(unsafe { _mm256_or_pd(self.0, o.0) })
+        }
+    }
+
+    impl Not for AvxMask {
+        type Output = AvxMask;
+        #[inline(always)]
+        fn not(self) -> AvxMask {
+            // SAFETY: see `Avx4`.
+            AvxMask(unsafe { _mm256_xor_pd(self.0, _mm256_castsi256_pd(_mm256_set1_epi64x(-1))) })
+        }
+    }
+
+    impl Avx4 {
+        #[inline(always)]
+        fn zip(self, o: Avx4, f: impl Fn(f64, f64) -> f64) -> Avx4 {
+            let (a, b) = (self.to_array(), o.to_array());
+            Avx4::from_array([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
+        }
+        #[inline(always)]
+        fn each(self, f: impl Fn(f64) -> f64) -> Avx4 {
+            let a = self.to_array();
+            Avx4::from_array([f(a[0]), f(a[1]), f(a[2]), f(a[3])])
+        }
+        #[inline(always)]
+        fn bits(m: AvxMask) -> i32 {
+            // SAFETY: see `Avx4`.
+            unsafe { _mm256_movemask_pd(m.0) }
+        }
+    }
+
+    impl Lane4 for Avx4 {
+        #[inline(always)]
+        fn from_array(a: [f64; WIDTH]) -> Self {
+            // SAFETY: see `Avx4`; an unaligned load of four f64.
+            Avx4(unsafe { _mm256_loadu_pd(a.as_ptr()) })
+        }
+        #[inline(always)]
+        fn to_array(self) -> [f64; WIDTH] {
+            let mut out = [0.0; WIDTH];
+            // SAFETY: see `Avx4`; an unaligned store of four f64.
+            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+            out
+        }
+        #[inline(always)]
+        fn mask_from_array(a: [bool; WIDTH]) -> AvxMask {
+            let l = |b: bool| -i64::from(b);
+            // SAFETY: see `Avx4`.
+            AvxMask(unsafe {
+                _mm256_castsi256_pd(_mm256_set_epi64x(l(a[3]), l(a[2]), l(a[1]), l(a[0])))
+            })
+        }
+        #[inline(always)]
+        fn mask_to_array(m: AvxMask) -> [bool; WIDTH] {
+            let b = Avx4::bits(m);
+            [b & 1 != 0, b & 2 != 0, b & 4 != 0, b & 8 != 0]
+        }
+    }
+
+    impl Lane for Avx4 {
+        type Mask = AvxMask;
+        const LANES: usize = WIDTH;
+        #[inline(always)]
+        fn splat(v: f64) -> Self {
+            // SAFETY: see `Avx4`.
+            Avx4(unsafe { _mm256_set1_pd(v) })
+        }
+        #[inline(always)]
+        fn lane(self, i: usize) -> f64 {
+            self.to_array()[i]
+        }
+        #[inline(always)]
+        fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
+            Avx4::from_array([f(0), f(1), f(2), f(3)])
+        }
+        #[inline(always)]
+        fn mask_from_lanes(mut f: impl FnMut(usize) -> bool) -> AvxMask {
+            Avx4::mask_from_array([f(0), f(1), f(2), f(3)])
+        }
+        #[inline(always)]
+        fn map(self, f: impl Fn(f64) -> f64) -> Self {
+            self.each(f)
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            // SAFETY: see `Avx4`. The root is correctly rounded, as f64::sqrt.
+            Avx4(unsafe { _mm256_sqrt_pd(self.0) })
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            // SAFETY: see `Avx4`. Clears the sign bit, as f64::abs.
+            Avx4(unsafe {
+                _mm256_and_pd(self.0, _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX)))
+            })
+        }
+        #[inline(always)]
+        fn max(self, other: Self) -> Self {
+            self.zip(other, f64::max)
+        }
+        #[inline(always)]
+        fn min(self, other: Self) -> Self {
+            self.zip(other, f64::min)
+        }
+        #[inline(always)]
+        fn clamp(self, lo: Self, hi: Self) -> Self {
+            let (x, lo, hi) = (self.to_array(), lo.to_array(), hi.to_array());
+            Avx4::from_array([
+                x[0].clamp(lo[0], hi[0]),
+                x[1].clamp(lo[1], hi[1]),
+                x[2].clamp(lo[2], hi[2]),
+                x[3].clamp(lo[3], hi[3]),
+            ])
+        }
+        #[inline(always)]
+        fn signum(self) -> Self {
+            self.each(f64::signum)
+        }
+        #[inline(always)]
+        fn lt(self, other: Self) -> AvxMask {
+            // SAFETY: see `Avx4`. Ordered and quiet: false for NaN, as `<`.
+            AvxMask(unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, other.0) })
+        }
+        #[inline(always)]
+        fn le(self, other: Self) -> AvxMask {
+            // SAFETY: see `Avx4`.
+            AvxMask(unsafe { _mm256_cmp_pd::<_CMP_LE_OQ>(self.0, other.0) })
+        }
+        #[inline(always)]
+        fn ge(self, other: Self) -> AvxMask {
+            // SAFETY: see `Avx4`.
+            AvxMask(unsafe { _mm256_cmp_pd::<_CMP_GE_OQ>(self.0, other.0) })
+        }
+        #[inline(always)]
+        fn eq_mask(self, other: Self) -> AvxMask {
+            // SAFETY: see `Avx4`.
+            AvxMask(unsafe { _mm256_cmp_pd::<_CMP_EQ_OQ>(self.0, other.0) })
+        }
+        #[inline(always)]
+        fn select(mask: AvxMask, a: Self, b: Self) -> Self {
+            // SAFETY: see `Avx4`. Takes `a` where the mask lane is all ones.
+            Avx4(unsafe { _mm256_blendv_pd(b.0, a.0, mask.0) })
+        }
+        #[inline(always)]
+        fn all(mask: AvxMask) -> bool {
+            Avx4::bits(mask) == 0b1111
+        }
+        #[inline(always)]
+        fn any(mask: AvxMask) -> bool {
+            Avx4::bits(mask) != 0
+        }
+        #[inline(always)]
+        fn mask_lane(mask: AvxMask, i: usize) -> bool {
+            Avx4::bits(mask) >> i & 1 != 0
+        }
+        #[inline(always)]
+        fn sin_cos(self) -> (Self, Self) {
+            let x = self.to_array();
+            if x.iter().all(|v| v.abs() < BRANCHLESS_LIMIT) {
+                let (s, c) = sin_cos_x4(x);
+                (Avx4::from_array(s), Avx4::from_array(c))
+            } else {
+                let p = x.map(crate::trig::sin_cos);
+                (
+                    Avx4::from_array(p.map(|v| v.0)),
+                    Avx4::from_array(p.map(|v| v.1)),
+                )
+            }
+        }
+        #[inline(always)]
+        fn atan2(self, x: Self) -> Self {
+            Avx4::from_array(atan2_x4(self.to_array(), x.to_array()))
+        }
+        #[inline(always)]
+        fn exp(self) -> Self {
+            self.each(f64::exp)
+        }
+        #[inline(always)]
+        fn to_degrees(self) -> Self {
+            self.each(f64::to_degrees)
+        }
+    }
+
+    /// The derivative compiled with AVX2.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    unsafe fn derivative(
+        model: &Physics<Avx4>,
+        sea: &SeaPack<'_, Avx4>,
+        t: Avx4,
+        y: &Coordinates<Avx4>,
+        actuators: &Actuators<Avx4>,
+    ) -> (Coordinates<Avx4>, AvxMask) {
+        derivative_pack(model, sea, t, y, actuators)
+    }
+
+    /// The physics step compiled with AVX2 (RK4 around [`derivative`]).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    unsafe fn step_avx2(
+        model: &Physics<Avx4>,
+        sea: &SeaPack<'_, Avx4>,
+        t: Avx4,
+        y: &Coordinates<Avx4>,
+        h: Avx4,
+        actuators: &Actuators<Avx4>,
+    ) -> (Coordinates<Avx4>, AvxMask) {
+        rk4_pack(t, y, h, |t, y| {
+            // SAFETY: this runs inside `step_avx2`, whose caller guarantees AVX2.
+            unsafe { derivative(model, sea, t, y, actuators) }
+        })
+    }
+
+    /// The pack step with AVX2: packing, unpacking and RK4 compiled with AVX2 too.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    unsafe fn run_avx2(sims: &mut [Option<&mut Simulator>; WIDTH], n: usize) -> PackResults {
+        step_pack_with::<Avx4>(sims, n, step)
+    }
+
+    /// [`run_avx2`] behind a safe signature, called by the kernel only after
+    /// `avx2_detected()` (and checked again here).
+    pub fn run(sims: &mut [Option<&mut Simulator>; WIDTH], n: usize) -> PackResults {
+        assert!(avx2_detected(), "the AVX2 kernel needs an AVX2 CPU");
+        // SAFETY: the CPU supports AVX2 (asserted above).
+        unsafe { run_avx2(sims, n) }
+    }
+
+    /// [`step_avx2`] behind a safe signature, for [`crate::sim::step_pack_with`]. The kernel
+    /// hands it out only after `avx2_detected()` (checked again here, once per call).
+    pub fn step(
+        model: &Physics<Avx4>,
+        sea: &SeaPack<'_, Avx4>,
+        t: Avx4,
+        y: &Coordinates<Avx4>,
+        h: Avx4,
+        actuators: &Actuators<Avx4>,
+    ) -> (Coordinates<Avx4>, AvxMask) {
+        assert!(avx2_detected(), "the AVX2 kernel needs an AVX2 CPU");
+        // SAFETY: the CPU supports AVX2 (asserted above).
+        unsafe { step_avx2(model, sea, t, y, h, actuators) }
+    }
 }

@@ -28,10 +28,22 @@ use std::ops::{
     Add, AddAssign, BitAnd, BitOr, Div, DivAssign, Mul, MulAssign, Neg, Not, Sub, SubAssign,
 };
 
-use nalgebra::{SMatrix, Scalar};
+use nalgebra::{Matrix3, SMatrix, Scalar, Vector3};
 use num_traits::{One, Zero};
 
 pub use pack::{F64x4, Mask4, Pack, WIDTH, lane_of};
+
+/// A lane type of [`WIDTH`] lanes, convertible to and from arrays (one value per env).
+pub trait Lane4: Lane {
+    /// The value whose lanes are `a`.
+    fn from_array(a: [f64; WIDTH]) -> Self;
+    /// Its lanes.
+    fn to_array(self) -> [f64; WIDTH];
+    /// The mask whose lanes are `a`.
+    fn mask_from_array(a: [bool; WIDTH]) -> Self::Mask;
+    /// Its lanes.
+    fn mask_to_array(m: Self::Mask) -> [bool; WIDTH];
+}
 
 /// A number of the physics: one env's (`f64`) or one per lane of a pack ([`F64x4`]).
 pub trait Lane:
@@ -114,7 +126,53 @@ pub trait Lane:
 /// the optimiser leaves as a loop for packed lanes).
 #[inline(always)]
 pub fn zeros<T: Lane, const R: usize, const C: usize>() -> SMatrix<T, R, C> {
-    SMatrix::from_fn(|_, _| T::zero())
+    SMatrix::from_array_storage(nalgebra::ArrayStorage([[T::zero(); R]; C]))
+}
+
+/// a × b, as nalgebra computes it (y_a z_b − z_a y_b, …), written out so that it is inlined
+/// for packed lanes.
+#[inline(always)]
+pub fn cross<T: Lane>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(
+        a.y * b.z - a.z * b.y,
+        a.z * b.x - a.x * b.z,
+        a.x * b.y - a.y * b.x,
+    )
+}
+
+/// a · b for 3-vectors, as nalgebra computes it ((a₀b₀ + a₁b₁) + a₂b₂).
+#[inline(always)]
+pub fn dot<T: Lane>(a: &Vector3<T>, b: &Vector3<T>) -> T {
+    a.x * b.x + a.y * b.y + a.z * b.z
+}
+
+/// mᵀ v for a 3×3 matrix, as nalgebra's `tr_mul` computes it (each column dotted with v).
+#[inline(always)]
+pub fn tr_mul<T: Lane>(m: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(
+        m[(0, 0)] * v.x + m[(1, 0)] * v.y + m[(2, 0)] * v.z,
+        m[(0, 1)] * v.x + m[(1, 1)] * v.y + m[(2, 1)] * v.z,
+        m[(0, 2)] * v.x + m[(1, 2)] * v.y + m[(2, 2)] * v.z,
+    )
+}
+
+/// m v, with nalgebra's operation order for a fixed-size product (column by column:
+/// y = m₀ v₀, then y += mⱼ vⱼ), written out so that the product is inlined for packed lanes.
+#[inline(always)]
+pub fn mat_vec<T: Lane, const R: usize, const C: usize>(
+    m: &SMatrix<T, R, C>,
+    v: &SMatrix<T, C, 1>,
+) -> SMatrix<T, R, 1> {
+    let mut y = [T::zero(); R];
+    for (i, yi) in y.iter_mut().enumerate() {
+        *yi = m[(i, 0)] * v[0];
+    }
+    for j in 1..C {
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi = m[(i, j)] * v[j] + *yi;
+        }
+    }
+    SMatrix::from_array_storage(nalgebra::ArrayStorage([y]))
 }
 
 /// Values that a per-lane mask can choose between.

@@ -12,7 +12,7 @@ use std::ops::{
 use nalgebra::SMatrix;
 use num_traits::{One, Zero};
 
-use super::Lane;
+use super::{Lane, Lane4};
 use crate::trig::BRANCHLESS_LIMIT;
 use crate::trig::lanes::sin_cos4;
 
@@ -275,45 +275,66 @@ impl Lane for F64x4 {
     }
 }
 
+impl Lane4 for F64x4 {
+    #[inline(always)]
+    fn from_array(a: [f64; WIDTH]) -> Self {
+        F64x4(a)
+    }
+    #[inline(always)]
+    fn to_array(self) -> [f64; WIDTH] {
+        self.0
+    }
+    #[inline(always)]
+    fn mask_from_array(a: [bool; WIDTH]) -> Mask4 {
+        Mask4(a)
+    }
+    #[inline(always)]
+    fn mask_to_array(m: Mask4) -> [bool; WIDTH] {
+        m.0
+    }
+}
+
 /// Scalar data packed into lanes: lane *l* of the result is `lanes[l]`.
 pub trait Pack {
-    /// The packed form.
-    type Packed;
+    /// The packed form, for the lane type `L`.
+    type Packed<L: Lane4>;
     /// Packs four values.
-    fn pack(lanes: [&Self; WIDTH]) -> Self::Packed;
+    fn pack<L: Lane4>(lanes: [&Self; WIDTH]) -> Self::Packed<L>;
 }
 
 impl Pack for f64 {
-    type Packed = F64x4;
+    type Packed<L: Lane4> = L;
     #[inline(always)]
-    fn pack(l: [&f64; WIDTH]) -> F64x4 {
-        F64x4([*l[0], *l[1], *l[2], *l[3]])
+    fn pack<L: Lane4>(l: [&f64; WIDTH]) -> L {
+        L::from_array([*l[0], *l[1], *l[2], *l[3]])
     }
 }
 
 impl<const R: usize, const C: usize> Pack for SMatrix<f64, R, C> {
-    type Packed = SMatrix<F64x4, R, C>;
+    type Packed<L: Lane4> = SMatrix<L, R, C>;
     #[inline(always)]
-    fn pack(l: [&Self; WIDTH]) -> Self::Packed {
-        SMatrix::from_fn(|i, j| F64x4([l[0][(i, j)], l[1][(i, j)], l[2][(i, j)], l[3][(i, j)]]))
+    fn pack<L: Lane4>(l: [&Self; WIDTH]) -> SMatrix<L, R, C> {
+        SMatrix::from_fn(|i, j| {
+            L::from_array([l[0][(i, j)], l[1][(i, j)], l[2][(i, j)], l[3][(i, j)]])
+        })
     }
 }
 
 impl<X: Pack, const N: usize> Pack for [X; N] {
-    type Packed = [X::Packed; N];
+    type Packed<L: Lane4> = [X::Packed<L>; N];
     #[inline(always)]
-    fn pack(l: [&Self; WIDTH]) -> Self::Packed {
+    fn pack<L: Lane4>(l: [&Self; WIDTH]) -> Self::Packed<L> {
         std::array::from_fn(|k| X::pack([&l[0][k], &l[1][k], &l[2][k], &l[3][k]]))
     }
 }
 
 /// Lane `l` of a packed matrix.
 #[inline(always)]
-pub fn lane_of<const R: usize, const C: usize>(
-    m: &SMatrix<F64x4, R, C>,
+pub fn lane_of<L: Lane4, const R: usize, const C: usize>(
+    m: &SMatrix<L, R, C>,
     l: usize,
 ) -> SMatrix<f64, R, C> {
-    m.map(|v| v.0[l])
+    m.map(|v| v.to_array()[l])
 }
 
 #[cfg(test)]
