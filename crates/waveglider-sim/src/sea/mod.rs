@@ -288,13 +288,16 @@ impl Water<f64> for Sea {
     }
 }
 
+/// Each lane's regular wave, direction (sin, cos) and whether it travels along +x.
+type RegularPack<L> = (Wave<L>, (L, L), <L as Lane>::Mask);
+
 /// The seas of a pack of envs. Regular seas are sampled in lanes (each lane its own wave,
 /// direction and current); spectral seas lane by lane by [`Sea::sample`], whose sum over
 /// the components is already four components wide.
 #[derive(Debug, Clone, Copy)]
 pub struct SeaPack<'a, L: Lane4> {
     seas: [&'a Sea; 4],
-    regular: Option<(Wave<L>, (L, L), L::Mask)>,
+    regular: Option<RegularPack<L>>,
     current: Vector3<L>,
     flowing: L::Mask,
 }

@@ -156,7 +156,7 @@ mod avx2 {
     use crate::sim::{Actuators, derivative_pack, rk4_pack};
     use crate::simd::{Lane, Lane4, WIDTH};
     use crate::trig::BRANCHLESS_LIMIT;
-    use crate::trig::lanes::{atan2_x4, sin_cos_x4};
+    use crate::trig::lanes::{atan2_lanes, sin_cos_lanes};
 
     /// Four f64 lanes in an AVX register. Every operation is the IEEE operation per lane
     /// (add, sub, mul, div, sqrt are correctly rounded; negation and |x| only touch the sign
@@ -411,12 +411,10 @@ mod avx2 {
         }
         #[inline(always)]
         fn sin_cos(self) -> (Self, Self) {
-            let x = self.to_array();
-            if x.iter().all(|v| v.abs() < BRANCHLESS_LIMIT) {
-                let (s, c) = sin_cos_x4(x);
-                (Avx4::from_array(s), Avx4::from_array(c))
+            if Avx4::all(self.abs().lt(Avx4::splat(BRANCHLESS_LIMIT))) {
+                sin_cos_lanes(self)
             } else {
-                let p = x.map(crate::trig::sin_cos);
+                let p = self.to_array().map(crate::trig::sin_cos);
                 (
                     Avx4::from_array(p.map(|v| v.0)),
                     Avx4::from_array(p.map(|v| v.1)),
@@ -425,7 +423,7 @@ mod avx2 {
         }
         #[inline(always)]
         fn atan2(self, x: Self) -> Self {
-            Avx4::from_array(atan2_x4(self.to_array(), x.to_array()))
+            atan2_lanes(self, x)
         }
         #[inline(always)]
         fn exp(self) -> Self {

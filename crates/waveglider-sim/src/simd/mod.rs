@@ -100,6 +100,10 @@ pub trait Lane:
     fn lt(self, other: Self) -> Self::Mask;
     /// x ≤ y.
     fn le(self, other: Self) -> Self::Mask;
+    /// x > y.
+    fn gt(self, other: Self) -> Self::Mask {
+        other.lt(self)
+    }
     /// x ≥ y.
     fn ge(self, other: Self) -> Self::Mask;
     /// x == y.

@@ -14,7 +14,7 @@ use num_traits::{One, Zero};
 
 use super::{Lane, Lane4};
 use crate::trig::BRANCHLESS_LIMIT;
-use crate::trig::lanes::sin_cos4;
+use crate::trig::lanes::{atan2_lanes, sin_cos_lanes};
 
 /// Lanes per pack.
 pub const WIDTH: usize = 4;
@@ -248,14 +248,13 @@ impl Lane for F64x4 {
     fn mask_lane(mask: Mask4, i: usize) -> bool {
         mask.0[i]
     }
-    /// The branch-free four-lane form when every lane is inside its range (its bits are the
+    /// The branch-free lane form ([`sin_cos_lanes`]) when every lane is inside its range (its bits are the
     /// scalar function's, tested in `trig::lanes`), else the scalar function lane by lane.
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         let inside = self.0.iter().all(|x| x.abs() < BRANCHLESS_LIMIT);
         if inside {
-            let (s, c) = sin_cos4(wide::f64x4::from(self.0));
-            (F64x4(s.to_array()), F64x4(c.to_array()))
+            sin_cos_lanes(self)
         } else {
             let pairs = each!(|i| crate::trig::sin_cos(self.0[i]));
             (F64x4(each!(|i| pairs[i].0)), F64x4(each!(|i| pairs[i].1)))
@@ -263,7 +262,7 @@ impl Lane for F64x4 {
     }
     #[inline(always)]
     fn atan2(self, x: Self) -> Self {
-        self.zip(x, crate::trig::atan2)
+        atan2_lanes(self, x)
     }
     #[inline(always)]
     fn exp(self) -> Self {

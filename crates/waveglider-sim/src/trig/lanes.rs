@@ -1,14 +1,16 @@
 //! [`sin_cos`](super::sin_cos) and [`exp_neg`](super::exp_neg) on four lanes at once
 //! (`wide::f64x4`: two SSE2 registers on a baseline x86-64 build, one AVX register where the
-//! build enables it), for the spectral sea's sum over its components; and [`sin_cos_x4`],
-//! [`atan2_x4`] on plain arrays for the lane kernel (`crate::simd`), written lane by lane so
-//! that the AVX2 build packs each line into one instruction.
+//! build enables it), for the spectral sea's sum over its components; and [`sin_cos_lanes`],
+//! [`atan2_lanes`] for any lane type of the lane kernel (`crate::simd`), from its arithmetic
+//! and selects alone.
 //!
 //! The same reductions, kernels and operation order as the scalar functions, with no fused
 //! multiply–add: every lane has the same bits as the scalar function of that lane's
 //! argument (tested), on every machine and for any lane width.
 
 use bytemuck::cast;
+
+use crate::simd::Lane;
 use wide::{f64x4, u64x4};
 
 use super::sin_cos::{
@@ -76,130 +78,83 @@ pub fn exp_neg4(x: f64x4) -> f64x4 {
     valid.select(poly * scale, splat(0.0))
 }
 
-/// `[f(0), f(1), f(2), f(3)]`, written out.
-macro_rules! x4 {
-    (|$i:ident| $e:expr) => {
-        [
-            {
-                let $i = 0;
-                $e
-            },
-            {
-                let $i = 1;
-                $e
-            },
-            {
-                let $i = 2;
-                $e
-            },
-            {
-                let $i = 3;
-                $e
-            },
-        ]
-    };
+/// (sin x, cos x) for any lane type, from its arithmetic and selects alone: the same
+/// reduction and kernels as [`super::sin_cos`], the quadrant k mod 4 found with float
+/// operations (exact for these small integers) instead of bits. The same bits as the scalar
+/// function per lane for |x| < [`super::BRANCHLESS_LIMIT`] (the caller checks).
+#[inline(always)]
+pub fn sin_cos_lanes<T: Lane>(x: T) -> (T, T) {
+    let c = T::splat;
+    let shift = c(ROUND_SHIFT);
+    let k = (x * c(std::f64::consts::FRAC_2_PI) + shift) - shift;
+    let r = (x - k * c(PIO2_HI)) - k * c(PIO2_LO);
+    let z = r * r;
+    let tail = c(S2) + z * (c(S3) + z * (c(S4) + z * (c(S5) + z * c(S6))));
+    let s = r + z * r * (c(S1) + z * tail);
+    let tail = z * (c(C1) + z * (c(C2) + z * (c(C3) + z * (c(C4) + z * (c(C5) + z * c(C6))))));
+    let half = c(0.5) * z;
+    let w = c(1.0) - half;
+    let cs = w + (((c(1.0) - w) - half) + z * tail);
+    // q = k − 4 round(k/4) ∈ {−2, −1, 0, 1, 2}, k mod 4 ≡ q.
+    let m = (k * c(0.25) + shift) - shift;
+    let q = k - c(4.0) * m;
+    let (one, two) = (q.eq_mask(c(1.0)), q.eq_mask(c(2.0)) | q.eq_mask(c(-2.0)));
+    let three = q.eq_mask(c(-1.0));
+    let swap = one | three;
+    let (sin, cos) = (T::select(swap, cs, s), T::select(swap, s, cs));
+    (
+        T::select(two | three, -sin, sin),
+        T::select(one | two, -cos, cos),
+    )
 }
 
-/// [`sin_cos4`] on arrays: the same bits as [`super::sin_cos`] per lane for
-/// |x| < [`super::BRANCHLESS_LIMIT`] (the caller checks).
+/// atan2(y, x) for any lane type: every reduction interval computed and each lane's chosen
+/// by selects (no data-dependent branch); lanes whose |y/x| lies outside (2⁻⁶⁰, 2⁶⁰)
+/// (zeros, infinities, NaN) take the scalar function. The same bits as [`super::atan2`] in every lane.
 #[inline(always)]
-pub fn sin_cos_x4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-    let shifted = x4!(|i| x[i] * std::f64::consts::FRAC_2_PI + ROUND_SHIFT);
-    let k = x4!(|i| shifted[i] - ROUND_SHIFT);
-    let quadrant = x4!(|i| shifted[i].to_bits().wrapping_sub(ROUND_SHIFT.to_bits()));
-    let r = x4!(|i| (x[i] - k[i] * PIO2_HI) - k[i] * PIO2_LO);
-    let z = x4!(|i| r[i] * r[i]);
-    let s = x4!(|i| {
-        let z = z[i];
-        let tail = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-        r[i] + z * r[i] * (S1 + z * tail)
-    });
-    let c = x4!(|i| {
-        let z = z[i];
-        let tail = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
-        let half = 0.5 * z;
-        let w = 1.0 - half;
-        w + (((1.0 - w) - half) + z * tail)
-    });
-    // Odd quadrants swap sin and cos; quadrants 2, 3 negate sin, 1, 2 negate cos.
-    let swap = x4!(|i| 0u64.wrapping_sub(quadrant[i] & 1));
-    let (sb, cb) = (x4!(|i| s[i].to_bits()), x4!(|i| c[i].to_bits()));
-    let sin = x4!(|i| {
-        let v = (cb[i] & swap[i]) | (sb[i] & !swap[i]);
-        f64::from_bits(v ^ ((quadrant[i] & 2) << 62))
-    });
-    let cos = x4!(|i| {
-        let v = (sb[i] & swap[i]) | (cb[i] & !swap[i]);
-        f64::from_bits(v ^ ((quadrant[i].wrapping_add(1) & 2) << 62))
-    });
-    (sin, cos)
-}
-
-/// [`super::atan2`] on arrays, every reduction interval computed and the lane's chosen by
-/// selects (no data-dependent branch); lanes whose |y/x| lies outside (2⁻⁶⁰, 2⁶⁰) (zeros,
-/// infinities, NaN) take the scalar function. The same bits as it in every lane.
-#[inline(always)]
-pub fn atan2_x4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
+pub fn atan2_lanes<T: Lane>(y: T, x: T) -> T {
     use super::atan2::{AT, ATAN_HI, ATAN_LO, PI_HI, PI_LO, RATIO_LIMIT};
-    let t = x4!(|i| y[i].abs() / x[i].abs());
-    let inside = x4!(|i| t[i] > 1.0 / RATIO_LIMIT && t[i] < RATIO_LIMIT);
-    if !(inside[0] & inside[1] & inside[2] & inside[3]) {
-        return x4!(|i| super::atan2(y[i], x[i]));
+    let c = T::splat;
+    let t = y.abs() / x.abs();
+    let inside = t.gt(c(1.0 / RATIO_LIMIT)) & t.lt(c(RATIO_LIMIT));
+    if !T::all(inside) {
+        return T::from_lanes(|l| super::atan2(y.lane(l), x.lane(l)));
     }
-    let reduced = x4!(|i| {
-        let t = t[i];
-        let x1 = (2.0 * t - 1.0) / (2.0 + t);
-        let x2 = (t - 1.0) / (t + 1.0);
-        let x3 = (t - 1.5) / (1.0 + 1.5 * t);
-        let x4 = -1.0 / t;
-        let (c0, c1, c2, c3) = (t < 0.4375, t < 0.6875, t < 1.1875, t < 2.4375);
-        let v = if c3 { x3 } else { x4 };
-        let v = if c2 { x2 } else { v };
-        let v = if c1 { x1 } else { v };
-        if c0 { t } else { v }
-    });
-    let z = x4!(|i| {
-        let xr = reduced[i];
-        let z = xr * xr;
-        let w = z * z;
-        let odd = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
-        let even = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
-        let p = xr * (odd + even);
-        let t = t[i];
-        let (c1, c2, c3) = (t < 0.6875, t < 1.1875, t < 2.4375);
-        let hi = if c1 {
-            ATAN_HI[0]
-        } else if c2 {
-            ATAN_HI[1]
-        } else if c3 {
-            ATAN_HI[2]
-        } else {
-            ATAN_HI[3]
-        };
-        let lo = if c1 {
-            ATAN_LO[0]
-        } else if c2 {
-            ATAN_LO[1]
-        } else if c3 {
-            ATAN_LO[2]
-        } else {
-            ATAN_LO[3]
-        };
-        let near = xr - p;
-        let far = hi - ((p - lo) - xr);
-        if t < 0.4375 { near } else { far }
-    });
-    x4!(|i| {
-        let z = z[i];
-        let (left, below) = (x[i] < 0.0, y[i] < 0.0);
-        let right_half = if below { -z } else { z };
-        let left_half = if below {
-            (z - PI_LO) - PI_HI
-        } else {
-            PI_HI - (z - PI_LO)
-        };
-        if left { left_half } else { right_half }
-    })
+    let x1 = (c(2.0) * t - c(1.0)) / (c(2.0) + t);
+    let x2 = (t - c(1.0)) / (t + c(1.0));
+    let x3 = (t - c(1.5)) / (c(1.0) + c(1.5) * t);
+    let x4 = -c(1.0) / t;
+    let (c0, c1, c2, c3) = (
+        t.lt(c(0.4375)),
+        t.lt(c(0.6875)),
+        t.lt(c(1.1875)),
+        t.lt(c(2.4375)),
+    );
+    let xr = T::select(c3, x3, x4);
+    let xr = T::select(c2, x2, xr);
+    let xr = T::select(c1, x1, xr);
+    let xr = T::select(c0, t, xr);
+    let z = xr * xr;
+    let w = z * z;
+    let at = |i: usize| c(AT[i]);
+    let odd = z * (at(0) + w * (at(2) + w * (at(4) + w * (at(6) + w * (at(8) + w * at(10))))));
+    let even = w * (at(1) + w * (at(3) + w * (at(5) + w * (at(7) + w * at(9)))));
+    let p = xr * (odd + even);
+    let pick = |v: [f64; 4]| {
+        let out = T::select(c3, c(v[2]), c(v[3]));
+        let out = T::select(c2, c(v[1]), out);
+        T::select(c1, c(v[0]), out)
+    };
+    let (hi, lo) = (pick(ATAN_HI), pick(ATAN_LO));
+    let zr = T::select(c0, xr - p, hi - ((p - lo) - xr));
+    let below = y.lt(T::zero());
+    let right = T::select(below, -zr, zr);
+    let left = T::select(
+        below,
+        (zr - c(PI_LO)) - c(PI_HI),
+        c(PI_HI) - (zr - c(PI_LO)),
+    );
+    T::select(x.lt(T::zero()), left, right)
 }
 
 #[cfg(test)]
@@ -232,7 +187,7 @@ mod tests {
     }
 
     #[test]
-    fn the_array_forms_have_the_bits_of_the_scalar_functions() {
+    fn the_generic_lane_forms_have_the_bits_of_the_scalar_functions() {
         use crate::trig::atan2;
         let xs: Vec<f64> = (0..400_000)
             .map(|i| -3.0e4 + i as f64 * 0.150_000_7)
@@ -241,7 +196,8 @@ mod tests {
             .collect();
         for chunk in xs.chunks_exact(4) {
             let a = [chunk[0], chunk[1], chunk[2], chunk[3]];
-            let (s, c) = sin_cos_x4(a);
+            let (s, c) = sin_cos_lanes(crate::simd::F64x4(a));
+            let (s, c) = (s.0, c.0);
             for l in 0..4 {
                 let (s_ref, c_ref) = sin_cos(a[l]);
                 assert_eq!(
@@ -282,7 +238,7 @@ mod tests {
         for chunk in pairs.chunks_exact(4) {
             let y = [chunk[0].0, chunk[1].0, chunk[2].0, chunk[3].0];
             let x = [chunk[0].1, chunk[1].1, chunk[2].1, chunk[3].1];
-            let a = atan2_x4(y, x);
+            let a = atan2_lanes(crate::simd::F64x4(y), crate::simd::F64x4(x)).0;
             for l in 0..4 {
                 assert_eq!(
                     a[l].to_bits(),
