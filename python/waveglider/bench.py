@@ -104,9 +104,7 @@ def physics_us_per_step(kernel: str, num_envs: int, steps: int, repeats: int) ->
     return 1e6 * best_time(core, repeats) / (steps * num_envs * substeps)
 
 
-def kernel_comparison(
-    env_steps: int, repeats: int, rows: list[tuple[str, str]]
-) -> dict[str, Any]:
+def kernel_comparison(env_steps: int, repeats: int, rows: list[tuple[str, str]]) -> dict[str, Any]:
     """Both kernels in one run: env steps/s per core and the physics time per step."""
     out: dict[str, Any] = {"lanes": _core.Batch(4, 1).kernel_resolved}
     per_core: dict[str, dict[str, float]] = {"scalar": {}, "auto": {}}
@@ -118,12 +116,9 @@ def kernel_comparison(
                 rate = vector_env_steps_per_s(n, threads, steps, repeats, kernel=kernel)
                 per_core[kernel][key] = rate / threads
             ratio = per_core["auto"][key] / per_core["scalar"][key]
+            rates = f"{per_core['scalar'][key]:,.0f} / {per_core['auto'][key]:,.0f}"
             rows.append(
-                (
-                    f"per core, N={n} threads={threads}: scalar / auto",
-                    f"{per_core['scalar'][key]:,.0f} / {per_core['auto'][key]:,.0f}"
-                    f"  ({ratio:.2f}x)",
-                )
+                (f"per core, N={n} threads={threads}: scalar / auto", f"{rates}  ({ratio:.2f}x)")
             )
     out["env_steps_per_s_per_core"] = per_core
     out["ratio"] = {k: per_core["auto"][k] / per_core["scalar"][k] for k in per_core["auto"]}
