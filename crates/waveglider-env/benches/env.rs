@@ -1,6 +1,6 @@
 //! Criterion benches of the task: one control step of a single env (125 physics steps of 2 ms
-//! at the defaults), and a
-//! batch step at N = 1, 64, 1024 on 1 and 2 threads.
+//! at the defaults), and a batch step at N = 1, 64, 256, 1024 on 1 and 2 threads, on the
+//! scalar and the lane kernel (`batch_step/{scalar,auto}_n64_threads1`, ...).
 //!
 //! `cargo bench -p waveglider-env --bench env`. Seeded inputs; setup outside the timed region.
 
@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use waveglider_env::EnvConfig;
-use waveglider_env::batch::{AutoresetMode, Batch};
+use waveglider_env::batch::{AutoresetMode, Batch, Kernel};
 use waveglider_env::env::{Env, ResetOptions};
 use waveglider_env::observation::OBS_DIM;
 
@@ -37,18 +37,20 @@ fn control_step(c: &mut Criterion) {
 fn batch_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("batch_step");
     group.sample_size(10);
-    for n in [1usize, 64, 1024] {
+    for n in [1usize, 64, 256, 1024] {
         for threads in [1usize, 2] {
-            let mut batch =
-                Batch::new(EnvConfig::default(), n, threads, AutoresetMode::NextStep).unwrap();
-            batch
-                .reset(Some(0), &ResetOptions::default(), None)
-                .unwrap();
-            let a = actions(n);
-            group.throughput(Throughput::Elements(n as u64));
-            group.bench_function(format!("n{n}_threads{threads}"), |b| {
-                b.iter(|| batch.step(black_box(&a)).unwrap())
-            });
+            for kernel in [Kernel::Scalar, Kernel::Auto] {
+                let mut batch =
+                    Batch::new(EnvConfig::default(), n, threads, AutoresetMode::NextStep).unwrap();
+                batch.set_kernel(kernel);
+                batch
+                    .reset(Some(0), &ResetOptions::default(), None)
+                    .unwrap();
+                let a = actions(n);
+                group.throughput(Throughput::Elements(n as u64));
+                let name = format!("{}_n{n}_threads{threads}", kernel.name());
+                group.bench_function(name, |b| b.iter(|| batch.step(black_box(&a)).unwrap()));
+            }
         }
     }
     group.finish();

@@ -76,7 +76,7 @@ fn trace(
 
 #[test]
 fn the_lane_kernel_is_the_scalar_kernel_bit_for_bit_on_every_id() {
-    for id in 0..ENV_IDS.len() {
+    for (id, env_id) in ENV_IDS.iter().enumerate() {
         for mode in [AutoresetMode::NextStep, AutoresetMode::SameStep] {
             let scalar = trace(id, Kernel::Scalar, 6, 1, mode, 30);
             for (n_threads, label) in [(1, "one thread"), (2, "two threads")] {
@@ -84,7 +84,7 @@ fn the_lane_kernel_is_the_scalar_kernel_bit_for_bit_on_every_id() {
                 assert!(
                     scalar == packed,
                     "{} {mode:?} {label}: the lane kernel differs",
-                    ENV_IDS[id].id
+                    env_id.id
                 );
             }
         }

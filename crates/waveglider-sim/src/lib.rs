@@ -9,6 +9,8 @@
 //! Data flows one way: [`params`] → [`model`] and [`sea`] → [`kinematics`] → [`loads`] → [`dynamics`] →
 //! [`integrate`] → [`sim`]. Parameters are immutable; [`state::State`] is plain data. [`trig`]
 //! is the hot path's own sin/cos and atan2 (no library call, the same bits on every machine).
+//! All of it is generic over [`simd::Lane`]: `f64` for one simulator, four lanes for four
+//! ([`simd::kernel::step_pack`], bitwise the same per lane).
 //!
 //! ```
 //! use waveglider_sim::{params::Config, sim::{Simulator, DEFAULT_DT}};

@@ -1,22 +1,25 @@
-//! The lane kernel: [`step_pack`] steps up to four simulators at once, one env per lane of
-//! [`F64x4`](super::F64x4), with the derivative compiled for the best instruction set this
-//! CPU has, picked once at run time:
+//! The lane kernel: [`step_pack`] steps up to four simulators at once, one env per lane,
+//! on the best instruction set this CPU has, picked once at run time:
 //!
-//! - [`Isa::Avx2`]: the same generic code compiled with AVX2 enabled, so that each
-//!   four-lane operation is one 256-bit instruction (x86-64 CPUs since 2013);
-//! - [`Isa::Portable`]: compiled for the build's baseline target (on x86-64, SSE2: two lanes
-//!   per instruction); used everywhere else.
+//! - [`Isa::Avx2`]: the generic physics on `avx2::Avx4`, a lane type whose operations are
+//!   the AVX instructions themselves (four lanes in one 256-bit register), with the pack step
+//!   and the derivative compiled with AVX2 (x86-64 CPUs since 2013);
+//! - [`Isa::Portable`]: the same on [`F64x4`] (plain arrays), compiled for the
+//!   build's baseline target (on x86-64, SSE2: two lanes per instruction); used everywhere
+//!   else.
 //!
-//! Both are bitwise the scalar path in every lane (module [`super`] says why; FMA is not
+//! Both are bitwise the scalar path in every lane (module [`super`] says why; FMA is never
 //! enabled, so no multiply–add is fused). `WAVEGLIDER_ISA=portable` in the environment forces
 //! the portable build (for comparison runs).
 //!
 //! # Safety
 //!
-//! This is the crate's only module with `unsafe`. Its one invariant: the AVX2 builds of the
-//! step and derivative ([`avx2_step`], [`avx2_derivative`]) is called only after `is_x86_feature_detected!("avx2")` returned
-//! true in this process, because it may execute AVX2 instructions. [`stage_for`] is the only
-//! place that hands it out, and it checks first.
+//! This is the crate's only module with `unsafe`. Its one invariant: AVX instructions run
+//! only after `is_x86_feature_detected!("avx2")` returned true in this process. They are
+//! inside `avx2`: the operations of `Avx4` (values of that type are created only inside
+//! the AVX2 pack step) and the two `#[target_feature(enable = "avx2")]` functions. The only
+//! ways in, `avx2::run` and `avx2::step`, assert the CPU check before they call them, and the
+//! kernel selects them only when the check holds.
 #![allow(unsafe_code)]
 
 use crate::model::Physics;
