@@ -13,12 +13,14 @@
 //! - a branch on a value becomes [`if_else`]: for `f64` it is the branch itself; for a pack it
 //!   runs only the taken side when every lane agrees, and otherwise both sides and a per-lane
 //!   select, so each lane gets exactly the side its own scalar run would have taken;
-//! - what has no lane form (the platform's `exp`, the foils' table lookup, the fdlibm
-//!   `atan2`, the irregular sea's sum, the strip buoyancy) is evaluated lane by lane by the
-//!   scalar function itself ([`Lane::map`], [`Lane::from_lanes`]).
+//! - sin/cos and atan2 have lane forms built from the lane type's own arithmetic and selects
+//!   (`trig::lanes`, tested bitwise against the scalar functions);
+//! - what has no lane form (the platform's `exp`, the foils' table lookup, the irregular
+//!   sea's sum, the strip buoyancy) is evaluated lane by lane by the scalar function itself
+//!   ([`Lane::map`], [`Lane::from_lanes`]).
 //!
-//! [`kernel`] steps packs of simulators; it holds the crate's only `unsafe` (the call into
-//! the AVX2 build of the step, after the CPU was checked).
+//! [`kernel`] steps packs of simulators on the best instruction set of the CPU; it holds the
+//! crate's only `unsafe` (the AVX2 lane type and the AVX2 builds, used after the CPU check).
 
 pub mod kernel;
 mod pack;

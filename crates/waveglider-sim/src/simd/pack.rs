@@ -1,8 +1,9 @@
 //! [`F64x4`]: four f64 lanes as a plain array, every operation written lane by lane with the
-//! scalar operation. Compiled for the baseline target the optimiser packs them into SSE2
-//! pairs; inside the AVX2 build of the kernel ([`super::kernel`]) into one 256-bit register.
-//! Either way each lane is computed by the scalar IEEE operation (no fused multiply–add: Rust
-//! never contracts, and the kernel does not enable FMA).
+//! scalar operation: the portable build of the lane kernel (compiled for the baseline target,
+//! where the optimiser packs pairs of lanes into SSE2 registers). Each lane is computed by
+//! the scalar IEEE operation (no fused multiply–add: Rust never contracts). The AVX2 build
+//! has its own lane type on the AVX instructions ([`super::kernel`]). Also the [`Pack`]
+//! trait, which packs four scalar models, waves or matrices into any four-lane type.
 
 use std::fmt::Debug;
 use std::ops::{
