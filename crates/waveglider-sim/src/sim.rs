@@ -1,7 +1,7 @@
 //! The simulator: an immutable vehicle model, a sea, a state, a physics step. The control period is the caller's: a
 //! command (stop angles, thrust) holds until changed, and `step` advances whole physics steps.
 
-use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, SVector, Vector3};
 
 use crate::dynamics::forward;
 use crate::dynamics::mass_matrix::{self, Matrix8};
@@ -12,7 +12,7 @@ use crate::loads::{self, Actuation, Generalized, GeneralizedOf, Loads};
 use crate::model::{Model, Perturbation, Physics};
 use crate::params::{Config, CurrentParams, SeaParams};
 use crate::sea::{Sea, SeaPack, Water};
-use crate::simd::{Lane, Lane4, Pack, WIDTH};
+use crate::simd::{Lane, Lane4, Pack, Select, WIDTH};
 use crate::state::State;
 
 /// Default physics step (s): resolves the stop contacts and the foil stall (docs/model.md §6).
@@ -303,8 +303,19 @@ impl Simulator {
         if !ok {
             return None;
         }
-        let next = unpack(&y1, state.time + dt, limits, rudder);
-        self.accepted(state, next)
+        let next = with_unit_attitude(&y1);
+        let bounds = self.step_bounds();
+        accepted(&y, &next, state.time + dt, limits, rudder, &bounds)
+            .then(|| unpack(&next, state.time + dt, limits, rudder))
+    }
+
+    /// The bounds [`accepted`] holds a step from this simulator to.
+    fn step_bounds(&self) -> StepBounds {
+        let reach = MAX_STEP_FACTOR * crate::state::envelope::MAX_SPEED_M_S * self.dt;
+        StepBounds {
+            reach_squared: reach * reach,
+            energy: MAX_STEP_FACTOR * self.max_propeller_power() * self.dt,
+        }
     }
 
     /// Loads and kinematics at the current state (for diagnostics and logging).
@@ -425,11 +436,10 @@ fn pack(s: &State) -> Coordinates {
 }
 
 fn unpack(y: &Coordinates, time: f64, limits: [f64; 2], rudder: f64) -> State {
-    let attitude = UnitQuaternion::new_normalize(Quaternion::new(y[3], y[4], y[5], y[6]));
     State {
         time,
         position: y.fixed_rows::<3>(0).into_owned(),
-        attitude: attitude.into_inner(),
+        attitude: Quaternion::new(y[3], y[4], y[5], y[6]),
         joints: [y[7], y[8]],
         twist: y.fixed_rows::<6>(9).into_owned(),
         joint_rates: [y[15], y[16]],
@@ -441,9 +451,77 @@ fn unpack(y: &Coordinates, time: f64, limits: [f64; 2], rudder: f64) -> State {
     }
 }
 
+/// `y` with its attitude quaternion (y₃…y₆ = w, x, y, z) scaled to unit norm, as nalgebra's
+/// `UnitQuaternion::new_normalize` does it: n = √(0 + ((x² + z²) + (y² + w²))), each
+/// coordinate divided by n.
+#[inline(always)]
+fn with_unit_attitude<T: Lane>(y: &Coordinates<T>) -> Coordinates<T> {
+    let (w, i, j, k) = (y[3], y[4], y[5], y[6]);
+    let norm = (T::zero() + ((i * i + k * k) + (j * j + w * w))).sqrt();
+    let mut out = *y;
+    out[3] = w / norm;
+    out[4] = i / norm;
+    out[5] = j / norm;
+    out[6] = k / norm;
+    out
+}
+
+/// What an accepted step may do, per simulator: the squared distance the hull may move and
+/// the propeller energy it may use.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct StepBounds<T: Lane = f64> {
+    reach_squared: T,
+    energy: T,
+}
+
+/// Whether the step from coordinates `before` to `next` (attitude already unit, reached at
+/// `time` with the stops at `limits` and the rudder at `rudder`) is accepted: every number
+/// of the next state finite, inside the physical envelope, the hull moved within the reach
+/// and the propeller energy grown by at most the bound. Per lane; for one env the same
+/// decision as [`State::is_physical`] of the next state and the step checks.
+#[inline(always)]
+#[allow(clippy::eq_op)] // v − v is the finiteness test, per lane
+fn accepted<T: Lane>(
+    before: &Coordinates<T>,
+    next: &Coordinates<T>,
+    time: T,
+    limits: [T; 2],
+    rudder: T,
+    bounds: &StepBounds<T>,
+) -> T::Mask {
+    use crate::state::envelope::*;
+    let c = T::splat;
+    // Finite: v − v is 0 exactly for every finite v, NaN for NaN and ±∞.
+    let zero = T::zero();
+    let finite = |v: T| (v - v).eq_mask(zero);
+    let mut ok = finite(time) & finite(limits[0]) & finite(limits[1]) & finite(rudder);
+    for k in 0..20 {
+        ok = ok & finite(next[k]);
+    }
+    let speed2 = next[9] * next[9] + next[10] * next[10] + next[11] * next[11];
+    let rate2 = next[12] * next[12] + next[13] * next[13] + next[14] * next[14];
+    ok = ok
+        & speed2.le(c(MAX_SPEED_M_S * MAX_SPEED_M_S))
+        & rate2.le(c(MAX_BODY_RATE_RAD_S * MAX_BODY_RATE_RAD_S))
+        & next[15].abs().le(c(MAX_JOINT_RATE_RAD_S))
+        & next[16].abs().le(c(MAX_JOINT_RATE_RAD_S))
+        & next[7].abs().le(c(MAX_JOINT_ANGLE_RAD))
+        & next[8].abs().le(c(MAX_JOINT_ANGLE_RAD))
+        & next[2].abs().le(c(MAX_DEPTH_M));
+    // nalgebra's norm_squared of the move: 0 + ((d₀² + d₁²) + d₂²).
+    let (d0, d1, d2) = (
+        next[0] - before[0],
+        next[1] - before[1],
+        next[2] - before[2],
+    );
+    let moved = zero + (d0 * d0 + d1 * d1 + d2 * d2);
+    let gained = next[18] - before[18];
+    ok & moved.le(bounds.reach_squared) & zero.le(gained) & gained.le(bounds.energy)
+}
+
 /// `current` moved toward `command` by at most `max_move`.
-#[inline]
-fn toward(current: f64, command: f64, max_move: f64) -> f64 {
+#[inline(always)]
+fn toward<T: Lane>(current: T, command: T, max_move: T) -> T {
     current + (command - current).clamp(-max_move, max_move)
 }
 
@@ -633,83 +711,87 @@ pub(crate) fn step_pack_with<L: Lane4>(
         states = refs.map(|s| s.state);
         let physics: Physics<L> = Physics::pack(refs.map(|s| &s.model.physics));
         let sea = SeaPack::new(refs.map(|s| &s.sea));
-        let mut live = active;
-        let dt = L::from_array(refs.map(|s| s.dt));
-        let thrust_cmd = L::from_array(refs.map(|s| s.command.thrust));
+        let lanes = |f: &dyn Fn(&Simulator) -> f64| L::from_array(refs.map(f));
+        let dt = lanes(&|s| s.dt);
+        let thrust_cmd = lanes(&|s| s.command.thrust);
+        let commanded = [
+            lanes(&|s| s.command.limits[0]),
+            lanes(&|s| s.command.limits[1]),
+        ];
+        let commanded_rudder = lanes(&|s| s.command.rudder);
+        let stop_move = lanes(&|s| s.model.joint.limit_rate * s.dt);
+        let rudder_move = lanes(&|s| s.model.rudder.rate * s.dt);
+        let scalar_bounds = refs.map(|s| s.step_bounds());
+        let bounds = StepBounds {
+            reach_squared: L::from_array(scalar_bounds.map(|b| b.reach_squared)),
+            energy: L::from_array(scalar_bounds.map(|b| b.energy)),
+        };
+        // The state stays packed through the n steps: coordinates, time, stops and rudder.
+        let ys = states.map(|s| pack(&s));
+        let mut y =
+            Coordinates::<L>::from_fn(|i, _| L::from_array(std::array::from_fn(|l| ys[l][i])));
+        let mut time = L::from_array(states.map(|s| s.time));
+        let mut held = [
+            L::from_array(states.map(|s| s.limits[0])),
+            L::from_array(states.map(|s| s.limits[1])),
+        ];
+        let mut held_rudder = L::from_array(states.map(|s| s.rudder));
+        let mut live = L::mask_from_array(active);
         for _ in 0..n {
             if crate::interrupt::requested() {
+                let (live, time) = (L::mask_to_array(live), time.to_array());
                 for l in 0..WIDTH {
                     if live[l] {
-                        results[l] = Some(Err(SimError::Interrupted {
-                            time: states[l].time,
-                        }));
+                        results[l] = Some(Err(SimError::Interrupted { time: time[l] }));
                     }
                 }
                 break;
             }
-            let mut limits = [[0.0; 2]; WIDTH];
-            let mut rudder = [0.0; WIDTH];
-            let mut ys = [Coordinates::zeros(); WIDTH];
-            for l in 0..WIDTH {
-                let (sim, state) = (refs[l], &states[l]);
-                let stop_move = sim.model.joint.limit_rate * sim.dt;
-                let (commanded, held) = (sim.command.limits, state.limits);
-                limits[l] = [
-                    toward(held[0], commanded[0], stop_move),
-                    toward(held[1], commanded[1], stop_move),
-                ];
-                rudder[l] = toward(
-                    state.rudder,
-                    sim.command.rudder,
-                    sim.model.rudder.rate * sim.dt,
-                );
-                ys[l] = pack(state);
-            }
-            let y =
-                Coordinates::<L>::from_fn(|i, _| L::from_array(std::array::from_fn(|l| ys[l][i])));
+            let limits = [
+                toward(held[0], commanded[0], stop_move),
+                toward(held[1], commanded[1], stop_move),
+            ];
+            let rudder = toward(held_rudder, commanded_rudder, rudder_move);
             let actuators = Actuators {
-                limits: [
-                    L::from_array(limits.map(|x| x[0])),
-                    L::from_array(limits.map(|x| x[1])),
-                ],
+                limits,
                 thrust_cmd,
-                rudder: L::from_array(rudder),
-                rudder_rate: L::from_array(std::array::from_fn(|l| {
-                    (rudder[l] - states[l].rudder) / refs[l].dt
-                })),
+                rudder,
+                rudder_rate: (rudder - held_rudder) / dt,
             };
-            let time = L::from_array(states.map(|s| s.time));
             let (y1, ok) = stage(&physics, &sea, time, &y, dt, &actuators);
-            // Lane by lane, one store per coordinate.
-            let lanes: [[f64; WIDTH]; 20] = std::array::from_fn(|i| y1[i].to_array());
-            let ok = L::mask_to_array(ok);
-            for l in 0..WIDTH {
-                if !live[l] {
-                    continue;
-                }
-                let state = &states[l];
-                let next = ok[l]
-                    .then(|| {
-                        let next = unpack(
-                            &Coordinates::from_fn(|i, _| lanes[i][l]),
-                            state.time + refs[l].dt,
-                            limits[l],
-                            rudder[l],
-                        );
-                        refs[l].accepted(state, next)
-                    })
-                    .flatten();
-                match next {
-                    Some(next) => states[l] = next,
-                    None => {
-                        results[l] = Some(Err(SimError::Diverged { time: state.time }));
-                        live[l] = false;
+            let next = with_unit_attitude(&y1);
+            let next_time = time + dt;
+            let accept = live & ok & accepted(&y, &next, next_time, limits, rudder, &bounds);
+            let refused = live & !accept;
+            if L::any(refused) {
+                let (refused, time) = (L::mask_to_array(refused), time.to_array());
+                for l in 0..WIDTH {
+                    if refused[l] {
+                        results[l] = Some(Err(SimError::Diverged { time: time[l] }));
                     }
                 }
             }
-            if !live.iter().any(|l| *l) {
+            live = accept;
+            y = Select::select(accept, next, y);
+            time = L::select(accept, next_time, time);
+            held = [
+                L::select(accept, limits[0], held[0]),
+                L::select(accept, limits[1], held[1]),
+            ];
+            held_rudder = L::select(accept, rudder, held_rudder);
+            if !L::any(live) {
                 break;
             }
+        }
+        let (time, held, held_rudder) = (
+            time.to_array(),
+            held.map(|h| h.to_array()),
+            held_rudder.to_array(),
+        );
+        let columns: [[f64; WIDTH]; 20] = std::array::from_fn(|i| y[i].to_array());
+        for l in 0..WIDTH {
+            let y = Coordinates::from_fn(|i, _| columns[i][l]);
+            states[l] = unpack(&y, time[l], [held[0][l], held[1][l]], held_rudder[l]);
         }
     }
     for (sim, state) in sims.iter_mut().zip(states) {
@@ -869,20 +951,6 @@ impl Simulator {
         let t = p.max_thrust;
         let induced = (2.0 * t / (self.model.density * p.disk_area)).sqrt();
         t * (crate::state::envelope::MAX_SPEED_M_S + induced) / p.efficiency
-    }
-
-    /// `next` if the step from `before` to it is physical: finite, inside the envelope, the
-    /// hull moved by at most [`MAX_STEP_FACTOR`] × the envelope speed × dt, and the propeller
-    /// energy grew by at most [`MAX_STEP_FACTOR`] × [`Simulator::max_propeller_power`] × dt
-    /// (the factor leaves room for RK4's intermediate stages).
-    #[inline]
-    fn accepted(&self, before: &State, next: State) -> Option<State> {
-        let gained = next.propeller_energy - before.propeller_energy;
-        let reach = MAX_STEP_FACTOR * crate::state::envelope::MAX_SPEED_M_S * self.dt;
-        let physical = next.is_physical()
-            && (next.position - before.position).norm_squared() <= reach * reach
-            && (0.0..=MAX_STEP_FACTOR * self.max_propeller_power() * self.dt).contains(&gained);
-        physical.then_some(next)
     }
 
     /// Checks a caller's state for this simulator: every entry finite, a unit quaternion,
