@@ -1140,3 +1140,81 @@ fn check_stops_hold(model: &Model) -> Result<(), ConfigError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state::envelope::*;
+
+    /// The step acceptance in lanes makes the decision the state's own checks make:
+    /// [`State::is_physical`] of the next state, the reach and the energy bound.
+    #[test]
+    fn acceptance_is_the_states_physical_check_and_the_step_bounds() {
+        let sim = Simulator::new(Config::calibrated(), DEFAULT_DT).unwrap();
+        let bounds = sim.step_bounds();
+        let before = *sim.state();
+        let edges = [
+            0.0,
+            0.5,
+            MAX_SPEED_M_S,
+            MAX_SPEED_M_S.next_up(),
+            MAX_JOINT_ANGLE_RAD,
+            MAX_JOINT_ANGLE_RAD.next_up(),
+            MAX_JOINT_RATE_RAD_S,
+            MAX_JOINT_RATE_RAD_S * 1.01,
+            MAX_DEPTH_M.next_up(),
+            f64::NAN,
+            f64::INFINITY,
+            -3.0,
+        ];
+        let mut seed = 7u64;
+        let mut draw = |n: usize| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) as usize % n
+        };
+        let (mut refused, mut accepted_count) = (0, 0);
+        for _ in 0..20_000 {
+            let mut next = before;
+            next.time += sim.dt();
+            // A few entries moved to an edge (or a little past one), the rest as they are.
+            for _ in 0..1 + draw(3) {
+                let v = edges[draw(edges.len())] * if draw(2) == 0 { 1.0 } else { -1.0 };
+                match draw(9) {
+                    0 => next.twist[draw(3)] = v,
+                    1 => next.twist[3 + draw(3)] = v * 2.0,
+                    2 => next.joint_rates[draw(2)] = v * 50.0,
+                    3 => next.joints[draw(2)] = v * 0.3,
+                    4 => next.position[draw(3)] = v * if draw(2) == 0 { 1e-3 } else { 250.0 },
+                    5 => next.propeller_energy = v * 1e-3,
+                    6 => next.limits[draw(2)] = v,
+                    7 => next.rudder = v,
+                    _ => next.rudder_energy = v,
+                }
+            }
+            let gained = next.propeller_energy - before.propeller_energy;
+            let expected = next.is_physical()
+                && (next.position - before.position).norm_squared() <= bounds.reach_squared
+                && (0.0..=bounds.energy).contains(&gained);
+            let got = accepted(
+                &pack(&before),
+                &pack(&next),
+                next.time,
+                next.limits,
+                next.rudder,
+                &bounds,
+            );
+            assert_eq!(got, expected, "{next:?}");
+            if got {
+                accepted_count += 1;
+            } else {
+                refused += 1;
+            }
+        }
+        assert!(
+            refused > 1000 && accepted_count > 1000,
+            "{refused} / {accepted_count}"
+        );
+    }
+}
