@@ -81,3 +81,34 @@ def test_a_bad_kernel_names_the_argument_the_choices_and_the_value(bad):
 
     with pytest.raises(InvalidInputError, match=repr(bad) if isinstance(bad, str) else str(bad)):
         WaveGliderVecEnv(2, kernel=bad)
+
+
+def test_the_portable_fallback_is_chosen_by_the_environment_and_gives_the_same_bits():
+    """``WAVEGLIDER_ISA=portable`` (read once per process) makes ``auto`` run the portable
+    lane build, as on a CPU without AVX2; its envs equal the scalar kernel's."""
+    import os
+    import subprocess
+    import sys
+
+    script = (
+        "import numpy as np\n"
+        "from waveglider.vector import WaveGliderVectorEnv\n"
+        "out = []\n"
+        "for k in ('auto', 'scalar'):\n"
+        "    v = WaveGliderVectorEnv(5, kernel=k, max_episode_steps=4)\n"
+        "    o, _ = v.reset(seed=1)\n"
+        "    rng = np.random.default_rng(0)\n"
+        "    rows = [o]\n"
+        "    for _ in range(9):\n"
+        "        o, r, *_ = v.step(rng.uniform(-1, 1, (5, 3)).astype(np.float32))\n"
+        "        rows += [o, r]\n"
+        "    out.append(b''.join(x.tobytes() for x in rows))\n"
+        "    resolved = v.kernel_resolved if k == 'auto' else None\n"
+        "    if resolved: print(resolved)\n"
+        "print(out[0] == out[1])\n"
+    )
+    env = {**os.environ, "WAVEGLIDER_ISA": "portable"}
+    done = subprocess.run(
+        [sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True
+    )
+    assert done.stdout.split() == ["portable", "x4", "True"], done.stdout + done.stderr
