@@ -190,8 +190,11 @@ impl<T: Lane> Foil<T> {
     /// gather: lane by lane.
     #[inline(always)]
     pub fn coefficients(&self, alpha: T) -> (T, T) {
-        let lift = T::from_lanes(|l| self.tables.lift.at(GridPoint::of(alpha.lane(l).abs())));
-        let drag = T::from_lanes(|l| self.tables.drag.at(GridPoint::of(alpha.lane(l).abs())));
+        // One grid point per lane for both tables.
+        let (lift, drag) = T::from_lane_pairs(|l| {
+            let p = GridPoint::of(alpha.lane(l).abs());
+            (self.tables.lift.at(p), self.tables.drag.at(p))
+        });
         // × 1 (the default scales) is exact: the nominal tables' values, bit for bit.
         let cl = lift * self.scales[0];
         (

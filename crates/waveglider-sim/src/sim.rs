@@ -655,17 +655,6 @@ pub(crate) fn derivative_pack<L: Lane4>(
     )
 }
 
-/// The RK4 step of a pack around a derivative `f` (which the kernel compiles separately).
-#[inline(always)]
-pub(crate) fn rk4_pack<L: Lane4>(
-    t: L,
-    y: &Coordinates<L>,
-    h: L,
-    f: impl FnMut(L, &Coordinates<L>) -> (Coordinates<L>, L::Mask),
-) -> (Coordinates<L>, L::Mask) {
-    rk4_lanes(t, y, h, f)
-}
-
 /// The outcome of a pack step for each lane: None for a lane that held no simulator.
 pub type PackResults = [Option<Result<(), SimError>>; WIDTH];
 

@@ -22,10 +22,11 @@
 //! kernel selects them only when the check holds.
 #![allow(unsafe_code)]
 
+use crate::integrate::rk4_lanes;
 use crate::model::Physics;
 use crate::sea::SeaPack;
 pub use crate::sim::PackResults;
-use crate::sim::{Actuators, Simulator, derivative_pack, rk4_pack, step_pack_with};
+use crate::sim::{Actuators, Simulator, derivative_pack, step_pack_with};
 
 use super::{F64x4, Mask4, WIDTH};
 
@@ -95,11 +96,6 @@ pub fn step_pack_on(
     sims: &mut [Option<&mut Simulator>; WIDTH],
     n: usize,
 ) -> Option<PackResults> {
-    step_on(isa, sims, n)
-}
-
-/// The physics step compiled for `isa`: the pack step on the lane type of that build.
-fn step_on(isa: Isa, sims: &mut [Option<&mut Simulator>; WIDTH], n: usize) -> Option<PackResults> {
     match isa {
         Isa::Portable => Some(portable_run(sims, n)),
         #[cfg(target_arch = "x86_64")]
@@ -137,7 +133,7 @@ fn portable_step(
     h: F64x4,
     actuators: &Actuators<F64x4>,
 ) -> (Coordinates<F64x4>, Mask4) {
-    rk4_pack(t, y, h, |t, y| {
+    rk4_lanes(t, y, h, |t, y| {
         portable_derivative(model, sea, t, y, actuators)
     })
 }
@@ -154,12 +150,11 @@ mod avx2 {
     use num_traits::{One, Zero};
 
     use super::{Coordinates, PackResults, Simulator, avx2_detected, step_pack_with};
+    use crate::integrate::rk4_lanes;
     use crate::model::Physics;
     use crate::sea::SeaPack;
-    use crate::sim::{Actuators, derivative_pack, rk4_pack};
+    use crate::sim::{Actuators, derivative_pack};
     use crate::simd::{Lane, Lane4, WIDTH};
-    use crate::trig::BRANCHLESS_LIMIT;
-    use crate::trig::lanes::{atan2_lanes, sin_cos_lanes};
 
     /// Four f64 lanes in an AVX register. Every operation is the IEEE operation per lane
     /// (add, sub, mul, div, sqrt are correctly rounded; negation and |x| only touch the sign
@@ -273,16 +268,6 @@ mod avx2 {
 
     impl Avx4 {
         #[inline(always)]
-        fn zip(self, o: Avx4, f: impl Fn(f64, f64) -> f64) -> Avx4 {
-            let (a, b) = (self.to_array(), o.to_array());
-            Avx4::from_array([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
-        }
-        #[inline(always)]
-        fn each(self, f: impl Fn(f64) -> f64) -> Avx4 {
-            let a = self.to_array();
-            Avx4::from_array([f(a[0]), f(a[1]), f(a[2]), f(a[3])])
-        }
-        #[inline(always)]
         fn bits(m: AvxMask) -> i32 {
             // SAFETY: see `Avx4`.
             unsafe { _mm256_movemask_pd(m.0) }
@@ -319,7 +304,6 @@ mod avx2 {
 
     impl Lane for Avx4 {
         type Mask = AvxMask;
-        const LANES: usize = WIDTH;
         #[inline(always)]
         fn splat(v: f64) -> Self {
             // SAFETY: see `Avx4`.
@@ -338,8 +322,22 @@ mod avx2 {
             Avx4::mask_from_array([f(0), f(1), f(2), f(3)])
         }
         #[inline(always)]
+        fn from_lane_pairs(mut f: impl FnMut(usize) -> (f64, f64)) -> (Self, Self) {
+            let p = [f(0), f(1), f(2), f(3)];
+            (
+                Avx4::from_array(p.map(|v| v.0)),
+                Avx4::from_array(p.map(|v| v.1)),
+            )
+        }
+        #[inline(always)]
         fn map(self, f: impl Fn(f64) -> f64) -> Self {
-            self.each(f)
+            let a = self.to_array();
+            Avx4::from_array([f(a[0]), f(a[1]), f(a[2]), f(a[3])])
+        }
+        #[inline(always)]
+        fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+            let (a, b) = (self.to_array(), o.to_array());
+            Avx4::from_array([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
         }
         #[inline(always)]
         fn sqrt(self) -> Self {
@@ -352,28 +350,6 @@ mod avx2 {
             Avx4(unsafe {
                 _mm256_and_pd(self.0, _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX)))
             })
-        }
-        #[inline(always)]
-        fn max(self, other: Self) -> Self {
-            self.zip(other, f64::max)
-        }
-        #[inline(always)]
-        fn min(self, other: Self) -> Self {
-            self.zip(other, f64::min)
-        }
-        #[inline(always)]
-        fn clamp(self, lo: Self, hi: Self) -> Self {
-            let (x, lo, hi) = (self.to_array(), lo.to_array(), hi.to_array());
-            Avx4::from_array([
-                x[0].clamp(lo[0], hi[0]),
-                x[1].clamp(lo[1], hi[1]),
-                x[2].clamp(lo[2], hi[2]),
-                x[3].clamp(lo[3], hi[3]),
-            ])
-        }
-        #[inline(always)]
-        fn signum(self) -> Self {
-            self.each(f64::signum)
         }
         #[inline(always)]
         fn lt(self, other: Self) -> AvxMask {
@@ -408,34 +384,6 @@ mod avx2 {
         fn any(mask: AvxMask) -> bool {
             Avx4::bits(mask) != 0
         }
-        #[inline(always)]
-        fn mask_lane(mask: AvxMask, i: usize) -> bool {
-            Avx4::bits(mask) >> i & 1 != 0
-        }
-        #[inline(always)]
-        fn sin_cos(self) -> (Self, Self) {
-            if Avx4::all(self.abs().lt(Avx4::splat(BRANCHLESS_LIMIT))) {
-                sin_cos_lanes(self)
-            } else {
-                let p = self.to_array().map(crate::trig::sin_cos);
-                (
-                    Avx4::from_array(p.map(|v| v.0)),
-                    Avx4::from_array(p.map(|v| v.1)),
-                )
-            }
-        }
-        #[inline(always)]
-        fn atan2(self, x: Self) -> Self {
-            atan2_lanes(self, x)
-        }
-        #[inline(always)]
-        fn exp(self) -> Self {
-            self.each(f64::exp)
-        }
-        #[inline(always)]
-        fn to_degrees(self) -> Self {
-            self.each(f64::to_degrees)
-        }
     }
 
     /// The derivative compiled with AVX2.
@@ -468,7 +416,7 @@ mod avx2 {
         h: Avx4,
         actuators: &Actuators<Avx4>,
     ) -> (Coordinates<Avx4>, AvxMask) {
-        rk4_pack(t, y, h, |t, y| {
+        rk4_lanes(t, y, h, |t, y| {
             // SAFETY: this runs inside `step_avx2`, whose caller guarantees AVX2.
             unsafe { derivative(model, sea, t, y, actuators) }
         })

@@ -71,14 +71,15 @@ pub trait Lane:
         + BitAnd<Output = Self::Mask>
         + BitOr<Output = Self::Mask>
         + Not<Output = Self::Mask>;
-    /// Envs per value.
-    const LANES: usize;
     /// The same value in every lane.
     fn splat(v: f64) -> Self;
     /// Lane `i`'s value.
     fn lane(self, i: usize) -> f64;
     /// The value whose lane `i` is `f(i)`.
     fn from_lanes(f: impl FnMut(usize) -> f64) -> Self;
+    /// The two values whose lanes `i` are `f(i)` (one call per lane, for two results that
+    /// share their work).
+    fn from_lane_pairs(f: impl FnMut(usize) -> (f64, f64)) -> (Self, Self);
     /// The mask whose lane `i` is `f(i)`.
     fn mask_from_lanes(f: impl FnMut(usize) -> bool) -> Self::Mask;
     /// The scalar function `f` applied lane by lane.
@@ -86,23 +87,41 @@ pub trait Lane:
     fn map(self, f: impl Fn(f64) -> f64) -> Self {
         Self::from_lanes(|i| f(self.lane(i)))
     }
+    /// The scalar function `f` of two arguments applied lane by lane.
+    #[inline(always)]
+    fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        Self::from_lanes(|i| f(self.lane(i), other.lane(i)))
+    }
     /// √x.
     fn sqrt(self) -> Self;
     /// |x|.
     fn abs(self) -> Self;
     /// `f64::max` per lane.
-    fn max(self, other: Self) -> Self;
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        self.zip(other, f64::max)
+    }
     /// `f64::min` per lane.
-    fn min(self, other: Self) -> Self;
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        self.zip(other, f64::min)
+    }
     /// `f64::clamp` per lane.
-    fn clamp(self, lo: Self, hi: Self) -> Self;
+    #[inline(always)]
+    fn clamp(self, lo: Self, hi: Self) -> Self {
+        Self::from_lanes(|i| self.lane(i).clamp(lo.lane(i), hi.lane(i)))
+    }
     /// `f64::signum` per lane.
-    fn signum(self) -> Self;
+    #[inline(always)]
+    fn signum(self) -> Self {
+        self.map(f64::signum)
+    }
     /// x < y.
     fn lt(self, other: Self) -> Self::Mask;
     /// x ≤ y.
     fn le(self, other: Self) -> Self::Mask;
     /// x > y.
+    #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {
         other.lt(self)
     }
@@ -116,16 +135,33 @@ pub trait Lane:
     fn all(mask: Self::Mask) -> bool;
     /// Some lane set.
     fn any(mask: Self::Mask) -> bool;
-    /// Lane `i` of a mask.
-    fn mask_lane(mask: Self::Mask, i: usize) -> bool;
-    /// (sin x, cos x) by [`crate::trig::sin_cos`].
-    fn sin_cos(self) -> (Self, Self);
-    /// atan2(self, x) by [`crate::trig::atan2`].
-    fn atan2(self, x: Self) -> Self;
-    /// The platform's eˣ.
-    fn exp(self) -> Self;
+    /// (sin x, cos x) with the bits of [`crate::trig::sin_cos`]: the branch-free lane form
+    /// ([`crate::trig::lanes::sin_cos_lanes`]) when every lane is inside its range, else the
+    /// scalar function lane by lane.
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        if Self::all(self.abs().lt(Self::splat(crate::trig::BRANCHLESS_LIMIT))) {
+            crate::trig::lanes::sin_cos_lanes(self)
+        } else {
+            Self::from_lane_pairs(|i| crate::trig::sin_cos(self.lane(i)))
+        }
+    }
+    /// atan2(self, x) with the bits of [`crate::trig::atan2`]
+    /// ([`crate::trig::lanes::atan2_lanes`]).
+    #[inline(always)]
+    fn atan2(self, x: Self) -> Self {
+        crate::trig::lanes::atan2_lanes(self, x)
+    }
+    /// The platform's eˣ, lane by lane.
+    #[inline(always)]
+    fn exp(self) -> Self {
+        self.map(f64::exp)
+    }
     /// Radians to degrees, as `f64::to_degrees`.
-    fn to_degrees(self) -> Self;
+    #[inline(always)]
+    fn to_degrees(self) -> Self {
+        self.map(f64::to_degrees)
+    }
 }
 
 /// The zero matrix, element by element (nalgebra's `zeros` fills through an iterator, which
@@ -230,7 +266,6 @@ impl<T: Lane> Select<T> for T {
 
 impl Lane for f64 {
     type Mask = bool;
-    const LANES: usize = 1;
     #[inline(always)]
     fn splat(v: f64) -> Self {
         v
@@ -241,6 +276,10 @@ impl Lane for f64 {
     }
     #[inline(always)]
     fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
+        f(0)
+    }
+    #[inline(always)]
+    fn from_lane_pairs(mut f: impl FnMut(usize) -> (f64, f64)) -> (f64, f64) {
         f(0)
     }
     #[inline(always)]
@@ -301,10 +340,6 @@ impl Lane for f64 {
     }
     #[inline(always)]
     fn any(mask: bool) -> bool {
-        mask
-    }
-    #[inline(always)]
-    fn mask_lane(mask: bool, _: usize) -> bool {
         mask
     }
     #[inline(always)]

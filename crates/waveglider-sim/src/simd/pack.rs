@@ -14,8 +14,6 @@ use nalgebra::SMatrix;
 use num_traits::{One, Zero};
 
 use super::{Lane, Lane4};
-use crate::trig::BRANCHLESS_LIMIT;
-use crate::trig::lanes::{atan2_lanes, sin_cos_lanes};
 
 /// Lanes per pack.
 pub const WIDTH: usize = 4;
@@ -150,11 +148,6 @@ impl Not for Mask4 {
 
 impl F64x4 {
     #[inline(always)]
-    fn zip(self, o: F64x4, f: impl Fn(f64, f64) -> f64) -> F64x4 {
-        F64x4(each!(|i| f(self.0[i], o.0[i])))
-    }
-
-    #[inline(always)]
     fn compare(self, o: F64x4, f: impl Fn(f64, f64) -> bool) -> Mask4 {
         Mask4([
             f(self.0[0], o.0[0]),
@@ -167,7 +160,6 @@ impl F64x4 {
 
 impl Lane for F64x4 {
     type Mask = Mask4;
-    const LANES: usize = WIDTH;
     #[inline(always)]
     fn splat(v: f64) -> Self {
         F64x4([v; WIDTH])
@@ -181,6 +173,11 @@ impl Lane for F64x4 {
         F64x4(each!(|i| f(i)))
     }
     #[inline(always)]
+    fn from_lane_pairs(mut f: impl FnMut(usize) -> (f64, f64)) -> (Self, Self) {
+        let p = each!(|i| f(i));
+        (F64x4(each!(|i| p[i].0)), F64x4(each!(|i| p[i].1)))
+    }
+    #[inline(always)]
     fn mask_from_lanes(mut f: impl FnMut(usize) -> bool) -> Mask4 {
         Mask4(each!(|i| f(i)))
     }
@@ -189,28 +186,16 @@ impl Lane for F64x4 {
         F64x4(each!(|i| f(self.0[i])))
     }
     #[inline(always)]
+    fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        F64x4(each!(|i| f(self.0[i], o.0[i])))
+    }
+    #[inline(always)]
     fn sqrt(self) -> Self {
         F64x4(each!(|i| f64::sqrt(self.0[i])))
     }
     #[inline(always)]
     fn abs(self) -> Self {
         F64x4(each!(|i| f64::abs(self.0[i])))
-    }
-    #[inline(always)]
-    fn max(self, other: Self) -> Self {
-        self.zip(other, f64::max)
-    }
-    #[inline(always)]
-    fn min(self, other: Self) -> Self {
-        self.zip(other, f64::min)
-    }
-    #[inline(always)]
-    fn clamp(self, lo: Self, hi: Self) -> Self {
-        F64x4(each!(|i| self.0[i].clamp(lo.0[i], hi.0[i])))
-    }
-    #[inline(always)]
-    fn signum(self) -> Self {
-        F64x4(each!(|i| f64::signum(self.0[i])))
     }
     #[inline(always)]
     fn lt(self, other: Self) -> Mask4 {
@@ -244,34 +229,6 @@ impl Lane for F64x4 {
     #[inline(always)]
     fn any(mask: Mask4) -> bool {
         mask.0[0] | mask.0[1] | mask.0[2] | mask.0[3]
-    }
-    #[inline(always)]
-    fn mask_lane(mask: Mask4, i: usize) -> bool {
-        mask.0[i]
-    }
-    /// The branch-free lane form ([`sin_cos_lanes`]) when every lane is inside its range (its bits are the
-    /// scalar function's, tested in `trig::lanes`), else the scalar function lane by lane.
-    #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
-        let inside = self.0.iter().all(|x| x.abs() < BRANCHLESS_LIMIT);
-        if inside {
-            sin_cos_lanes(self)
-        } else {
-            let pairs = each!(|i| crate::trig::sin_cos(self.0[i]));
-            (F64x4(each!(|i| pairs[i].0)), F64x4(each!(|i| pairs[i].1)))
-        }
-    }
-    #[inline(always)]
-    fn atan2(self, x: Self) -> Self {
-        atan2_lanes(self, x)
-    }
-    #[inline(always)]
-    fn exp(self) -> Self {
-        F64x4(each!(|i| f64::exp(self.0[i])))
-    }
-    #[inline(always)]
-    fn to_degrees(self) -> Self {
-        F64x4(each!(|i| f64::to_degrees(self.0[i])))
     }
 }
 
