@@ -1,9 +1,12 @@
-"""The README's per-id training table, written from a ``summary.json``.
+"""The training tables of README.md and docs/training.md, written from a ``summary.json``.
 
-    python -m train.report [--summary train/results/summary.json]
+    python -m train.report [--summary train/results/summary.json] [--detail | --write]
 
-prints the Markdown block that README.md holds between its ``training-table`` markers (a
-test checks that the README's block equals this output for the committed summary).
+prints the Markdown block that README.md holds between its ``training-table`` markers: one
+row per env id, its best learned and best classical policy on the main metric. ``--detail``
+prints the block of docs/training.md (between its ``training-detail`` markers): every policy
+of every id. ``--write`` puts both blocks into those files in place. Tests check that both
+files hold these blocks for the committed summary.
 """
 
 from __future__ import annotations
@@ -23,11 +26,47 @@ ORDER = (
 )
 
 
+ROOT = Path(__file__).resolve().parent.parent
+MARKERS = {
+    "README.md": "training-table",
+    "docs/training.md": "training-detail",
+}
+
+
 def number(x: float) -> str:
     return f"{x:.3f}".replace("-", "−")
 
 
+def verdict(gain: float) -> str:
+    return "learning wins" if gain >= 0.10 else "learning does not win by 10 %"
+
+
 def block(summary: dict[str, Any]) -> str:
+    """The README's table: per id, the best learned and best classical policy and the gain."""
+    rows = [
+        "| id | main metric | best learned | best classical | learned vs classical |",
+        "|---|---|---|---|---|",
+    ]
+    for env_id in ORDER:
+        env = summary["envs"].get(env_id)
+        if env is None or env.get("learned_gain") is None:
+            continue
+        lower = ", lower is better" if env["lower_is_better"] else ""
+        cells = []
+        for name in (env["best_learned"], env["best_classical"]):
+            p = env["policies"][name]
+            lo, hi = p["ci95"]
+            cells.append(f"`{name}` {number(p['metric'])} [{number(lo)}, {number(hi)}]")
+        gain = env["learned_gain"]
+        rows.append(
+            f"| `{env_id}` | {env['metric']}{lower} | {cells[0]} | {cells[1]} "
+            f"| {f'{100 * gain:+.1f}'.replace('-', '−')} % ({verdict(gain)}) |"
+        )
+    return "\n".join(rows) + "\n"
+
+
+def detail(summary: dict[str, Any]) -> str:
+    """docs/training.md's tables: every policy of every id."""
     rows = []
     for env_id in ORDER:
         env = summary["envs"].get(env_id)
@@ -54,14 +93,27 @@ def block(summary: dict[str, Any]) -> str:
             )
         gain = env.get("learned_gain")
         if gain is not None:
-            verdict = "learning wins" if gain >= 0.10 else "learning does not win by 10 %"
             rows.append("")
             rows.append(
                 f"Best learned `{env['best_learned']}` against best classical "
-                f"`{env['best_classical']}`: {100 * gain:+.1f} % on the main metric ({verdict})."
+                f"`{env['best_classical']}`: {100 * gain:+.1f} % on the main metric "
+                f"({verdict(gain)})."
             )
         rows.append("")
     return "\n".join(rows).rstrip() + "\n"
+
+
+def between(text: str, marker: str) -> tuple[int, int]:
+    """The span of ``text`` between ``<!-- marker:begin -->`` and ``<!-- marker:end -->``."""
+    begin, end = f"<!-- {marker}:begin -->\n", f"<!-- {marker}:end -->"
+    start = text.index(begin) + len(begin)
+    return start, text.index(end, start)
+
+
+def written(text: str, marker: str, content: str) -> str:
+    """``text`` with its ``marker`` block replaced by ``content``."""
+    start, stop = between(text, marker)
+    return text[:start] + content + text[stop:]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -69,8 +121,18 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--summary", type=Path, default=Path(__file__).parent / "results" / "summary.json"
     )
+    which = p.add_mutually_exclusive_group()
+    which.add_argument("--detail", action="store_true", help="print docs/training.md's block")
+    which.add_argument("--write", action="store_true", help="write both blocks in place")
     args = p.parse_args(argv)
-    print(block(json.loads(args.summary.read_text())), end="")
+    summary = json.loads(args.summary.read_text())
+    if args.write:
+        for name, content in (("README.md", block(summary)), ("docs/training.md", detail(summary))):
+            path = ROOT / name
+            path.write_text(written(path.read_text(), MARKERS[name], content))
+            print(f"wrote {path}")
+        return 0
+    print((detail if args.detail else block)(summary), end="")
     return 0
 
 
