@@ -159,3 +159,16 @@ def test_every_path_the_docs_name_exists():
             assert (ROOT / name.rstrip("/")).exists(), f"{path.relative_to(ROOT)} names {name}"
             named += 1
     assert named >= 20
+
+
+def test_every_readme_section_named_in_the_code_exists():
+    """`README, "Section"` in a comment names a heading the README has (the details live in
+    the docs pages, so code cites those)."""
+    readme = {
+        h.lower()
+        for h in re.findall(r"^#+ (.+?)\s*$", (ROOT / "README.md").read_text(), re.MULTILINE)
+    }
+    for path in [*SOURCES, *ROOT.glob("train/hyperparams/*.yml")]:
+        text = path.read_text()
+        for section in re.findall(r"README(?:\.md)?(?:'s|,)(?: section)? \"([^\"\n]+)\"", text):
+            assert section.lower() in readme, f"{path.relative_to(ROOT)} cites README {section!r}"
