@@ -10,12 +10,10 @@ use waveglider_env::env::{Env, ResetOptions};
 use waveglider_env::observation::OBS_DIM;
 
 fn main() {
-    let options = ResetOptions {
-        amplitude: Some(0.25),
-        frequency: Some(2.5),
-        phase: Some(0.0),
-        ..ResetOptions::default()
-    };
+    let options = ResetOptions::default()
+        .with("amplitude", 0.25)
+        .with("frequency", 2.5)
+        .with("phase", 0.0);
     println!("thrust_N  progress_m  energy_J  mean_speed_m_s  power_W  return");
     for thrust in [0.0, 0.25, 0.5, 1.0, 1.5, 2.0] {
         // Heading straight into the waves (the paper's symmetric start): with start noise the

@@ -7,7 +7,82 @@
 use waveglider_sim::Command;
 use waveglider_sim::model::Model;
 
+use crate::config::{EnvConfig, RudderMode};
 use crate::error::EnvError;
+
+/// One action entry: what it commands and how [−1, 1] maps onto it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActionEntry {
+    /// Short name.
+    pub name: &'static str,
+    /// What it commands.
+    pub description: &'static str,
+    /// The physical value at a = −1.
+    pub low: f64,
+    /// The physical value at a = +1.
+    pub high: f64,
+    /// Unit of the physical value.
+    pub unit: &'static str,
+}
+
+/// The entries every task has: the two stops, and the thrust where the agent commands the
+/// propeller.
+pub fn stops_and_thrust(config: &EnvConfig) -> Vec<ActionEntry> {
+    let limit_max = config.vehicle.joint.limit_max_deg;
+    let mut a = vec![
+        ActionEntry {
+            name: "limit1",
+            description: "wing 1 (starboard) stop angle command",
+            low: 0.0,
+            high: limit_max,
+            unit: "deg",
+        },
+        ActionEntry {
+            name: "limit2",
+            description: "wing 2 (port) stop angle command",
+            low: 0.0,
+            high: limit_max,
+            unit: "deg",
+        },
+    ];
+    if config.propeller {
+        a.push(ActionEntry {
+            name: "thrust",
+            description: "propeller thrust command",
+            low: 0.0,
+            high: config.vehicle.propeller.max_thrust_n,
+            unit: "N",
+        });
+    }
+    a
+}
+
+/// The steering entry after [`stops_and_thrust`], if any: the rudder where it is an action;
+/// on a task with a goal (`goal`) under the autopilot, the heading it holds relative to the
+/// goal's bearing.
+pub fn steering(config: &EnvConfig, goal: bool) -> Option<ActionEntry> {
+    match (config.rudder, goal) {
+        (RudderMode::Action, _) => {
+            let max = config.vehicle.rudder.max_deg;
+            Some(ActionEntry {
+                name: "rudder",
+                description: "rudder deflection command (positive turns to starboard)",
+                low: -max,
+                high: max,
+                unit: "deg",
+            })
+        }
+        (RudderMode::Autopilot, true) => Some(ActionEntry {
+            name: "heading_offset",
+            description: "heading the autopilot holds, relative to the bearing of the goal \
+                          (positive: to starboard of it)",
+            low: -180.0,
+            high: 180.0,
+            unit: "deg",
+        }),
+        _ => None,
+    }
+}
 
 /// Checks length and finiteness. `offset` is added to the index in error messages (the
 /// action's position in a flat batch).

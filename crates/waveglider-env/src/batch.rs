@@ -22,8 +22,7 @@ use waveglider_sim::simd::kernel;
 
 use crate::env::{Env, EnvState, Pending, ResetOptions, StepInfo};
 use crate::error::EnvError;
-use crate::observation::OBS_DIM;
-use crate::sensed::MAX_SENSED;
+use crate::sensed::MAX_OBS_DIM;
 
 /// Most environments in one batch. Each env takes about [`Batch::bytes_per_env`] bytes; a
 /// batch whose memory cannot be reserved is an [`EnvError::OutOfMemory`], never an abort.
@@ -133,6 +132,8 @@ fn try_filled<T: Clone>(
         what,
         count: envs,
         bytes: n.saturating_mul(std::mem::size_of::<T>()),
+        per_env: Batch::bytes_per_env(),
+        max_envs: MAX_ENVS,
     })?;
     v.resize(n, value);
     Ok(v)
@@ -189,7 +190,7 @@ impl Batch {
         Ok(Batch {
             kernel: Kernel::Auto,
             obs_dim,
-            action_dim: config.action_dim(),
+            action_dim: envs[0].action_dim(),
             min_chunk: (num_envs / (4 * threads)).max(1),
             observations,
             final_observations,
@@ -220,7 +221,7 @@ impl Batch {
         std::mem::size_of::<Env>()
             + std::mem::size_of::<EnvState>()
             + 2 * std::mem::size_of::<Slot>()
-            + 4 * OBS_DIM.max(MAX_SENSED) * std::mem::size_of::<f32>()
+            + 4 * MAX_OBS_DIM * std::mem::size_of::<f32>()
     }
 
     /// Number of environments.

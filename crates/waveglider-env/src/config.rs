@@ -1,4 +1,4 @@
-//! The task's parameters (docs/task.md, Defaults), every one a constructor argument, validated.
+//! The task's parameters (docs/tasks.md, Defaults), every one a constructor argument, validated.
 
 use std::collections::BTreeMap;
 
@@ -6,9 +6,7 @@ use serde::{Deserialize, Serialize};
 use waveglider_sim::autopilot::HeadingHold;
 use waveglider_sim::model::Perturbation;
 use waveglider_sim::params::{Wavenumber, WavenumberRule};
-use waveglider_sim::{Config, ConfigError, Preset};
-
-use crate::task::{EnvId, RudderMode, TaskId};
+use waveglider_sim::{Config, ConfigError};
 
 /// Most waypoints of a course.
 pub const MAX_WAYPOINTS: usize = 8;
@@ -18,6 +16,20 @@ pub const MAX_WAYPOINTS: usize = 8;
 /// returns over 32 seeded episodes by < 1 % (the per-episode spread, set by the yaw
 /// instability, is larger than that at any step size), for half the cost per env step.
 pub const PHYSICS_DT: f64 = 0.002;
+
+/// How the rudder is steered.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RudderMode {
+    /// No rudder command (the v0 tasks' vehicle has no rudder).
+    #[default]
+    None,
+    /// The built-in PD heading autopilot steers; on the goal tasks the action carries the
+    /// heading it tracks.
+    Autopilot,
+    /// The rudder deflection is an action.
+    Action,
+}
 
 /// Parameters of the WaveGlider task. The vehicle itself is [`EnvConfig::vehicle`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -52,9 +64,10 @@ pub struct EnvConfig {
     /// Sinking: the hull centre deeper than this below the local surface ends the episode (m).
     /// Default 5.
     pub max_depth_m: f64,
-    /// The task (set by the env id, not an argument).
+    /// The registered env id these arguments are for (its task and defaults; set by the id,
+    /// not an argument). Default `WaveGlider-v0`.
     #[serde(skip)]
-    pub task: TaskId,
+    pub id: &'static str,
     /// Rudder: `"autopilot"` (the built-in PD heading hold steers; default of v1) or
     /// `"action"` (the rudder is an action; default of the goal tasks); `"none"` on v0.
     pub rudder: RudderMode,
@@ -121,7 +134,7 @@ impl Default for EnvConfig {
             start_noise_joint_deg: 2.0,
             capsize_angle_deg: 80.0,
             max_depth_m: 5.0,
-            task: TaskId::UpwaveV0,
+            id: "WaveGlider-v0",
             rudder: RudderMode::None,
             autopilot_kp: HeadingHold::default().kp,
             autopilot_kd: HeadingHold::default().kd,
@@ -145,12 +158,23 @@ impl Default for EnvConfig {
     }
 }
 
-/// Documented validity range of the sea: A ∈ [0, 1] m, ω_w ∈ [0.5, 4] rad/s.
+/// Documented validity range of the regular sea's amplitude A (m).
 pub const AMPLITUDE_VALID_M: [f64; 2] = [0.0, 1.0];
-/// Documented validity range of the wave frequency (rad/s).
+/// Documented validity range of the regular sea's frequency ω_w (rad/s).
 pub const FREQUENCY_VALID_RAD_S: [f64; 2] = [0.5, 4.0];
+/// Validity range of the regular sea's phase φ₀ (rad).
+pub const PHASE_VALID_RAD: [f64; 2] = [-1e6, 1e6];
+/// Validity range of an irregular sea's significant height H_s (m).
+pub const SIGNIFICANT_HEIGHT_VALID_M: [f64; 2] = [0.0, 3.0];
+/// Validity range of an irregular sea's peak period T_p (s).
+pub const PEAK_PERIOD_VALID_S: [f64; 2] = [1.5, 15.0];
+/// Validity range of the cos-2s spreading exponent s.
+pub const SPREADING_VALID: [f64; 2] = [1.0, 1000.0];
+/// Validity range of the current speed (m/s).
+pub const CURRENT_SPEED_VALID_M_S: [f64; 2] = [0.0, 1.5];
 
-fn out_of_range(field: &str, value: f64, range: String) -> ConfigError {
+/// The error for `value` of `field` outside `range` (or not finite).
+pub(crate) fn out_of_range(field: &str, value: f64, range: String) -> ConfigError {
     if value.is_finite() {
         ConfigError::OutOfRange {
             field: field.into(),
@@ -165,7 +189,8 @@ fn out_of_range(field: &str, value: f64, range: String) -> ConfigError {
     }
 }
 
-fn check(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), ConfigError> {
+/// `value` of `field` within [lo, hi].
+pub(crate) fn check(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), ConfigError> {
     if value.is_finite() && value >= lo && value <= hi {
         Ok(())
     } else {
@@ -173,97 +198,21 @@ fn check(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), ConfigError> {
     }
 }
 
-fn check_interval(field: &str, v: [f64; 2], valid: [f64; 2]) -> Result<(), ConfigError> {
+/// An interval `v` of `field` ordered and within `valid`.
+pub(crate) fn check_interval(field: &str, v: [f64; 2], valid: [f64; 2]) -> Result<(), ConfigError> {
     check(&format!("{field}[0]"), v[0], valid[0], valid[1])?;
     check(&format!("{field}[1]"), v[1], v[0], valid[1])
 }
 
 impl EnvConfig {
-    /// The default arguments of a registered id (with its default vehicle).
-    pub fn defaults(id: EnvId) -> Self {
-        let base = EnvConfig {
-            task: id.task,
-            propeller: id.propeller,
-            vehicle: Preset::from_name(id.task.default_vehicle())
-                .map(|p| p.config())
-                .unwrap_or_default(),
-            ..EnvConfig::default()
-        };
-        match id.task {
-            TaskId::UpwaveV0 => base,
-            TaskId::TransitV1 => EnvConfig {
-                rudder: RudderMode::Autopilot,
-                ..base
-            },
-            TaskId::WaypointV0 => EnvConfig {
-                rudder: RudderMode::Action,
-                // 600 s: four legs of up to 30 m at 0.2 m/s made good.
-                max_episode_steps: 2400,
-                ..base
-            },
-            TaskId::StationV0 => EnvConfig {
-                rudder: RudderMode::Action,
-                max_episode_steps: 960,
-                current_speed_range_m_s: [0.0, 0.1],
-                ..base
-            },
-        }
-    }
-
-    /// Parses the arguments of the env `id` from a TOML table (keys as the field names) onto
-    /// its defaults; a key the task does not take is an error naming it and the keys it takes.
-    pub fn for_id(id: EnvId, table: toml::Table, vehicle: Config) -> Result<Self, ConfigError> {
-        let keys = id.task.keys();
-        if let Some(bad) = table.keys().find(|k| !keys.contains(&k.as_str())) {
-            return Err(ConfigError::Parse {
-                message: format!(
-                    "`{bad}` is not an argument of {}; it takes {}",
-                    id.id,
-                    keys.join(", ")
-                ),
-            });
-        }
-        let defaults = EnvConfig::defaults(id);
-        let mut merged = match toml::Value::try_from(&defaults) {
-            Ok(toml::Value::Table(t)) => t,
-            _ => toml::Table::new(),
-        };
-        merged.extend(table);
-        let mut config: EnvConfig = serde_path_to_error::deserialize(toml::Value::Table(merged))
-            .map_err(|e| {
-                let field = e.path().to_string();
-                ConfigError::Parse {
-                    message: format!("field `{field}`: {}", e.into_inner()),
-                }
-            })?;
-        config.task = id.task;
-        config.vehicle = vehicle;
-        config.validate()?;
-        Ok(config)
-    }
-
-    /// Parses the arguments of `WaveGlider-v0` from a TOML table, onto its defaults.
-    pub fn from_table(table: toml::Table, vehicle: Config) -> Result<Self, ConfigError> {
-        EnvConfig::for_id(crate::task::ENV_IDS[0], table, vehicle)
-    }
-
     /// Physics steps per env step.
     pub fn substeps(&self) -> usize {
         (self.control_dt / self.physics_dt).round() as usize
     }
 
-    /// Length of the action vector: the two stops, the propeller where the agent commands
-    /// it, and the rudder or the autopilot's heading where the task has them.
-    pub fn action_dim(&self) -> usize {
-        let steer = match (self.rudder, self.task.has_goal()) {
-            (RudderMode::Action, _) | (RudderMode::Autopilot, true) => 1,
-            _ => 0,
-        };
-        2 + usize::from(self.propeller) + steer
-    }
-
-    /// Checks every field.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    /// Checks the arguments every task takes and the vehicle (a task checks its own with
+    /// [`crate::tasks::Task::validate`]).
+    pub fn validate_common(&self) -> Result<(), ConfigError> {
         check("physics_dt", self.physics_dt, 1e-5, 0.05)?;
         check("control_dt", self.control_dt, self.physics_dt, 10.0)?;
         let ratio = self.control_dt / self.physics_dt;
@@ -278,19 +227,6 @@ impl EnvConfig {
             return Err(out_of_range("max_episode_steps", 0.0, "[1, 2^32)".into()));
         }
         check("energy_weight", self.energy_weight, 0.0, 1e6)?;
-        check_interval(
-            "amplitude_range_m",
-            self.amplitude_range_m,
-            AMPLITUDE_VALID_M,
-        )?;
-        check_interval(
-            "frequency_range_rad_s",
-            self.frequency_range_rad_s,
-            FREQUENCY_VALID_RAD_S,
-        )?;
-        if let Wavenumber::Explicit(k) = self.wavenumber_rad_m {
-            check("wavenumber_rad_m", k, 1e-6, 10.0)?;
-        }
         check("start_noise_z_m", self.start_noise_z_m, 0.0, 0.5)?;
         check("start_noise_yaw_deg", self.start_noise_yaw_deg, 0.0, 180.0)?;
         check(
@@ -301,89 +237,7 @@ impl EnvConfig {
         )?;
         check("capsize_angle_deg", self.capsize_angle_deg, 1.0, 180.0)?;
         check("max_depth_m", self.max_depth_m, 0.1, 1e3)?;
-        self.vehicle.validate()?;
-        if self.task != TaskId::UpwaveV0 {
-            self.validate_sea_task()?;
-        }
-        Ok(())
-    }
-
-    /// The arguments of the irregular-sea tasks.
-    fn validate_sea_task(&self) -> Result<(), ConfigError> {
-        if self.rudder == RudderMode::None {
-            return Err(ConfigError::OutOfRange {
-                field: "rudder".into(),
-                value: 0.0,
-                range: "\"autopilot\" or \"action\" (\"none\" only on the v0 ids)".into(),
-            });
-        }
-        if !self.vehicle.rudder.enabled {
-            return Err(ConfigError::Parse {
-                message: "field `rudder`: this task steers with the rudder, but the vehicle \
-                          has none (set `rudder.enabled = true` or use the `stabilised` preset)"
-                    .into(),
-            });
-        }
-        check("autopilot_kp", self.autopilot_kp, 0.0, 1e3)?;
-        check("autopilot_kd", self.autopilot_kd, 0.0, 1e3)?;
-        check_interval(
-            "significant_height_range_m",
-            self.significant_height_range_m,
-            [0.0, 3.0],
-        )?;
-        check_interval("peak_period_range_s", self.peak_period_range_s, [1.5, 15.0])?;
-        // The steepest sea a draw can give: the largest H_s at the shortest T_p.
-        let g = self.vehicle.sea.gravity_m_s2;
-        let tp = self.peak_period_range_s[0];
-        let steepness =
-            2.0 * std::f64::consts::PI * self.significant_height_range_m[1] / (g * tp * tp);
-        if steepness > 1.0 / 7.0 {
-            return Err(out_of_range(
-                "significant_height_range_m[1]",
-                self.significant_height_range_m[1],
-                format!(
-                    "at most {:.3} m with peak_period_range_s[0] = {tp} s (steepness \
-                     2π H_s / (g T_p²) ≤ 1/7)",
-                    g * tp * tp / (7.0 * 2.0 * std::f64::consts::PI)
-                ),
-            ));
-        }
-        check("gamma", self.gamma, 1.0, 10.0)?;
-        check("components", self.components as f64, 1.0, 1024.0)?;
-        check_interval("spreading_s_range", self.spreading_s_range, [1.0, 1000.0])?;
-        check_interval(
-            "direction_range_deg",
-            self.direction_range_deg,
-            [-180.0, 180.0],
-        )?;
-        check_interval(
-            "current_speed_range_m_s",
-            self.current_speed_range_m_s,
-            [0.0, 1.5],
-        )?;
-        check("sensor_noise", self.sensor_noise, 0.0, 100.0)?;
-        for (name, range) in &self.randomize {
-            if !Perturbation::NAMES.contains(&name.as_str()) {
-                return Err(ConfigError::Parse {
-                    message: format!(
-                        "field `randomize`: unknown parameter `{name}`; expected some of {}",
-                        Perturbation::NAMES.join(", ")
-                    ),
-                });
-            }
-            check_interval(&format!("randomize.{name}"), *range, [0.1, 10.0])?;
-        }
-        check(
-            "waypoint_count",
-            self.waypoint_count as f64,
-            1.0,
-            MAX_WAYPOINTS as f64,
-        )?;
-        check_interval("leg_length_range_m", self.leg_length_range_m, [1.0, 1e4])?;
-        check("arrival_radius_m", self.arrival_radius_m, 0.1, 1e3)?;
-        check("arrival_bonus", self.arrival_bonus, 0.0, 1e6)?;
-        check("station_radius_m", self.station_radius_m, 0.1, 1e4)?;
-        Ok(())
+        self.vehicle.validate()
     }
 
     /// The perturbation with every randomised factor at its low (`high = false`) or high
@@ -396,37 +250,5 @@ impl EnvConfig {
             }
         }
         Perturbation::from_array(a)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn defaults_validate_and_give_125_substeps() {
-        let c = EnvConfig::default();
-        c.validate().unwrap();
-        assert_eq!(c.substeps(), 125);
-        assert_eq!(c.action_dim(), 3);
-    }
-
-    #[test]
-    fn bad_fields_are_named() {
-        let mut t = toml::Table::new();
-        t.insert("control_dt".into(), toml::Value::Float(0.2505));
-        let e = EnvConfig::from_table(t, Config::default()).unwrap_err();
-        assert!(e.to_string().contains("control_dt"), "{e}");
-        let mut t = toml::Table::new();
-        t.insert(
-            "amplitude_range_m".into(),
-            toml::Value::Array(vec![toml::Value::Float(0.1), toml::Value::Float(1.5)]),
-        );
-        let e = EnvConfig::from_table(t, Config::default()).unwrap_err();
-        assert!(e.to_string().contains("amplitude_range_m[1]"), "{e}");
-        let mut t = toml::Table::new();
-        t.insert("energy_wieght".into(), toml::Value::Float(0.1));
-        let e = EnvConfig::from_table(t, Config::default()).unwrap_err();
-        assert!(e.to_string().contains("energy_wieght"), "{e}");
     }
 }

@@ -1,10 +1,9 @@
-//! Reward and episode end.
+//! The episode end every task shares (a task's own ends, such as completing a course, are
+//! set by the task).
 //!
-//! Reward per step: progress − w · energy, with progress the displacement against the wave
-//! direction (waves travel toward +x, so progress = −Δx, in m) and energy the propeller's
-//! electrical energy during the step (J). Termination: a non-finite state (`diverged`), |roll|
-//! or |pitch| beyond the capsize angle (`capsized`), the hull centre deeper than the
-//! maximum depth below the local surface (`sank`). Truncation: the episode length.
+//! Termination: a non-finite state (`diverged`), |roll| or |pitch| beyond the capsize angle
+//! (`capsized`), the hull centre deeper than the maximum depth below the local surface
+//! (`sank`), the course done (`completed`). Truncation: the episode length.
 
 use waveglider_sim::Simulator;
 
@@ -27,19 +26,16 @@ pub enum Termination {
 }
 
 impl Termination {
-    /// The name reported in `info["termination"]` ("" when not terminated).
+    /// The names reported in `info["termination"]`, in code order ("" when not terminated;
+    /// a batch's `termination_code` indexes this list).
+    pub const NAMES: [&'static str; 5] = ["", "diverged", "capsized", "sank", "completed"];
+
+    /// The name reported in `info["termination"]`.
     pub fn as_str(self) -> &'static str {
-        match self {
-            Termination::None => "",
-            Termination::Diverged => "diverged",
-            Termination::Capsized => "capsized",
-            Termination::Sank => "sank",
-            Termination::Completed => "completed",
-        }
+        Termination::NAMES[self as usize]
     }
 
-    /// A small integer code (0 none, 1 diverged, 2 capsized, 3 sank, 4 completed; the index into
-    /// [`crate::task::TERMINATION_NAMES`]) for batched infos.
+    /// A small integer code (the index into [`Termination::NAMES`]) for batched infos.
     pub fn code(self) -> u8 {
         self as u8
     }
@@ -58,10 +54,4 @@ pub fn check(config: &EnvConfig, sim: &Simulator) -> Termination {
         return Termination::Sank;
     }
     Termination::None
-}
-
-/// The reward for a step with `progress` (m) and `energy` (J).
-#[inline]
-pub fn reward(config: &EnvConfig, progress: f64, energy: f64) -> f64 {
-    progress - config.energy_weight * energy
 }

@@ -39,9 +39,7 @@ pub enum EnvError {
     },
     /// Memory for a batch could not be reserved.
     #[error(
-        "cannot reserve memory for the {what} of {count} envs: {bytes} bytes asked for (a batch takes about {} bytes per env; at most {} envs per batch)",
-        crate::batch::Batch::bytes_per_env(),
-        crate::batch::MAX_ENVS
+        "cannot reserve memory for the {what} of {count} envs: {bytes} bytes asked for (a batch takes about {per_env} bytes per env; at most {max_envs} envs per batch)"
     )]
     OutOfMemory {
         /// What the memory was for.
@@ -50,6 +48,10 @@ pub enum EnvError {
         count: usize,
         /// The size asked for (bytes).
         bytes: usize,
+        /// What a batch takes per env (bytes).
+        per_env: usize,
+        /// Most envs of a batch.
+        max_envs: usize,
     },
     /// An interrupted batch step: every env is back where it was before the step.
     #[error("interrupted: the batch step was undone")]

@@ -1,8 +1,10 @@
 //! # waveglider-env
 //!
-//! The WaveGlider reinforcement-learning task on top of `waveglider-sim`: the action map
-//! ([`action`]), the observation ([`observation`]), reward and episode end ([`episode`]), one
-//! seeded environment ([`env::Env`]) and a rayon batch with autoreset ([`batch::Batch`]).
+//! The WaveGlider reinforcement-learning tasks on top of `waveglider-sim`: the tasks, one
+//! file each behind the [`tasks::Task`] trait ([`tasks`]), and what they share: the action
+//! map ([`action`]), the observations ([`observation`], [`sensed`]), the episode end
+//! ([`episode`]), the draws ([`draw`]) and the step info ([`info`]); one seeded environment
+//! running any task ([`env::Env`]) and a rayon batch with autoreset ([`batch::Batch`]).
 //!
 //! ```
 //! use std::sync::Arc;
@@ -17,13 +19,16 @@
 pub mod action;
 pub mod batch;
 pub mod config;
+pub mod core;
+pub mod draw;
 pub mod env;
 pub mod episode;
 pub mod error;
+pub mod info;
 pub mod observation;
 pub mod rng;
 pub mod sensed;
-pub mod task;
+pub mod tasks;
 
 pub use config::EnvConfig;
 pub use error::EnvError;

@@ -1,4 +1,4 @@
-//! The observation of the irregular-sea tasks: what a real glider measures (docs/task.md,
+//! The observation of the irregular-sea tasks: what a real glider measures (docs/tasks.md,
 //! "Observations"). An attitude and heading reference (roll, pitch, rates, compass heading),
 //! GPS (velocity over ground), a pressure sensor (depth below the local surface) and its rate,
 //! the wings' and actuators' own sensors, the goal from GPS and the mission plan, and
@@ -13,10 +13,11 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use waveglider_sim::Simulator;
 use waveglider_sim::state::envelope::{MAX_BODY_RATE_RAD_S as RATE, MAX_SPEED_M_S as SPEED};
 
-use crate::config::{EnvConfig, MAX_WAYPOINTS};
+use crate::config::{
+    EnvConfig, MAX_WAYPOINTS, PEAK_PERIOD_VALID_S, RudderMode, SIGNIFICANT_HEIGHT_VALID_M,
+};
 use crate::observation::Entry;
 use crate::rng::Stream;
-use crate::task::{RudderMode, TaskId};
 
 /// Bound of the goal coordinates (m); farther goals are clipped (their bearing is kept by the
 /// other coordinate only approximately, so courses stay within it).
@@ -24,6 +25,13 @@ pub const GOAL_RANGE_M: f64 = 1000.0;
 
 /// Most entries of a sensed observation.
 pub const MAX_SENSED: usize = 32;
+
+/// Most entries of any task's observation (sensed, or upwave's fixed layout).
+pub const MAX_OBS_DIM: usize = if crate::observation::OBS_DIM > MAX_SENSED {
+    crate::observation::OBS_DIM
+} else {
+    MAX_SENSED
+};
 
 /// What an entry measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -107,8 +115,9 @@ const fn sensed(
 const DEG: f64 = PI / 180.0;
 const JOINT_RATE: f64 = 100.0;
 
-/// The layout for `config` (in order).
-pub fn layout(config: &EnvConfig) -> Vec<SensedEntry> {
+/// The layout for `config` (in order): `goal` adds the goal's position relative to the hull,
+/// `waypoints` the count of waypoints left.
+pub fn layout(config: &EnvConfig, goal: bool, waypoints: bool) -> Vec<SensedEntry> {
     use Channel::*;
     let max_thrust = config.vehicle.propeller.max_thrust_n.max(1e-6);
     let max_rudder = config.vehicle.rudder.max_deg.to_radians().max(1e-6);
@@ -149,7 +158,7 @@ pub fn layout(config: &EnvConfig) -> Vec<SensedEntry> {
             0.0,
         ));
     }
-    if config.task.has_goal() {
+    if goal {
         l.push(sensed(
             "goal_forward",
             "m",
@@ -167,7 +176,7 @@ pub fn layout(config: &EnvConfig) -> Vec<SensedEntry> {
             1.0,
         ));
     }
-    if config.task == TaskId::WaypointV0 {
+    if waypoints {
         l.push(sensed(
             "waypoints_left",
             "-",
@@ -182,11 +191,18 @@ pub fn layout(config: &EnvConfig) -> Vec<SensedEntry> {
             "significant_height",
             "m",
             0.0,
-            3.0,
+            SIGNIFICANT_HEIGHT_VALID_M[1],
             SignificantHeight,
             0.05,
         ));
-        l.push(sensed("peak_period", "s", 0.0, 15.0, PeakPeriod, 0.2));
+        l.push(sensed(
+            "peak_period",
+            "s",
+            0.0,
+            PEAK_PERIOD_VALID_S[1],
+            PeakPeriod,
+            0.2,
+        ));
         l.push(sensed(
             "sin_wave_from",
             "-",

@@ -113,7 +113,7 @@ proptest! {
         actions in prop::collection::vec(prop::array::uniform3(-3.0f32..3.0), 12),
     ) {
         let config = task(vehicle, dt, propeller);
-        prop_assume!(config.validate().is_ok());
+        prop_assume!(waveglider_env::tasks::validate(&config).is_ok());
         let mut env = match Env::new(Arc::new(config)) {
             Ok(env) => env,
             Err(e) => {
@@ -124,7 +124,7 @@ proptest! {
         let (low, high) = bounds(env.simulator().model().propeller.max_thrust);
         let (max_progress, max_energy) = env.step_bounds();
         let mut obs = [0.0f32; OBS_DIM];
-        let options = ResetOptions { amplitude: Some(amplitude), frequency: Some(frequency), phase: None, ..ResetOptions::default() };
+        let options = ResetOptions::default().with("amplitude", amplitude).with("frequency", frequency);
         env.reset(Some(seed), &options, &mut obs).unwrap();
         let dim = if propeller { 3 } else { 2 };
         for a in &actions {
@@ -249,7 +249,7 @@ fn outcomes(samples: usize) -> [usize; 4] {
     for i in 0..samples {
         let (vehicle, dt, amplitude, frequency) = strategy.new_tree(&mut runner).unwrap().current();
         let config = task(vehicle, dt, true);
-        if config.validate().is_err() {
+        if waveglider_env::tasks::validate(&config).is_err() {
             counts[0] += 1;
             continue;
         }
@@ -262,12 +262,9 @@ fn outcomes(samples: usize) -> [usize; 4] {
             }
         };
         let mut obs = [0.0f32; OBS_DIM];
-        let options = ResetOptions {
-            amplitude: Some(amplitude),
-            frequency: Some(frequency),
-            phase: None,
-            ..ResetOptions::default()
-        };
+        let options = ResetOptions::default()
+            .with("amplitude", amplitude)
+            .with("frequency", frequency);
         env.reset(Some(i as u64), &options, &mut obs).unwrap();
         let mut diverged = false;
         for k in 0..12 {

@@ -6,7 +6,7 @@
 use waveglider_env::EnvConfig;
 use waveglider_env::batch::{AutoresetMode, Batch, Kernel};
 use waveglider_env::env::ResetOptions;
-use waveglider_env::task::ENV_IDS;
+use waveglider_env::tasks::ENV_IDS;
 use waveglider_sim::Config;
 
 /// A short-episode config of the id (so that episodes end at different steps).
@@ -16,12 +16,12 @@ fn config(id: usize, max_steps: u32) -> EnvConfig {
         "max_episode_steps".into(),
         toml::Value::Integer(i64::from(max_steps)),
     );
-    let vehicle = if ENV_IDS[id].task == waveglider_env::task::TaskId::UpwaveV0 {
+    let vehicle = if ENV_IDS[id].task.name() == "UpwaveV0" {
         Config::calibrated()
     } else {
         Config::stabilised()
     };
-    EnvConfig::for_id(ENV_IDS[id], table, vehicle).expect("a valid config")
+    ENV_IDS[id].config(table, vehicle).expect("a valid config")
 }
 
 /// A deterministic, varied action in [−1, 1] for env `i` at step `t`.

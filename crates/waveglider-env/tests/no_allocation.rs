@@ -95,8 +95,8 @@ fn physics_env_and_batch_steps_do_not_allocate() {
 
     // Every irregular-sea task, with sensor noise and randomisation, through resets (after
     // the first, which sizes the sea's components).
-    for id in &waveglider_env::task::ENV_IDS[2..] {
-        let mut config = EnvConfig::defaults(*id);
+    for id in &waveglider_env::tasks::ENV_IDS[2..] {
+        let mut config = id.defaults();
         config.max_episode_steps = 4;
         config.sensor_noise = 1.0;
         config.randomize.insert("foil_lift".into(), [0.8, 1.2]);
@@ -106,7 +106,7 @@ fn physics_env_and_batch_steps_do_not_allocate() {
         let n = env.obs_dim();
         env.reset(Some(3), &ResetOptions::default(), &mut obs[..n])
             .unwrap();
-        let action = vec![0.2f32; env.config().action_dim()];
+        let action = vec![0.2f32; env.action_dim()];
         env.step(&action, &mut obs[..n]).unwrap();
         let count = allocations_here(|| {
             for _ in 0..12 {

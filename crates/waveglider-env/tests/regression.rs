@@ -1,12 +1,13 @@
-//! Old behaviour stays: rollouts of the paper's regular sea and of `WaveGlider-v0` hash to the
-//! values recorded before the sea became its own module. A change of one bit anywhere in a
-//! trajectory changes the hash.
+//! Old behaviour stays: rollouts of the paper's regular sea and of every registered id hash to
+//! the values recorded before a refactor (the sea as its own module; the tasks behind one
+//! trait). A change of one bit anywhere in a trajectory changes the hash.
 
 use std::sync::Arc;
 
 use waveglider_env::EnvConfig;
 use waveglider_env::env::{Env, ResetOptions};
 use waveglider_env::observation::OBS_DIM;
+use waveglider_env::tasks::ENV_IDS;
 use waveglider_sim::params::BuoyancyModel;
 use waveglider_sim::sim::Command;
 use waveglider_sim::{Config, DEFAULT_DT, Simulator};
@@ -77,4 +78,115 @@ fn wave_glider_v0_rollouts_are_bitwise_unchanged() {
     assert_eq!(env_hash(0), 0x6ba4_bad5_b684_ba12);
     assert_eq!(env_hash(1), 0xf89f_7582_027e_a967);
     assert_eq!(env_hash(7), 0xea11_ae43_0d0b_afdd);
+}
+
+/// A rollout of the registered id `index`: 260 steps of varying actions with sensor noise and
+/// two randomised factors on the irregular-sea ids, each episode ended by a reset, the state
+/// saved at step 100 and put back at step 150; every observation, reward, reward term,
+/// distance, waypoint index and end hashed.
+fn id_hash(index: usize, seed: u64) -> u64 {
+    let id = ENV_IDS[index];
+    let mut table = toml::Table::new();
+    let sea = id.task.name() != "UpwaveV0";
+    if sea {
+        table.insert("sensor_noise".into(), toml::Value::Float(1.0));
+        let mut r = toml::Table::new();
+        let range =
+            |a: f64, b: f64| toml::Value::Array(vec![toml::Value::Float(a), toml::Value::Float(b)]);
+        r.insert("hull_damping".into(), range(0.8, 1.2));
+        r.insert("foil_lift".into(), range(0.9, 1.1));
+        table.insert("randomize".into(), toml::Value::Table(r));
+        table.insert("max_episode_steps".into(), toml::Value::Integer(120));
+    } else {
+        table.insert("max_episode_steps".into(), toml::Value::Integer(90));
+    }
+    let vehicle = waveglider_sim::Preset::from_name(id.task.default_vehicle())
+        .unwrap()
+        .config();
+    let config = id.config(table, vehicle).unwrap();
+    let mut env = Env::new(Arc::new(config)).unwrap();
+    let mut obs = [0.0f32; 64];
+    let n = env.obs_dim();
+    let a = env.action_dim();
+    env.reset(Some(seed), &ResetOptions::default(), &mut obs[..n])
+        .unwrap();
+    let mut hash = 0xcbf2_9ce4_8422_2325;
+    let mut saved = None;
+    for t in 0..260usize {
+        if t == 100 {
+            saved = Some(env.state());
+        }
+        if t == 150 {
+            env.set_state(saved.as_ref().unwrap()).unwrap();
+            env.observe(&mut obs[..n]);
+        }
+        let x = (t * 13 + seed as usize * 7) as f32;
+        let action: Vec<f32> = (0..a)
+            .map(|k| (x * (0.31 + 0.07 * k as f32)).sin())
+            .collect();
+        let info = env.step(&action, &mut obs[..n]).unwrap();
+        for v in &obs[..n] {
+            fnv(&mut hash, u64::from(v.to_bits()));
+        }
+        for v in [info.reward, info.progress_m, info.energy_j, info.distance_m] {
+            fnv(&mut hash, v.to_bits());
+        }
+        for v in info.terms {
+            fnv(&mut hash, v.to_bits());
+        }
+        fnv(&mut hash, u64::from(info.waypoint));
+        fnv(&mut hash, u64::from(info.termination.code()));
+        fnv(&mut hash, u64::from(info.elapsed_steps));
+        if info.terminated || info.truncated {
+            env.reset(None, &ResetOptions::default(), &mut obs[..n])
+                .unwrap();
+            for v in &obs[..n] {
+                fnv(&mut hash, u64::from(v.to_bits()));
+            }
+        }
+    }
+    hash
+}
+
+/// Recorded before the tasks became one file each behind the `Task` trait.
+#[test]
+fn every_ids_rollouts_are_bitwise_unchanged() {
+    let expected = [
+        (
+            "WaveGlider-v0",
+            0x64d1_db6a_81e9_4d9f,
+            0xa5b1_b288_86b4_818c,
+        ),
+        (
+            "WaveGliderWings-v0",
+            0x4de5_0afd_fee6_ca30,
+            0x6fe5_448e_ed27_1436,
+        ),
+        (
+            "WaveGlider-v1",
+            0x8ab4_61e2_d75d_420e,
+            0x8184_5b7a_6e77_42bd,
+        ),
+        (
+            "WaveGliderWings-v1",
+            0x4653_add6_4d36_0e3e,
+            0xebf0_8533_5338_98f8,
+        ),
+        (
+            "WaveGliderWaypoint-v0",
+            0x0750_381b_e7c1_68f5,
+            0x4a43_fa16_cb59_7fe9,
+        ),
+        (
+            "WaveGliderStation-v0",
+            0x36b0_7368_35f0_b2f4,
+            0x029d_380d_3499_664b,
+        ),
+    ];
+    assert_eq!(expected.len(), ENV_IDS.len());
+    for (index, (id, seed3, seed11)) in expected.into_iter().enumerate() {
+        assert_eq!(ENV_IDS[index].id, id);
+        assert_eq!(id_hash(index, 3), seed3, "{id}, seed 3");
+        assert_eq!(id_hash(index, 11), seed11, "{id}, seed 11");
+    }
 }

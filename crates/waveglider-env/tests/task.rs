@@ -48,12 +48,10 @@ fn same_seed_same_episode_other_seed_other_sea() {
 fn reset_options_fix_the_sea_and_are_validated() {
     let mut env = Env::new(Arc::new(EnvConfig::default())).unwrap();
     let mut obs = [0.0f32; OBS_DIM];
-    let opts = ResetOptions {
-        amplitude: Some(0.2),
-        frequency: Some(2.0),
-        phase: Some(1.0),
-        ..ResetOptions::default()
-    };
+    let opts = ResetOptions::default()
+        .with("amplitude", 0.2)
+        .with("frequency", 2.0)
+        .with("phase", 1.0);
     env.reset(Some(1), &opts, &mut obs).unwrap();
     let sea = env.sea();
     assert_eq!((sea.amplitude, sea.frequency, sea.phase), (0.2, 2.0, 1.0));
@@ -61,10 +59,7 @@ fn reset_options_fix_the_sea_and_are_validated() {
     assert_eq!(obs[21], 2.0);
     let k = env.simulator().sea().regular().unwrap().wavenumber;
     assert!((k - 4.0 / 9.81).abs() < 1e-12, "dispersion: {k}");
-    let bad = ResetOptions {
-        amplitude: Some(1.5),
-        ..ResetOptions::default()
-    };
+    let bad = ResetOptions::default().with("amplitude", 1.5);
     assert!(matches!(
         env.reset(None, &bad, &mut obs),
         Err(EnvError::ResetOption {
@@ -377,9 +372,9 @@ fn an_interrupted_batch_reset_is_undone_and_a_completed_one_is_bitwise_the_plain
 
 #[test]
 fn episodes_round_trip_and_bad_ones_are_refused() {
-    use waveglider_env::env::Episode;
-    let id = waveglider_env::task::TaskId::env_id("WaveGliderWaypoint-v0").unwrap();
-    let mut config = EnvConfig::defaults(id);
+    use waveglider_env::draw::Episode;
+    let id = waveglider_env::tasks::env_id("WaveGliderWaypoint-v0").unwrap();
+    let mut config = id.defaults();
     config.randomize.insert("hull_damping".into(), [0.5, 1.5]);
     let mut env = Env::new(Arc::new(config)).unwrap();
     let mut obs = vec![0.0f32; env.obs_dim()];
@@ -417,8 +412,8 @@ fn episodes_round_trip_and_bad_ones_are_refused() {
 
 #[test]
 fn bad_randomisation_and_unknown_arguments_are_refused_by_name() {
-    let id = waveglider_env::task::TaskId::env_id("WaveGlider-v1").unwrap();
-    let mut config = EnvConfig::defaults(id);
+    let id = waveglider_env::tasks::env_id("WaveGlider-v1").unwrap();
+    let mut config = id.defaults();
     config
         .randomize
         .insert("stop_stiffness".into(), [0.5, 20.0]);
@@ -430,7 +425,8 @@ fn bad_randomisation_and_unknown_arguments_are_refused_by_name() {
     assert!(e.contains("randomize") && e.contains("added_mass"), "{e}");
     let mut t = toml::Table::new();
     t.insert("amplitude_range_m".into(), toml::Value::Array(vec![]));
-    let e = EnvConfig::for_id(id, t, waveglider_sim::Config::stabilised())
+    let e = id
+        .config(t, waveglider_sim::Config::stabilised())
         .unwrap_err()
         .to_string();
     assert!(
@@ -440,5 +436,9 @@ fn bad_randomisation_and_unknown_arguments_are_refused_by_name() {
     // The v0 ids take none of the new arguments.
     let mut t = toml::Table::new();
     t.insert("sensor_noise".into(), toml::Value::Float(1.0));
-    assert!(EnvConfig::from_table(t, waveglider_sim::Config::default()).is_err());
+    assert!(
+        waveglider_env::tasks::ENV_IDS[0]
+            .config(t, waveglider_sim::Config::default())
+            .is_err()
+    );
 }

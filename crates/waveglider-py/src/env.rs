@@ -10,10 +10,11 @@ use pyo3::types::PyDict;
 use waveglider_env::EnvConfig;
 use waveglider_env::batch::MAX_ENVS;
 use waveglider_env::batch::{AutoresetMode, Batch, Kernel};
-use waveglider_env::env::{Env, ResetOptions, StepInfo, reset_option_names};
+use waveglider_env::env::{Env, ResetOptions, StepInfo};
+use waveglider_env::episode::Termination;
 use waveglider_env::error::EnvError;
-use waveglider_env::task::{EnvId, TERMINATION_NAMES, TaskId, action_layout};
-use waveglider_sim::model::Perturbation;
+use waveglider_env::info::{InfoValue, ResetValue};
+use waveglider_env::tasks::{ENV_IDS, EnvId, Task};
 use waveglider_sim::sea::Wave;
 use waveglider_sim::{ConfigError, Preset};
 
@@ -24,15 +25,11 @@ use crate::state::{env_state_from_dict, env_state_to_dict};
 
 /// The registered id `env_id`, or a `ConfigError` listing the ids.
 fn env_id(env_id: &str) -> PyResult<EnvId> {
-    TaskId::env_id(env_id).ok_or_else(|| {
+    waveglider_env::tasks::env_id(env_id).ok_or_else(|| {
         config_error(ConfigError::Parse {
             message: format!(
                 "env_id: unknown id {env_id:?}; expected one of {}",
-                waveglider_env::task::ENV_IDS
-                    .iter()
-                    .map(|e| e.id)
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                ENV_IDS.iter().map(|e| e.id).collect::<Vec<_>>().join(", ")
             ),
         })
     })
@@ -75,102 +72,82 @@ fn task_config(
         Some(d) => dict_to_table(d, "")?,
         None => toml::Table::new(),
     };
-    EnvConfig::for_id(id, table, vehicle).map_err(config_error)
+    id.config(table, vehicle).map_err(config_error)
 }
 
 /// Reset options from `options` (a dict of the task's option names to floats).
-fn reset_options(task: TaskId, options: Option<&Bound<'_, PyDict>>) -> PyResult<ResetOptions> {
+fn reset_options(task: &dyn Task, options: Option<&Bound<'_, PyDict>>) -> PyResult<ResetOptions> {
     let mut o = ResetOptions::default();
     let Some(options) = options else {
         return Ok(o);
     };
-    let names = reset_option_names(task);
+    let names: Vec<&'static str> = task.reset_options().iter().map(|r| r.0).collect();
     for (k, v) in options.iter() {
         let key: String = k
             .extract()
             .map_err(|_| invalid_input("reset options must have string keys".into()))?;
-        if !names.contains(&key.as_str()) {
+        let Some(name) = names.iter().copied().find(|n| *n == key) else {
             return Err(invalid_input(format!(
                 "unknown reset option {key:?}; expected some of {names:?}"
             )));
-        }
+        };
         let value: f64 = v.extract().map_err(|_| {
             invalid_input(format!(
                 "options[{key:?}] must be a number, got {}",
                 crate::config::type_name(&v)
             ))
         })?;
-        let slot = match key.as_str() {
-            "amplitude" => &mut o.amplitude,
-            "frequency" => &mut o.frequency,
-            "phase" => &mut o.phase,
-            "significant_height_m" => &mut o.significant_height_m,
-            "peak_period_s" => &mut o.peak_period_s,
-            "direction_deg" => &mut o.direction_deg,
-            "spreading_s" => &mut o.spreading_s,
-            "current_speed_m_s" => &mut o.current_speed_m_s,
-            _ => &mut o.current_direction_deg,
-        };
-        *slot = Some(value);
+        o = o.with(name, value);
     }
     Ok(o)
 }
 
-fn info_dict<'py>(py: Python<'py>, task: TaskId, info: &StepInfo) -> PyResult<Bound<'py, PyDict>> {
+/// An info value as a Python number.
+fn info_value<'py>(py: Python<'py>, value: InfoValue) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match value {
+        InfoValue::Float(v) => v.into_pyobject(py)?.into_any(),
+        InfoValue::Int(v) => v.into_pyobject(py)?.into_any(),
+    })
+}
+
+/// The step info of a single env, from the task's schema: its fields, its reward terms and
+/// the termination's name.
+fn info_dict<'py>(
+    py: Python<'py>,
+    task: &dyn Task,
+    info: &StepInfo,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("progress_m", info.progress_m)?;
-    d.set_item("energy_j", info.energy_j)?;
+    for field in task.info() {
+        d.set_item(field.name, info_value(py, (field.get)(info))?)?;
+    }
     for (name, value) in task.reward_terms().iter().zip(info.terms) {
         d.set_item(*name, value)?;
     }
     d.set_item("termination", info.termination.as_str())?;
-    d.set_item("elapsed_steps", info.elapsed_steps)?;
-    if task.has_goal() {
-        d.set_item("distance_m", info.distance_m)?;
-    }
-    if task == TaskId::WaypointV0 {
-        d.set_item("waypoint", info.waypoint)?;
-    }
     Ok(d)
 }
 
-/// What a reset drew, for `info`: the sea, the current, the goals and the model factors.
+/// What a reset drew, for `info` (the task's reset info).
 fn reset_info<'py>(py: Python<'py>, env: &Env) -> PyResult<Bound<'py, PyDict>> {
     let info = PyDict::new(py);
-    let task = env.config().task;
-    if task == TaskId::UpwaveV0 {
-        let sea = env.sea();
-        info.set_item("amplitude_m", sea.amplitude)?;
-        info.set_item("frequency_rad_s", sea.frequency)?;
-        info.set_item("phase_rad", sea.phase)?;
-        info.set_item(
-            "wavenumber_rad_m",
-            env.simulator().sea().params().wavenumber(),
-        )?;
-        return Ok(info);
-    }
-    let e = env.episode();
-    info.set_item("significant_height_m", e.significant_height_m)?;
-    info.set_item("peak_period_s", e.peak_period_s)?;
-    info.set_item("direction_deg", e.direction_deg)?;
-    info.set_item("spreading_s", e.spreading_s)?;
-    info.set_item("current_speed_m_s", e.current_speed_m_s)?;
-    info.set_item("current_direction_deg", e.current_direction_deg)?;
-    info.set_item("sea_seed", e.sea_seed)?;
-    if task.has_goal() {
-        let goals: Vec<(f64, f64)> = e.waypoints[..e.waypoint_count as usize]
-            .iter()
-            .map(|w| (w[0], w[1]))
-            .collect();
-        info.set_item("waypoints", goals)?;
-    }
-    let randomized = PyDict::new(py);
-    for (name, value) in Perturbation::NAMES.iter().zip(e.perturbation.to_array()) {
-        if env.config().randomize.contains_key(*name) {
-            randomized.set_item(*name, value)?;
+    for (name, value) in env.reset_info() {
+        match value {
+            ResetValue::Float(v) => info.set_item(name, v)?,
+            ResetValue::Seed(v) => info.set_item(name, v)?,
+            ResetValue::Points(points) => {
+                let points: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
+                info.set_item(name, points)?
+            }
+            ResetValue::Factors(factors) => {
+                let d = PyDict::new(py);
+                for (k, v) in factors {
+                    d.set_item(k, v)?;
+                }
+                info.set_item(name, d)?
+            }
         }
     }
-    info.set_item("randomized", randomized)?;
     Ok(info)
 }
 
@@ -206,11 +183,13 @@ fn observation_layout<'py>(py: Python<'py>, env: &Env) -> PyResult<Vec<Bound<'py
 /// Everything about an env's task, as plain data (see `waveglider.spec`).
 fn spec_dict<'py>(py: Python<'py>, id: EnvId, env: &Env) -> PyResult<Bound<'py, PyDict>> {
     let c = env.config();
+    let task = id.task;
     let d = PyDict::new(py);
     d.set_item("id", id.id)?;
-    d.set_item("task", format!("{:?}", c.task))?;
+    d.set_item("task", task.name())?;
     d.set_item("observation", observation_layout(py, env)?)?;
-    let actions: Vec<Bound<'py, PyDict>> = action_layout(c)
+    let actions: Vec<Bound<'py, PyDict>> = env
+        .actions()
         .iter()
         .map(|a| {
             let e = PyDict::new(py);
@@ -223,29 +202,23 @@ fn spec_dict<'py>(py: Python<'py>, id: EnvId, env: &Env) -> PyResult<Bound<'py, 
         })
         .collect::<PyResult<_>>()?;
     d.set_item("actions", actions)?;
-    d.set_item("reward_terms", c.task.reward_terms().to_vec())?;
-    d.set_item("info_keys", c.task.info_keys().to_vec())?;
-    d.set_item("termination_names", TERMINATION_NAMES.to_vec())?;
-    d.set_item("reset_options", reset_option_names(c.task).to_vec())?;
-    let (metric, lower) = c.task.metric();
-    d.set_item("metric", metric)?;
-    d.set_item("lower_is_better", lower)?;
-    d.set_item("default_vehicle", c.task.default_vehicle())?;
+    d.set_item("reward_terms", task.reward_terms().to_vec())?;
+    let info_keys: Vec<&str> = task.info().iter().map(|f| f.name).collect();
+    d.set_item("info_keys", info_keys)?;
+    d.set_item("termination_names", Termination::NAMES.to_vec())?;
+    let options: Vec<&str> = task.reset_options().iter().map(|o| o.0).collect();
+    d.set_item("reset_options", options)?;
+    let metric = task.metric();
+    d.set_item("metric", metric.name)?;
+    d.set_item("lower_is_better", metric.lower_is_better)?;
+    d.set_item("default_vehicle", task.default_vehicle())?;
     d.set_item("control_dt", c.control_dt)?;
     d.set_item("physics_dt", c.physics_dt)?;
     d.set_item("max_episode_steps", c.max_episode_steps)?;
-    d.set_item("arguments", c.task.keys())?;
-    let defaults = EnvConfig::defaults(id);
-    let table = match toml::Value::try_from(&defaults) {
-        Ok(toml::Value::Table(t)) => t,
-        _ => toml::Table::new(),
-    };
-    d.set_item("defaults", crate::config::table_to_py(py, &table)?)?;
-    let args = match toml::Value::try_from(c) {
-        Ok(toml::Value::Table(t)) => t,
-        _ => toml::Table::new(),
-    };
-    d.set_item("config", crate::config::table_to_py(py, &args)?)?;
+    d.set_item("arguments", id.keys())?;
+    let defaults = id.table(&id.defaults());
+    d.set_item("defaults", crate::config::table_to_py(py, &defaults)?)?;
+    d.set_item("config", crate::config::table_to_py(py, &id.table(c))?)?;
     Ok(d)
 }
 
@@ -262,7 +235,7 @@ pub fn spec<'py>(py: Python<'py>, env_id: &str) -> PyResult<Bound<'py, PyDict>> 
 /// The ids of every registered env, in order.
 #[pyfunction]
 pub fn env_ids() -> Vec<&'static str> {
-    waveglider_env::task::ENV_IDS.iter().map(|e| e.id).collect()
+    ENV_IDS.iter().map(|e| e.id).collect()
 }
 
 fn snapshot_dict<'py>(
@@ -350,7 +323,7 @@ impl PyEnv {
         let seed = optional_integer("seed", seed, 0, u64::MAX)?;
         let mut this = slf.try_borrow_mut().map_err(|_| busy("environment"))?;
         let this = &mut *this;
-        let options = reset_options(this.inner.config().task, options)?;
+        let options = reset_options(this.inner.task(), options)?;
         this.inner
             .reset(seed, &options, &mut this.obs)
             .map_err(env_error)?;
@@ -387,7 +360,7 @@ impl PyEnv {
             return Err(err);
         }
         let info = result.map_err(env_error)?;
-        let task = this.inner.config().task;
+        let task = this.inner.task();
         Ok((
             PyArray1::from_slice(py, &this.obs),
             info.reward,
@@ -418,7 +391,7 @@ impl PyEnv {
 
     #[getter]
     fn action_dim(&self) -> usize {
-        self.inner.config().action_dim()
+        self.inner.action_dim()
     }
 
     #[getter]
@@ -612,7 +585,7 @@ impl PyBatch {
             .try_borrow_mut()
             .map_err(|_| busy("vector environment"))?;
         let this = &mut *this;
-        let options = reset_options(this.inner.envs()[0].config().task, options)?;
+        let options = reset_options(this.inner.envs()[0].task(), options)?;
         let inner = &mut this.inner;
         // Ctrl-C between chunks of envs undoes the reset and raises.
         match py.detach(|| {
@@ -721,32 +694,42 @@ impl PyBatch {
             }
         };
         let slots = this.inner.slots();
-        let task = this.inner.envs()[0].config().task;
+        let task = this.inner.envs()[0].task();
         let arrays = PyDict::new(py);
-        let column = |f: &dyn Fn(&StepInfo) -> f64| {
-            PyArray1::from_iter(py, slots.iter().map(|s| f(&s.info)))
-        };
-        arrays.set_item("progress_m", column(&|i| i.progress_m))?;
-        arrays.set_item("energy_j", column(&|i| i.energy_j))?;
+        for field in task.info() {
+            // The column's type is the field's (every env runs the same task).
+            match slots.first().map(|s| (field.get)(&s.info)) {
+                Some(InfoValue::Int(_)) => arrays.set_item(
+                    field.name,
+                    PyArray1::from_iter(
+                        py,
+                        slots.iter().map(|s| match (field.get)(&s.info) {
+                            InfoValue::Int(v) => v,
+                            InfoValue::Float(v) => v as i64,
+                        }),
+                    ),
+                )?,
+                _ => arrays.set_item(
+                    field.name,
+                    PyArray1::from_iter(
+                        py,
+                        slots.iter().map(|s| match (field.get)(&s.info) {
+                            InfoValue::Float(v) => v,
+                            InfoValue::Int(v) => v as f64,
+                        }),
+                    ),
+                )?,
+            }
+        }
         for (k, name) in task.reward_terms().iter().enumerate() {
-            arrays.set_item(*name, column(&|i| i.terms[k]))?;
-        }
-        if task.has_goal() {
-            arrays.set_item("distance_m", column(&|i| i.distance_m))?;
-        }
-        if task == TaskId::WaypointV0 {
             arrays.set_item(
-                "waypoint",
-                PyArray1::from_iter(py, slots.iter().map(|s| i64::from(s.info.waypoint))),
+                *name,
+                PyArray1::from_iter(py, slots.iter().map(|s| s.info.terms[k])),
             )?;
         }
         arrays.set_item(
             "termination_code",
             PyArray1::from_iter(py, slots.iter().map(|s| s.info.termination.code())),
-        )?;
-        arrays.set_item(
-            "elapsed_steps",
-            PyArray1::from_iter(py, slots.iter().map(|s| i64::from(s.info.elapsed_steps))),
         )?;
         arrays.set_item(
             "was_reset",

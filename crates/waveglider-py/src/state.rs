@@ -3,7 +3,8 @@
 use nalgebra::{Quaternion, Vector3, Vector6};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use waveglider_env::env::{EnvState, Episode, SeaState};
+use waveglider_env::draw::{Episode, SeaState};
+use waveglider_env::env::EnvState;
 use waveglider_env::rng::StreamPosition;
 use waveglider_sim::{Command, State};
 
