@@ -11,7 +11,7 @@ import pytest
 
 import waveglider  # noqa: F401  (registers the ids)
 from train.controllers import INDEX, Gains, heading_hold, training_sea_states
-from train.harness import EPISODE_SEED_BASE, evaluate, held_out_sea_states
+from train.harness import EPISODE_SEED, held_out_sea_states, run
 
 
 def observation(heading: float, rate: float = 0.0, phase: float = 0.0) -> np.ndarray:
@@ -62,12 +62,16 @@ def test_the_harness_equals_the_controllers_own_rollout():
     g = Gains(base_deg=21.0, kp_deg_per_rad=60.0, kd_deg_per_rad_s=40.0, schedule_deg=3.0)
     sea = held_out_sea_states()[2]
     steps = 40
-    (stats,) = evaluate(
-        lambda o: heading_hold(o, g, False), [sea], 1, propeller=False, max_episode_steps=steps
+    (stats,) = run(
+        lambda o: heading_hold(o, g, False),
+        "WaveGliderWings-v0",
+        1,
+        seas=[sea],
+        max_episode_steps=steps,
     )
     env = gym.make("WaveGliderWings-v0", max_episode_steps=steps)
     obs, _ = env.reset(
-        seed=EPISODE_SEED_BASE,
+        seed=EPISODE_SEED,
         options={"amplitude": sea["amplitude_m"], "frequency": sea["frequency_rad_s"]},
     )
     progress = 0.0

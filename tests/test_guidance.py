@@ -1,4 +1,4 @@
-"""The irregular-sea controllers of train/guidance.py and the harness of train/episodes.py:
+"""The irregular-sea controllers of train/guidance.py and the harness of train/harness.py:
 readable commands, the harness equal to each controller's own scripted rollout, the tuning
 seeds apart from the held-out ones, and the committed results in the documented shape."""
 
@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import waveglider
-from train import episodes, guidance
+from train import evaluate, guidance, harness
 
 RESULTS = Path(__file__).parents[1] / "train" / "results"
 
@@ -99,9 +99,9 @@ def test_the_harness_equals_the_controllers_own_rollout(env_id):
     g = guidance.START[kind]
     steps = 40
     policy = guidance.controller_policy(env_id, g)
-    (stats,) = episodes.run(policy, env_id, 1, seed=episodes.HELD_OUT_SEED, max_episode_steps=steps)
+    (stats,) = harness.run(policy, env_id, 1, seed=harness.EPISODE_SEED, max_episode_steps=steps)
     env = gym.make(env_id, max_episode_steps=steps)
-    obs, _ = env.reset(seed=episodes.HELD_OUT_SEED)
+    obs, _ = env.reset(seed=harness.EPISODE_SEED)
     progress = energy = reward = distance = 0.0
     for _ in range(steps):
         obs, r, terminated, truncated, info = env.step(policy(obs[None, :])[0])
@@ -122,20 +122,17 @@ def test_the_harness_equals_the_controllers_own_rollout(env_id):
 
 
 def test_the_tuning_seeds_are_not_the_held_out_seeds():
-    from train.evaluate import HELD_OUT_EPISODES
-
     for env_id, (_, tuning_episodes) in guidance.TUNING.items():
-        tuning = set(range(episodes.TUNING_SEED, episodes.TUNING_SEED + tuning_episodes))
-        held_out = set(
-            range(episodes.HELD_OUT_SEED, episodes.HELD_OUT_SEED + HELD_OUT_EPISODES[env_id])
-        )
+        tuning = set(range(harness.TUNING_SEED, harness.TUNING_SEED + tuning_episodes))
+        h = harness.held_out(env_id)
+        held_out = set(range(h.seed, h.seed + h.episodes))
         assert not tuning & held_out, env_id
 
 
 def test_a_different_seed_gives_a_different_sea_and_the_same_seed_the_same():
     policy = guidance.fixed_policy("WaveGliderWings-v1", 30.0)
-    a = episodes.run(policy, "WaveGliderWings-v1", 2, seed=7, max_episode_steps=8)
-    b = episodes.run(policy, "WaveGliderWings-v1", 2, seed=7, max_episode_steps=8)
+    a = harness.run(policy, "WaveGliderWings-v1", 2, seed=7, max_episode_steps=8)
+    b = harness.run(policy, "WaveGliderWings-v1", 2, seed=7, max_episode_steps=8)
     assert [e.sea for e in a] == [e.sea for e in b]
     assert [e.progress_m for e in a] == [e.progress_m for e in b]
     assert a[0].sea != a[1].sea
@@ -144,7 +141,7 @@ def test_a_different_seed_gives_a_different_sea_and_the_same_seed_the_same():
 def test_committed_guidance_gains_are_in_their_search_space():
     path = RESULTS / "guidance.json"
     tuned = json.loads(path.read_text())
-    assert set(tuned) == set(episodes.TASK_IDS)
+    assert set(tuned) == set(evaluate.TASK_IDS)
     for env_id, entry in tuned.items():
         assert entry["evaluations"] == guidance.TUNING[env_id][0]
         for name, low, high in guidance.search_space(env_id):
@@ -178,7 +175,6 @@ def test_the_committed_summary_is_reproduced_by_train_evaluate(tmp_path):
     # `python -m train.evaluate --out DIR` from the committed models and gains gives the
     # committed numbers (the station id: the cheapest to play in full).
     pytest.importorskip("stable_baselines3")
-    from train import evaluate
 
     env_id = "WaveGliderStation-v0"
     fresh = evaluate.main(["--out", str(tmp_path), "--env", env_id])["envs"][env_id]

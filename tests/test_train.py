@@ -12,15 +12,15 @@ import waveglider
 
 pytest.importorskip("stable_baselines3")
 
-from train import evaluate as evaluate_module
+from train import harness
 from train.config import TrainConfig, load
 from train.harness import (
     constant_policy,
-    evaluate,
     held_out_sea_states,
     limit_action,
     mean_ci95,
-    summarize,
+    run,
+    sea_summary,
     thrust_action,
 )
 from train.train import train
@@ -40,13 +40,12 @@ def test_short_training_saves_reloads_and_evaluates_deterministically(tmp_path):
     for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "evaluations.npz"):
         assert (run_dir / name).exists(), name
     assert list((run_dir / "checkpoints").glob("*.zip"))
-    policy = evaluate_module.load_policy(run_dir)
+    policy = harness.load_policy(run_dir)
     seas = held_out_sea_states(2)
-    first = summarize(evaluate(policy, seas, 1, propeller=False, max_episode_steps=20))
-    again = summarize(
-        evaluate(
-            evaluate_module.load_policy(run_dir), seas, 1, propeller=False, max_episode_steps=20
-        )
+    wings = "WaveGliderWings-v0"
+    first = sea_summary(run(policy, wings, 1, seas=seas, max_episode_steps=20))
+    again = sea_summary(
+        run(harness.load_policy(run_dir), wings, 1, seas=seas, max_episode_steps=20)
     )
     assert first == again
 
@@ -54,8 +53,6 @@ def test_short_training_saves_reloads_and_evaluates_deterministically(tmp_path):
 def test_short_training_on_an_irregular_sea_id_with_frame_stacking(tmp_path):
     # A new id, frames stacked: run.json records what the model is; the reloaded policy
     # plays the same held-out episodes twice with the same result, and stacks like SB3.
-    from train import episodes
-
     config = TrainConfig(
         env_id="WaveGliderStation-v0",
         env_kwargs={"max_episode_steps": 16},
@@ -74,12 +71,8 @@ def test_short_training_on_an_irregular_sea_id_with_frame_stacking(tmp_path):
     assert run["env_id"] == "WaveGliderStation-v0" and run["frame_stack"] == 3
     assert run["timesteps"] == 512 and run["seed"] == 0 and run["algorithm"] == "ppo"
     assert run["hyperparameters"]["gamma"] == 0.99  # the id's entry in train/hyperparams
-    first = episodes.run(
-        evaluate_module.load_policy(run_dir), config.env_id, 2, max_episode_steps=16
-    )
-    again = episodes.run(
-        evaluate_module.load_policy(run_dir), config.env_id, 2, max_episode_steps=16
-    )
+    first = harness.run(harness.load_policy(run_dir), config.env_id, 2, max_episode_steps=16)
+    again = harness.run(harness.load_policy(run_dir), config.env_id, 2, max_episode_steps=16)
     assert [e.reward for e in first] == [e.reward for e in again]
     # The harness's stack equals SB3's VecFrameStack + VecNormalize on the same env.
     import pickle
@@ -111,13 +104,13 @@ def test_harness_equals_the_simulators_own_rollout():
     noise_off = {"start_noise_z_m": 0.0, "start_noise_yaw_deg": 0.0, "start_noise_joint_deg": 0.0}
     seas = held_out_sea_states(1)
     action = [limit_action(30.0), limit_action(30.0), thrust_action(0.5)]
-    (episode,) = evaluate(constant_policy(action), seas, 1, propeller=True, **noise_off)
+    (episode,) = run(constant_policy(action), "WaveGlider-v0", 1, seas=seas, **noise_off)
     sim = waveglider.Simulator(
         {
             "sea": {
-                "amplitude_m": episode.amplitude_m,
-                "frequency_rad_s": episode.frequency_rad_s,
-                "phase_rad": episode.phase_rad,
+                "amplitude_m": episode.sea["amplitude_m"],
+                "frequency_rad_s": episode.sea["frequency_rad_s"],
+                "phase_rad": episode.sea["phase_rad"],
                 "wavenumber_rad_m": "dispersion",
             }
         },
@@ -194,3 +187,32 @@ def test_committed_summary_has_the_documented_shape():
         entry = summary["policies"][name]
         assert {"mean_speed_m_s", "ci95", "energy_j", "reward", "gains"} <= set(entry)
     assert summary["episodes_per_sea"] >= 1 and summary["sea_states"]
+
+
+def test_the_one_harness_reproduces_the_committed_v0_numbers():
+    # The v0 held-out set (6 sea states × 4 episodes, data of train.harness.HELD_OUT) played
+    # through the harness of every id: the committed summary's numbers of a learned run and
+    # of a tuned controller, bitwise.
+    from pathlib import Path
+
+    import torch
+
+    from train.controllers import Gains, policy_of
+    from train.harness import SEA_SUMMARY_KEYS, held_out, run_held_out
+
+    results = Path(__file__).parents[1] / "train" / "results"
+    summary = json.loads((results / "summary.json").read_text())
+    assert held_out("WaveGlider-v0").describe() == summary["envs"]["WaveGlider-v0"]["held_out"]
+    gains = Gains(**summary["policies"]["heading_hold_propeller"]["gains"])
+    cases = [
+        ("ppo_wings", "WaveGliderWings-v0", harness.load_policy(results / "ppo_wings")),
+        ("heading_hold_propeller", "WaveGlider-v0", policy_of(gains, True)),
+    ]
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)  # as train.evaluate
+    try:
+        for name, env_id, policy in cases:
+            fresh = sea_summary(run_held_out(policy, env_id))
+            assert fresh == {k: summary["policies"][name][k] for k in SEA_SUMMARY_KEYS}, name
+    finally:
+        torch.set_num_threads(threads)

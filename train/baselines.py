@@ -6,14 +6,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from train.harness import (
-    EpisodeStats,
-    constant_policy,
-    evaluate,
-    limit_action,
-    summarize,
-    thrust_action,
-)
+from train.harness import Episode, constant_policy, limit_action, run, sea_summary, thrust_action
 
 LIMIT_GRID_DEG = tuple(range(0, 71, 5))
 """The grid of symmetric stop angles searched (deg)."""
@@ -24,22 +17,22 @@ THRUST_LEVELS_N = (0.5, 1.0, 2.0)
 
 def fixed_limit_runs(
     sea_states: list[dict[str, float]], episodes: int, **kwargs: Any
-) -> dict[float, list[EpisodeStats]]:
-    """Episodes of every symmetric limit of the grid, wings only."""
+) -> dict[float, list[Episode]]:
+    """Episodes of every symmetric limit of the grid, wings only (``WaveGliderWings-v0``)."""
     return {
-        limit: evaluate(
+        limit: run(
             constant_policy([limit_action(limit)] * 2),
-            sea_states,
+            "WaveGliderWings-v0",
             episodes,
-            propeller=False,
+            seas=sea_states,
             **kwargs,
         )
         for limit in LIMIT_GRID_DEG
     }
 
 
-def speed(stats: list[EpisodeStats]) -> float:
-    return summarize(stats)["mean_speed_m_s"]
+def speed(stats: list[Episode]) -> float:
+    return sea_summary(stats)["mean_speed_m_s"]
 
 
 def baseline_summaries(
@@ -48,32 +41,32 @@ def baseline_summaries(
     """The summaries of every baseline, keyed as in ``summary.json``."""
     grid = fixed_limit_runs(sea_states, episodes, **kwargs)
     best_limit = max(grid, key=lambda limit: speed(grid[limit]))
-    per_sea: list[EpisodeStats] = []
+    per_sea: list[Episode] = []
     per_sea_limits = []
     for s in range(len(sea_states)):
         best = max(grid, key=lambda limit: speed([e for e in grid[limit] if e.sea_index == s]))
         per_sea_limits.append(best)
         per_sea.extend(e for e in grid[best] if e.sea_index == s)
     propeller = {
-        thrust: evaluate(
+        thrust: run(
             constant_policy([limit_action(0.0)] * 2 + [thrust_action(thrust)]),
-            sea_states,
+            "WaveGlider-v0",
             episodes,
-            propeller=True,
+            seas=sea_states,
             **kwargs,
         )
         for thrust in THRUST_LEVELS_N
     }
-    best_thrust = max(propeller, key=lambda t: summarize(propeller[t])["reward"])
+    best_thrust = max(propeller, key=lambda t: sea_summary(propeller[t])["reward"])
     return {
-        "paper_fixed_20deg": summarize(grid[20]),
-        "best_fixed": {**summarize(grid[best_limit]), "limit_deg": best_limit},
-        "best_fixed_per_sea": {**summarize(per_sea), "limit_deg_per_sea": per_sea_limits},
+        "paper_fixed_20deg": sea_summary(grid[20]),
+        "best_fixed": {**sea_summary(grid[best_limit]), "limit_deg": best_limit},
+        "best_fixed_per_sea": {**sea_summary(per_sea), "limit_deg_per_sea": per_sea_limits},
         "propeller_only": {
-            **summarize(propeller[best_thrust]),
+            **sea_summary(propeller[best_thrust]),
             "thrust_n": best_thrust,
             "mean_speed_per_thrust_m_s": {
-                str(t): summarize(v)["mean_speed_m_s"] for t, v in propeller.items()
+                str(t): sea_summary(v)["mean_speed_m_s"] for t, v in propeller.items()
             },
         },
         "grid_mean_speed_m_s": {str(k): speed(v) for k, v in grid.items()},

@@ -3,7 +3,7 @@ tuning on training seas only.
 
 Each controller is a plain function of the observation, read by name from the env's layout
 (``waveglider.env.OBSERVATION_NAMES``), usable as a scripted policy with
-:func:`train.harness.evaluate` or any Gymnasium loop:
+:func:`train.harness.run` or any Gymnasium loop:
 
 - :func:`heading_hold` — PD on the heading error and the yaw rate through *unequal* stop
   limits (the only steering the v0 vehicle has), around a base limit;
@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from train.harness import evaluate, held_out_sea_states, summarize
+from train.harness import V0_HELD_OUT, held_out_sea_states, run, sea_summary
 from waveglider.env import OBSERVATION_NAMES
 
 INDEX = {name: i for i, name in enumerate(OBSERVATION_NAMES)}
@@ -37,7 +37,7 @@ LIMIT_MAX_DEG = 70.0
 THRUST_MAX_N = 2.0
 
 TRAINING_SEA_SEED = 314_159
-"""Seed of the tuning sea states (the held-out ones use ``harness.HELD_OUT_SEED``)."""
+"""Seed of the tuning sea states (the held-out ones use ``harness.SEA_STATE_SEED``)."""
 TRAINING_EPISODE_SEED = 400_000
 """Episode seeds of the tuning runs (the held-out ones start at 900 000)."""
 
@@ -110,15 +110,16 @@ SPACES = {
 }
 
 
+def env_of(propeller: bool) -> str:
+    """The v0 id with (``WaveGlider-v0``) or without (``WaveGliderWings-v0``) the propeller."""
+    return "WaveGlider-v0" if propeller else "WaveGliderWings-v0"
+
+
 def score(g: Gains, propeller: bool, seas, episodes: int) -> tuple[float, dict]:
-    stats = evaluate(
-        policy_of(g, propeller),
-        seas,
-        episodes,
-        propeller=propeller,
-        seed=TRAINING_EPISODE_SEED,
+    stats = run(
+        policy_of(g, propeller), env_of(propeller), episodes, seas=seas, seed=TRAINING_EPISODE_SEED
     )
-    s = summarize(stats)
+    s = sea_summary(stats)
     return (s["reward"] if propeller else s["mean_speed_m_s"]), s
 
 
@@ -172,14 +173,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--budget", type=int, default=100, help="evaluations per controller")
     parser.add_argument("--episodes", type=int, default=4, help="held-out episodes per sea")
     args = parser.parse_args(argv)
-    held_out = held_out_sea_states()
+    held_out = V0_HELD_OUT.seas()
     result = {}
     for env_id, propeller in (("WaveGliderWings-v0", False), ("WaveGlider-v0", True)):
         for kind in SPACES:
             started = time.perf_counter()
             gains, train_score, used = tune(kind, propeller, args.budget)
-            stats = summarize(
-                evaluate(policy_of(gains, propeller), held_out, args.episodes, propeller=propeller)
+            stats = sea_summary(
+                run(policy_of(gains, propeller), env_id, args.episodes, seas=held_out)
             )
             name = kind + ("_propeller" if propeller else "")
             result.setdefault(env_id, {})[name] = {

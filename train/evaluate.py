@@ -10,14 +10,18 @@ and ``learned_vs_controller.png`` for the others), and prints one table per id.
 - Learned runs are the folders ``<models>/<run>/`` with ``model.zip``, ``vecnormalize.pkl``
   and ``run.json`` (which names the env id); the v0 runs ``ppo_wings`` and
   ``ppo_propeller``.
-- The v0 ids are scored on six held-out sea states (:mod:`train.harness`), ``--episodes``
-  each, against the fixed settings (:mod:`train.baselines`) and the heading holds of
+- Every policy of every id plays the id's held-out set through the one harness,
+  :func:`train.harness.run_held_out` (the sets are the data of ``train.harness.HELD_OUT``),
+  and is scored on the id's main metric; learned runs are loaded by
+  :func:`train.harness.load_policy`, as the replay loads them.
+- The v0 ids (six held-out sea states, ``--episodes`` each) compare the learned runs with
+  the fixed settings (:mod:`train.baselines`) and the heading holds of
   :mod:`train.controllers` (gains from ``<models>/controllers.json`` or the committed one).
-- The other ids are scored on held-out seeds 900 000 … (:mod:`train.episodes`; 32 transit,
-  16 waypoint and 16 station episodes) against the tuned controllers of
-  :mod:`train.guidance` (gains from ``<models>/guidance.json`` or the committed one), the same
-  controllers at the search's starting point (``*_first_guess``) and, for transit, the best
-  fixed stop limit and its per-episode oracle.
+- The other ids (held-out seeds 900 000 …: 32 transit, 16 waypoint and 16 station episodes)
+  compare them with the tuned controllers of :mod:`train.guidance` (gains from
+  ``<models>/guidance.json`` or the committed one), the same controllers at the search's
+  starting point (``*_first_guess``) and, for transit, the best fixed stop limit and its
+  per-episode oracle.
 
 ``--env`` limits the evaluation to some ids (the v0 ids are evaluated together).
 """
@@ -27,7 +31,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import pickle
 import time
 from pathlib import Path
 from typing import Any
@@ -35,59 +38,16 @@ from typing import Any
 import numpy as np
 
 import waveglider
-from train import episodes as task_episodes
-from train import guidance
+from train import guidance, harness
 from train.baselines import baseline_summaries
-from train.controllers import Gains, policy_of
-from train.harness import EpisodeStats, Policy, evaluate, held_out_sea_states, summarize
+from train.controllers import Gains, env_of, policy_of
+from train.harness import Episode, Policy, load_policy, run_held_out, sea_summary
 
 COMMITTED = Path(__file__).parent / "results"
 """The committed models, tuned gains and results."""
 
 LEARNED_RUNS = {"ppo_wings": False, "ppo_propeller": True}
 """Run name → whether it commands the propeller."""
-
-
-def load_policy(run_dir: Path) -> Policy:
-    """The deterministic policy of a saved run, with its observation normalisation; when the
-    run stacked frames (``run.json``), with a frame stack of its own (the policy then expects
-    to be called from each env's reset on, once per step, as the harnesses do); for residual
-    runs, on top of the controller with the gains recorded in ``run.json``."""
-    from stable_baselines3 import PPO, SAC
-
-    run_json = run_dir / "run.json"
-    run = json.loads(run_json.read_text()) if run_json.exists() else {}
-    name = run.get("algorithm", "sac" if run_dir.name.startswith("sac") else "ppo")
-    model = {"ppo": PPO, "sac": SAC}[name].load(run_dir / "model.zip", device="cpu")
-    with open(run_dir / "vecnormalize.pkl", "rb") as f:
-        normalizer = pickle.load(f)
-    mean, var = normalizer.obs_rms.mean, normalizer.obs_rms.var
-    clip, eps = normalizer.clip_obs, normalizer.epsilon
-    stack = int(run.get("frame_stack", 1))
-    residual = float(run.get("residual", 0.0))
-    if residual > 0:
-        from train.train import base_controller, residual_actions
-
-        base = base_controller(run["env_id"], run["residual_base_gains"])
-    frames: list[np.ndarray] = []
-
-    def policy(obs: np.ndarray) -> np.ndarray:
-        raw = obs
-        if stack > 1:
-            # VecFrameStack's layout: oldest first, zeros before the first observation.
-            if not frames:
-                frames.extend(np.zeros_like(obs) for _ in range(stack - 1))
-            else:
-                frames.pop(0)
-            frames.append(np.asarray(obs, dtype=np.float32))
-            obs = np.concatenate(frames, axis=1)
-        normalized = np.clip((obs - mean) / np.sqrt(var + eps), -clip, clip)
-        actions, _ = model.predict(normalized.astype(np.float32), deterministic=True)
-        if residual > 0:
-            return residual_actions(base, residual, raw, actions)
-        return actions
-
-    return policy
 
 
 def tuned_controllers(models: Path) -> dict[str, dict]:
@@ -101,14 +61,15 @@ def tuned_controllers(models: Path) -> dict[str, dict]:
 
 
 V0_IDS = ("WaveGliderWings-v0", "WaveGlider-v0")
+"""The ids whose sea is a reset option, evaluated together (``summary["policies"]``)."""
 
-HELD_OUT_EPISODES = {
-    "WaveGliderWings-v1": 32,
-    "WaveGlider-v1": 32,
-    "WaveGliderWaypoint-v0": 16,
-    "WaveGliderStation-v0": 16,
-}
-"""Held-out episodes of each irregular-sea id (seeds 900 000 …)."""
+TASK_IDS = (
+    "WaveGliderWings-v1",
+    "WaveGlider-v1",
+    "WaveGliderWaypoint-v0",
+    "WaveGliderStation-v0",
+)
+"""The ids evaluated one by one against the tuned controllers of :mod:`train.guidance`."""
 
 FIXED_LIMITS_DEG = tuple(range(0, 71, 10))
 """The grid of the transit ids' fixed-limit baseline (deg, no thrust)."""
@@ -139,21 +100,21 @@ def say(message: str) -> None:
 
 def evaluate_task(
     env_id: str, models: Path, episodes: int | None = None
-) -> tuple[dict[str, Any], dict[str, list[task_episodes.TaskEpisode]]]:
+) -> tuple[dict[str, Any], dict[str, list[Episode]]]:
     """(the id's entry of ``summary["envs"]``, the recorded episodes of its learned runs and
     its controller)."""
     spec = waveglider.spec(env_id)
-    n = episodes or HELD_OUT_EPISODES[env_id]
+    n = episodes or harness.held_out(env_id).episodes
     policies: dict[str, dict[str, Any]] = {}
-    recorded: dict[str, list[task_episodes.TaskEpisode]] = {}
+    recorded: dict[str, list[Episode]] = {}
     seas: list[dict[str, float]] = []
 
     def play(name: str, policy: Policy, learned: bool, record: bool = False, **extra: Any):
         started = time.perf_counter()
-        stats = task_episodes.run(policy, env_id, n, record=record)
+        stats = run_held_out(policy, env_id, n, record=record)
         if not seas:
             seas.extend(e.sea for e in stats)
-        policies[name] = {"learned": learned, **task_episodes.summarize(stats), **extra}
+        policies[name] = {"learned": learned, **harness.summarize(stats), **extra}
         if record:
             recorded[name] = stats
         p = policies[name]
@@ -190,28 +151,28 @@ def evaluate_task(
     )
     if spec["task"] == "TransitV1":
         grid = {
-            limit: task_episodes.run(guidance.fixed_policy(env_id, limit), env_id, n)
+            limit: run_held_out(guidance.fixed_policy(env_id, limit), env_id, n)
             for limit in FIXED_LIMITS_DEG
         }
-        speeds = {k: task_episodes.summarize(v)["metric"] for k, v in grid.items()}
+        speeds = {k: harness.summarize(v)["metric"] for k, v in grid.items()}
         best = max(speeds, key=speeds.__getitem__)
         policies["best_fixed"] = {
             "learned": False,
-            **task_episodes.summarize(grid[best]),
+            **harness.summarize(grid[best]),
             "limit_deg": best,
             "grid_metric": {str(k): v for k, v in speeds.items()},
         }
         oracle = [max((grid[k][i] for k in grid), key=lambda e: e.metric) for i in range(n)]
         policies["best_fixed_per_episode"] = {
             "learned": False,
-            **task_episodes.summarize(oracle),
+            **harness.summarize(oracle),
             "note": "the best grid limit of each episode, chosen after the fact (an oracle)",
         }
         say(f"  {env_id} best_fixed: {speeds[best]:.4f} at {best}°")
     entry = {
         "metric": spec["metric"],
         "lower_is_better": spec["lower_is_better"],
-        "held_out": f"seeds {task_episodes.HELD_OUT_SEED}–{task_episodes.HELD_OUT_SEED + n - 1}",
+        "held_out": harness.held_out(env_id).describe(n),
         "policies": policies,
     }
     entry.update(comparison(entry, spec["task"] == "WaypointV0"))
@@ -234,7 +195,7 @@ def comparison(entry: dict[str, Any], waypoints: bool = False) -> dict[str, Any]
         ]
         winner = None
         for k in names:
-            if winner is None or task_episodes.better(ps[k], ps[winner], lower, waypoints):
+            if winner is None or harness.better(ps[k], ps[winner], lower, waypoints):
                 winner = k
         return winner
 
@@ -247,12 +208,15 @@ def comparison(entry: dict[str, Any], waypoints: bool = False) -> dict[str, Any]
     return out
 
 
-def evaluate_all(models: Path, episodes: int, sea_count: int = 6) -> tuple[dict, dict]:
-    """The v0 ids: (summary, learned episode stats by run)."""
-    seas = held_out_sea_states(sea_count)
+def evaluate_all(models: Path, episodes: int | None = None) -> tuple[dict, dict]:
+    """The v0 ids, on their held-out set (``episodes`` per sea state, default the set's):
+    (summary, learned episodes by run)."""
+    held_out = harness.V0_HELD_OUT
+    episodes = episodes or held_out.episodes
+    seas = held_out.seas()
     policies: dict[str, Any] = {}
-    learned: dict[str, list[EpisodeStats]] = {}
-    env_of: dict[str, str] = {}
+    learned: dict[str, list[Episode]] = {}
+    run_env: dict[str, str] = {}
     runs = dict(LEARNED_RUNS)
     runs.update(
         {
@@ -266,18 +230,16 @@ def evaluate_all(models: Path, episodes: int, sea_count: int = 6) -> tuple[dict,
         if not (run_dir / "model.zip").exists():
             print(f"note: no model at {run_dir}, skipped")
             continue
-        env_of[run] = "WaveGlider-v0" if propeller else "WaveGliderWings-v0"
-        stats = evaluate(
-            load_policy(run_dir), seas, episodes, propeller=propeller, record_actions=True
-        )
+        run_env[run] = env_of(propeller)
+        stats = run_held_out(load_policy(run_dir), run_env[run], episodes, record=True)
         learned[run] = stats
-        policies[run] = summarize(stats)
+        policies[run] = sea_summary(stats)
         say(f"  {run}: {policies[run]['mean_speed_m_s']:.4f} m/s")
     for name, entry in tuned_controllers(models).items():
         gains = Gains(**entry["gains"])
         propeller = name.endswith("_propeller")
-        stats = evaluate(policy_of(gains, propeller), seas, episodes, propeller=propeller)
-        policies[name] = {**summarize(stats), "gains": entry["gains"]}
+        stats = run_held_out(policy_of(gains, propeller), env_of(propeller), episodes)
+        policies[name] = {**sea_summary(stats), "gains": entry["gains"]}
         say(f"  {name}: {policies[name]['mean_speed_m_s']:.4f} m/s")
     say("  the fixed settings (a grid of 15 limits, 3 thrusts)")
     baselines = baseline_summaries(seas, episodes)
@@ -289,9 +251,9 @@ def evaluate_all(models: Path, episodes: int, sea_count: int = 6) -> tuple[dict,
         "episodes_per_sea": episodes,
         "fixed_limit_grid_mean_speed_m_s": grid,
     }
-    summary["envs"] = by_env(policies, env_of)
-    for entry in summary["envs"].values():
-        entry["held_out"] = f"{sea_count} sea states × {episodes} episodes (train.harness)"
+    summary["envs"] = by_env(policies, run_env)
+    for env_id, entry in summary["envs"].items():
+        entry["held_out"] = harness.held_out(env_id).describe(episodes)
         entry.update(comparison(entry))
     best = policies["best_fixed"]["mean_speed_m_s"]
     if "ppo_wings" in policies and best > 0:
@@ -358,7 +320,14 @@ def table(summary: dict[str, Any]) -> str:
     return "\n".join(rows)
 
 
-def plot(summary: dict[str, Any], learned: dict[str, list[EpisodeStats]], out: Path) -> None:
+def wave_phase(episode: Episode) -> np.ndarray:
+    """The observed wave phase at the hull (rad) at each recorded step of a v0 episode."""
+    obs = np.asarray(episode.observations)
+    names = [o["name"] for o in waveglider.spec(episode.env_id)["observation"]]
+    return np.arctan2(obs[:, names.index("sin_wave_phase")], obs[:, names.index("cos_wave_phase")])
+
+
+def plot(summary: dict[str, Any], learned: dict[str, list[Episode]], out: Path) -> None:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -389,7 +358,7 @@ def plot(summary: dict[str, Any], learned: dict[str, list[EpisodeStats]], out: P
     for wing, ax in enumerate(axes):
         for s, label in enumerate(labels):
             episodes = [e for e in learned["ppo_wings"] if e.sea_index == s]
-            phase = np.concatenate([e.phases for e in episodes])
+            phase = np.concatenate([wave_phase(e) for e in episodes])
             limit = np.concatenate([[(a[wing] + 1) * 35.0 for a in e.actions] for e in episodes])
             ax.scatter(np.degrees(phase), limit, s=3, alpha=0.5, label=label.replace("\n", " "))
         ax.set_xlabel("wave phase at the hull θ (deg)")
@@ -430,7 +399,7 @@ def task_table(env_id: str, entry: dict[str, Any]) -> str:
 
 def plot_tasks(
     summary: dict[str, Any],
-    recorded: dict[str, dict[str, list[task_episodes.TaskEpisode]]],
+    recorded: dict[str, dict[str, list[Episode]]],
     out: Path,
 ) -> list[Path]:
     """The main metric per held-out episode (ordered by Hs) for every policy of every
@@ -439,7 +408,7 @@ def plot_tasks(
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    ids = [i for i in task_episodes.TASK_IDS if i in summary["envs"]]
+    ids = [i for i in TASK_IDS if i in summary["envs"]]
     if not ids:
         return []
     written = []
@@ -511,7 +480,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     p.add_argument(
         "--env",
         action="append",
-        choices=[*V0_IDS, *task_episodes.TASK_IDS],
+        choices=[*V0_IDS, *TASK_IDS],
         help="evaluate only this id (repeatable; default: every id)",
     )
     p.add_argument("--episodes", type=int, default=4, help="v0: episodes per sea state")
@@ -527,14 +496,14 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     models = Path(args.models)
-    wanted = args.env or [*V0_IDS, *task_episodes.TASK_IDS]
+    wanted = args.env or [*V0_IDS, *TASK_IDS]
     summary: dict[str, Any] = {"envs": {}}
-    learned: dict[str, list[EpisodeStats]] = {}
+    learned: dict[str, list[Episode]] = {}
     if any(i in V0_IDS for i in wanted):
         say("evaluating the v0 ids on 6 held-out sea states")
         summary, learned = evaluate_all(models, args.episodes)
     recorded = {}
-    for env_id in task_episodes.TASK_IDS:
+    for env_id in TASK_IDS:
         if env_id in wanted:
             entry, recorded[env_id] = evaluate_task(env_id, models, args.task_episodes)
             summary["envs"][env_id] = entry
@@ -543,7 +512,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     if "policies" in summary:
         plot(summary, learned, out)
         print(table(summary))
-    for env_id in task_episodes.TASK_IDS:
+    for env_id in TASK_IDS:
         if env_id in summary["envs"]:
             print(task_table(env_id, summary["envs"][env_id]))
     written = plot_tasks(summary, recorded, out)

@@ -20,7 +20,7 @@ a scripted policy: ``policy = controller_policy("WaveGliderWaypoint-v0", gains)`
 
 Tuning (``python -m train.guidance --out DIR``): a seeded random search over the gains (60 %
 of the budget) followed by a coordinate refinement, every candidate scored by its mean episode
-reward — the objective the learners get — on the tuning seeds ``episodes.TUNING_SEED`` …;
+reward — the objective the learners get — on the tuning seeds ``harness.TUNING_SEED`` …;
 the number of evaluations and the time are stored with the gains.
 """
 
@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 
 import waveglider
-from train import episodes as task_episodes
+from train import harness
 from train.controllers import search
 
 
@@ -195,9 +195,7 @@ def search_space(env_id: str) -> list[tuple[str, float, float]]:
 
 def score(env_id: str, g: Gains, episodes: int) -> float:
     """Mean episode reward on the tuning seeds."""
-    stats = task_episodes.run(
-        controller_policy(env_id, g), env_id, episodes, seed=task_episodes.TUNING_SEED
-    )
+    stats = harness.run(controller_policy(env_id, g), env_id, episodes, seed=harness.TUNING_SEED)
     return float(np.mean([e.reward for e in stats]))
 
 
@@ -251,7 +249,7 @@ def main(argv: list[str] | None = None) -> int:
             "tuning_reward": tuned,
             "evaluations": used,
             "episodes_per_evaluation": episodes,
-            "tuning_seeds": [task_episodes.TUNING_SEED, task_episodes.TUNING_SEED + episodes - 1],
+            "tuning_seeds": [harness.TUNING_SEED, harness.TUNING_SEED + episodes - 1],
             "tuning_s": round(time.perf_counter() - started, 1),
         }
         print(f"{env_id}: reward {tuned:.3f} after {used} evaluations; {asdict(gains)}", flush=True)

@@ -22,8 +22,7 @@ import json
 import time
 from pathlib import Path
 
-from train import episodes as task_episodes
-from train import evaluate
+from train import evaluate, harness
 from train.config import TrainConfig
 from train.evaluate import COMMITTED
 from train.train import train
@@ -74,12 +73,8 @@ def short_run(args: argparse.Namespace) -> dict:
     started = time.perf_counter()
     run_dir = train(config)
     took = time.perf_counter() - started
-    stats = task_episodes.run(
-        evaluate.load_policy(run_dir),
-        args.train_env,
-        evaluate.HELD_OUT_EPISODES[args.train_env],
-    )
-    short = task_episodes.summarize(stats)
+    stats = harness.run_held_out(harness.load_policy(run_dir), args.train_env)
+    short = harness.summarize(stats)
     result = {
         "env_id": args.train_env,
         "run": config.run_name,
@@ -97,7 +92,7 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--long", action="store_true", help="train every committed model again")
     p.add_argument("--out", default="train-out", help="output folder")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--train-env", default=SHORT_ENV, choices=task_episodes.TASK_IDS)
+    p.add_argument("--train-env", default=SHORT_ENV, choices=evaluate.TASK_IDS)
     p.add_argument("--timesteps", type=int, default=SHORT_TIMESTEPS)
     p.add_argument("--no-progress", dest="progress", action="store_false")
     args = p.parse_args(argv)

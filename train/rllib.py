@@ -7,8 +7,8 @@
 Writes ``DIR`` (default ``rllib-out``): ``checkpoints/iter_NNNNNN/`` (RLlib checkpoints,
 ``Algorithm.restore_from_path`` format), ``run.json`` (env id and kwargs, algorithm,
 hyperparameters, timesteps, seed, segments of the run, checkpoints) and the evaluation of
-the final policy on the held-out sea states through :func:`train.harness.evaluate`
-(``run.json["evaluation"]``). ``--restore CKPT`` continues a run from a checkpoint up to
+the final policy on the id's held-out set through :func:`train.harness.run_held_out`, the
+harness of every policy of the project (``run.json["evaluation"]``). ``--restore CKPT`` continues a run from a checkpoint up to
 ``--timesteps`` in total.
 
 How the env reaches the EnvRunners
@@ -272,39 +272,32 @@ def module_policy(module: Any, action_space: gym.spaces.Box) -> Any:
 
 
 def harness_kwargs(env_id: str, env_kwargs: dict[str, Any]) -> dict[str, Any] | None:
-    """Keyword arguments of :func:`train.harness.evaluate` for the task ``env_id`` with
-    ``env_kwargs``, or None when the harness cannot evaluate it (another vector env or
-    observation layout than the harness's ``WaveGliderVectorEnv``)."""
+    """Keyword arguments of :func:`train.harness.run` for ``env_id`` with ``env_kwargs``
+    (the env's own, without those the harness sets), or None when the harness cannot play
+    the id (its vector env is not the Rust batch ``WaveGliderVectorEnv``)."""
     import waveglider
 
     waveglider.register_envs()
-    spec = gym.spec(env_id)
-    if spec.vector_entry_point != "waveglider.vector:WaveGliderVectorEnv":
+    if gym.spec(env_id).vector_entry_point != "waveglider.vector:WaveGliderVectorEnv":
         return None
-    obs_space, _ = env_spaces(env_id, env_kwargs)
-    if obs_space.shape != (22,):
-        return None
-    kwargs = {**spec.kwargs, **env_kwargs}
+    kwargs = dict(env_kwargs)
     for key in ("num_threads", "autoreset_mode", "copy", "render_mode"):
         kwargs.pop(key, None)
-    kwargs.setdefault("max_episode_steps", spec.max_episode_steps or 240)
-    # The id's own default (the core's spec) when the kwargs do not set it.
-    has_thrust = any(a["name"] == "thrust" for a in waveglider.spec(env_id)["actions"])
-    kwargs["propeller"] = bool(kwargs.get("propeller", has_thrust))
     return kwargs
 
 
 def evaluate_policy(
-    policy: Any, env_id: str, env_kwargs: dict[str, Any], *, seas: int = 6, episodes: int = 4
+    policy: Any, env_id: str, env_kwargs: dict[str, Any], *, episodes: int | None = None
 ) -> dict[str, Any] | None:
-    """The harness's summary of ``policy`` on the held-out sea states (None: not evaluable)."""
-    from train.harness import evaluate, held_out_sea_states, summarize
+    """The harness's summary of ``policy`` on ``env_id``'s held-out set (``episodes`` per sea
+    state for the v0 ids, in all for the others; default the set's own), on the id's main
+    metric; None when the harness cannot play the id."""
+    from train.harness import run_held_out, summarize
 
     kwargs = harness_kwargs(env_id, env_kwargs)
     if kwargs is None:
         return None
-    stats = evaluate(policy, held_out_sea_states(seas), episodes, num_threads=1, **kwargs)
-    return summarize(stats)
+    return summarize(run_held_out(policy, env_id, episodes, num_threads=1, **kwargs))
 
 
 def init_ray(address: str | None, num_cpus: int | None = None) -> None:
@@ -380,7 +373,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--num-cpus", type=int, default=None, help="CPUs of a local cluster")
     p.add_argument("--restore", default=None, help="checkpoint folder to continue from")
     p.add_argument("--checkpoint-every", type=int, default=10, help="iterations (0: end only)")
-    p.add_argument("--eval-episodes", type=int, default=4, help="per held-out sea (0: none)")
+    p.add_argument(
+        "--eval-episodes",
+        type=int,
+        default=4,
+        help="held-out episodes: per sea state for the v0 ids, in all for the others (0: none)",
+    )
     p.add_argument(
         "--measure-throughput",
         action="store_true",
@@ -505,10 +503,14 @@ def _train(
         if summary is None:
             print(f"note: the harness does not evaluate {args.env}; skipped")
         else:
-            run["evaluation"] = {"iteration": iteration, "episodes_per_sea": args.eval_episodes}
+            import waveglider
+            from train.harness import held_out
+
+            per = "episodes_per_sea" if held_out(args.env).sea_states else "episodes"
+            run["evaluation"] = {"iteration": iteration, per: args.eval_episodes}
             run["evaluation"].update(summary)
             print(
-                f"evaluation: mean speed {summary['mean_speed_m_s']:+.4f} m/s, "
+                f"evaluation: {waveglider.spec(args.env)['metric']} {summary['metric']:+.4f}, "
                 f"ci95 [{summary['ci95'][0]:+.4f}, {summary['ci95'][1]:+.4f}]"
             )
     _write_run(out, run)

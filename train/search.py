@@ -5,7 +5,7 @@ seeds (never the held-out ones).
         [--jobs 2] [--out search-out]
 
 Each trial trains ``--timesteps`` steps with one env thread and one torch thread, then plays
-its deterministic policy on the tuning episodes (``train.episodes.TUNING_SEED`` …) and is
+its deterministic policy on the tuning episodes (``train.harness.TUNING_SEED`` …) and is
 scored by the mean episode reward. ``DIR/search.json`` lists every trial with its
 hyperparameters and score, best first; the winner's entry is what ``train/hyperparams/`` holds
 (copy it there by hand: a search result is a decision to review, not to apply blindly).
@@ -53,9 +53,8 @@ def draw(algo: str, rng: np.random.Generator) -> dict[str, Any]:
 
 def trial(args: tuple[str, str, int, int, dict[str, Any], str, int]) -> dict[str, Any]:
     """Trains one trial and scores it (run in a worker process)."""
-    from train import episodes
+    from train import harness
     from train.config import TrainConfig
-    from train.evaluate import load_policy
     from train.train import train
 
     env_id, algo, timesteps, seed, hyper, out, index = args
@@ -74,10 +73,14 @@ def trial(args: tuple[str, str, int, int, dict[str, Any], str, int]) -> dict[str
     )
     started = time.perf_counter()
     run_dir = train(config)
-    stats = episodes.run(
-        load_policy(run_dir), env_id, SCORE_EPISODES, seed=episodes.TUNING_SEED, num_threads=1
+    stats = harness.run(
+        harness.load_policy(run_dir),
+        env_id,
+        SCORE_EPISODES,
+        seed=harness.TUNING_SEED,
+        num_threads=1,
     )
-    summary = episodes.summarize(stats)
+    summary = harness.summarize(stats)
     return {
         "trial": index,
         "hyperparameters": hyper,

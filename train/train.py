@@ -84,10 +84,11 @@ def base_controller(env_id: str, gains: dict):
 
 
 def residual_actions(base, scale: float, obs, actions):
-    """The residual policy's action: the controller's plus ``scale`` × the learned one."""
-    import numpy as np
+    """The residual policy's action: the controller's plus ``scale`` × the learned one
+    (``waveglider.replay.residual_actions``, which the loader of saved runs plays too)."""
+    from waveglider.replay import residual_actions as combine
 
-    return np.clip(base(obs) + scale * np.asarray(actions), -1.0, 1.0).astype(np.float32)
+    return combine(base, scale, obs, actions)
 
 
 def _residual_wrapper():

@@ -63,12 +63,22 @@ def _add_replay_command(commands: argparse._SubParsersAction) -> None:
         "replay",
         help="render one rollout of a policy as a video and a map",
         description="One episode of --policy on --env: a video (MP4, or GIF by the suffix; "
-        "needs the video extra) and, beside it, a PNG map of the track with the waypoints, "
-        "the mean waves and the current.",
+        "needs the video extra), streamed to the file as the frames are drawn, and beside it "
+        "a PNG map of the track with the waypoints, the mean waves and the current (the "
+        "video's name with .png: rollout.mp4 gives rollout.png). A saved run plays as its "
+        "run.json says (env id and kwargs, frame stack, residual controller), the policy the "
+        "evaluation scored.",
     )
-    replay.add_argument("--env", default="WaveGlider-v1", help="env id (default WaveGlider-v1)")
     replay.add_argument(
-        "--policy", default="scripted", help="'scripted' or a directory with an SB3 model.zip"
+        "--env",
+        default=None,
+        help="env id (default: the run's, from its run.json; WaveGlider-v1 for scripted); "
+        "a saved run's id only",
+    )
+    replay.add_argument(
+        "--policy",
+        default="scripted",
+        help="'scripted' or a saved run: a directory with an SB3 model.zip (and run.json)",
     )
     replay.add_argument("--out", default="rollout.mp4", help="video path (.mp4 or .gif)")
     replay.add_argument("--seed", type=int, default=0, help="episode seed")
@@ -78,29 +88,42 @@ def _add_replay_command(commands: argparse._SubParsersAction) -> None:
 
 
 def _run_replay_command(args: argparse.Namespace) -> int:
+    import contextlib
+
     import gymnasium
 
-    from waveglider.replay import plot_map, rollout, write_video
+    from waveglider.replay import VideoWriter, map_path, plot_map, resolve_env, rollout
 
+    out = Path(args.out)
     try:
-        result = rollout(
-            args.env, args.policy, seed=args.seed, steps=args.steps, frames=not args.no_video
-        )
+        env_id, env_kwargs = resolve_env(args.env, args.policy, argument="--env")
+        spec = waveglider.spec(env_id)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        with contextlib.ExitStack() as stack:
+            writer = None
+            if not args.no_video:
+                fps = 1.0 / float(env_kwargs.get("control_dt", spec["control_dt"]))
+                writer = VideoWriter(out, fps)
+                stack.callback(writer.close)
+            result = rollout(
+                env_id,
+                args.policy,
+                seed=args.seed,
+                steps=args.steps,
+                frames=writer is not None,
+                on_frame=writer,
+            )
     except (waveglider.ConfigError, waveglider.InvalidInputError, gymnasium.error.Error) as err:
         print(f"waveglider: {err}", file=sys.stderr)
         return EXIT_USAGE
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    map_path = out.with_suffix(".png")
-    plot_map(result, map_path)
-    if not args.no_video:
-        try:
-            write_video(result["frames"], out, fps=1.0 / result["dt"])
-        except waveglider.InvalidInputError as err:
-            print(f"waveglider: {err}", file=sys.stderr)
-            return EXIT_USAGE
-        print(f"wrote {out}")
-    print(f"wrote {map_path} (return {result['reward']:.3f})")
+    picture = map_path(out)
+    plot_map(result, picture)
+    if writer is not None:
+        print(f"wrote {out} ({writer.frames} frames)")
+    print(
+        f"wrote {picture} (return {result['reward']:.3f}, "
+        f"{result['metric_name']} {result['metric']:.4f})"
+    )
     return EXIT_OK
 
 

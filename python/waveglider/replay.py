@@ -1,18 +1,195 @@
 """``waveglider replay``: one rollout of a policy on an id, as a video (MP4 or GIF, with the
 ``video`` extra) and a map of the trajectory (course, waypoints, current arrow).
 
-A policy is ``"scripted"`` (a plain controller of the observation, by name) or a directory
-with an SB3 ``model.zip`` (and ``vecnormalize.pkl`` if the run normalised observations)."""
+A policy is ``"scripted"`` (a plain controller of the observation, by name) or a saved run:
+a directory with an SB3 ``model.zip``, its ``vecnormalize.pkl`` (if the run normalised
+observations) and its ``run.json`` (env id and kwargs, algorithm, frame stack, residual).
+:func:`load_policy` is the one loader of a saved run: the project's evaluation harness
+(``train.harness``), the RLlib evaluation and the replay all play a run through it, so a
+replay plays the policy the evaluation scored. :func:`episode_metric` is the main metric of
+an episode as the core's spec names it, shared by the harness and the replay.
+"""
 
 from __future__ import annotations
 
+import json
 import math
+import sys
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from waveglider.errors import InvalidInputError
+
+Policy = Callable[[np.ndarray], np.ndarray]
+"""A batch policy: observations (n, obs_dim) → actions (n, action_dim) in [−1, 1]."""
+
+SPEED_METRIC = "mean speed made good (m/s)"
+WAYPOINT_METRIC = "waypoints reached (fraction)"
+STATION_METRIC = "mean distance from the station (m)"
+
+
+def episode_metric(
+    metric: str,
+    *,
+    progress_m: float,
+    duration_s: float,
+    waypoints_reached: int = 0,
+    waypoint_count: int = 0,
+    mean_distance_m: float = 0.0,
+) -> float:
+    """An episode's value of ``metric`` (``waveglider.spec(env_id)["metric"]``): the speed
+    made good against the waves over the whole episode time (progress / duration), the
+    fraction of waypoints reached, or the mean distance from the station."""
+    if metric == SPEED_METRIC:
+        return progress_m / duration_s
+    if metric == WAYPOINT_METRIC:
+        return waypoints_reached / waypoint_count
+    if metric == STATION_METRIC:
+        return mean_distance_m
+    raise InvalidInputError(f"unknown metric {metric!r}")
+
+
+class EnvMismatchError(InvalidInputError):
+    """An env id that is not the one the policy's run trained on (a ``ValueError``)."""
+
+    def __init__(self, argument: str, expected: str, received: str, run: str | Path) -> None:
+        super().__init__(
+            f"{argument} {received!r} does not match the policy: {str(run)!r} was trained on "
+            f"{expected!r} (its run.json); pass {argument} {expected} or leave it out"
+        )
+        self.argument = argument
+        self.expected = expected
+        self.received = received
+
+
+@dataclass(frozen=True)
+class RunInfo:
+    """What a saved run's ``run.json`` says the model is (defaults when it has none)."""
+
+    directory: Path
+    env_id: str | None
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    algorithm: str = "ppo"
+    frame_stack: int = 1
+    residual: float = 0.0
+    residual_base_gains: dict[str, Any] | None = None
+
+
+def read_run(directory: str | Path) -> RunInfo:
+    """The run of ``directory`` (``model.zip`` required, ``run.json`` read when present)."""
+    directory = Path(directory)
+    if not (directory / "model.zip").exists():
+        raise InvalidInputError(f"policy: no model.zip in {str(directory)!r}")
+    path = directory / "run.json"
+    run = json.loads(path.read_text()) if path.exists() else {}
+    default = "sac" if directory.name.startswith("sac") else "ppo"
+    return RunInfo(
+        directory=directory,
+        env_id=run.get("env_id"),
+        env_kwargs=dict(run.get("env_kwargs") or {}),
+        algorithm=str(run.get("algorithm", default)).lower(),
+        frame_stack=int(run.get("frame_stack", 1)),
+        residual=float(run.get("residual", 0.0)),
+        residual_base_gains=run.get("residual_base_gains"),
+    )
+
+
+def residual_actions(base: Policy, scale: float, obs: np.ndarray, actions: Any) -> np.ndarray:
+    """The residual policy's action: the controller's plus ``scale`` × the learned one."""
+    return np.clip(base(obs) + scale * np.asarray(actions), -1.0, 1.0).astype(np.float32)
+
+
+def _base_controller(run: RunInfo) -> Policy:
+    """The classical controller a residual run learned a correction of: the project's
+    ``train`` package defines it (``train.train.base_controller``). When ``train`` is not
+    importable, the checkout that holds the run directory provides it."""
+    try:
+        from train.train import base_controller
+    except ImportError:
+        root = next(
+            (p for p in run.directory.resolve().parents if (p / "train" / "train.py").is_file()),
+            None,
+        )
+        if root is None:
+            raise InvalidInputError(
+                f"policy {str(run.directory)!r}: a residual run (residual {run.residual} in "
+                "run.json) plays on the classical controller of the project's train package, "
+                "which is not importable here; run from the repository's root"
+            ) from None
+        sys.path.insert(0, str(root))
+        try:
+            from train.train import base_controller
+        finally:
+            sys.path.remove(str(root))
+    return base_controller(run.env_id, run.residual_base_gains)
+
+
+def load_policy(directory: str | Path) -> Policy:
+    """The deterministic batch policy of a saved run, as its ``run.json`` describes it: the
+    SB3 model (PPO or SAC) behind the run's observation normalisation; with a frame stack of
+    its own when the run stacked frames (VecFrameStack's layout, oldest first, zeros before
+    the first observation: the policy then expects to be called from each env's reset on,
+    once per step, and a new set of episodes takes a new policy); for residual runs, on top
+    of the controller with the gains recorded in ``run.json``."""
+    from stable_baselines3 import PPO, SAC
+
+    run = read_run(directory)
+    if run.algorithm not in ("ppo", "sac"):
+        raise InvalidInputError(
+            f"policy {str(run.directory)!r}: algorithm {run.algorithm!r} is not an SB3 run"
+        )
+    model = {"ppo": PPO, "sac": SAC}[run.algorithm].load(run.directory / "model.zip", device="cpu")
+    normalizer = None
+    norm = run.directory / "vecnormalize.pkl"
+    if norm.exists():
+        import pickle
+
+        with norm.open("rb") as f:
+            normalizer = pickle.load(f)
+    stack = run.frame_stack
+    residual = run.residual
+    base = _base_controller(run) if residual > 0 else None
+    frames: list[np.ndarray] = []
+
+    def policy(obs: np.ndarray) -> np.ndarray:
+        raw = obs
+        if stack > 1:
+            if not frames:
+                frames.extend(np.zeros_like(obs) for _ in range(stack - 1))
+            else:
+                frames.pop(0)
+            frames.append(np.asarray(obs, dtype=np.float32))
+            obs = np.concatenate(frames, axis=1)
+        if normalizer is not None:
+            mean, var = normalizer.obs_rms.mean, normalizer.obs_rms.var
+            clip, eps = normalizer.clip_obs, normalizer.epsilon
+            obs = np.clip((obs - mean) / np.sqrt(var + eps), -clip, clip)
+        actions, _ = model.predict(np.asarray(obs).astype(np.float32), deterministic=True)
+        if base is not None:
+            return residual_actions(base, residual, raw, actions)
+        return actions
+
+    return policy
+
+
+def resolve_env(
+    env_id: str | None, policy: str | Path = "scripted", argument: str = "env_id"
+) -> tuple[str, dict[str, Any]]:
+    """The env id and kwargs to play ``policy`` on: a saved run's own (``run.json``), which
+    ``env_id`` may repeat but not contradict (:class:`EnvMismatchError`, naming
+    ``argument``); ``env_id`` or ``WaveGlider-v1`` for the scripted policy."""
+    if str(policy) == "scripted":
+        return env_id or "WaveGlider-v1", {}
+    run = read_run(policy)
+    if run.env_id is None:
+        return env_id or "WaveGlider-v1", {}
+    if env_id is not None and env_id != run.env_id:
+        raise EnvMismatchError(argument, run.env_id, env_id, run.directory)
+    return run.env_id, run.env_kwargs
 
 
 def scripted_policy(env: Any) -> Any:
@@ -46,81 +223,93 @@ def scripted_policy(env: Any) -> Any:
     return act
 
 
-def load_policy(directory: str | Path, env: Any) -> Any:
-    """The deterministic policy of an SB3 run directory (``model.zip``)."""
-    import json
-
-    from stable_baselines3 import PPO, SAC
-
-    directory = Path(directory)
-    path = directory / "model.zip"
-    if not path.exists():
-        raise InvalidInputError(f"policy: no model.zip in {str(directory)!r}")
-    algorithm = "PPO"
-    run = directory / "run.json"
-    if run.exists():
-        algorithm = json.loads(run.read_text()).get("algorithm", "PPO")
-    model = (SAC if algorithm.upper() == "SAC" else PPO).load(path, device="cpu")
-    stats = None
-    norm = directory / "vecnormalize.pkl"
-    if norm.exists():
-        import pickle
-
-        with norm.open("rb") as f:
-            stats = pickle.load(f)
-
-    def act(obs: np.ndarray) -> np.ndarray:
-        x = obs
-        if stats is not None:
-            x = np.clip(
-                (obs - stats.obs_rms.mean) / np.sqrt(stats.obs_rms.var + stats.epsilon),
-                -stats.clip_obs,
-                stats.clip_obs,
-            ).astype(np.float32)
-        action, _ = model.predict(x, deterministic=True)
-        return action
-
-    return act
-
-
 def rollout(
-    env_id: str,
-    policy: str = "scripted",
+    env_id: str | None = None,
+    policy: str | Path = "scripted",
     seed: int = 0,
     steps: int | None = None,
     frames: bool = True,
+    on_frame: Callable[[np.ndarray], None] | None = None,
     **kwargs: Any,
 ) -> dict[str, Any]:
-    """One episode: positions, rewards, the reset info and (``frames``) RGB frames."""
+    """One episode of ``policy`` (``"scripted"`` or a saved run, see :func:`load_policy`) on
+    ``env_id`` (default: the run's id) with the run's env kwargs updated by ``kwargs``:
+    positions, the return, the main metric (:func:`episode_metric`, over ``steps`` × the
+    control step when ``steps`` is given), the reset info and, with ``frames``, RGB frames —
+    handed to ``on_frame`` one at a time as they are drawn (``result["frames"]`` then stays
+    empty), or else collected in ``result["frames"]``."""
     import gymnasium as gym
 
-    env = gym.make(env_id, render_mode="rgb_array" if frames else None, **kwargs)
-    act = scripted_policy(env) if policy == "scripted" else load_policy(policy, env)
-    obs, info = env.reset(seed=seed)
-    core = env.unwrapped._core
-    positions = [core.snapshot()["position"]]
-    images = [env.render()] if frames else []
-    total = 0.0
-    limit = steps or env.spec.max_episode_steps
-    last: dict[str, Any] = {}
-    for _ in range(limit):
-        obs, reward, terminated, truncated, last = env.step(act(obs))
-        total += reward
-        positions.append(core.snapshot()["position"])
+    import waveglider
+
+    env_id, run_kwargs = resolve_env(env_id, policy)
+    env = gym.make(env_id, render_mode="rgb_array" if frames else None, **{**run_kwargs, **kwargs})
+    images: list[np.ndarray] = []
+    emit = on_frame if on_frame is not None else images.append
+    if str(policy) == "scripted":
+        act = scripted_policy(env)
+    else:
+        batch = load_policy(policy)
+
+        def act(o: np.ndarray) -> np.ndarray:
+            return np.asarray(batch(o[None, :]))[0]
+
+    try:
+        obs, info = env.reset(seed=seed)
+        core = env.unwrapped._core
+        positions = [core.snapshot()["position"]]
         if frames:
-            images.append(env.render())
-        if terminated or truncated:
-            break
-    env.close()
+            emit(env.render())
+        total = progress = distance = 0.0
+        reached = played = 0
+        termination = ""
+        limit = steps or env.spec.max_episode_steps
+        last: dict[str, Any] = {}
+        for _ in range(limit):
+            obs, reward, terminated, truncated, last = env.step(act(obs))
+            total += reward
+            progress += last["progress_m"]
+            distance += last.get("distance_m", 0.0)
+            reached = int(last.get("waypoint", reached))
+            played += 1
+            positions.append(core.snapshot()["position"])
+            if frames:
+                emit(env.render())
+            if terminated:
+                termination = str(last.get("termination", ""))
+            if terminated or truncated:
+                break
+        dt = env.unwrapped.dt
+    finally:
+        env.close()
+    metric_name = waveglider.spec(env_id)["metric"]
+    metric = episode_metric(
+        metric_name,
+        progress_m=progress,
+        duration_s=limit * dt,
+        waypoints_reached=reached,
+        waypoint_count=len(info.get("waypoints", [])),
+        mean_distance_m=distance / max(played, 1),
+    )
     return {
         "env_id": env_id,
         "positions": np.array(positions),
         "reward": total,
+        "progress_m": progress,
+        "metric": metric,
+        "metric_name": metric_name,
+        "steps": played,
+        "termination": termination,
         "reset_info": info,
         "last_info": last,
         "frames": images,
-        "dt": env.unwrapped.dt,
+        "dt": dt,
     }
+
+
+def map_path(video: str | Path) -> Path:
+    """The map written beside the video ``video``: the same name with ``.png``."""
+    return Path(video).with_suffix(".png")
 
 
 def plot_map(result: dict[str, Any], path: str | Path) -> None:
@@ -167,16 +356,39 @@ def plot_map(result: dict[str, Any], path: str | Path) -> None:
     fig.savefig(path, dpi=100)
 
 
-def write_video(frames: list[np.ndarray], path: str | Path, fps: float) -> None:
-    """MP4 or GIF (by the suffix) of RGB frames, with moviepy (the ``video`` extra)."""
+class VideoWriter:
+    """Writes RGB frames to an MP4 or a GIF (by the suffix) as they come, holding none of
+    them: ``writer(frame)`` appends one, :meth:`close` finishes the file. Needs the ``video`` extra (moviepy, which brings imageio and its ffmpeg)."""
+
+    def __init__(self, path: str | Path, fps: float) -> None:
+        try:
+            import imageio.v2 as imageio
+        except ImportError:
+            raise InvalidInputError(
+                'writing a video needs moviepy: pip install "waveglider[video]"'
+            ) from None
+        self.path = Path(path)
+        self.frames = 0
+        if self.path.suffix.lower() == ".gif":
+            self._writer = imageio.get_writer(self.path, mode="I", duration=1000.0 / fps, loop=0)
+        else:
+            self._writer = imageio.get_writer(
+                self.path, format="FFMPEG", mode="I", fps=fps, codec="libx264", macro_block_size=1
+            )
+
+    def __call__(self, frame: np.ndarray) -> None:
+        self._writer.append_data(np.asarray(frame))
+        self.frames += 1
+
+    def close(self) -> None:
+        self._writer.close()
+
+
+def write_video(frames: Iterable[np.ndarray], path: str | Path, fps: float) -> None:
+    """MP4 or GIF (by the suffix) of RGB frames, streamed through :class:`VideoWriter`."""
+    writer = VideoWriter(path, fps)
     try:
-        from moviepy import ImageSequenceClip
-    except ImportError:
-        raise InvalidInputError(
-            'writing a video needs moviepy: pip install "waveglider[video]"'
-        ) from None
-    clip = ImageSequenceClip(list(frames), fps=fps)
-    if str(path).lower().endswith(".gif"):
-        clip.write_gif(str(path), fps=fps, logger=None)
-    else:
-        clip.write_videofile(str(path), fps=fps, logger=None, audio=False)
+        for frame in frames:
+            writer(frame)
+    finally:
+        writer.close()
