@@ -5,7 +5,7 @@ fins, and what the rudder costs.
 
 Writes ``DIR/course_keeping.json`` (every number printed) and ``DIR/course_keeping.png``
 (heading against time without a rudder, with fins of several sizes; the turning circle),
-and prints the tables of the README's "Course keeping" section. Headings are relative to
+and prints the tables of docs/simulator.md's "Course keeping" section. Headings are relative to
 the waves: 0° is head seas (the glider heading into the waves), 180° following seas. The
 controller is the built-in PD heading hold (``Simulator.heading_hold``) at 10 Hz.
 """

@@ -21,7 +21,8 @@ pub struct HeadingHold {
 
 impl Default for HeadingHold {
     /// K_p = 10, K_d = 5 s: tuned on the `stabilised` vehicle at headings 0–180° to the
-    /// nominal regular sea (README, "Course keeping"); a 3.5° error asks for full rudder.
+    /// nominal regular sea (docs/simulator.md, "Course keeping"); a 3.5° error asks for full
+    /// rudder.
     fn default() -> Self {
         HeadingHold { kp: 10.0, kd: 5.0 }
     }

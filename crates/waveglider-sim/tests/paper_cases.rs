@@ -109,7 +109,7 @@ fn joint_limit_trend() {
     );
     assert!(v[3] > 0.0, "60° drifts with the waves: {v:?}");
     // Known departure: at 45° the paper drifts with the waves; this model is much slower
-    // than at 30° but still (barely) countercurrent (README, "Calibration").
+    // than at 30° but still (barely) countercurrent (docs/model.md, "Calibration").
     assert!(v[2] > 0.5 * v[1], "45° much slower than 30°: {v:?}");
 }
 
