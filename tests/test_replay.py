@@ -140,3 +140,33 @@ def test_cli_replays_a_stacked_run_on_its_own_env(tmp_path, capsys):
     assert out.stat().st_size > 0
     assert replay.map_path(out).stat().st_size > 0
     assert "mean speed made good (m/s)" in printed
+
+
+def test_a_residual_run_replays_outside_the_checkout_as_inside(tmp_path):
+    # The console script has no checkout on its path: the loader takes the residual run's
+    # controller from the checkout that holds the run, and plays the same actions.
+    import os
+    import subprocess
+    import sys
+
+    run_dir = RESULTS / "ppo_wings_v1_residual"
+    code = (
+        "import importlib.util, torch\n"
+        "assert importlib.util.find_spec('train') is None\n"
+        "torch.set_num_threads(1)\n"
+        "from waveglider.replay import rollout\n"
+        f"r = rollout(policy={str(run_dir)!r}, seed=900000, steps=6, frames=False)\n"
+        "print(repr(r['progress_m']))\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert out.returncode == 0, out.stderr
+    inside = replay.rollout(policy=run_dir, seed=900_000, steps=6, frames=False)
+    assert float(out.stdout.strip()) == inside["progress_m"]
