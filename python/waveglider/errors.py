@@ -7,6 +7,9 @@ keeps working; :class:`OutOfMemoryError` is also a :class:`MemoryError`.
 
 - :class:`ConfigError` (``ValueError``): a configuration field unknown, of the wrong type or
   out of range, or a physics step beyond the configuration's stability bound.
+- :class:`UnknownArgumentError` (``ConfigError`` and ``TypeError``): a keyword argument an
+  environment does not take (``gym.make(id, frameskip=4)``), worded as Python words an
+  unexpected keyword argument.
 - :class:`InvalidInputError` (``ValueError``): a call argument that cannot be used.
 - :class:`DivergedError` (``RuntimeError``): a physics step turned non-finite or left the
   physical envelope (``waveglider.ENVELOPE``); the simulator keeps its last physical state.
@@ -28,6 +31,7 @@ from waveglider._core import (
     InvalidInputError,
     OutOfMemoryError,
     ResetNeededError,
+    UnknownArgumentError,
     WaveGliderError,
 )
 
@@ -39,5 +43,6 @@ __all__ = [
     "InvalidInputError",
     "OutOfMemoryError",
     "ResetNeededError",
+    "UnknownArgumentError",
     "WaveGliderError",
 ]

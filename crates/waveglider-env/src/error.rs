@@ -9,6 +9,17 @@ pub enum EnvError {
     /// The vehicle or environment configuration is invalid (names the field).
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// A constructor argument the env does not take (as Python words an unexpected keyword
+    /// argument, which front ends rely on).
+    #[error("{id} got an unexpected keyword argument '{name}'; it takes {expected}")]
+    UnknownArgument {
+        /// The env id.
+        id: &'static str,
+        /// The argument.
+        name: String,
+        /// The arguments it takes.
+        expected: String,
+    },
     /// An action of the wrong length.
     #[error("expected an action of shape ({expected},), got ({got},)")]
     ActionShape {

@@ -72,7 +72,7 @@ fn task_config(
         Some(d) => dict_to_table(d, "")?,
         None => toml::Table::new(),
     };
-    id.config(table, vehicle).map_err(config_error)
+    id.config(table, vehicle).map_err(env_error)
 }
 
 /// Reset options from `options` (a dict of the task's option names to floats).

@@ -27,11 +27,14 @@ pub enum Class {
     OutOfMemory,
     /// `ConcurrentUseError(WaveGliderError, RuntimeError)`.
     ConcurrentUse,
+    /// `UnknownArgumentError(ConfigError, TypeError)`.
+    UnknownArgument,
 }
 
-const COUNT: usize = 8;
+const COUNT: usize = 9;
 
-/// (class, name, builtin base, doc).
+/// (class, name, builtin base, doc); the first base is `WaveGliderError` but where
+/// [`parent`] says otherwise.
 const SPECS: [(Class, &str, &str, &str); COUNT] = [
     (
         Class::WaveGlider,
@@ -88,7 +91,23 @@ const SPECS: [(Class, &str, &str, &str); COUNT] = [
         "An object used from two threads at once (a simulator or an environment is not shared \
          between threads while a call runs; use one per thread).",
     ),
+    (
+        Class::UnknownArgument,
+        "UnknownArgumentError",
+        "TypeError",
+        "A keyword argument an environment does not take. It is a ``ConfigError`` and, as \
+         Python words an unexpected keyword argument, a ``TypeError``; the message names the \
+         argument and the ones the environment takes.",
+    ),
 ];
+
+/// The package class a class derives from besides its builtin base.
+fn parent(class: Class) -> Class {
+    match class {
+        Class::UnknownArgument => Class::Config,
+        _ => Class::WaveGlider,
+    }
+}
 
 static CLASSES: [PyOnceLock<Py<PyType>>; COUNT] = [const { PyOnceLock::new() }; COUNT];
 
@@ -104,7 +123,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
             let bases = if class == Class::WaveGlider {
                 PyTuple::new(py, [builtin])?
             } else {
-                let root = CLASSES[Class::WaveGlider as usize]
+                let root = CLASSES[parent(class) as usize]
                     .get(py)
                     .map(|t| t.bind(py).clone().into_any())
                     .ok_or_else(|| pyo3::exceptions::PyRuntimeError::new_err("no base class"))?;
@@ -154,6 +173,9 @@ pub fn sim_error(err: SimError) -> PyErr {
 pub fn env_error(err: EnvError) -> PyErr {
     match err {
         EnvError::Config(c) => config_error(c),
+        EnvError::UnknownArgument { .. } => {
+            error(Class::UnknownArgument, format!("invalid config: {err}"))
+        }
         EnvError::NotReset => error(Class::ResetNeeded, err.to_string()),
         EnvError::OutOfMemory { .. } => error(Class::OutOfMemory, err.to_string()),
         EnvError::Interrupted => error(Class::Internal, err.to_string()),

@@ -281,16 +281,15 @@ impl EnvId {
     }
 
     /// Parses the arguments from a TOML table (keys as the field names) onto the defaults;
-    /// a key the task does not take is an error naming it and the keys it takes.
-    pub fn config(&self, table: toml::Table, vehicle: Config) -> Result<EnvConfig, ConfigError> {
+    /// a key the task does not take is an [`EnvError::UnknownArgument`] naming it and the
+    /// keys it takes.
+    pub fn config(&self, table: toml::Table, vehicle: Config) -> Result<EnvConfig, EnvError> {
         let keys = self.keys();
         if let Some(bad) = table.keys().find(|k| !keys.contains(&k.as_str())) {
-            return Err(ConfigError::Parse {
-                message: format!(
-                    "`{bad}` is not an argument of {}; it takes {}",
-                    self.id,
-                    keys.join(", ")
-                ),
+            return Err(EnvError::UnknownArgument {
+                id: self.id,
+                name: bad.clone(),
+                expected: keys.join(", "),
             });
         }
         let defaults = self.defaults();
@@ -369,7 +368,12 @@ mod tests {
         let mut t = toml::Table::new();
         t.insert("energy_wieght".into(), toml::Value::Float(0.1));
         let e = id.config(t, Config::default()).unwrap_err();
-        assert!(e.to_string().contains("energy_wieght"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("unexpected keyword argument 'energy_wieght'"),
+            "{e}"
+        );
+        assert!(matches!(e, EnvError::UnknownArgument { .. }), "{e:?}");
     }
 
     #[test]
