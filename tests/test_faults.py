@@ -442,3 +442,24 @@ def test_integer_ranges_are_readable():
         Simulator().step(-1)
     with pytest.raises(InvalidInputError, match=r"seed must be an integer in \[0, 2\^64 − 1\]"):
         _core.Env().reset(-1)
+
+
+@pytest.mark.parametrize("env_id", waveglider._core.env_ids())
+@pytest.mark.parametrize("mode", ["single", "sync", "vector_entry_point"])
+def test_an_unknown_keyword_is_a_type_error_and_a_config_error_naming_it(env_id, mode):
+    import gymnasium as gym
+
+    from waveglider.errors import ConfigError, UnknownArgumentError
+
+    with pytest.raises(TypeError) as caught:
+        if mode == "single":
+            gym.make(env_id, frameskip=4)
+        else:
+            gym.make_vec(env_id, num_envs=2, vectorization_mode=mode, frameskip=4)
+    error = caught.value
+    # Gymnasium may re-raise with the env's kwargs appended; the type and the wording stay.
+    assert isinstance(error, UnknownArgumentError | ConfigError) or isinstance(
+        error.__cause__, UnknownArgumentError
+    ), repr(error)
+    assert "unexpected keyword argument 'frameskip'" in str(error)
+    assert isinstance(error, ConfigError | ValueError) or isinstance(error.__cause__, ConfigError)
