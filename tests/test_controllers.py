@@ -1,5 +1,6 @@
-"""The classical controllers of train/controllers.py: readable actions, and the harness's
-numbers equal to the controller's own scripted rollout through a single env."""
+"""The v0 heading hold of waveglider.controllers (tuned by train/controllers.py): readable
+actions, a single Gymnasium observation as well as a batch, and the harness's numbers equal
+to the controller's own scripted rollout through a single env."""
 
 from __future__ import annotations
 
@@ -10,8 +11,10 @@ import numpy as np
 import pytest
 
 import waveglider  # noqa: F401  (registers the ids)
-from train.controllers import INDEX, Gains, heading_hold, training_sea_states
+from train.controllers import training_sea_states
 from train.harness import EPISODE_SEED, held_out_sea_states, run
+from waveglider.controllers import INDEX, heading_hold, heading_hold_policy
+from waveglider.controllers import HeadingHoldGains as Gains
 
 
 def observation(heading: float, rate: float = 0.0, phase: float = 0.0) -> np.ndarray:
@@ -81,3 +84,17 @@ def test_the_harness_equals_the_controllers_own_rollout():
         if terminated or truncated:
             break
     assert stats.progress_m == progress
+
+
+def test_the_policy_takes_one_gymnasium_observation_or_a_batch():
+    g = Gains(base_deg=21.0, kp_deg_per_rad=60.0, thrust_n=1.0)
+    policy = heading_hold_policy(g, True)
+    batch = np.concatenate([observation(math.pi + 0.3), observation(math.pi - 0.1)])
+    actions = policy(batch)
+    assert actions.shape == (2, 3)
+    one = policy(batch[1])
+    assert one.shape == (3,)
+    np.testing.assert_array_equal(one, actions[1])
+    env = gym.make("WaveGlider-v0", max_episode_steps=2)
+    obs, _ = env.reset(seed=0)
+    assert env.action_space.contains(policy(obs))

@@ -1,6 +1,7 @@
-"""The irregular-sea controllers of train/guidance.py and the harness of train/harness.py:
-readable commands, the harness equal to each controller's own scripted rollout, the tuning
-seeds apart from the held-out ones, and the committed results in the documented shape."""
+"""The irregular-sea controllers of waveglider.controllers (tuned by train/guidance.py) and
+the harness of train/harness.py: readable commands, the harness equal to each controller's
+own scripted rollout, the tuning seeds apart from the held-out ones, and the committed
+results in the documented shape."""
 
 from __future__ import annotations
 
@@ -14,12 +15,13 @@ import pytest
 
 import waveglider
 from train import evaluate, guidance, harness
+from waveglider import controllers
 
 RESULTS = Path(__file__).parents[1] / "train" / "results"
 
 
 def obs_of(env_id: str, **values: float) -> np.ndarray:
-    ix = guidance.layout(env_id)
+    ix = controllers.layout(env_id)
     obs = np.zeros((1, len(ix)), np.float32)
     for name, value in values.items():
         obs[0, ix[name]] = value
@@ -29,22 +31,24 @@ def obs_of(env_id: str, **values: float) -> np.ndarray:
 def commands(env_id: str, action: np.ndarray) -> dict[str, float]:
     return {
         name: float(low + (a + 1.0) / 2.0 * (high - low))
-        for (name, low, high), a in zip(guidance.action_table(env_id), action[0], strict=True)
+        for (name, low, high), a in zip(controllers.action_table(env_id), action[0], strict=True)
     }
 
 
 def test_line_of_sight_steers_the_course_over_ground_onto_the_goal():
     env_id = "WaveGliderWaypoint-v0"
-    g = guidance.Gains(base_deg=30.0, thrust_n=0.5, kp=1.0, kd_s=0.0, crab=1.0)
+    g = controllers.GuidanceGains(base_deg=30.0, thrust_n=0.5, kp=1.0, kd_s=0.0, crab=1.0)
     # The goal dead ahead and no drift: rudder centred, stops at the base limit.
-    ahead = commands(env_id, guidance.waypoint(obs_of(env_id, goal_forward=20.0), g))
+    ahead = commands(env_id, controllers.waypoint(obs_of(env_id, goal_forward=20.0), g))
     assert ahead["rudder"] == pytest.approx(0.0, abs=1e-4)
     assert ahead["limit1"] == pytest.approx(30.0, abs=1e-4) == ahead["limit2"]
     assert ahead["thrust"] == pytest.approx(0.5, abs=1e-5)
     # A goal 10° to starboard: 10° of starboard (positive) rudder.
     b = math.radians(10.0)
     right = obs_of(env_id, goal_forward=20 * math.cos(b), goal_starboard=20 * math.sin(b))
-    assert commands(env_id, guidance.waypoint(right, g))["rudder"] == pytest.approx(10.0, abs=1e-3)
+    assert commands(env_id, controllers.waypoint(right, g))["rudder"] == pytest.approx(
+        10.0, abs=1e-3
+    )
     # Dead ahead but a current sets the track 10° to starboard: steer 10° to port.
     c = math.radians(10.0)
     drift = obs_of(
@@ -53,40 +57,46 @@ def test_line_of_sight_steers_the_course_over_ground_onto_the_goal():
         ground_forward=0.3 * math.cos(c),
         ground_starboard=0.3 * math.sin(c),
     )
-    assert commands(env_id, guidance.waypoint(drift, g))["rudder"] == pytest.approx(-10.0, abs=1e-3)
+    assert commands(env_id, controllers.waypoint(drift, g))["rudder"] == pytest.approx(
+        -10.0, abs=1e-3
+    )
     # Without the crab term it steers the heading only; the rudder saturates at ±35°.
-    heading_only = guidance.Gains(kp=1.0, crab=0.0)
-    assert commands(env_id, guidance.waypoint(drift, heading_only))["rudder"] == pytest.approx(
+    heading_only = controllers.GuidanceGains(kp=1.0, crab=0.0)
+    assert commands(env_id, controllers.waypoint(drift, heading_only))["rudder"] == pytest.approx(
         0.0, abs=1e-4
     )
     behind = obs_of(env_id, goal_forward=-1.0, goal_starboard=0.1)
-    assert commands(env_id, guidance.waypoint(behind, g))["rudder"] == pytest.approx(35.0)
+    assert commands(env_id, controllers.waypoint(behind, g))["rudder"] == pytest.approx(35.0)
 
 
 def test_station_keeping_idles_inside_the_dead_band_and_drives_outside():
     env_id = "WaveGliderStation-v0"
-    g = guidance.Gains(base_deg=40.0, thrust_n=1.0, dead_band_m=3.0, ramp_m=4.0)
-    inside = commands(env_id, guidance.station(obs_of(env_id, goal_forward=2.0), g))
+    g = controllers.GuidanceGains(base_deg=40.0, thrust_n=1.0, dead_band_m=3.0, ramp_m=4.0)
+    inside = commands(env_id, controllers.station(obs_of(env_id, goal_forward=2.0), g))
     assert inside["limit1"] == pytest.approx(0.0, abs=1e-4) and inside["thrust"] == pytest.approx(
         0.0, abs=1e-5
     )
-    half = commands(env_id, guidance.station(obs_of(env_id, goal_forward=5.0), g))
+    half = commands(env_id, controllers.station(obs_of(env_id, goal_forward=5.0), g))
     assert half["limit1"] == pytest.approx(20.0, abs=1e-3)
     assert half["thrust"] == pytest.approx(0.5, abs=1e-5)
-    far = commands(env_id, guidance.station(obs_of(env_id, goal_forward=30.0), g))
+    far = commands(env_id, controllers.station(obs_of(env_id, goal_forward=30.0), g))
     assert far["limit2"] == pytest.approx(40.0, abs=1e-3) and far["thrust"] == pytest.approx(1.0)
 
 
 def test_transit_schedules_the_stops_on_the_sensed_heave_rate():
     env_id = "WaveGlider-v1"
-    g = guidance.Gains(
+    g = controllers.GuidanceGains(
         base_deg=30.0, heave_deg_per_m_s=20.0, thrust_n=1.0, thrust_per_speed_n_s_m=2.0
     )
-    up = commands(env_id, guidance.transit(obs_of(env_id, heave_rate=0.5, ground_forward=0.25), g))
+    up = commands(
+        env_id, controllers.transit(obs_of(env_id, heave_rate=0.5, ground_forward=0.25), g)
+    )
     assert up["limit1"] == pytest.approx(40.0, abs=1e-3) == up["limit2"]
     assert up["thrust"] == pytest.approx(0.5, abs=1e-5)
     # Wings-only: two actions, the same stops.
-    wings = guidance.transit(obs_of("WaveGliderWings-v1", heave_rate=0.5), g, "WaveGliderWings-v1")
+    wings = controllers.transit(
+        obs_of("WaveGliderWings-v1", heave_rate=0.5), g, "WaveGliderWings-v1"
+    )
     assert wings.shape == (1, 2)
     assert commands("WaveGliderWings-v1", wings)["limit1"] == pytest.approx(40.0, abs=1e-3)
 
@@ -98,7 +108,7 @@ def test_the_harness_equals_the_controllers_own_rollout(env_id):
     kind = waveglider.spec(env_id)["task"]
     g = guidance.START[kind]
     steps = 40
-    policy = guidance.controller_policy(env_id, g)
+    policy = controllers.controller_policy(env_id, g)
     (stats,) = harness.run(policy, env_id, 1, seed=harness.EPISODE_SEED, max_episode_steps=steps)
     env = gym.make(env_id, max_episode_steps=steps)
     obs, _ = env.reset(seed=harness.EPISODE_SEED)
@@ -121,6 +131,24 @@ def test_the_harness_equals_the_controllers_own_rollout(env_id):
         assert stats.metric == pytest.approx(progress / (steps * 0.25))
 
 
+def test_a_residual_runs_controller_is_the_tuned_controller_of_its_id():
+    # The loader rebuilds a residual run's base from run.json alone (no train/ needed): the
+    # committed guidance gains give the same actions as the tuning's own controller.
+    tuned = json.loads((RESULTS / "guidance.json").read_text())
+    for env_id in ("WaveGliderWaypoint-v0", "WaveGliderStation-v0", "WaveGlider-v1"):
+        gains = tuned[env_id]["gains"]
+        values = {"goal_forward": 12.0, "goal_starboard": -4.0, "heave_rate": 0.3, "r": 0.05}
+        ix = controllers.layout(env_id)
+        obs = obs_of(env_id, **{k: v for k, v in values.items() if k in ix})
+        base = controllers.classical_policy(env_id, gains)
+        own = controllers.controller_policy(env_id, guidance.Gains(**gains))
+        np.testing.assert_array_equal(base(obs), own(obs))
+        env = gym.make(env_id)
+        single, _ = env.reset(seed=1)
+        action = base(single)
+        assert action.shape == env.action_space.shape and env.action_space.contains(action)
+
+
 def test_the_tuning_seeds_are_not_the_held_out_seeds():
     for env_id, (_, tuning_episodes) in guidance.TUNING.items():
         tuning = set(range(harness.TUNING_SEED, harness.TUNING_SEED + tuning_episodes))
@@ -130,7 +158,7 @@ def test_the_tuning_seeds_are_not_the_held_out_seeds():
 
 
 def test_a_different_seed_gives_a_different_sea_and_the_same_seed_the_same():
-    policy = guidance.fixed_policy("WaveGliderWings-v1", 30.0)
+    policy = controllers.fixed_policy("WaveGliderWings-v1", 30.0)
     a = harness.run(policy, "WaveGliderWings-v1", 2, seed=7, max_episode_steps=8)
     b = harness.run(policy, "WaveGliderWings-v1", 2, seed=7, max_episode_steps=8)
     assert [e.sea for e in a] == [e.sea for e in b]

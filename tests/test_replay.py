@@ -170,3 +170,18 @@ def test_a_residual_run_replays_outside_the_checkout_as_inside(tmp_path):
     assert out.returncode == 0, out.stderr
     inside = replay.rollout(policy=run_dir, seed=900_000, steps=6, frames=False)
     assert float(out.stdout.strip()) == inside["progress_m"]
+
+
+def test_the_package_never_imports_train():
+    # The package works installed from a wheel: no module of it imports the checkout's train/.
+    import ast
+
+    package = Path(waveglider.__file__).parent
+    for path in sorted(package.glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0:
+                names = [node.module or ""]
+            assert not [n for n in names if n.split(".")[0] == "train"], path.name

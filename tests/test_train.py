@@ -197,8 +197,9 @@ def test_the_one_harness_reproduces_the_committed_v0_numbers():
 
     import torch
 
-    from train.controllers import Gains, policy_of
     from train.harness import SEA_SUMMARY_KEYS, held_out, run_held_out
+    from waveglider.controllers import HeadingHoldGains as Gains
+    from waveglider.controllers import heading_hold_policy as policy_of
 
     results = Path(__file__).parents[1] / "train" / "results"
     summary = json.loads((results / "summary.json").read_text())

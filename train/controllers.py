@@ -1,16 +1,10 @@
-"""Classical controllers for the v0 tasks, written as a control engineer would, and their
-tuning on training seas only.
+"""Tuning of the classical controllers of the v0 tasks on training seas only, and the
+generic gain search the irregular-sea tuning (:mod:`train.guidance`) uses too.
 
-Each controller is a plain function of the observation, read by name from the env's layout
-(``waveglider.env.OBSERVATION_NAMES``), usable as a scripted policy with
-:func:`train.harness.run` or any Gymnasium loop:
-
-- :func:`heading_hold` — PD on the heading error and the yaw rate through *unequal* stop
-  limits (the only steering the v0 vehicle has), around a base limit;
-- the same with a **wave-phase schedule** of the base limit, L₀ + a cos(θ − φ₀), θ the wave
-  phase at the hull (observed);
-- with a **propeller** (``WaveGlider-v0``): a constant thrust, or one that falls with the
-  surge speed.
+The controllers themselves are the package's (:mod:`waveglider.controllers`): the heading
+hold :func:`~waveglider.controllers.heading_hold` — PD on the heading error and the yaw rate
+through unequal stop limits, optionally with a wave-phase schedule of the base limit and,
+with the propeller (``WaveGlider-v0``), a constant or speed-dependent thrust.
 
 Tuning (``python -m train.controllers --out DIR``): a seeded random search over the
 parameters followed by a coordinate refinement, every candidate evaluated on the *training*
@@ -24,17 +18,14 @@ import argparse
 import json
 import math
 import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, replace
 from pathlib import Path
 
 import numpy as np
 
 from train.harness import V0_HELD_OUT, held_out_sea_states, run, sea_summary
-from waveglider.env import OBSERVATION_NAMES
-
-INDEX = {name: i for i, name in enumerate(OBSERVATION_NAMES)}
-LIMIT_MAX_DEG = 70.0
-THRUST_MAX_N = 2.0
+from waveglider.controllers import HeadingHoldGains as Gains
+from waveglider.controllers import heading_hold_policy as policy_of
 
 TRAINING_SEA_SEED = 314_159
 """Seed of the tuning sea states (the held-out ones use ``harness.SEA_STATE_SEED``)."""
@@ -45,52 +36,6 @@ TRAINING_EPISODE_SEED = 400_000
 def training_sea_states(count: int = 6) -> list[dict[str, float]]:
     """Sea states from the task's ranges with a seed of their own (for tuning only)."""
     return held_out_sea_states(count, seed=TRAINING_SEA_SEED)
-
-
-@dataclass(frozen=True)
-class Gains:
-    """The controller's numbers (degrees for limits, radians for angles, N for thrust)."""
-
-    base_deg: float = 20.0
-    """L₀, the base stop limit."""
-    kp_deg_per_rad: float = 0.0
-    """Stop difference per radian of heading error (L₁ − L₂ = 2 u)."""
-    kd_deg_per_rad_s: float = 0.0
-    """Stop difference per rad/s of yaw rate."""
-    schedule_deg: float = 0.0
-    """a, the amplitude of the wave-phase schedule of L₀."""
-    schedule_phase_rad: float = 0.0
-    """φ₀, the wave phase at which L₀ is largest."""
-    thrust_n: float = 0.0
-    """Constant thrust (``WaveGlider-v0``)."""
-    thrust_per_speed_n_s_m: float = 0.0
-    """Thrust reduction per m/s of surge speed (speed-dependent thrust)."""
-
-
-def wrap(angle: np.ndarray) -> np.ndarray:
-    return (angle + np.pi) % (2 * np.pi) - np.pi
-
-
-def heading_hold(obs: np.ndarray, g: Gains, propeller: bool) -> np.ndarray:
-    """Actions for a batch of observations: unequal stops steer toward head seas, the base
-    limit follows the wave phase, the thrust is constant or falls with the surge speed."""
-    heading = np.arctan2(obs[:, INDEX["sin_heading"]], obs[:, INDEX["cos_heading"]])
-    error = wrap(heading - np.pi)  # 0 heading into the waves
-    rate = obs[:, INDEX["r"]]
-    steer = g.kp_deg_per_rad * error + g.kd_deg_per_rad_s * rate
-    phase = np.arctan2(obs[:, INDEX["sin_wave_phase"]], obs[:, INDEX["cos_wave_phase"]])
-    base = g.base_deg + g.schedule_deg * np.cos(phase - g.schedule_phase_rad)
-    limits = np.clip(np.stack([base + steer, base - steer], axis=1), 0.0, LIMIT_MAX_DEG)
-    actions = 2.0 * limits / LIMIT_MAX_DEG - 1.0
-    if propeller:
-        thrust = g.thrust_n - g.thrust_per_speed_n_s_m * obs[:, INDEX["u"]]
-        thrust = np.clip(thrust, 0.0, THRUST_MAX_N)
-        actions = np.concatenate([actions, (2.0 * thrust / THRUST_MAX_N - 1.0)[:, None]], axis=1)
-    return actions.astype(np.float32)
-
-
-def policy_of(g: Gains, propeller: bool):
-    return lambda obs: heading_hold(obs, g, propeller)
 
 
 # The search space: (field, low, high) for each kind of controller.

@@ -16,9 +16,11 @@ and ``learned_vs_controller.png`` for the others), and prints one table per id.
   :func:`train.harness.load_policy`, as the replay loads them.
 - The v0 ids (six held-out sea states, ``--episodes`` each) compare the learned runs with
   the fixed settings (:mod:`train.baselines`) and the heading holds of
-  :mod:`train.controllers` (gains from ``<models>/controllers.json`` or the committed one).
+  :mod:`waveglider.controllers` (gains from ``<models>/controllers.json`` or the committed
+  one, tuned by :mod:`train.controllers`).
 - The other ids (held-out seeds 900 000 …: 32 transit, 16 waypoint and 16 station episodes)
-  compare them with the tuned controllers of :mod:`train.guidance` (gains from
+  compare them with the controllers of :mod:`waveglider.controllers` tuned by
+  :mod:`train.guidance` (gains from
   ``<models>/guidance.json`` or the committed one), the same controllers at the search's
   starting point (``*_first_guess``) and, for transit, the best fixed stop limit and its
   per-episode oracle.
@@ -40,8 +42,11 @@ import numpy as np
 import waveglider
 from train import guidance, harness
 from train.baselines import baseline_summaries
-from train.controllers import Gains, env_of, policy_of
+from train.controllers import env_of
 from train.harness import Episode, Policy, load_policy, run_held_out, sea_summary
+from waveglider import controllers
+from waveglider.controllers import HeadingHoldGains as Gains
+from waveglider.controllers import heading_hold_policy as policy_of
 
 COMMITTED = Path(__file__).parent / "results"
 """The committed models, tuned gains and results."""
@@ -130,10 +135,10 @@ def evaluate_task(
             play(run, load_policy(models / run), True, record=True)
     tuned = tuned_guidance(models).get(env_id)
     if tuned:
-        gains = guidance.gains_from(tuned["gains"])
+        gains = controllers.guidance_gains(tuned["gains"])
         play(
             tuned["controller"],
-            guidance.controller_policy(env_id, gains),
+            controllers.controller_policy(env_id, gains),
             False,
             record=True,
             gains=tuned["gains"],
@@ -144,14 +149,14 @@ def evaluate_task(
     # the learners are measured against the better of the two.
     first = guidance.START[spec["task"]]
     play(
-        f"{guidance.CONTROLLERS[spec['task']].__name__}_first_guess",
-        guidance.controller_policy(env_id, first),
+        f"{controllers.CONTROLLERS[spec['task']].__name__}_first_guess",
+        controllers.controller_policy(env_id, first),
         False,
         gains=dataclasses.asdict(first),
     )
     if spec["task"] == "TransitV1":
         grid = {
-            limit: run_held_out(guidance.fixed_policy(env_id, limit), env_id, n)
+            limit: run_held_out(controllers.fixed_policy(env_id, limit), env_id, n)
             for limit in FIXED_LIMITS_DEG
         }
         speeds = {k: harness.summarize(v)["metric"] for k, v in grid.items()}
@@ -445,8 +450,8 @@ def plot_tasks(
     FigureCanvasAgg(fig)
     axes = fig.subplots(1, len(pairs), squeeze=False)[0]
     for ax, (env_id, run) in zip(axes, pairs, strict=True):
-        ix = guidance.layout(env_id)
-        _, low, high = guidance.action_table(env_id)[0]  # limit1
+        ix = controllers.layout(env_id)
+        _, low, high = controllers.action_table(env_id)[0]  # limit1
         policies = summary["envs"][env_id]["policies"]
         controller = next((k for k in recorded[env_id] if not policies[k]["learned"]), None)
         for name, color in ((run, "C0"), (controller, "C1")):

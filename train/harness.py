@@ -3,11 +3,11 @@ batch, scored on the id's main metric.
 
 A *policy* maps a batch of observations (num_envs, obs_dim) to actions in [−1, 1]; learned
 and classical policies go through :func:`run`, so their numbers compare. Learned runs are
-loaded by :func:`load_policy` (``waveglider.replay.load_policy``, the loader the replay and
+loaded by :func:`load_policy` (``waveglider.policy.load_policy``, the loader the replay and
 RLlib evaluation use too).
 
 The main metric of an episode is the one the core's spec names
-(``waveglider.spec(env_id)["metric"]``, computed by ``waveglider.replay.episode_metric``):
+(``waveglider.spec(env_id)["metric"]``, computed by ``waveglider.policy.episode_metric``):
 
 - ``mean speed made good (m/s)`` (the v0 and transit ids): progress against the waves over
   the whole episode time;
@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 
 import waveglider
-from waveglider.replay import SPEED_METRIC, episode_metric, load_policy
+from waveglider.policy import SPEED_METRIC, episode_metric, load_policy
 from waveglider.vector import WaveGliderVectorEnv
 
 __all__ = ["load_policy"]  # re-exported: the one loader of a saved run

@@ -17,6 +17,8 @@ from pathlib import Path
 import yaml
 
 from train.config import PPO_DEFAULTS, SAC_DEFAULTS, TrainConfig, load, zoo_entry
+from waveglider.controllers import V0_IDS, classical_policy
+from waveglider.policy import residual_actions
 
 ZOO_BUDGET_KEYS = ("n_timesteps", "n_envs")
 """Keys of a ``train/hyperparams`` entry that set the budget, not the algorithm."""
@@ -57,10 +59,6 @@ def make_venv(config: TrainConfig, seed: int, num_envs: int):
     return VecNormalize(venv, norm_obs=True, norm_reward=True, gamma=gamma)
 
 
-V0_IDS = {"WaveGliderWings-v0": False, "WaveGlider-v0": True}
-"""The v0 ids and whether they have the propeller."""
-
-
 def base_gains(env_id: str) -> dict:
     """The committed tuned gains of ``env_id``'s classical controller, the base of residual
     learning: ``train/results/guidance.json``, or for the v0 ids the heading hold of
@@ -75,20 +73,9 @@ def base_gains(env_id: str) -> dict:
 
 
 def base_controller(env_id: str, gains: dict):
-    """``env_id``'s classical controller with ``gains``, as a batch policy."""
-    from train import controllers, guidance
-
-    if env_id in V0_IDS:
-        return controllers.policy_of(controllers.Gains(**gains), V0_IDS[env_id])
-    return guidance.controller_policy(env_id, guidance.gains_from(gains))
-
-
-def residual_actions(base, scale: float, obs, actions):
-    """The residual policy's action: the controller's plus ``scale`` × the learned one
-    (``waveglider.replay.residual_actions``, which the loader of saved runs plays too)."""
-    from waveglider.replay import residual_actions as combine
-
-    return combine(base, scale, obs, actions)
+    """``env_id``'s classical controller with ``gains``, as a batch policy
+    (``waveglider.controllers.classical_policy``, which the loader of saved runs plays too)."""
+    return classical_policy(env_id, gains)
 
 
 def _residual_wrapper():

@@ -3,177 +3,54 @@
 
 A policy is ``"scripted"`` (a plain controller of the observation, by name) or a saved run:
 a directory with an SB3 ``model.zip``, its ``vecnormalize.pkl`` (if the run normalised
-observations) and its ``run.json`` (env id and kwargs, algorithm, frame stack, residual).
-:func:`load_policy` is the one loader of a saved run: the project's evaluation harness
-(``train.harness``), the RLlib evaluation and the replay all play a run through it, so a
-replay plays the policy the evaluation scored. :func:`episode_metric` is the main metric of
-an episode as the core's spec names it, shared by the harness and the replay.
+observations) and its ``run.json`` (env id and kwargs, algorithm, frame stack, residual),
+played through :func:`waveglider.policy.load_policy`, the one loader of a saved run that the
+project's evaluation harness and the RLlib evaluation use too, so a replay plays the policy
+the evaluation scored; its metric is :func:`waveglider.policy.episode_metric`, the harness's.
 """
 
 from __future__ import annotations
 
-import json
 import math
-import sys
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from waveglider.errors import InvalidInputError
+from waveglider.policy import (
+    SPEED_METRIC,
+    STATION_METRIC,
+    WAYPOINT_METRIC,
+    EnvMismatchError,
+    Policy,
+    RunInfo,
+    episode_metric,
+    load_policy,
+    read_run,
+    residual_actions,
+)
 
-Policy = Callable[[np.ndarray], np.ndarray]
-"""A batch policy: observations (n, obs_dim) → actions (n, action_dim) in [−1, 1]."""
-
-SPEED_METRIC = "mean speed made good (m/s)"
-WAYPOINT_METRIC = "waypoints reached (fraction)"
-STATION_METRIC = "mean distance from the station (m)"
-
-
-def episode_metric(
-    metric: str,
-    *,
-    progress_m: float,
-    duration_s: float,
-    waypoints_reached: int = 0,
-    waypoint_count: int = 0,
-    mean_distance_m: float = 0.0,
-) -> float:
-    """An episode's value of ``metric`` (``waveglider.spec(env_id)["metric"]``): the speed
-    made good against the waves over the whole episode time (progress / duration), the
-    fraction of waypoints reached, or the mean distance from the station."""
-    if metric == SPEED_METRIC:
-        return progress_m / duration_s
-    if metric == WAYPOINT_METRIC:
-        return waypoints_reached / waypoint_count
-    if metric == STATION_METRIC:
-        return mean_distance_m
-    raise InvalidInputError(f"unknown metric {metric!r}")
-
-
-class EnvMismatchError(InvalidInputError):
-    """An env id that is not the one the policy's run trained on (a ``ValueError``)."""
-
-    def __init__(self, argument: str, expected: str, received: str, run: str | Path) -> None:
-        super().__init__(
-            f"{argument} {received!r} does not match the policy: {str(run)!r} was trained on "
-            f"{expected!r} (its run.json); pass {argument} {expected} or leave it out"
-        )
-        self.argument = argument
-        self.expected = expected
-        self.received = received
-
-
-@dataclass(frozen=True)
-class RunInfo:
-    """What a saved run's ``run.json`` says the model is (defaults when it has none)."""
-
-    directory: Path
-    env_id: str | None
-    env_kwargs: dict[str, Any] = field(default_factory=dict)
-    algorithm: str = "ppo"
-    frame_stack: int = 1
-    residual: float = 0.0
-    residual_base_gains: dict[str, Any] | None = None
-
-
-def read_run(directory: str | Path) -> RunInfo:
-    """The run of ``directory`` (``model.zip`` required, ``run.json`` read when present)."""
-    directory = Path(directory)
-    if not (directory / "model.zip").exists():
-        raise InvalidInputError(f"policy: no model.zip in {str(directory)!r}")
-    path = directory / "run.json"
-    run = json.loads(path.read_text()) if path.exists() else {}
-    default = "sac" if directory.name.startswith("sac") else "ppo"
-    return RunInfo(
-        directory=directory,
-        env_id=run.get("env_id"),
-        env_kwargs=dict(run.get("env_kwargs") or {}),
-        algorithm=str(run.get("algorithm", default)).lower(),
-        frame_stack=int(run.get("frame_stack", 1)),
-        residual=float(run.get("residual", 0.0)),
-        residual_base_gains=run.get("residual_base_gains"),
-    )
-
-
-def residual_actions(base: Policy, scale: float, obs: np.ndarray, actions: Any) -> np.ndarray:
-    """The residual policy's action: the controller's plus ``scale`` × the learned one."""
-    return np.clip(base(obs) + scale * np.asarray(actions), -1.0, 1.0).astype(np.float32)
-
-
-def _base_controller(run: RunInfo) -> Policy:
-    """The classical controller a residual run learned a correction of: the project's
-    ``train`` package defines it (``train.train.base_controller``). When ``train`` is not
-    importable, the checkout that holds the run directory provides it."""
-    try:
-        from train.train import base_controller
-    except ImportError:
-        root = next(
-            (p for p in run.directory.resolve().parents if (p / "train" / "train.py").is_file()),
-            None,
-        )
-        if root is None:
-            raise InvalidInputError(
-                f"policy {str(run.directory)!r}: a residual run (residual {run.residual} in "
-                "run.json) plays on the classical controller of the project's train package, "
-                "which is not importable here; run from the repository's root"
-            ) from None
-        sys.path.insert(0, str(root))
-        try:
-            from train.train import base_controller
-        finally:
-            sys.path.remove(str(root))
-    return base_controller(run.env_id, run.residual_base_gains)
-
-
-def load_policy(directory: str | Path) -> Policy:
-    """The deterministic batch policy of a saved run, as its ``run.json`` describes it: the
-    SB3 model (PPO or SAC) behind the run's observation normalisation; with a frame stack of
-    its own when the run stacked frames (VecFrameStack's layout, oldest first, zeros before
-    the first observation: the policy then expects to be called from each env's reset on,
-    once per step, and a new set of episodes takes a new policy); for residual runs, on top
-    of the controller with the gains recorded in ``run.json``."""
-    from stable_baselines3 import PPO, SAC
-
-    run = read_run(directory)
-    if run.algorithm not in ("ppo", "sac"):
-        raise InvalidInputError(
-            f"policy {str(run.directory)!r}: algorithm {run.algorithm!r} is not an SB3 run"
-        )
-    model = {"ppo": PPO, "sac": SAC}[run.algorithm].load(run.directory / "model.zip", device="cpu")
-    normalizer = None
-    norm = run.directory / "vecnormalize.pkl"
-    if norm.exists():
-        import pickle
-
-        with norm.open("rb") as f:
-            normalizer = pickle.load(f)
-    stack = run.frame_stack
-    residual = run.residual
-    base = _base_controller(run) if residual > 0 else None
-    frames: list[np.ndarray] = []
-
-    def policy(obs: np.ndarray) -> np.ndarray:
-        raw = obs
-        if stack > 1:
-            if not frames:
-                frames.extend(np.zeros_like(obs) for _ in range(stack - 1))
-            else:
-                frames.pop(0)
-            frames.append(np.asarray(obs, dtype=np.float32))
-            obs = np.concatenate(frames, axis=1)
-        if normalizer is not None:
-            mean, var = normalizer.obs_rms.mean, normalizer.obs_rms.var
-            clip, eps = normalizer.clip_obs, normalizer.epsilon
-            obs = np.clip((obs - mean) / np.sqrt(var + eps), -clip, clip)
-        actions, _ = model.predict(np.asarray(obs).astype(np.float32), deterministic=True)
-        if base is not None:
-            return residual_actions(base, residual, raw, actions)
-        return actions
-
-    return policy
+__all__ = [  # the loader's names, re-exported where the replay has always offered them
+    "SPEED_METRIC",
+    "STATION_METRIC",
+    "WAYPOINT_METRIC",
+    "EnvMismatchError",
+    "Policy",
+    "RunInfo",
+    "VideoWriter",
+    "episode_metric",
+    "load_policy",
+    "map_path",
+    "plot_map",
+    "read_run",
+    "residual_actions",
+    "resolve_env",
+    "rollout",
+    "scripted_policy",
+    "write_video",
+]
 
 
 def resolve_env(
