@@ -148,7 +148,8 @@ pub fn table_to_py<'py>(py: Python<'py>, t: &toml::Table) -> PyResult<Bound<'py,
 
 /// config_ranges() -> dict
 ///
-/// Every numeric config field (array elements as `name[i]`) with the range the core checks:
+/// Every numeric config field (array elements as `name[i]`) with the range the core checks,
+/// read from the core's field table (`Config::ranges`):
 /// `{"low", "high", "low_inclusive", "integer"}` (the high end is always included).
 #[pyfunction]
 pub fn config_ranges<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -5,6 +5,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use waveglider_env::env::{EnvState, Episode, SeaState};
 use waveglider_env::rng::StreamPosition;
+use waveglider_sim::state::CommandKeys;
+use waveglider_sim::state::envelope::QUATERNION_NORM_TOLERANCE;
 use waveglider_sim::{Command, State};
 
 use crate::config::type_name;
@@ -23,7 +25,6 @@ pub fn get<T: for<'a, 'py> FromPyObject<'a, 'py>>(d: &Bound<'_, PyDict>, key: &s
     })
 }
 
-/// A simulator state and command as a dict.
 /// `d[key]`, or `default` when the key is absent (states saved before the key existed).
 fn get_or<T: for<'a, 'py> FromPyObject<'a, 'py>>(
     d: &Bound<'_, PyDict>,
@@ -37,60 +38,65 @@ fn get_or<T: for<'a, 'py> FromPyObject<'a, 'py>>(
     }
 }
 
+/// A simulator state and command as a dict, keyed by [`State::KEYS`] and
+/// [`CommandKeys::KEYS`] (and `rpy`, derived, for reading only).
 pub fn sim_state_to_dict<'py>(
     py: Python<'py>,
     s: &State,
     c: &Command,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let (k, ck) = (State::KEYS, CommandKeys::KEYS);
     let d = PyDict::new(py);
     let q = &s.attitude;
-    d.set_item("time", s.time)?;
-    d.set_item("position", (s.position.x, s.position.y, s.position.z))?;
-    d.set_item("attitude_wxyz", (q.w, q.i, q.j, q.k))?;
+    d.set_item(k.time, s.time)?;
+    d.set_item(k.position, (s.position.x, s.position.y, s.position.z))?;
+    d.set_item(k.attitude, (q.w, q.i, q.j, q.k))?;
     d.set_item("rpy", s.rpy().to_vec())?;
-    d.set_item("joints", s.joints.to_vec())?;
-    d.set_item("twist", s.twist.iter().copied().collect::<Vec<_>>())?;
-    d.set_item("joint_rates", s.joint_rates.to_vec())?;
-    d.set_item("limits", s.limits.to_vec())?;
-    d.set_item("thrust", s.thrust)?;
-    d.set_item("propeller_energy", s.propeller_energy)?;
-    d.set_item("command_limits", c.limits.to_vec())?;
-    d.set_item("command_thrust", c.thrust)?;
-    d.set_item("rudder", s.rudder)?;
-    d.set_item("rudder_energy", s.rudder_energy)?;
-    d.set_item("command_rudder", c.rudder)?;
+    d.set_item(k.joints, s.joints.to_vec())?;
+    d.set_item(k.twist, s.twist.iter().copied().collect::<Vec<_>>())?;
+    d.set_item(k.joint_rates, s.joint_rates.to_vec())?;
+    d.set_item(k.limits, s.limits.to_vec())?;
+    d.set_item(k.thrust, s.thrust)?;
+    d.set_item(k.propeller_energy, s.propeller_energy)?;
+    d.set_item(ck.limits, c.limits.to_vec())?;
+    d.set_item(ck.thrust, c.thrust)?;
+    d.set_item(k.rudder, s.rudder)?;
+    d.set_item(k.rudder_energy, s.rudder_energy)?;
+    d.set_item(ck.rudder, c.rudder)?;
     Ok(d)
 }
 
 /// A simulator state and command from a dict made by [`sim_state_to_dict`] (`rpy` ignored).
 pub fn sim_state_from_dict(d: &Bound<'_, PyDict>) -> PyResult<(State, Command)> {
-    let position: [f64; 3] = get(d, "position")?;
-    let q: [f64; 4] = get(d, "attitude_wxyz")?;
-    let twist: [f64; 6] = get(d, "twist")?;
+    let (k, ck) = (State::KEYS, CommandKeys::KEYS);
+    let position: [f64; 3] = get(d, k.position)?;
+    let q: [f64; 4] = get(d, k.attitude)?;
+    let twist: [f64; 6] = get(d, k.twist)?;
     let s = State {
-        time: get(d, "time")?,
+        time: get(d, k.time)?,
         position: Vector3::from(position),
         attitude: Quaternion::new(q[0], q[1], q[2], q[3]),
-        joints: get(d, "joints")?,
+        joints: get(d, k.joints)?,
         twist: Vector6::from_row_slice(&twist),
-        joint_rates: get(d, "joint_rates")?,
-        limits: get(d, "limits")?,
-        thrust: get(d, "thrust")?,
-        propeller_energy: get(d, "propeller_energy")?,
-        rudder: get_or(d, "rudder", 0.0)?,
-        rudder_energy: get_or(d, "rudder_energy", 0.0)?,
+        joint_rates: get(d, k.joint_rates)?,
+        limits: get(d, k.limits)?,
+        thrust: get(d, k.thrust)?,
+        propeller_energy: get(d, k.propeller_energy)?,
+        rudder: get_or(d, k.rudder, 0.0)?,
+        rudder_energy: get_or(d, k.rudder_energy, 0.0)?,
     };
     let norm = s.attitude.norm();
-    let unit = (norm - 1.0).abs() <= 1e-6; // false for NaN too
+    let unit = (norm - 1.0).abs() <= QUATERNION_NORM_TOLERANCE; // false for NaN too
     if !unit {
         return Err(invalid_input(format!(
-            "state[`attitude_wxyz`] must be a unit quaternion, got norm {norm}"
+            "state[`{}`] must be a unit quaternion, got norm {norm}",
+            k.attitude
         )));
     }
     let command = Command {
-        limits: get(d, "command_limits")?,
-        thrust: get(d, "command_thrust")?,
-        rudder: get_or(d, "command_rudder", 0.0)?,
+        limits: get(d, ck.limits)?,
+        thrust: get(d, ck.thrust)?,
+        rudder: get_or(d, ck.rudder, 0.0)?,
     };
     Ok((s, command))
 }

@@ -5,54 +5,87 @@
 
 use std::f64::consts::PI;
 
+use nalgebra::Vector3;
+
 use crate::error::SimError;
+use crate::loads::Loads;
 use crate::sim::{Command, Simulator};
+use crate::state::State;
+
+/// What one sample's columns are computed from: the state, its loads and the quantities
+/// several columns share.
+struct Sample<'a> {
+    sim: &'a Simulator,
+    s: &'a State,
+    l: Loads,
+    /// (roll, pitch, yaw), yaw unwrapped against the previous sample.
+    rpy: [f64; 3],
+    /// Hull velocity in the inertial frame.
+    vel: Vector3<f64>,
+}
+
+/// A column's value in a sample.
+type Column = fn(&Sample<'_>) -> f64;
+
+/// Every column, written once: its name and its value, in order.
+const TABLE: [(&str, Column); 42] = [
+    ("t", |x| x.s.time),
+    ("x", |x| x.s.position.x),
+    ("y", |x| x.s.position.y),
+    ("z", |x| x.s.position.z),
+    ("roll", |x| x.rpy[0]),
+    ("pitch", |x| x.rpy[1]),
+    ("yaw", |x| x.rpy[2]),
+    ("vx", |x| x.vel.x),
+    ("vy", |x| x.vel.y),
+    ("vz", |x| x.vel.z),
+    ("u", |x| x.s.twist[0]),
+    ("v", |x| x.s.twist[1]),
+    ("w", |x| x.s.twist[2]),
+    ("p", |x| x.s.twist[3]),
+    ("q", |x| x.s.twist[4]),
+    ("r", |x| x.s.twist[5]),
+    ("q1", |x| x.s.joints[0]),
+    ("q2", |x| x.s.joints[1]),
+    ("dq1", |x| x.s.joint_rates[0]),
+    ("dq2", |x| x.s.joint_rates[1]),
+    ("lift1", |x| x.l.foils[0].lift),
+    ("lift2", |x| x.l.foils[1].lift),
+    ("drag1", |x| x.l.foils[0].drag),
+    ("drag2", |x| x.l.foils[1].drag),
+    ("aoa1", |x| x.l.foils[0].angle_of_attack),
+    ("aoa2", |x| x.l.foils[1].angle_of_attack),
+    ("submerged_fraction", |x| {
+        let dry = x.sim.model().hull.dry_volume;
+        (x.l.hydrostatics.volume / dry).clamp(0.0, 1.0)
+    }),
+    ("wave_height", |x| x.l.surface_height),
+    ("depth", |x| x.s.position.z - x.l.surface_height),
+    ("limit1", |x| x.s.limits[0]),
+    ("limit2", |x| x.s.limits[1]),
+    (State::KEYS.thrust, |x| x.s.thrust),
+    ("propeller_power", |x| x.l.propeller_power),
+    (State::KEYS.propeller_energy, |x| x.s.propeller_energy),
+    ("energy", |x| x.sim.energy()),
+    ("current_x", |x| x.sim.sea().current().velocity.x),
+    ("current_y", |x| x.sim.sea().current().velocity.y),
+    (State::KEYS.rudder, |x| x.s.rudder),
+    ("rudder_force", |x| x.l.rudder.force.y),
+    ("fin_force", |x| x.l.fin.force.y),
+    ("rudder_torque", |x| x.l.rudder.hinge_torque),
+    (State::KEYS.rudder_energy, |x| x.s.rudder_energy),
+];
 
 /// Column names, in the order of [`Trajectory::columns`].
-pub const COLUMNS: [&str; 42] = [
-    "t",
-    "x",
-    "y",
-    "z",
-    "roll",
-    "pitch",
-    "yaw",
-    "vx",
-    "vy",
-    "vz",
-    "u",
-    "v",
-    "w",
-    "p",
-    "q",
-    "r",
-    "q1",
-    "q2",
-    "dq1",
-    "dq2",
-    "lift1",
-    "lift2",
-    "drag1",
-    "drag2",
-    "aoa1",
-    "aoa2",
-    "submerged_fraction",
-    "wave_height",
-    "depth",
-    "limit1",
-    "limit2",
-    "thrust",
-    "propeller_power",
-    "propeller_energy",
-    "energy",
-    "current_x",
-    "current_y",
-    "rudder",
-    "rudder_force",
-    "fin_force",
-    "rudder_torque",
-    "rudder_energy",
-];
+pub const COLUMNS: [&str; TABLE.len()] = {
+    let mut names = [""; TABLE.len()];
+    let mut i = 0;
+    while i < TABLE.len() {
+        names[i] = TABLE[i].0;
+        i += 1;
+    }
+    names
+};
 
 /// A trajectory sampled at fixed intervals, column by column.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -90,59 +123,19 @@ impl Trajectory {
         let s = sim.state();
         let (_, l) = sim.loads();
         let [roll, pitch, yaw] = s.rpy();
-        let yaw = match self.columns[6].last() {
+        let yaw = match self.column("yaw").and_then(<[f64]>::last) {
             Some(prev) => prev + wrap(yaw - prev),
             None => yaw,
         };
-        let vel = s.inertial_velocity();
-        let t = &s.twist;
-        let dry = sim.model().hull.dry_volume;
-        let row = [
-            s.time,
-            s.position.x,
-            s.position.y,
-            s.position.z,
-            roll,
-            pitch,
-            yaw,
-            vel.x,
-            vel.y,
-            vel.z,
-            t[0],
-            t[1],
-            t[2],
-            t[3],
-            t[4],
-            t[5],
-            s.joints[0],
-            s.joints[1],
-            s.joint_rates[0],
-            s.joint_rates[1],
-            l.foils[0].lift,
-            l.foils[1].lift,
-            l.foils[0].drag,
-            l.foils[1].drag,
-            l.foils[0].angle_of_attack,
-            l.foils[1].angle_of_attack,
-            (l.hydrostatics.volume / dry).clamp(0.0, 1.0),
-            l.surface_height,
-            s.position.z - l.surface_height,
-            s.limits[0],
-            s.limits[1],
-            s.thrust,
-            l.propeller_power,
-            s.propeller_energy,
-            sim.energy(),
-            sim.sea().current().velocity.x,
-            sim.sea().current().velocity.y,
-            s.rudder,
-            l.rudder.force.y,
-            l.fin.force.y,
-            l.rudder.hinge_torque,
-            s.rudder_energy,
-        ];
-        for (col, v) in self.columns.iter_mut().zip(row) {
-            col.push(v);
+        let sample = Sample {
+            sim,
+            s,
+            l,
+            rpy: [roll, pitch, yaw],
+            vel: s.inertial_velocity(),
+        };
+        for (col, (_, value)) in self.columns.iter_mut().zip(TABLE) {
+            col.push(value(&sample));
         }
     }
 }

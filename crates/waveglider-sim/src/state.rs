@@ -65,8 +65,9 @@ impl State {
     }
 
     /// Every number of the state, in a fixed order (for finiteness checks and hashing): the
-    /// hull, wings and stops first, then the propeller, then the rudder.
-    pub fn to_array(&self) -> [f64; 24] {
+    /// hull, wings and stops first, then the propeller, then the rudder. Entry i is called
+    /// [`State::ENTRY_NAMES`]`[i]`.
+    pub fn to_array(&self) -> [f64; State::LEN] {
         let q = &self.attitude;
         let t = &self.twist;
         [
@@ -97,10 +98,108 @@ impl State {
         ]
     }
 
+    /// The state whose [`State::to_array`] is `a` (bit for bit).
+    pub fn from_array(a: &[f64; State::LEN]) -> Self {
+        State {
+            time: a[0],
+            position: Vector3::new(a[1], a[2], a[3]),
+            attitude: Quaternion::new(a[4], a[5], a[6], a[7]),
+            joints: [a[8], a[9]],
+            twist: Vector6::new(a[10], a[11], a[12], a[13], a[14], a[15]),
+            joint_rates: [a[16], a[17]],
+            limits: [a[18], a[19]],
+            thrust: a[20],
+            propeller_energy: a[21],
+            rudder: a[22],
+            rudder_energy: a[23],
+        }
+    }
+
     /// True when every number is finite.
     pub fn is_finite(&self) -> bool {
         self.to_array().iter().all(|v| v.is_finite())
     }
+}
+
+/// Declares the state's quantities once: each field of [`State`] with its key (the name a
+/// saved state and an error use) and, for an array, its element indices. Generates
+/// [`Keys`], [`State::KEYS`], [`State::QUANTITIES`], [`State::ENTRY_NAMES`] and [`State::LEN`].
+macro_rules! quantities {
+    ($($field:ident: $key:literal $([$($i:literal)*])?;)*) => {
+        /// The key of every quantity of [`State`], by field: the names of a saved state (the
+        /// Python package's state dict) and of the state's entries in errors.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub struct Keys {
+            $(
+                #[doc = concat!("`", $key, "`")]
+                pub $field: &'static str,
+            )*
+        }
+
+        impl State {
+            /// Every quantity's key, by field.
+            pub const KEYS: Keys = Keys { $($field: $key,)* };
+
+            /// Every quantity's key and how many numbers it holds, in the order of
+            /// [`State::to_array`].
+            pub const QUANTITIES: &[(&str, usize)] =
+                &[$(($key, quantities!(@len $([$($i)*])?)),)*];
+
+            /// The name of every entry of [`State::to_array`]: `key` for a single number,
+            /// `key[i]` for an array's element.
+            pub const ENTRY_NAMES: &[&str] =
+                &quantities!(@names [] $($key $([$($i)*])?;)*);
+        }
+    };
+    (@len) => { 1 };
+    (@len [$($i:literal)*]) => { [$($i),*].len() };
+    (@names [$($done:expr,)*]) => { [$($done,)*] };
+    (@names [$($done:expr,)*] $key:literal; $($rest:tt)*) => {
+        quantities!(@names [$($done,)* $key,] $($rest)*)
+    };
+    (@names [$($done:expr,)*] $key:literal [$($i:literal)*]; $($rest:tt)*) => {
+        quantities!(@names [$($done,)* $(concat!($key, "[", $i, "]"),)*] $($rest)*)
+    };
+}
+
+quantities! {
+    time: "time";
+    position: "position" [0 1 2];
+    attitude: "attitude_wxyz" [0 1 2 3];
+    joints: "joints" [0 1];
+    twist: "twist" [0 1 2 3 4 5];
+    joint_rates: "joint_rates" [0 1];
+    limits: "limits" [0 1];
+    thrust: "thrust";
+    propeller_energy: "propeller_energy";
+    rudder: "rudder";
+    rudder_energy: "rudder_energy";
+}
+
+impl State {
+    /// How many numbers the state holds.
+    pub const LEN: usize = State::ENTRY_NAMES.len();
+}
+
+/// The keys of the [`Command`](crate::sim::Command) saved beside a state: `command_` and the
+/// key of the quantity it commands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CommandKeys {
+    /// `command_limits`: the stop angles commanded.
+    pub limits: &'static str,
+    /// `command_thrust`: the thrust commanded.
+    pub thrust: &'static str,
+    /// `command_rudder`: the rudder deflection commanded.
+    pub rudder: &'static str,
+}
+
+impl CommandKeys {
+    /// The command's keys.
+    pub const KEYS: CommandKeys = CommandKeys {
+        limits: "command_limits",
+        thrust: "command_thrust",
+        rudder: "command_rudder",
+    };
 }
 
 /// The physical envelope: bounds no glider state reaches in the validated seas (the vehicle
@@ -180,5 +279,73 @@ impl State {
     #[inline]
     pub fn is_physical(&self) -> bool {
         self.is_finite() && self.envelope_violation().is_none()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Config, DEFAULT_DT, SimError, Simulator};
+
+    #[test]
+    fn the_quantities_lay_out_the_array() {
+        let total: usize = State::QUANTITIES.iter().map(|(_, n)| n).sum();
+        assert_eq!(total, State::LEN);
+        assert_eq!(State::LEN, 24);
+        let mut i = 0;
+        for (key, n) in State::QUANTITIES {
+            for k in 0..*n {
+                let expected = if *n == 1 {
+                    key.to_string()
+                } else {
+                    format!("{key}[{k}]")
+                };
+                assert_eq!(State::ENTRY_NAMES[i], expected);
+                i += 1;
+            }
+        }
+        let k = State::KEYS;
+        let by_field = [
+            k.time,
+            k.position,
+            k.attitude,
+            k.joints,
+            k.twist,
+            k.joint_rates,
+            k.limits,
+            k.thrust,
+            k.propeller_energy,
+            k.rudder,
+            k.rudder_energy,
+        ];
+        let keys: Vec<_> = State::QUANTITIES.iter().map(|(key, _)| *key).collect();
+        assert_eq!(keys, by_field);
+    }
+
+    #[test]
+    fn from_array_inverts_to_array_bit_for_bit() {
+        let a: [f64; State::LEN] = std::array::from_fn(|i| -0.5 + i as f64 * 0.37);
+        let mut b = a;
+        b[3] = -0.0;
+        for a in [a, b] {
+            let back = State::from_array(&a).to_array();
+            assert_eq!(back.map(f64::to_bits), a.map(f64::to_bits));
+        }
+    }
+
+    /// The simulator's state check names each entry as the table does.
+    #[test]
+    fn a_non_finite_entry_is_named_from_the_table() {
+        let sim = Simulator::new(Config::default(), DEFAULT_DT).unwrap();
+        for (i, name) in State::ENTRY_NAMES.iter().enumerate() {
+            let mut a = sim.state().to_array();
+            a[i] = f64::NAN;
+            match sim.check_state(&State::from_array(&a)) {
+                Err(SimError::NotFinite { name: got, .. }) => {
+                    assert_eq!(got, format!("state.{name}"))
+                }
+                other => panic!("entry {i}: {other:?}"),
+            }
+        }
     }
 }
