@@ -5,7 +5,8 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use waveglider_sim::autopilot::HeadingHold;
 use waveglider_sim::model::Perturbation;
-use waveglider_sim::params::{Wavenumber, WavenumberRule};
+use waveglider_sim::params::schema::range_of;
+use waveglider_sim::params::{CurrentParams, SeaParams, Wavenumber, WavenumberRule};
 use waveglider_sim::{Config, ConfigError};
 
 /// Most waypoints of a course.
@@ -158,20 +159,27 @@ impl Default for EnvConfig {
     }
 }
 
-/// Documented validity range of the regular sea's amplitude A (m).
-pub const AMPLITUDE_VALID_M: [f64; 2] = [0.0, 1.0];
-/// Documented validity range of the regular sea's frequency ω_w (rad/s).
+/// Validity range of the regular sea's amplitude A (m): the vehicle's sea's.
+pub const AMPLITUDE_VALID_M: [f64; 2] = range_of(SeaParams::SPECS, "sea.amplitude_m");
+/// Documented validity range of the regular task's frequency ω_w (rad/s), narrower than the
+/// simulator's: the task's reward and observation bounds are documented for it.
 pub const FREQUENCY_VALID_RAD_S: [f64; 2] = [0.5, 4.0];
 /// Validity range of the regular sea's phase φ₀ (rad).
-pub const PHASE_VALID_RAD: [f64; 2] = [-1e6, 1e6];
+pub const PHASE_VALID_RAD: [f64; 2] = range_of(SeaParams::SPECS, "sea.phase_rad");
 /// Validity range of an irregular sea's significant height H_s (m).
-pub const SIGNIFICANT_HEIGHT_VALID_M: [f64; 2] = [0.0, 3.0];
+pub const SIGNIFICANT_HEIGHT_VALID_M: [f64; 2] =
+    range_of(SeaParams::SPECS, "sea.significant_height_m");
 /// Validity range of an irregular sea's peak period T_p (s).
-pub const PEAK_PERIOD_VALID_S: [f64; 2] = [1.5, 15.0];
+pub const PEAK_PERIOD_VALID_S: [f64; 2] = range_of(SeaParams::SPECS, "sea.peak_period_s");
 /// Validity range of the cos-2s spreading exponent s.
-pub const SPREADING_VALID: [f64; 2] = [1.0, 1000.0];
+pub const SPREADING_VALID: [f64; 2] = range_of(SeaParams::SPECS, "sea.spreading_s");
 /// Validity range of the current speed (m/s).
-pub const CURRENT_SPEED_VALID_M_S: [f64; 2] = [0.0, 1.5];
+pub const CURRENT_SPEED_VALID_M_S: [f64; 2] = range_of(CurrentParams::SPECS, "current.speed_m_s");
+/// Validity range of the direction the mean waves travel toward (deg).
+pub const WAVE_DIRECTION_VALID_DEG: [f64; 2] = range_of(SeaParams::SPECS, "sea.direction_deg");
+/// Validity range of the direction the current flows toward (deg).
+pub const CURRENT_DIRECTION_VALID_DEG: [f64; 2] =
+    range_of(CurrentParams::SPECS, "current.direction_deg");
 
 /// The error for `value` of `field` outside `range` (or not finite).
 pub(crate) fn out_of_range(field: &str, value: f64, range: String) -> ConfigError {

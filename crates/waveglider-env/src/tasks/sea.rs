@@ -8,13 +8,16 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 use waveglider_sim::model::Perturbation;
-use waveglider_sim::params::{CurrentParams, MAX_STEEPNESS, SeaKind, SeaParams, Spreading};
+use waveglider_sim::params::{
+    CurrentParams, MAX_COMPONENTS, MAX_STEEPNESS, SeaKind, SeaParams, Spreading,
+};
 use waveglider_sim::{Command, ConfigError, Simulator, State};
 
 use crate::action::{self, ActionEntry};
 use crate::config::{
-    CURRENT_SPEED_VALID_M_S, EnvConfig, PEAK_PERIOD_VALID_S, RudderMode,
-    SIGNIFICANT_HEIGHT_VALID_M, SPREADING_VALID, check, check_interval, out_of_range,
+    CURRENT_DIRECTION_VALID_DEG, CURRENT_SPEED_VALID_M_S, EnvConfig, PEAK_PERIOD_VALID_S,
+    RudderMode, SIGNIFICANT_HEIGHT_VALID_M, SPREADING_VALID, WAVE_DIRECTION_VALID_DEG, check,
+    check_interval, out_of_range,
 };
 use crate::core::{EnvCore, StepStart};
 use crate::draw::Episode;
@@ -45,10 +48,10 @@ pub const KEYS: [&str; 13] = [
 pub const OPTIONS: [OptionRange; 6] = [
     ("significant_height_m", SIGNIFICANT_HEIGHT_VALID_M),
     ("peak_period_s", PEAK_PERIOD_VALID_S),
-    ("direction_deg", [-360.0, 360.0]),
+    ("direction_deg", WAVE_DIRECTION_VALID_DEG),
     ("spreading_s", SPREADING_VALID),
     ("current_speed_m_s", CURRENT_SPEED_VALID_M_S),
-    ("current_direction_deg", [-360.0, 360.0]),
+    ("current_direction_deg", CURRENT_DIRECTION_VALID_DEG),
 ];
 
 /// The largest H_s (m) of a sea with peak period `tp` (s) within the steepness limit.
@@ -100,7 +103,12 @@ pub fn validate(c: &EnvConfig) -> Result<(), ConfigError> {
         ));
     }
     check("gamma", c.gamma, 1.0, 10.0)?;
-    check("components", c.components as f64, 1.0, 1024.0)?;
+    check(
+        "components",
+        c.components as f64,
+        1.0,
+        MAX_COMPONENTS as f64,
+    )?;
     check_interval("spreading_s_range", c.spreading_s_range, SPREADING_VALID)?;
     check_interval(
         "direction_range_deg",
