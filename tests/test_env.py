@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import pickle
 import warnings
 
 import gymnasium as gym
@@ -257,3 +258,27 @@ def test_unseeded_envs_differ():
     b = WaveGliderEnv().reset()[1]
     assert a["phase_rad"] != b["phase_rad"]
     assert waveglider.WaveGliderEnv is WaveGliderEnv
+
+
+@pytest.mark.parametrize("numeric_info", [False, True])
+def test_step_info_numbers_the_termination_and_numeric_info_drops_the_name(numeric_info):
+    env = gym.make("WaveGlider-v0", capsize_angle_deg=1.0, numeric_info=numeric_info)
+    names = env.unwrapped.task_spec["termination_names"]
+    env.reset(seed=2, options={"amplitude": 0.3, "frequency": 2.5})
+    for _ in range(240):
+        *_, terminated, _, info = env.step(np.ones(3, np.float32))
+        assert type(info["termination_code"]) is np.uint8
+        if terminated:
+            break
+    assert terminated and names[info["termination_code"]] == "capsized"
+    # The keys of before stay, in their order; the code comes last.
+    old = ["progress_m", "energy_j", "elapsed_steps", "reward_progress", "reward_energy"]
+    if numeric_info:
+        assert list(info) == [*old, "termination_code"]
+        assert all(isinstance(v, int | float | np.number) for v in info.values())
+    else:
+        assert list(info) == [*old, "termination", "termination_code"]
+        assert info["termination"] == "capsized"
+    assert pickle.loads(pickle.dumps(env.unwrapped)).numeric_info is numeric_info
+    with pytest.raises(InvalidInputError, match="numeric_info must be True or False"):
+        WaveGliderEnv(numeric_info=1)

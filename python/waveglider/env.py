@@ -10,7 +10,13 @@ import numpy as np
 from gymnasium import spaces
 
 from waveglider import _core
-from waveglider._options import as_actions, check_seed, reset_options, task_kwargs
+from waveglider._options import (
+    as_actions,
+    check_seed,
+    numeric_reset_info,
+    reset_options,
+    task_kwargs,
+)
 from waveglider.errors import InvalidInputError, ResetNeededError
 
 OBSERVATION_NAMES = [entry["name"] for entry in _core.spec("WaveGlider-v0")["observation"]]
@@ -125,6 +131,9 @@ class WaveGliderEnv(gym.Env):
       completed, so they stay bounded); \\|roll\\| or \\|pitch\\| beyond
       ``capsize_angle_deg`` (80°, ``"capsized"``); the hull centre more than ``max_depth_m``
       (5 m) below the local surface (``"sank"``). Otherwise ``info["termination"] == ""``.
+      ``info["termination_code"]`` (a ``numpy.uint8``) is the name's index in
+      ``waveglider.spec(id)["termination_names"]`` (0: not terminated), the number a vector
+      env batches; ``numeric_info=True`` leaves the name out.
     - Truncation: after ``max_episode_steps`` steps (240, i.e. 60 s), by the env itself.
 
     ## Arguments
@@ -152,6 +161,7 @@ class WaveGliderEnv(gym.Env):
     | ``capsize_angle_deg`` | 80 | roll/pitch termination threshold (deg) |
     | ``max_depth_m`` | 5 | sinking termination threshold (m) |
     | ``vehicle`` | None | the vehicle: None, a preset name, a TOML path or a dict of overrides, as for ``waveglider.Simulator`` |
+    | ``numeric_info`` | False | True: the infos hold numbers only, for tensor-based clients such as TorchRL: the step info has ``termination_code`` and no ``termination`` name; a reset info's list of points (``waypoints``) is a float64 array (k, 2) |
 
     Bad values raise ``waveglider.ConfigError`` naming the argument.
 
@@ -178,6 +188,7 @@ class WaveGliderEnv(gym.Env):
         *,
         env_id: str | None = None,
         vehicle: Any = None,
+        numeric_info: bool = False,
         **kwargs: Any,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -185,6 +196,8 @@ class WaveGliderEnv(gym.Env):
                 f"render_mode must be one of {self.metadata['render_modes']} or None, "
                 f"got {render_mode!r}"
             )
+        if not isinstance(numeric_info, bool):
+            raise InvalidInputError(f"numeric_info must be True or False, got {numeric_info!r}")
         env_id = self.default_env_id if env_id is None else env_id
         self.render_mode = render_mode
         # Only what the caller set goes to the core, which owns every default. The episode
@@ -199,6 +212,7 @@ class WaveGliderEnv(gym.Env):
             "env_id": env_id,
             "task": self._task,
             "vehicle": vehicle,
+            "numeric_info": numeric_info,
         }
         self.task_spec: dict[str, Any] = self._core.spec()
         """This env's spec (as :func:`waveglider.spec`, for its own arguments)."""
@@ -212,6 +226,12 @@ class WaveGliderEnv(gym.Env):
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (self._core.action_dim,), dtype=np.float32)
         self.metadata = {**self.metadata, "render_fps": 1.0 / self.dt}
+        self.numeric_info = numeric_info
+        """True: the infos hold numbers only (``termination_code``, no ``termination`` name;
+        reset ``waypoints`` as an array)."""
+        self._termination_codes = {
+            name: np.uint8(code) for code, name in enumerate(self.task_spec["termination_names"])
+        }
         self._seeded = False
         self._closed = False
         self._renderer = None
@@ -228,6 +248,8 @@ class WaveGliderEnv(gym.Env):
         obs, info = self._core.reset(
             rust_seed, reset_options(options, self.task_spec["reset_options"])
         )
+        if self.numeric_info:
+            info = numeric_reset_info(info)
         self._seeded = True
         if self.render_mode == "human":
             self.render()
@@ -239,6 +261,9 @@ class WaveGliderEnv(gym.Env):
         obs, reward, terminated, truncated, info = self._core.step(
             as_actions(action, self.action_space.shape)
         )
+        info["termination_code"] = self._termination_codes[info["termination"]]
+        if self.numeric_info:
+            del info["termination"]
         if self.render_mode == "human":
             self.render()
         return obs, reward, terminated, truncated, info
@@ -293,6 +318,7 @@ class WaveGliderEnv(gym.Env):
             args["render_mode"],
             env_id=args.get("env_id", self.default_env_id),
             vehicle=args["vehicle"],
+            numeric_info=args.get("numeric_info", False),
             **args["task"],
         )
         self._core.set_state(data["core_state"])

@@ -59,6 +59,10 @@ def argument_table(spec: dict[str, Any]) -> str:
     for name in spec["arguments"]:
         rows.append(f"| ``{name}`` | {_number(spec['defaults'][name])} |")
     rows.append(f"| ``vehicle`` | None: the ``{spec['default_vehicle']}`` preset |")
+    rows.append(
+        "| ``numeric_info`` | False (True: numbers only; no ``termination`` name in the step "
+        "info, reset ``waypoints`` a float64 array (k, 2)) |"
+    )
     return "\n".join(rows)
 
 
@@ -104,7 +108,9 @@ _SHARED = """
 
     - Termination: ``"diverged"`` (a physics step left the physical envelope), ``"capsized"``
       (\\|roll\\| or \\|pitch\\| beyond ``capsize_angle_deg``), ``"sank"`` (deeper than
-      ``max_depth_m`` below the local surface){completed}.
+      ``max_depth_m`` below the local surface){completed}; ``info["termination"]`` names it
+      (``""`` otherwise) and ``info["termination_code"]`` (``numpy.uint8``) is its index in
+      ``waveglider.spec(id)["termination_names"]``.
     - Truncation: after ``max_episode_steps`` steps, by the env itself; with ``gym.make(id,
       max_episode_steps=N)`` by Gymnasium's ``TimeLimit`` at N.
 
