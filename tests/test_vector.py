@@ -249,3 +249,112 @@ def test_sb3_ppo_smoke_run(tmp_path, normalize):
     obs = venv.reset()
     action, _ = loaded.predict(obs, deterministic=True)
     assert action.shape == (4, 3) and np.all(np.abs(action) <= 1.0)
+
+
+@pytest.mark.parametrize("mode", list(AutoresetMode))
+def test_autoreset_mode_is_an_attribute_and_metadata_from_the_enum_its_name_or_value(mode):
+    for spelling in (mode, mode.name, mode.value):
+        venv = WaveGliderVectorEnv(2, autoreset_mode=spelling)
+        assert venv.autoreset_mode is mode
+        assert venv.metadata["autoreset_mode"] is mode
+        assert venv.metadata["render_fps"] == 1.0 / venv.dt == 4.0
+    made = gym.make_vec(
+        "WaveGlider-v1", 2, vectorization_mode="vector_entry_point", autoreset_mode=mode.name
+    )
+    assert made.autoreset_mode is mode
+    # Gymnasium's own vector env over the single env reports the same.
+    sync = gym.make_vec(
+        "WaveGlider-v1", 2, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode}
+    )
+    assert sync.autoreset_mode is made.autoreset_mode
+    assert sync.metadata["render_fps"] == made.metadata["render_fps"]
+    with pytest.raises(InvalidInputError, match=r"SAME_STEP.*'SameStep'.*got 'same step'"):
+        WaveGliderVectorEnv(2, autoreset_mode="same step")
+
+
+def test_same_step_masks_the_step_info_of_envs_that_ended_as_gymnasium_does():
+    venv = WaveGliderVectorEnv(2, autoreset_mode="SAME_STEP", max_episode_steps=2)
+    venv.reset(seed=0)
+    _, _, _, _, infos = venv.step(np.zeros((2, 3), np.float32))
+    assert infos["_progress_m"].all() and "final_info" not in infos
+    _, _, _, truncated, infos = venv.step(np.zeros((2, 3), np.float32))
+    assert truncated.all()
+    # The step that ended the episode is in final_info; the envs restarted in this step.
+    assert not infos["_progress_m"].any() and not infos["_termination_code"].any()
+    assert infos["final_info"]["_progress_m"].all()
+    np.testing.assert_array_equal(infos["final_info"]["elapsed_steps"], [2, 2])
+
+
+def test_disabled_autoreset_waits_for_a_masked_reset_and_matches_single_envs_bitwise():
+    actions = scripted_actions(N, STEPS)
+    expected = single_env_rollouts(actions)
+    venv = WaveGliderVectorEnv(N, autoreset_mode=AutoresetMode.DISABLED, max_episode_steps=EPISODE)
+    venv.reset(seed=SEED)
+    for t in range(STEPS):
+        obs, rewards, terminated, truncated, infos = venv.step(actions[t])
+        assert "final_obs" not in infos and infos["_progress_m"].all()
+        ended = terminated | truncated
+        for i in range(N):
+            _, want_r, want_te, want_tr, want_final = expected[i][t]
+            assert obs[i].tobytes() == want_final and rewards[i] == want_r
+            assert terminated[i] == want_te and truncated[i] == want_tr
+        if ended.any():
+            with pytest.raises(ResetNeededError, match=r"envs \[0, 1, 2\] ended.*reset_mask"):
+                venv.step(actions[t])
+            obs, _ = venv.reset(options={"reset_mask": ended})
+            for i in range(N):
+                assert obs[i].tobytes() == expected[i][t][0]
+    # A partial reset: only the envs it names may step on.
+    venv.reset(seed=SEED)
+    for _ in range(EPISODE):
+        venv.step(actions[0])
+    venv.reset(options={"reset_mask": np.array([True, False, True])})
+    with pytest.raises(ResetNeededError, match=r"envs \[1\]"):
+        venv.step(actions[0])
+    venv.reset(options={"reset_mask": np.array([False, True, False])})
+    venv.step(actions[0])
+
+
+def test_info_keys_and_dtypes_are_the_single_envs_and_numeric_info_keeps_numbers_only():
+    single = WaveGliderEnv(max_episode_steps=EPISODE)
+    single.reset(seed=0)
+    info = single.step(np.zeros(3, np.float32))[4]
+    for numeric_info in (False, True):
+        venv = WaveGliderVectorEnv(
+            2, numeric_info=numeric_info, autoreset_mode="SAME_STEP", max_episode_steps=2
+        )
+        venv.reset(seed=0)
+        for _ in range(2):
+            _, _, _, _, infos = venv.step(np.zeros((2, 3), np.float32))
+            keys = [k for k in infos if not k.startswith("_") and not k.startswith("final")]
+            want = [k for k in info if not (numeric_info and k == "termination")]
+            assert sorted(keys) == sorted(want)
+            for key in keys:
+                assert infos[key].dtype == np.asarray([info[key]]).dtype or (
+                    key == "termination" and infos[key].dtype == object
+                ), key
+            if numeric_info:
+                assert all(
+                    v.dtype != object
+                    for k, v in infos.items()
+                    if k != "final_obs" and isinstance(v, np.ndarray)
+                )
+            else:
+                np.testing.assert_array_equal(
+                    infos["termination"],
+                    np.array(TERMINATION_NAMES, object)[infos["termination_code"]],
+                )
+        assert ("termination" in infos["final_info"]) == (not numeric_info)
+
+
+def test_render_envs_returns_one_frame_per_env_as_gymnasium_vector_envs():
+    venv = WaveGliderVectorEnv(2, render_mode="rgb_array", max_episode_steps=5)
+    venv.reset(seed=0)
+    venv.step(np.array([[1, -1, 1], [-1, 1, 0]], np.float32))
+    frames = venv.render_envs()
+    assert isinstance(frames, tuple) and len(frames) == 2
+    assert all(f.ndim == 3 and f.shape[2] == 3 and f.dtype == np.uint8 for f in frames)
+    np.testing.assert_array_equal(frames[0], venv.render())
+    assert not np.array_equal(frames[0], frames[1])
+    with pytest.warns(UserWarning, match="without a render_mode"):
+        assert WaveGliderVectorEnv(2).render_envs() is None

@@ -12,7 +12,13 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from waveglider import _core
-from waveglider._options import as_actions, check_seed, reset_options, task_kwargs
+from waveglider._options import (
+    as_actions,
+    check_seed,
+    numeric_batch_info,
+    reset_options,
+    task_kwargs,
+)
 from waveglider.errors import InvalidInputError, ResetNeededError
 
 TERMINATION_NAMES = tuple(_core.spec("WaveGlider-v0")["termination_names"])
@@ -25,6 +31,31 @@ def step_info_keys(spec: dict[str, Any]) -> tuple[str, ...]:
     return (*spec["info_keys"], *spec["reward_terms"], "termination_code")
 
 
+def as_autoreset_mode(value: Any) -> AutoresetMode:
+    """``value`` as an :class:`~gymnasium.vector.AutoresetMode`: the enum itself, its name
+    (``"SAME_STEP"``) or its value (``"SameStep"``), as Gymnasium's vector envs take it; any
+    other value is an ``InvalidInputError``."""
+    mode = None
+    if isinstance(value, AutoresetMode):
+        mode = value
+    elif isinstance(value, str):
+        if value in AutoresetMode.__members__:
+            mode = AutoresetMode[value]
+        else:
+            try:
+                mode = AutoresetMode(value)
+            except ValueError:
+                pass
+    if mode is None:
+        names = ", ".join(m.name for m in AutoresetMode)
+        values = ", ".join(repr(m.value) for m in AutoresetMode)
+        raise InvalidInputError(
+            f"autoreset_mode must be an AutoresetMode, its name ({names}) or its value "
+            f"({values}), got {value!r}"
+        )
+    return mode
+
+
 class WaveGliderVectorEnv(gym.vector.VectorEnv):
     """``num_envs`` independent ``WaveGliderEnv`` s in one Rust batch.
 
@@ -33,7 +64,8 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
     identical for any thread count. Env i of a batch reset with ``seed=s`` behaves exactly as a
     single ``WaveGliderEnv`` reset with ``seed=s + i``.
 
-    Autoreset (``metadata["autoreset_mode"]``) happens in Rust:
+    Autoreset (:attr:`autoreset_mode`, also ``metadata["autoreset_mode"]``, Gymnasium's
+    three modes) happens in Rust:
 
     - ``NEXT_STEP`` (default): the step after an episode ends resets that env; its action is
       ignored, its reward is 0 and its flags are false.
@@ -41,11 +73,24 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
       observation starts the new episode, ``infos["final_obs"]`` (an object array) holds the
       last observation of the old one and ``infos["final_info"]`` its step info, each with a
       ``_``-prefixed mask.
+    - ``DISABLED``: no autoreset; reset the envs that ended with
+      ``reset(options={"reset_mask": ended})`` before the next ``step``, which otherwise
+      raises ``ResetNeededError`` naming them (TorchRL's ``GymWrapper`` prefers this mode).
 
-    Infos are a dict of arrays, each with a ``_key`` mask: the task's info keys
-    (``progress_m``, ``energy_j``, ``elapsed_steps``, and ``distance_m``, ``waypoint`` where
-    the task has goals), its reward terms (``reward_progress``, ``reward_energy``, ...; they
-    add up to the reward) and ``termination_code`` (index into :data:`TERMINATION_NAMES`).
+    Infos are a dict of arrays, each with a ``_key`` mask that is false for the envs reset in
+    this step (NEXT_STEP: the step after their episode ended; SAME_STEP: the step that ended
+    it, whose step info is in ``final_info``). They hold the single env's step info keys with
+    its dtypes, as Gymnasium's ``SyncVectorEnv`` and ``AsyncVectorEnv`` batch them: the
+    task's info keys (``progress_m``, ``energy_j``, ``elapsed_steps`` int64, and
+    ``distance_m``, ``waypoint`` where the task has goals), its reward terms
+    (``reward_progress``, ``reward_energy``, ...; they add up to the reward), ``termination``
+    (the name, an object array of str) and ``termination_code`` (uint8, index into
+    :data:`TERMINATION_NAMES`). ``numeric_info=True`` leaves out ``termination`` and makes
+    the reset infos numeric too, so every info array is numeric (what TorchRL and other
+    tensor-based clients read). The reset infos are masked with the envs reset. One
+    difference: on an autoreset step Gymnasium's own vector envs also carry the reset info
+    of the envs that reset (their sea draws) in the step infos; this env does not (its reset
+    draws are in the infos of :meth:`reset`).
     The vector env pickles (its arguments and every env's state), so it crosses into
     subprocess and cluster workers and continues there bitwise.
     Episodes are truncated by the env after ``max_episode_steps``.
@@ -57,7 +102,9 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             the best instruction set of this CPU (AVX2 where there is one); ``"scalar"``: one
             env at a time. Every env gets the same bits on both (:attr:`kernel_resolved` says
             what runs).
-        autoreset_mode: ``AutoresetMode.NEXT_STEP`` or ``SAME_STEP`` (or their strings).
+        autoreset_mode: an :class:`~gymnasium.vector.AutoresetMode` (``NEXT_STEP``,
+            ``SAME_STEP``, ``DISABLED``), its name (``"SAME_STEP"``) or its value
+            (``"SameStep"``).
         max_episode_steps: episode length (steps); None: the id's default.
         copy: if True (default, Gymnasium's convention), every ``reset`` and ``step`` returns a
             new observation array. If False, the worker threads write the observations in
@@ -65,7 +112,12 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             no allocation per step, but the next ``step`` or ``reset`` overwrites it (copy
             what you keep).
         env_id: the registered id whose task the envs run (``gymnasium.make_vec`` passes it).
-        render_mode: ``"rgb_array"``: :meth:`render` draws env 0 (:meth:`render_env` any).
+        render_mode: ``"rgb_array"``: :meth:`render` draws env 0 (:meth:`render_env` any,
+            :meth:`render_envs` every env, Gymnasium's vector convention).
+        numeric_info: if True, the infos hold numbers only, as Gymnasium's vector envs batch
+            a single env made with ``numeric_info=True``: no ``termination`` names (the codes
+            stay); in reset infos ``waypoints`` is a float64 array (N, k, 2) and
+            ``randomized`` a dict of arrays with ``_`` masks. Default False.
         **task: the remaining arguments of :class:`waveglider.WaveGliderEnv`
             (``energy_weight``, ``amplitude_range_m``, ``vehicle``, ...).
     """
@@ -74,6 +126,8 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         "render_modes": ["rgb_array"],
         "autoreset_mode": AutoresetMode.NEXT_STEP,
     }
+    """``render_modes``; ``autoreset_mode`` and ``render_fps`` (1 / control period, the single
+    env's) are set per instance."""
 
     def __init__(
         self,
@@ -86,6 +140,7 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         max_episode_steps: int | None = None,
         copy: bool = True,
         render_mode: str | None = None,
+        numeric_info: bool = False,
         vehicle: Any = None,
         **task: Any,
     ) -> None:
@@ -100,19 +155,15 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             "max_episode_steps": max_episode_steps,
             "copy": copy,
             "render_mode": render_mode,
+            "numeric_info": numeric_info,
             "vehicle": vehicle,
             **task,
         }
-        try:
-            mode = AutoresetMode(autoreset_mode)
-        except ValueError:
-            raise InvalidInputError(
-                f"autoreset_mode must be NEXT_STEP or SAME_STEP, got {autoreset_mode!r}"
-            ) from None
-        if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
-            raise InvalidInputError(f"autoreset_mode {mode} is not supported")
+        mode = as_autoreset_mode(autoreset_mode)
         if not isinstance(copy, bool):
             raise InvalidInputError(f"copy must be True or False, got {copy!r}")
+        if not isinstance(numeric_info, bool):
+            raise InvalidInputError(f"numeric_info must be True or False, got {numeric_info!r}")
         if num_threads is not None and (
             isinstance(num_threads, bool) or not isinstance(num_threads, int) or num_threads < 1
         ):
@@ -123,6 +174,7 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         self._batch = _core.Batch(
             num_envs,
             num_threads or 0,
+            # DISABLED runs on the next-step batch: a step never meets an ended env there.
             mode == AutoresetMode.SAME_STEP,
             task_kwargs(**task),
             vehicle,
@@ -139,7 +191,13 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         self.dt: float = self._batch.control_dt
         """The control period: simulated seconds per step."""
         self._info_keys = step_info_keys(self.task_spec)
-        self.metadata = {**self.metadata, "autoreset_mode": mode}
+        self.numeric_info = numeric_info
+        """True: the infos hold numbers only (no ``termination`` names)."""
+        self._termination_names = np.array(self.task_spec["termination_names"], dtype=object)
+        self.autoreset_mode: AutoresetMode = mode
+        """The autoreset mode (also ``metadata["autoreset_mode"]``, as Gymnasium's vector envs
+        have it)."""
+        self.metadata = {**self.metadata, "autoreset_mode": mode, "render_fps": 1.0 / self.dt}
         low, high = self._batch.observation_bounds()
         self.single_observation_space = spaces.Box(low, high, dtype=np.float32)
         self.single_action_space = spaces.Box(
@@ -152,6 +210,8 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             None if copy else np.zeros(self.observation_space.shape, dtype=np.float32)
         )
         self._all = np.ones(self.num_envs, dtype=bool)
+        # DISABLED: the envs whose episode ended and that await a reset.
+        self._ended = np.zeros(self.num_envs, dtype=bool)
         self._seeded = False
         self._reset_done = False
         self._closed_env = False
@@ -208,8 +268,13 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             obs = self._obs_buffer
         self._seeded = True
         self._reset_done = True
+        # The reset info's masks: the envs reset (as Gymnasium's vector envs mask them).
+        reset = self._all if mask is None else np.asarray(mask, dtype=bool)
+        self._ended[reset] = False
+        if self.numeric_info:
+            info = numeric_batch_info(info, reset)
         for key in list(info):
-            info[f"_{key}"] = self._all
+            info[f"_{key}"] = reset
         return obs, info
 
     def _base_seed(self, seeds: list[int | None] | tuple[int | None, ...]) -> int | None:
@@ -233,18 +298,35 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         self._check_open()
         if not self._reset_done:
             raise ResetNeededError("call reset() before step()")
+        disabled = self.autoreset_mode == AutoresetMode.DISABLED
+        if disabled and self._ended.any():
+            raise ResetNeededError(
+                f"envs {np.flatnonzero(self._ended).tolist()} ended their episode; with "
+                "autoreset_mode DISABLED reset them first: "
+                "reset(options={'reset_mask': mask})"
+            )
         obs, rewards, terminated, truncated, arrays = self._batch.step(
             as_actions(actions, self.action_space.shape), self._obs_buffer
         )
+        if disabled:
+            np.logical_or(terminated, truncated, out=self._ended)
         return obs, rewards, terminated, truncated, self._infos(arrays)
 
     def _infos(self, arrays: dict[str, np.ndarray]) -> dict[str, Any]:
-        live = ~arrays["was_reset"]
+        has_final = arrays["has_final"]
+        # An env's step info is live unless it reset in this step: on the step after its
+        # episode ended (NEXT_STEP) or in the step that ended it (SAME_STEP, whose step info
+        # is then in final_info), as Gymnasium's vector envs mask it.
+        live = ~(arrays["was_reset"] | has_final)
+        if not self.numeric_info:
+            # The single env's name of the code (an object array, as Gymnasium's vector envs
+            # batch a string info).
+            arrays["termination"] = self._termination_names[arrays["termination_code"]]
+        keys = self._info_keys if self.numeric_info else (*self._info_keys, "termination")
         infos: dict[str, Any] = {}
-        for key in self._info_keys:
+        for key in keys:
             infos[key] = arrays[key]
             infos[f"_{key}"] = live
-        has_final = arrays["has_final"]
         if has_final.any():
             final_obs = np.full(self.num_envs, None, dtype=object)
             for i in np.flatnonzero(has_final):
@@ -252,19 +334,32 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             infos["final_obs"] = final_obs
             infos["_final_obs"] = has_final
             infos["final_info"] = {
-                **{key: arrays[key] for key in self._info_keys},
-                **{f"_{key}": has_final for key in self._info_keys},
+                **{key: arrays[key] for key in keys},
+                **{f"_{key}": has_final for key in keys},
             }
             infos["_final_info"] = has_final
         return infos
 
     def render(self) -> np.ndarray | None:
-        """With ``render_mode="rgb_array"``, an RGB frame of env 0 (the single env's view);
-        None without a render mode."""
+        """With ``render_mode="rgb_array"``, one RGB frame (H, W, 3) of env 0, the single env's
+        view; None without a render mode.
+
+        Gymnasium's vector convention differs: its ``SyncVectorEnv`` and ``AsyncVectorEnv``
+        return a tuple with one frame per env (what ``gymnasium.wrappers.vector.RecordVideo``
+        reads). :meth:`render_envs` returns that tuple; drawing every env of a large batch
+        each step costs one frame per env, so this method draws one."""
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; returning None")
             return None
         return self.render_env(0)
+
+    def render_envs(self) -> tuple[np.ndarray, ...] | None:
+        """One RGB frame per env, in order (Gymnasium's vector ``render()`` convention); None
+        without a render mode."""
+        if self.render_mode is None:
+            gym.logger.warn("render_envs() called without a render_mode; returning None")
+            return None
+        return tuple(self.render_env(i) for i in range(self.num_envs))
 
     def render_env(self, index: int) -> np.ndarray:
         """An RGB frame of env ``index``."""
@@ -279,8 +374,10 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         return self._batch.get_state(int(index))
 
     def set_env_state(self, index: int, state: dict[str, Any]) -> None:
-        """Restores env ``index`` from :meth:`get_env_state`."""
+        """Restores env ``index`` from :meth:`get_env_state` (an env between episodes then
+        awaits its reset, as in its autoreset mode)."""
         self._batch.set_state(int(index), state)
+        self._ended[int(index)] = not state["ready"]
 
     def __getstate__(self) -> dict[str, Any]:
         # Pickle, cloudpickle and deepcopy (subprocess and Ray workers) go through plain
@@ -291,6 +388,7 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
             "seeded": self._seeded,
             "reset_done": self._reset_done,
             "closed": self._closed_env,
+            "ended": self._ended.tolist(),
         }
 
     def __setstate__(self, data: dict[str, Any]) -> None:
@@ -304,6 +402,7 @@ class WaveGliderVectorEnv(gym.vector.VectorEnv):
         self._seeded = data["seeded"]
         self._reset_done = data["reset_done"]
         self._closed_env = data["closed"]
+        self._ended[:] = data.get("ended", False)
 
     def close_extras(self, **kwargs: Any) -> None:
         """Marks the batch closed; stepping afterwards raises ``ResetNeededError``."""
