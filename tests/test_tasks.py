@@ -309,7 +309,7 @@ def test_replay_writes_a_map_and_a_gif(tmp_path):
     out = tmp_path / "rollout.gif"
     code = main(["replay", "--env", "WaveGliderWaypoint-v0", "--steps", "6", "--out", str(out)])
     assert code == 0
-    assert out.stat().st_size > 0 and out.with_suffix(".png").stat().st_size > 0
+    assert out.stat().st_size > 0 and (tmp_path / "rollout.gif.map.png").stat().st_size > 0
     assert main(["replay", "--env", "WaveGlider-v9", "--no-video", "--out", str(out)]) == 2
 
 

@@ -2,6 +2,8 @@
 
     waveglider cases [--case NAME|all]... [--duration S] [--out DIR]
                      [--preset NAME | --config PATH.toml] [--dt S] [--no-progress]
+    waveglider replay [--env ID] [--policy scripted|DIR] [--out VIDEO.mp4|.gif] [--seed N]
+                      [--steps N] [--no-video] [--no-progress]
     waveglider --version
 
 Exit codes (``EXIT_*``): 0 success, 1 simulation failure, 2 bad arguments or configuration
@@ -64,10 +66,10 @@ def _add_replay_command(commands: argparse._SubParsersAction) -> None:
         help="render one rollout of a policy as a video and a map",
         description="One episode of --policy on --env: a video (MP4, or GIF by the suffix; "
         "needs the video extra), streamed to the file as the frames are drawn, and beside it "
-        "a PNG map of the track with the waypoints, the mean waves and the current (the "
-        "video's name with .png: rollout.mp4 gives rollout.png). A saved run plays as its "
-        "run.json says (env id and kwargs, frame stack, residual controller), the policy the "
-        "evaluation scored.",
+        "a PNG map of the track with the waypoints, the station circle, the mean waves and "
+        "the current (the video's full name with .map.png: rollout.mp4 gives "
+        "rollout.mp4.map.png). A saved run plays as its run.json says (env id and kwargs, "
+        "frame stack, residual controller), the policy the evaluation scored.",
     )
     replay.add_argument(
         "--env",
@@ -84,6 +86,7 @@ def _add_replay_command(commands: argparse._SubParsersAction) -> None:
     replay.add_argument("--seed", type=int, default=0, help="episode seed")
     replay.add_argument("--steps", type=int, default=None, help="at most this many steps")
     replay.add_argument("--no-video", action="store_true", help="only the map")
+    replay.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     replay.set_defaults(handler=_run_replay_command)
 
 
@@ -112,6 +115,7 @@ def _run_replay_command(args: argparse.Namespace) -> int:
                 steps=args.steps,
                 frames=writer is not None,
                 on_frame=writer,
+                progress=not args.no_progress,
             )
     except (waveglider.ConfigError, waveglider.InvalidInputError, gymnasium.error.Error) as err:
         print(f"waveglider: {err}", file=sys.stderr)

@@ -1,9 +1,11 @@
 """Frames of the glider for ``render_mode="rgb_array"`` and ``"human"``: a side view (x–z)
-with the wave surface and a top view (x–y), drawn with matplotlib's Agg backend."""
+with the wave surface and a top view (x–y, with an arrow to the active goal on the goal
+tasks), drawn with matplotlib's Agg backend."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -52,6 +54,27 @@ def _wing_segments(snap: dict[str, Any], rotation: np.ndarray) -> list[np.ndarra
     return segments
 
 
+def sea_caption(sea: Mapping[str, Any]) -> str:
+    """The sea in words, from a reset info (or any mapping with its keys): H_s, T_p and the
+    mean direction of an irregular sea, A and ω of a regular wave."""
+    if "significant_height_m" in sea:
+        return (
+            f"Hs = {sea['significant_height_m']:.2f} m   Tp = {sea['peak_period_s']:.1f} s   "
+            f"toward {sea['direction_deg']:.0f}°"
+        )
+    return f"A = {sea['amplitude_m']:.2f} m   ω = {sea['frequency_rad_s']:.2f} rad/s"
+
+
+def _snapshot_sea(snap: Mapping[str, Any]) -> str:
+    """The title's sea: ``snap["sea"]`` (a reset info) when given, else the regular wave of
+    the snapshot; an irregular sea (no single amplitude) without ``snap["sea"]`` is named."""
+    if "sea" in snap:
+        return sea_caption(snap["sea"])
+    if snap["amplitude"] == 0.0 and snap["frequency"] == 0.0:
+        return "irregular sea"
+    return sea_caption({"amplitude_m": snap["amplitude"], "frequency_rad_s": snap["frequency"]})
+
+
 def snapshot(core: Any, index: int | None = None) -> dict[str, Any]:
     """The pose of a ``waveglider._core.Env`` (or of env ``index`` of a ``_core.Batch``) and
     its sea's surface across the side view, sampled by the core's sea (whatever its kind)."""
@@ -64,7 +87,9 @@ def snapshot(core: Any, index: int | None = None) -> dict[str, Any]:
 
 
 class Renderer:
-    """Draws snapshots of ``waveglider._core.Env`` into RGB arrays."""
+    """Draws snapshots of ``waveglider._core.Env`` into RGB arrays. A snapshot may carry
+    ``"sea"``, the episode's reset info, to title an irregular sea by H_s, T_p and
+    direction (:func:`sea_caption`)."""
 
     def __init__(self) -> None:
         width, height = FRAME_SIZE_PX
@@ -83,8 +108,8 @@ class Renderer:
         self._draw_top(top, snap, rotation, x0)
         _, pitch, yaw = (math.degrees(v) for v in snap["rpy"])
         fig.suptitle(
-            f"t = {snap['time']:.2f} s   A = {snap['amplitude']:.2f} m   "
-            f"ω = {snap['frequency']:.2f} rad/s   pitch {pitch:+.1f}°   yaw {yaw:.0f}°   "
+            f"t = {snap['time']:.2f} s   {_snapshot_sea(snap)}   "
+            f"pitch {pitch:+.1f}°   yaw {yaw:.0f}°   "
             f"L = {math.degrees(snap['limits'][0]):.0f}°/{math.degrees(snap['limits'][1]):.0f}°"
             f"   T = {snap['thrust']:.2f} N",
             fontsize=8,
@@ -124,6 +149,27 @@ class Renderer:
         ax.add_patch(Ellipse((x, y), 2 * a, 2 * b, angle=yaw, color="#fdae6b", ec="#e6550d"))
         for segment in _wing_segments(snap, rotation):
             ax.plot(segment[:, 0], segment[:, 1], color="#31a354", lw=3)
+        goals = snap.get("waypoints") or []
+        if goals:
+            # An arrow toward the active goal (the station on the station task), its distance.
+            k = min(int(snap.get("active_waypoint", 0)), len(goals) - 1)
+            gx, gy = goals[k]
+            distance = math.hypot(gx - x, gy - y)
+            if distance > 1e-9:
+                ux, uy = (gx - x) / distance, (gy - y) / distance
+                tip = (x + 1.0 * ux, y + 1.0 * uy)
+                ax.annotate(
+                    "", tip, (x, y), arrowprops={"arrowstyle": "->", "color": "C3", "lw": 1.2}
+                )
+            label = f"goal {k + 1}/{len(goals)}" if len(goals) > 1 else "goal"
+            ax.text(
+                0.01,
+                0.04,
+                f"{label}: {distance:.1f} m",
+                transform=ax.transAxes,
+                fontsize=7,
+                color="C3",
+            )
         ax.set_xlim(x0 - VIEW_HALF_WIDTH_M, x0 + VIEW_HALF_WIDTH_M)
         ax.set_ylim(y - 1.2, y + 1.2)
         ax.set_aspect("equal")

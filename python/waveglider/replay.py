@@ -12,6 +12,7 @@ the evaluation scored; its metric is :func:`waveglider.policy.episode_metric`, t
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
@@ -42,6 +43,7 @@ __all__ = [  # the loader's names, re-exported where the replay has always offer
     "VideoWriter",
     "episode_metric",
     "load_policy",
+    "map_figure",
     "map_path",
     "plot_map",
     "read_run",
@@ -107,20 +109,25 @@ def rollout(
     steps: int | None = None,
     frames: bool = True,
     on_frame: Callable[[np.ndarray], None] | None = None,
+    progress: bool = False,
     **kwargs: Any,
 ) -> dict[str, Any]:
     """One episode of ``policy`` (``"scripted"`` or a saved run, see :func:`load_policy`) on
     ``env_id`` (default: the run's id) with the run's env kwargs updated by ``kwargs``:
     positions, the return, the main metric (:func:`episode_metric`, over ``steps`` × the
-    control step when ``steps`` is given), the reset info and, with ``frames``, RGB frames —
-    handed to ``on_frame`` one at a time as they are drawn (``result["frames"]`` then stays
-    empty), or else collected in ``result["frames"]``."""
+    control step when ``steps`` is given), the reset info, the id's task and configuration
+    and, with ``frames``, RGB frames (titled by the episode's sea) — handed to ``on_frame``
+    one at a time as they are drawn (``result["frames"]`` then stays empty), or else
+    collected in ``result["frames"]``. ``progress`` shows a progress bar of the steps on
+    stderr."""
     import gymnasium as gym
+    from tqdm import tqdm
 
     import waveglider
+    from waveglider.render import Renderer, snapshot
 
     env_id, run_kwargs = resolve_env(env_id, policy)
-    env = gym.make(env_id, render_mode="rgb_array" if frames else None, **{**run_kwargs, **kwargs})
+    env = gym.make(env_id, **{**run_kwargs, **kwargs})
     images: list[np.ndarray] = []
     emit = on_frame if on_frame is not None else images.append
     if str(policy) == "scripted":
@@ -131,38 +138,51 @@ def rollout(
         def act(o: np.ndarray) -> np.ndarray:
             return np.asarray(batch(o[None, :]))[0]
 
+    renderer = Renderer() if frames else None
     try:
         obs, info = env.reset(seed=seed)
         core = env.unwrapped._core
+
+        def draw() -> None:
+            # The env's own frame, with the episode's sea (reset info) for the title.
+            emit(renderer.frame({**snapshot(core), "sea": info}))
+
         positions = [core.snapshot()["position"]]
-        if frames:
-            emit(env.render())
-        total = progress = distance = 0.0
+        if renderer is not None:
+            draw()
+        total = progress_m = distance = 0.0
         reached = played = 0
         termination = ""
         limit = steps or env.spec.max_episode_steps
         last: dict[str, Any] = {}
-        for _ in range(limit):
-            obs, reward, terminated, truncated, last = env.step(act(obs))
-            total += reward
-            progress += last["progress_m"]
-            distance += last.get("distance_m", 0.0)
-            reached = int(last.get("waypoint", reached))
-            played += 1
-            positions.append(core.snapshot()["position"])
-            if frames:
-                emit(env.render())
-            if terminated:
-                termination = str(last.get("termination", ""))
-            if terminated or truncated:
-                break
+        bar = tqdm(total=limit, desc=env_id, unit="step", file=sys.stderr, disable=not progress)
+        with bar:
+            for _ in range(limit):
+                obs, reward, terminated, truncated, last = env.step(act(obs))
+                total += reward
+                progress_m += last["progress_m"]
+                distance += last.get("distance_m", 0.0)
+                reached = int(last.get("waypoint", reached))
+                played += 1
+                positions.append(core.snapshot()["position"])
+                if renderer is not None:
+                    draw()
+                bar.update()
+                if terminated:
+                    termination = str(last.get("termination", ""))
+                if terminated or truncated:
+                    break
         dt = env.unwrapped.dt
+        config = dict(env.unwrapped.task_spec.get("config", {}))
     finally:
         env.close()
-    metric_name = waveglider.spec(env_id)["metric"]
+        if renderer is not None:
+            renderer.close()
+    spec = waveglider.spec(env_id)
+    metric_name = spec["metric"]
     metric = episode_metric(
         metric_name,
-        progress_m=progress,
+        progress_m=progress_m,
         duration_s=limit * dt,
         waypoints_reached=reached,
         waypoint_count=len(info.get("waypoints", [])),
@@ -170,12 +190,15 @@ def rollout(
     )
     return {
         "env_id": env_id,
+        "task": spec["task"],
+        "config": config,
         "positions": np.array(positions),
         "reward": total,
-        "progress_m": progress,
+        "progress_m": progress_m,
         "metric": metric,
         "metric_name": metric_name,
         "steps": played,
+        "waypoints_reached": reached,
         "termination": termination,
         "reset_info": info,
         "last_info": last,
@@ -185,52 +208,116 @@ def rollout(
 
 
 def map_path(video: str | Path) -> Path:
-    """The map written beside the video ``video``: the same name with ``.png``."""
-    return Path(video).with_suffix(".png")
+    """The map written beside the video ``video``: its full name (extension included) with
+    ``.map.png``, so ``rollout.mp4`` and ``rollout.gif`` have maps of their own
+    (``rollout.mp4.map.png``, ``rollout.gif.map.png``)."""
+    video = Path(video)
+    return video.with_name(video.name + ".map.png")
+
+
+def map_figure(result: dict[str, Any]) -> Any:
+    """The trajectory of a :func:`rollout` seen from above (north up, east right): the track
+    from its start, the waypoints in order with their arrival circles (filled once reached),
+    the station with its circle, and beside the map a compass of the mean wave direction and
+    the current; the title names the id, the duration, the return and the sea (H_s, T_p and
+    direction, or A and ω). Every label lies inside the figure (constrained layout)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Circle
+
+    from waveglider.render import sea_caption
+
+    fig = Figure(figsize=(7.5, 6), layout="constrained")
+    fig.get_layout_engine().set(w_pad=0.12, h_pad=0.12)  # inches around every label
+    FigureCanvasAgg(fig)
+    ax, compass = fig.subplots(1, 2, width_ratios=(4, 1))
+    p = result["positions"]
+    info = result["reset_info"]
+    config = result.get("config", {})
+    # North (x) up, east (y) to the right.
+    ax.plot(p[:, 1], p[:, 0], "-", color="C0", label="track")
+    ax.plot(p[0, 1], p[0, 0], "o", color="C0", label="start")
+    goals = [tuple(w) for w in info.get("waypoints", [])]
+    if result.get("task") == "StationV0" and goals:
+        (sx, sy), radius = goals[0], float(config.get("station_radius_m", 0.0))
+        ax.plot(sy, sx, "*", color="C3", markersize=12, label="station")
+        if radius > 0:
+            ax.add_patch(
+                Circle(
+                    (sy, sx),
+                    radius,
+                    fill=False,
+                    ls="--",
+                    color="C3",
+                    label=f"station radius {radius:g} m",
+                )
+            )
+    elif goals:
+        route = np.array([p[0, :2], *goals])
+        ax.plot(route[:, 1], route[:, 0], ":", color="0.5", lw=1, label="route")
+        radius = float(config.get("arrival_radius_m", 0.0))
+        reached = int(result.get("waypoints_reached", 0))
+        for k, (x, y) in enumerate(goals):
+            done = k < reached
+            ax.plot(y, x, "s", color="C3", mfc="C3" if done else "white", label=None)
+            if radius > 0:
+                ax.add_patch(Circle((y, x), radius, fill=False, color="C3", lw=0.8, alpha=0.6))
+            ax.annotate(str(k + 1), (y, x), textcoords="offset points", xytext=(6, 6))
+        ax.plot([], [], "s", color="C3", mfc="white", label="waypoint (filled: reached)")
+    ax.set_xlabel("y, east (m)")
+    ax.set_ylabel("x, north (m)")
+    # Equal scales on a square box that holds everything drawn (track, goals and circles).
+    ax.autoscale_view()
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    half = max(x1 - x0, y1 - y0, 1.0) / 2
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    ax.set_xlim(cx - half, cx + half)
+    ax.set_ylim(cy - half, cy + half)
+    ax.set_aspect("equal", adjustable="box")
+    ax.legend(loc="best", fontsize=8)
+    duration = (len(p) - 1) * result["dt"]
+    title = f"{result['env_id']}: {duration:.0f} s, return {result['reward']:.2f}"
+    if "significant_height_m" in info or "amplitude_m" in info:
+        title += "\n" + sea_caption(info)
+    ax.set_title(title, fontsize=10)
+
+    compass.set_xlim(-1.3, 1.3)
+    compass.set_ylim(-4.2, 1.3)
+    compass.set_aspect("equal")
+    compass.axis("off")
+    compass.add_patch(Circle((0, 0), 1.0, fill=False, color="0.7"))
+    compass.text(0, 1.1, "N", ha="center", va="bottom", fontsize=8)
+    lines = []
+    arrows = [("direction_deg", "C2", "waves\ntoward {:.0f}°")]
+    arrows.append(("current_direction_deg", "C1", "current\ntoward {:.0f}°"))
+    for key, color, text in arrows:
+        if key not in info:
+            continue
+        d = math.radians(info[key])
+        compass.annotate(
+            "",
+            (0.9 * math.sin(d), 0.9 * math.cos(d)),
+            (0, 0),
+            arrowprops={"arrowstyle": "->", "color": color, "lw": 1.5},
+        )
+        lines.append((text.format(info[key]), color))
+    if "current_speed_m_s" in info:
+        lines.append((f"{info['current_speed_m_s']:.2f} m/s", "C1"))
+    if not lines:
+        lines.append(("waves\ntoward +x", "C2"))
+        compass.annotate(
+            "", (0, 0.9), (0, 0), arrowprops={"arrowstyle": "->", "color": "C2", "lw": 1.5}
+        )
+    y = -1.5
+    for text, color in lines:
+        compass.text(0, y, text, ha="center", va="top", fontsize=8, color=color)
+        y -= 0.5 * (text.count("\n") + 1) + 0.2
+    return fig
 
 
 def plot_map(result: dict[str, Any], path: str | Path) -> None:
-    """The trajectory seen from above, with the waypoints, the mean wave direction and the
-    current as arrows."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(6, 6))
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot(1, 1, 1)
-    p = result["positions"]
-    # North (x) up, east (y) to the right.
-    ax.plot(p[:, 1], p[:, 0], "-", color="C0", label="track")
-    ax.plot(p[0, 1], p[0, 0], "o", color="C0")
-    info = result["reset_info"]
-    for k, (x, y) in enumerate(info.get("waypoints", [])):
-        ax.plot(y, x, "s", color="C3")
-        ax.annotate(str(k + 1), (y, x), textcoords="offset points", xytext=(5, 5))
-    span = max(5.0, float(np.ptp(p[:, :2], axis=0).max()))
-    origin = np.array([p[0, 1] - 0.3 * span, p[0, 0] + 0.3 * span])
-
-    def arrow(at: np.ndarray, toward_deg: float, text: str, color: str) -> None:
-        d = math.radians(toward_deg)
-        tip = at + 0.15 * span * np.array([math.sin(d), math.cos(d)])
-        ax.annotate("", tip, at, arrowprops={"arrowstyle": "->", "color": color})
-        ax.text(*at, text, color=color)
-
-    if "direction_deg" in info:
-        arrow(
-            origin, info["direction_deg"], f"waves, Hs {info['significant_height_m']:.2f} m", "C2"
-        )
-        arrow(
-            origin - np.array([0, 0.1 * span]),
-            info["current_direction_deg"],
-            f"current {info['current_speed_m_s']:.2f} m/s",
-            "C1",
-        )
-    ax.set_xlabel("y, east (m)")
-    ax.set_ylabel("x, north (m)")
-    ax.set_aspect("equal", adjustable="datalim")
-    duration = (len(p) - 1) * result["dt"]
-    ax.set_title(f"{result['env_id']}: {duration:.0f} s, return {result['reward']:.2f}")
-    fig.savefig(path, dpi=100)
+    """Writes :func:`map_figure` of ``result`` to ``path`` (PNG)."""
+    map_figure(result).savefig(path, dpi=100)
 
 
 class VideoWriter:
