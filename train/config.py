@@ -106,8 +106,17 @@ def run_suffix(env_id: str) -> str:
 
 
 HYPERPARAMETERS = Path(__file__).parent / "hyperparams"
-"""RL Zoo-style files, one per algorithm (``ppo.yml``, ``sac.yml``): per env id, the tuned
-hyperparameters and the budget (``n_timesteps``, ``n_envs``, ``frame_stack`` ...)."""
+"""RL Zoo files, one per algorithm (``ppo.yml``, ``sac.yml``), that ``rl_zoo3.train -conf``
+reads as they are: per env id, the policy, the normalisation, the budget (``n_timesteps``,
+``n_envs``) and the algorithm's keyword arguments."""
+
+ZOO_RUN_KEYS = ("n_timesteps", "n_envs", "policy", "normalize")
+"""Keys of an entry that describe the run (budget, policy class, normalisation), not the
+algorithm's keyword arguments."""
+
+NORMALIZE_DEFAULT = {"norm_obs": True, "norm_reward": True}
+"""The project's normalisation (VecNormalize of observations and rewards), used when an entry
+names none: every committed model was trained with it."""
 
 
 def zoo_entry(algo: str, env_id: str) -> dict[str, Any]:
@@ -116,6 +125,38 @@ def zoo_entry(algo: str, env_id: str) -> dict[str, Any]:
     if not path.exists():
         return {}
     return dict((yaml.safe_load(path.read_text()) or {}).get(env_id, {}))
+
+
+def algorithm_kwargs(entry: dict[str, Any]) -> dict[str, Any]:
+    """An entry's keyword arguments of the algorithm (without :data:`ZOO_RUN_KEYS`)."""
+    return {k: v for k, v in entry.items() if k not in ZOO_RUN_KEYS}
+
+
+def zoo_policy(entry: dict[str, Any]) -> str:
+    """An entry's policy class (``MlpPolicy`` when it names none)."""
+    return str(entry.get("policy", "MlpPolicy"))
+
+
+def zoo_normalize(entry: dict[str, Any]) -> dict[str, bool]:
+    """An entry's VecNormalize switches, read as the RL Zoo reads ``normalize`` (true, a
+    mapping, or the string of one); the project's runs always normalise, so an entry that
+    turns both off is refused."""
+    value = entry.get("normalize", True)
+    if isinstance(value, str):
+        import ast
+
+        value = ast.literal_eval(value)
+    switches = dict(NORMALIZE_DEFAULT)
+    if isinstance(value, dict):
+        switches.update({k: bool(v) for k, v in value.items() if k in switches})
+    elif not value:
+        switches = {k: False for k in switches}
+    if not any(switches.values()):
+        raise ValueError(
+            "train/hyperparams: normalize is off; the project's training normalises "
+            "observations and rewards (VecNormalize), as its committed models were trained"
+        )
+    return switches
 
 
 def parser() -> argparse.ArgumentParser:

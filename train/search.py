@@ -91,8 +91,7 @@ def trial(args: tuple[str, str, int, int, dict[str, Any], str, int]) -> dict[str
 
 
 def main(argv: list[str] | None = None) -> int:
-    from train.config import zoo_entry
-    from train.train import ZOO_BUDGET_KEYS
+    from train.config import algorithm_kwargs, zoo_entry
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--env", required=True)
@@ -104,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", type=Path, default=Path("search-out"))
     args = p.parse_args(argv)
     rng = np.random.default_rng(args.seed)
-    current = {k: v for k, v in zoo_entry(args.algo, args.env).items() if k not in ZOO_BUDGET_KEYS}
+    current = algorithm_kwargs(zoo_entry(args.algo, args.env))
     candidates = [current] + [draw(args.algo, rng) for _ in range(args.trials - 1)]
     out = args.out / f"{args.algo}_{args.env}"
     jobs = [

@@ -16,12 +16,18 @@ from pathlib import Path
 
 import yaml
 
-from train.config import PPO_DEFAULTS, SAC_DEFAULTS, TrainConfig, load, zoo_entry
+from train.config import (
+    PPO_DEFAULTS,
+    SAC_DEFAULTS,
+    TrainConfig,
+    algorithm_kwargs,
+    load,
+    zoo_entry,
+    zoo_normalize,
+    zoo_policy,
+)
 from waveglider.controllers import V0_IDS, classical_policy
 from waveglider.policy import residual_actions
-
-ZOO_BUDGET_KEYS = ("n_timesteps", "n_envs")
-"""Keys of a ``train/hyperparams`` entry that set the budget, not the algorithm."""
 
 
 def configure_threads(torch_threads: int) -> None:
@@ -56,7 +62,7 @@ def make_venv(config: TrainConfig, seed: int, num_envs: int):
     venv = VecMonitor(venv)
     if config.frame_stack > 1:
         venv = VecFrameStack(venv, config.frame_stack)
-    return VecNormalize(venv, norm_obs=True, norm_reward=True, gamma=gamma)
+    return VecNormalize(venv, gamma=gamma, **zoo_normalize(entry(config)))
 
 
 def base_gains(env_id: str) -> dict:
@@ -108,13 +114,18 @@ def ResidualVecEnv(venv, base, scale: float):
     return _residual_wrapper()(venv, base, scale)
 
 
+def entry(config: TrainConfig) -> dict:
+    """The run's id's entry in ``train/hyperparams/<algo>.yml`` (ids given explicitly only;
+    empty for the legacy v0 runs named by ``propeller``)."""
+    return zoo_entry(config.algo, config.env_id) if config.env_id else {}
+
+
 def hyperparameters(config: TrainConfig) -> dict:
     """The algorithm's keyword arguments: the defaults, then the id's entry in
-    ``train/hyperparams/<algo>.yml`` (ids given explicitly only), then the run's overrides."""
+    ``train/hyperparams/<algo>.yml`` (without its run keys: budget, policy, normalisation),
+    then the run's overrides."""
     defaults = {"ppo": PPO_DEFAULTS, "sac": SAC_DEFAULTS}[config.algo]
-    zoo = zoo_entry(config.algo, config.env_id) if config.env_id else {}
-    zoo = {k: v for k, v in zoo.items() if k not in ZOO_BUDGET_KEYS}
-    return {**defaults, **zoo, **config.hyperparameters}
+    return {**defaults, **algorithm_kwargs(entry(config)), **config.hyperparameters}
 
 
 def build_model(config: TrainConfig, venv):
@@ -125,7 +136,7 @@ def build_model(config: TrainConfig, venv):
     tensorboard = str(config.run_dir / "tensorboard") if has_tensorboard else None
     algo = {"ppo": PPO, "sac": SAC}[config.algo]
     return algo(
-        "MlpPolicy",
+        zoo_policy(entry(config)),
         venv,
         seed=config.seed,
         device="cpu",

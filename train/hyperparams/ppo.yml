@@ -1,11 +1,16 @@
-# PPO hyperparameters per env id, in the RL Zoo's layout: the algorithm's keyword arguments
-# (stable-baselines3 names) beside the budget of the committed model (n_timesteps, n_envs).
-# `python -m train.train --env ID` reads the entry of ID; flags and a --config file override.
-# Observations and rewards are normalised (VecNormalize, gamma as below) for every entry.
-# How these were chosen: README.md, section "Training" (the search of train/search.py).
+# PPO per env id, in the RL Zoo's layout: every entry is what `python -m rl_zoo3.train --algo
+# ppo --env ID --gym-packages waveglider -conf train/hyperparams/ppo.yml` reads as it is (the
+# policy, the observation and reward normalisation, the budget of the committed model
+# n_timesteps and n_envs, and the algorithm's keyword arguments in stable-baselines3 names).
+# `python -m train.train --env ID` reads the same entry (train/config.py); flags and a
+# --config file override. Observations and rewards are normalised (VecNormalize, its gamma the
+# algorithm's) for every entry, as the committed models were trained.
+# How these were chosen: docs/training.md (the search of train/search.py).
 
 # The defaults of the transit ids (and the base of the others).
 .transit: &transit
+  policy: MlpPolicy
+  normalize: {norm_obs: true, norm_reward: true}
   n_timesteps: 300000
   n_envs: 16
   n_steps: 256
@@ -41,3 +46,12 @@ WaveGliderWaypoint-v0:
   n_steps: 512
   gamma: 0.995
   gae_lambda: 0.98
+
+# The regular-wave ids (the committed ppo_wings and ppo_propeller runs).
+WaveGliderWings-v0:
+  <<: *transit
+  n_timesteps: 1000000
+
+WaveGlider-v0:
+  <<: *transit
+  n_timesteps: 600000
