@@ -1,0 +1,189 @@
+"""Clients the project did not write: one loop over Gymnasium's sync, async and native
+vectorisation modes unchanged, and TorchRL's ``GymEnv(id)`` and ``GymWrapper`` on the
+native vector env."""
+
+from __future__ import annotations
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.vector import AutoresetMode
+
+import waveglider
+from waveglider import ConfigError
+
+ENV_ID, N, STEPS, EPISODE, SEED = "WaveGliderWaypoint-v0", 2, 8, 3, 5
+MODES = ["sync", "async", "vector_entry_point"]
+
+
+def make_vec(vectorization_mode, autoreset_mode, **kwargs):
+    """``gym.make_vec`` as each mode takes the autoreset mode (Gymnasium's own vector envs
+    through ``vector_kwargs``, a vector entry point through its keywords)."""
+    if vectorization_mode == "vector_entry_point":
+        kwargs["autoreset_mode"] = autoreset_mode
+    else:
+        kwargs["vector_kwargs"] = {"autoreset_mode": autoreset_mode}
+    return gym.make_vec(
+        ENV_ID, N, vectorization_mode=vectorization_mode, max_episode_steps=EPISODE, **kwargs
+    )
+
+
+def loop(venv, actions):
+    """The same loop for every mode: what it sees of each step, by step key and env."""
+    mode = venv.autoreset_mode
+    assert venv.metadata["autoreset_mode"] is mode
+    assert venv.metadata["render_fps"] == 4.0
+    spec = waveglider.spec(ENV_ID)
+    keys = [*spec["info_keys"], *spec["reward_terms"], "termination", "termination_code"]
+    obs, _ = venv.reset(seed=SEED)
+    seen = [obs.copy()]
+    for t in range(STEPS):
+        obs, rewards, terminated, truncated, infos = venv.step(actions[t])
+        row = {"obs": obs.copy(), "r": rewards, "te": terminated, "tr": truncated}
+        for where, info in (("", infos), ("final/", infos.get("final_info", {}))):
+            for key in keys:
+                mask = info.get(f"_{key}", np.zeros(N, bool))
+                row[f"{where}_{key}"] = mask
+                if mask.any():
+                    row[f"{where}{key}"] = (info[key].dtype, info[key][mask].tolist())
+        final = infos.get("_final_obs", np.zeros(N, bool))
+        row["final_obs"] = [infos["final_obs"][i].tobytes() for i in np.flatnonzero(final)]
+        seen.append(row)
+        ended = terminated | truncated
+        if mode == AutoresetMode.DISABLED and ended.any():
+            obs, _ = venv.reset(options={"reset_mask": ended})
+            seen.append(obs.copy())
+    venv.close()
+    return seen
+
+
+@pytest.mark.parametrize("autoreset_mode", list(AutoresetMode), ids=lambda m: m.name)
+def test_one_loop_runs_unchanged_in_sync_async_and_native_modes(autoreset_mode):
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-1, 1, (STEPS, N, 4)).astype(np.float32)
+    runs = {mode: loop(make_vec(mode, autoreset_mode), actions) for mode in MODES}
+    native = runs["vector_entry_point"]
+    assert any(row["tr"].any() for row in native if isinstance(row, dict))
+    for mode in ("sync", "async"):
+        assert len(runs[mode]) == len(native)
+        for got, want in zip(native, runs[mode], strict=True):
+            if isinstance(want, np.ndarray):
+                assert got.tobytes() == want.tobytes()
+                continue
+            assert got.keys() == want.keys(), (mode, set(got) ^ set(want))
+            for key, value in want.items():
+                if isinstance(value, np.ndarray):
+                    assert value.dtype == got[key].dtype, key
+                    assert value.tobytes() == got[key].tobytes(), (mode, key)
+                else:
+                    assert value == got[key], (mode, key)
+
+
+def numbers_only(info):
+    for key, value in info.items():
+        if key == "final_obs":
+            continue
+        if isinstance(value, dict):
+            numbers_only(value)
+        else:
+            assert isinstance(value, np.ndarray) and value.dtype != object, key
+
+
+def test_numeric_info_leaves_numbers_only_in_sync_and_native_infos():
+    kwargs = {"numeric_info": True, "randomize": {"foil_lift": (0.8, 1.2)}}
+    seen = {}
+    for mode in ("sync", "vector_entry_point"):
+        venv = make_vec(mode, AutoresetMode.SAME_STEP, **kwargs)
+        _, reset_info = venv.reset(seed=SEED)
+        numbers_only(reset_info)
+        infos = [venv.step(np.zeros((N, 4), np.float32))[4] for _ in range(EPISODE)]
+        for info in infos:
+            assert "termination" not in info and "termination" not in info.get("final_info", {})
+            numbers_only(info)
+        seen[mode] = (reset_info, infos[-1]["final_info"]["termination_code"])
+    (sync, sync_codes), (native, native_codes) = seen.values()
+    assert native_codes.dtype == sync_codes.dtype == np.uint8
+    assert native_codes.tolist() == sync_codes.tolist() == [0, 0]
+    assert native["waypoints"].shape == sync["waypoints"].shape == (N, 4, 2)
+    assert native["waypoints"].tobytes() == sync["waypoints"].tobytes()
+    randomized = native["randomized"]["foil_lift"]
+    assert randomized.tobytes() == sync["randomized"]["foil_lift"].tobytes()
+    assert native["_randomized"].all() and native["randomized"]["_foil_lift"].all()
+
+
+def test_a_masked_reset_masks_the_reset_info_as_gymnasium_does():
+    for mode in ("sync", "vector_entry_point"):
+        venv = make_vec(mode, AutoresetMode.DISABLED)
+        venv.reset(seed=SEED)
+        _, info = venv.reset(options={"reset_mask": np.array([False, True])})
+        assert info["_significant_height_m"].tolist() == [False, True], mode
+
+
+def test_an_unknown_keyword_is_the_type_error_clients_expect():
+    with pytest.raises(TypeError, match="unexpected keyword argument 'frameskip'") as caught:
+        gym.make("WaveGlider-v1", frameskip=4)
+    assert isinstance(caught.value, ConfigError)
+
+
+def torchrl_or_skip():
+    pytest.importorskip("torchrl")
+    from torchrl.envs import GymEnv, GymWrapper
+    from torchrl.envs.utils import check_env_specs
+
+    return GymEnv, GymWrapper, check_env_specs
+
+
+def test_torchrl_gym_env_by_id_checks_its_specs_and_rolls_out():
+    GymEnv, _, check_env_specs = torchrl_or_skip()
+    env = GymEnv("WaveGlider-v1")
+    check_env_specs(env)
+    rollout = env.rollout(5)
+    assert rollout["next", "observation"].shape == (5, 23)
+    short = GymEnv("WaveGlider-v1", max_episode_steps=3)
+    rollout = short.rollout(7, break_when_any_done=False)
+    assert rollout["next", "truncated"].squeeze(-1).tolist() == [0, 0, 1, 0, 0, 1, 0]
+
+
+def test_torchrl_gym_wrapper_on_the_native_vector_env_is_the_env_bitwise():
+    _, GymWrapper, check_env_specs = torchrl_or_skip()
+    import torch
+
+    def native():
+        return gym.make_vec(
+            "WaveGlider-v1",
+            N,
+            vectorization_mode="vector_entry_point",
+            autoreset_mode="DISABLED",
+            max_episode_steps=EPISODE,
+        )
+
+    with warnings.catch_warnings():
+        # TorchRL's note that it infers the info specs from a rollout.
+        warnings.simplefilter("ignore")
+        env = GymWrapper(native())
+    check_env_specs(env)
+    env.set_seed(SEED)
+    torch.manual_seed(0)
+    rollout = env.rollout(STEPS, break_when_any_done=False)
+    assert rollout.batch_size == (N, STEPS)
+    done = rollout["next", "done"].squeeze(-1)
+    assert done[:, EPISODE - 1].all() and done[:, 2 * EPISODE - 1].all()
+    # The same actions through the env itself: the same observations and rewards, bit for
+    # bit (TorchRL seeds once, then each rollout resets unseeded and resets the envs done).
+    venv = native()
+    venv.reset(seed=SEED)
+    obs, _ = venv.reset()
+    assert rollout["observation"][:, 0].numpy().tobytes() == obs.tobytes()
+    for t in range(STEPS):
+        obs, rewards, terminated, truncated, _ = venv.step(rollout["action"][:, t].numpy())
+        assert rollout["next", "observation"][:, t].numpy().tobytes() == obs.tobytes()
+        # (TorchRL's reward spec is float32.)
+        reward = rollout["next", "reward"][:, t, 0].numpy()
+        assert reward.tobytes() == rewards.astype(np.float32).tobytes()
+        ended = terminated | truncated
+        if ended.any():
+            obs, _ = venv.reset(options={"reset_mask": ended})
+            if t + 1 < STEPS:
+                assert rollout["observation"][:, t + 1].numpy().tobytes() == obs.tobytes()
