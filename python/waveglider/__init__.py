@@ -35,6 +35,7 @@ from waveglider.errors import (
     InvalidInputError,
     OutOfMemoryError,
     ResetNeededError,
+    UnknownArgumentError,
     WaveGliderError,
 )
 from waveglider.registration import register_envs
@@ -91,6 +92,7 @@ __all__ = [
     "ResetNeededError",
     "Sea",
     "Simulator",
+    "UnknownArgumentError",
     "WaveGliderEnv",
     "WaveGliderError",
     "WaveGliderStationEnv",

@@ -38,6 +38,11 @@ class ResetNeededError(WaveGliderError, RuntimeError): ...
 class OutOfMemoryError(WaveGliderError, MemoryError): ...
 class ConcurrentUseError(WaveGliderError, RuntimeError): ...
 
+class UnknownArgumentError(ConfigError, TypeError):
+    """A keyword argument an environment does not take; the message words it as Python
+    words an unexpected keyword argument (``... got an unexpected keyword argument
+    'frameskip'; it takes ...``)."""
+
 ConfigLike: TypeAlias = dict[str, Any] | str | os.PathLike[str] | None
 
 class Simulator:
