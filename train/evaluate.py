@@ -1,11 +1,15 @@
 """Evaluates trained models and the baselines on every id's held-out set.
 
     python -m train.evaluate --out DIR [--models train/results] [--env ID ...] [--episodes 4]
+                             [--no-progress]
 
 Writes ``DIR/summary.json``, with per env id the main metric, its 95 % interval, the energy
 and the reward of every policy, learned and classical (``summary["envs"][id]``), the plots
 (``speed_per_sea.png``, ``learned_limits.png`` for the v0 ids, ``metric_per_episode.png``
-and ``learned_vs_controller.png`` for the others), and prints one table per id.
+and ``learned_vs_controller.png`` for the others) and ``DIR/summary.md`` (the tables of
+README.md and docs/training.md, :func:`train.report.markdown`), and prints one aligned table
+per id with its comparison line and then the README's table. Each held-out run shows a
+progress bar of its steps on a terminal (``--no-progress``: none).
 
 - Learned runs are the folders ``<models>/<run>/`` with ``model.zip``, ``vecnormalize.pkl``
   and ``run.json`` (which names the env id); the v0 runs ``ppo_wings`` and
@@ -31,16 +35,19 @@ and ``learned_vs_controller.png`` for the others), and prints one table per id.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
+import sys
 import time
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 import waveglider
-from train import guidance, harness
+from train import guidance, harness, report
 from train.baselines import baseline_summaries
 from train.controllers import env_of
 from train.harness import Episode, Policy, load_policy, run_held_out, sea_summary
@@ -103,6 +110,45 @@ def say(message: str) -> None:
     print(message, flush=True)
 
 
+SHOW_PROGRESS = True
+"""Whether held-out runs show a progress bar of their steps (``--no-progress`` turns it off;
+bars only appear on a terminal, on stderr)."""
+
+
+@contextlib.contextmanager
+def steps_bar(label: str) -> Iterator[Callable[[int, int], None]]:
+    """A ``progress(step, steps)`` callback for :func:`train.harness.run` that draws a bar of
+    the episode steps played, removed when the run ends."""
+    from tqdm import tqdm
+
+    bar = None
+
+    def update(step: int, steps: int) -> None:
+        nonlocal bar
+        if bar is None:
+            bar = tqdm(
+                total=steps,
+                desc=label,
+                unit="step",
+                file=sys.stderr,
+                leave=False,
+                disable=None if SHOW_PROGRESS else True,  # None: only on a terminal
+            )
+        bar.update(step - bar.n)
+
+    try:
+        yield update
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def held_out_run(label: str, policy: Policy, env_id: str, episodes: int, **kwargs: Any):
+    """:func:`train.harness.run_held_out` with a progress bar named ``label``."""
+    with steps_bar(label) as progress:
+        return run_held_out(policy, env_id, episodes, progress=progress, **kwargs)
+
+
 def evaluate_task(
     env_id: str, models: Path, episodes: int | None = None
 ) -> tuple[dict[str, Any], dict[str, list[Episode]]]:
@@ -116,7 +162,7 @@ def evaluate_task(
 
     def play(name: str, policy: Policy, learned: bool, record: bool = False, **extra: Any):
         started = time.perf_counter()
-        stats = run_held_out(policy, env_id, n, record=record)
+        stats = held_out_run(f"{env_id} {name}", policy, env_id, n, record=record)
         if not seas:
             seas.extend(e.sea for e in stats)
         policies[name] = {"learned": learned, **harness.summarize(stats), **extra}
@@ -156,7 +202,9 @@ def evaluate_task(
     )
     if spec["task"] == "TransitV1":
         grid = {
-            limit: run_held_out(controllers.fixed_policy(env_id, limit), env_id, n)
+            limit: held_out_run(
+                f"{env_id} fixed {limit}°", controllers.fixed_policy(env_id, limit), env_id, n
+            )
             for limit in FIXED_LIMITS_DEG
         }
         speeds = {k: harness.summarize(v)["metric"] for k, v in grid.items()}
@@ -236,14 +284,14 @@ def evaluate_all(models: Path, episodes: int | None = None) -> tuple[dict, dict]
             print(f"note: no model at {run_dir}, skipped")
             continue
         run_env[run] = env_of(propeller)
-        stats = run_held_out(load_policy(run_dir), run_env[run], episodes, record=True)
+        stats = held_out_run(run, load_policy(run_dir), run_env[run], episodes, record=True)
         learned[run] = stats
         policies[run] = sea_summary(stats)
         say(f"  {run}: {policies[run]['mean_speed_m_s']:.4f} m/s")
     for name, entry in tuned_controllers(models).items():
         gains = Gains(**entry["gains"])
         propeller = name.endswith("_propeller")
-        stats = run_held_out(policy_of(gains, propeller), env_of(propeller), episodes)
+        stats = held_out_run(name, policy_of(gains, propeller), env_of(propeller), episodes)
         policies[name] = {**sea_summary(stats), "gains": entry["gains"]}
         say(f"  {name}: {policies[name]['mean_speed_m_s']:.4f} m/s")
     say("  the fixed settings (a grid of 15 limits, 3 thrusts)")
@@ -302,27 +350,35 @@ def by_env(policies: dict[str, Any], learned: dict[str, str]) -> dict[str, Any]:
 
 
 def table(summary: dict[str, Any]) -> str:
-    rows = [
-        "policy                            speed (m/s)   95 % interval        energy (J)   reward"
-    ]
+    """The v0 policies (speed, interval, energy, reward), columns as wide as their longest
+    cell, then each v0 id's comparison line (:func:`train.report.comparison_line`)."""
+    rows = []
     for name, p in summary["policies"].items():
         lo, hi = p["ci95"]
         extra = ""
         if "limit_deg" in p:
-            extra = f"  (limit {p['limit_deg']}°)"
+            extra = f"(limit {p['limit_deg']}°)"
         if "thrust_n" in p:
-            extra = f"  (thrust {p['thrust_n']} N, stops closed)"
+            extra = f"(thrust {p['thrust_n']} N, stops closed)"
         if "gains" in p:
-            extra = "  (tuned on training seas)"
+            extra = "(tuned on training seas)"
         rows.append(
-            f"{name:<33} {p['mean_speed_m_s']:+.4f}      [{lo:+.4f}, {hi:+.4f}]"
-            f"   {p['energy_j']:9.1f}   {p['reward']:+.3f}{extra}"
+            [
+                name,
+                f"{p['mean_speed_m_s']:+.4f}",
+                f"[{lo:+.4f}, {hi:+.4f}]",
+                f"{p['energy_j']:.1f}",
+                f"{p['reward']:+.3f}",
+                extra,
+            ]
         )
-    if "ppo_wings_gain_over_best_fixed" in summary:
-        rows.append(
-            f"ppo_wings vs best fixed limit: {100 * summary['ppo_wings_gain_over_best_fixed']:+.0f} %"
-        )
-    return "\n".join(rows)
+    header = ["policy", "speed (m/s)", "95 % interval", "energy (J)", "reward", ""]
+    lines = [report.text_table(header, rows, right={1, 3, 4})]
+    for env_id in V0_IDS:
+        line = report.comparison_line(summary.get("envs", {}).get(env_id, {}))
+        if line:
+            lines.append(f"{env_id}: {line}")
+    return "\n".join(lines)
 
 
 def wave_phase(episode: Episode) -> np.ndarray:
@@ -376,30 +432,35 @@ def plot(summary: dict[str, Any], learned: dict[str, list[Episode]], out: Path) 
 
 
 def task_table(env_id: str, entry: dict[str, Any]) -> str:
-    """One id's policies: metric, interval, energy, reward."""
+    """One id's policies (metric, interval, energy, reward), columns as wide as their longest
+    cell, and its comparison line (:func:`train.report.comparison_line`)."""
     lower = " (lower is better)" if entry["lower_is_better"] else ""
-    rows = [
-        f"{env_id}: {entry['metric']}{lower}, held-out {entry['held_out']}",
-        f"  {'policy':<28} {'metric':>9}   {'95 % interval':<21} {'energy (J)':>10}  {'reward':>8}",
-    ]
+    rows = []
     for name, p in entry["policies"].items():
         lo, hi = p["ci95"]
         tag = " (learned)" if p["learned"] else ""
         extra = (
-            f"  completed {100 * p['completion_rate']:.0f} %, {p['time_s']:.0f} s"
+            f"completed {100 * p['completion_rate']:.0f} %, {p['time_s']:.0f} s"
             if "time_s" in p
             else ""
         )
         rows.append(
-            f"  {name + tag:<28} {p['metric']:9.4f}   [{lo:8.4f}, {hi:8.4f}]  "
-            f"{p['energy_j']:10.1f}  {p['reward']:8.2f}{extra}"
+            [
+                name + tag,
+                f"{p['metric']:.4f}",
+                f"[{lo:.4f}, {hi:.4f}]",
+                f"{p['energy_j']:.1f}",
+                f"{p['reward']:.2f}",
+                extra,
+            ]
         )
-    if entry.get("learned_gain") is not None:
-        rows.append(
-            f"  best learned ({entry['best_learned']}) vs best classical "
-            f"({entry['best_classical']}): {100 * entry['learned_gain']:+.1f} %"
-        )
-    return "\n".join(rows)
+    header = ["policy", "metric", "95 % interval", "energy (J)", "reward", ""]
+    table_text = report.text_table(header, rows, right={1, 3, 4})
+    lines = [f"{env_id}: {entry['metric']}{lower}, held-out {entry['held_out']}"]
+    lines += ["  " + line for line in table_text.splitlines()]
+    if line := report.comparison_line(entry):
+        lines.append("  " + line)
+    return "\n".join(lines)
 
 
 def plot_tasks(
@@ -492,7 +553,10 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     p.add_argument(
         "--task-episodes", type=int, help="other ids: held-out episodes (default: per id)"
     )
+    p.add_argument("--no-progress", dest="progress", action="store_false", help="no bars")
     args = p.parse_args(argv)
+    global SHOW_PROGRESS
+    SHOW_PROGRESS = args.progress
     import torch
 
     # One torch thread: the env batch takes the cores, and the policies' numbers do not
@@ -521,7 +585,11 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         if env_id in summary["envs"]:
             print(task_table(env_id, summary["envs"][env_id]))
     written = plot_tasks(summary, recorded, out)
-    print(f"wrote {out / 'summary.json'} and the plots {', '.join(str(w) for w in written)}")
+    if summary.get("envs"):
+        print()
+        print(report.block(summary), end="")
+        written.append(report.write_markdown(out, summary))
+    print(f"wrote {out / 'summary.json'}, {', '.join(str(w) for w in written)}")
     return summary
 
 

@@ -4,9 +4,12 @@ every id's held-out set, train a short budget on one id, print the tables.
     python -m train.main [--out DIR] [--train-env ID] [--timesteps N] [--long]
 
 Default (about 10 minutes on a 2-core machine): ``train.evaluate`` of the committed
-``train/results`` on all six ids into ``DIR`` (default ``train-out``), then PPO on
-``WaveGliderWings-v1`` for 100 000 steps into ``DIR/<run>``, scored on the same held-out
-episodes beside the committed model of that id (``DIR/short_run.json``).
+``train/results`` on all six ids into ``DIR`` (default ``train-out``: ``summary.json``, the
+plots, and the tables as ``summary.md``), then PPO on ``WaveGliderWings-v1`` for 100 000
+steps into ``DIR/<run>``, scored on the same held-out episodes beside the committed model of
+that id (``DIR/short_run.json``, and a line of ``DIR/summary.md``). It prints what it is
+doing as it goes, a progress bar of each held-out run on a terminal (``--no-progress``: none)
+and the tables, aligned, with the README's comparison lines.
 
 ``--long`` instead trains every committed model again from its ``run.json`` (id, algorithm,
 budget, seed, hyperparameters, frame stack; the residual runs on the committed controller
@@ -22,7 +25,7 @@ import json
 import time
 from pathlib import Path
 
-from train import evaluate, harness
+from train import evaluate, harness, report
 from train.config import TrainConfig
 from train.evaluate import COMMITTED
 from train.train import train
@@ -87,6 +90,16 @@ def short_run(args: argparse.Namespace) -> dict:
     return result
 
 
+def report_short_run(out: str | Path, summary: dict, short: dict) -> Path:
+    """Prints the short run beside the committed best of its id
+    (:func:`train.report.short_run_line`) and writes ``out/summary.md`` with it."""
+    env = summary["envs"].get(short["env_id"], {"policies": {}})
+    print(report.short_run_line(short, env))
+    path = report.write_markdown(out, summary, short)
+    print(f"wrote {path}")
+    return path
+
+
 def main(argv: list[str] | None = None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--long", action="store_true", help="train every committed model again")
@@ -97,23 +110,15 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--no-progress", dest="progress", action="store_false")
     args = p.parse_args(argv)
     Path(args.out).mkdir(parents=True, exist_ok=True)
+    progress = [] if args.progress else ["--no-progress"]
     if args.long:
         for config in long_configs(args.out, args.progress):
             print(f"training {config.run_name}: {config.timesteps:,} steps", flush=True)
             train(config)
-        evaluate.main(["--out", args.out, "--models", args.out])
+        evaluate.main(["--out", args.out, "--models", args.out, *progress])
         return
-    summary = evaluate.main(["--out", args.out])
-    result = short_run(args)
-    committed = summary["envs"][args.train_env]
-    print(
-        f"short run {result['run']} ({result['timesteps']:,} steps, {result['training_s']:.0f} s):"
-        f" {result['metric']:.4f} [{result['ci95'][0]:.4f}, {result['ci95'][1]:.4f}] on"
-        f" {args.train_env}; committed best learned {committed.get('best_learned')}:"
-        f" {committed['policies'].get(committed.get('best_learned'), {}).get('metric', float('nan')):.4f},"
-        f" best classical {committed.get('best_classical')}:"
-        f" {committed['policies'][committed['best_classical']]['metric']:.4f}"
-    )
+    summary = evaluate.main(["--out", args.out, *progress])
+    report_short_run(args.out, summary, short_run(args))
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""The training tables of README.md and docs/training.md, written from a ``summary.json``.
+"""The training tables of README.md and docs/training.md, and the main job's
+``summary.md`` and printed tables, written from a ``summary.json``.
 
     python -m train.report [--summary train/results/summary.json] [--detail | --write]
 
@@ -6,13 +7,16 @@ prints the Markdown block that README.md holds between its ``training-table`` ma
 row per env id, its best learned and best classical policy on the main metric. ``--detail``
 prints the block of docs/training.md (between its ``training-detail`` markers): every policy
 of every id. ``--write`` puts both blocks into those files in place. Tests check that both
-files hold these blocks for the committed summary.
+files hold these blocks for the committed summary. The main job (``train.main``) writes the
+same tables to ``<out>/summary.md`` (:func:`markdown`) and prints them as aligned text
+(:func:`text_table`) with the same comparison lines (:func:`comparison_line`).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+from collections.abc import Collection
 from pathlib import Path
 from typing import Any
 
@@ -91,16 +95,84 @@ def detail(summary: dict[str, Any]) -> str:
                 f"| {name_cell} | {kind} | {metric} | [{number(lo)}, {number(hi)}] "
                 f"| {p['energy_j']:.1f} | {p['reward']:.2f} |"
             )
-        gain = env.get("learned_gain")
-        if gain is not None:
+        line = comparison_line(env)
+        if line:
             rows.append("")
-            rows.append(
-                f"Best learned `{env['best_learned']}` against best classical "
-                f"`{env['best_classical']}`: {100 * gain:+.1f} % on the main metric "
-                f"({verdict(gain)})."
-            )
+            rows.append(line)
         rows.append("")
     return "\n".join(rows).rstrip() + "\n"
+
+
+def comparison_line(env: dict[str, Any]) -> str:
+    """An id's best learned against its best classical policy, the sentence of
+    docs/training.md (empty when the id lacks one of the two)."""
+    gain = env.get("learned_gain")
+    if gain is None:
+        return ""
+    return (
+        f"Best learned `{env['best_learned']}` against best classical "
+        f"`{env['best_classical']}`: {100 * gain:+.1f} % on the main metric "
+        f"({verdict(gain)})."
+    )
+
+
+def text_table(header: list[str], rows: list[list[str]], right: Collection[int] = ()) -> str:
+    """A plain-text table whose columns are as wide as their longest cell (header included),
+    two spaces apart; the columns numbered in ``right`` are right-aligned."""
+    cells = [header, *rows]
+    widths = [max(len(row[i]) for row in cells) for i in range(len(header))]
+    lines = []
+    for row in cells:
+        parts = [
+            c.rjust(w) if i in right else c.ljust(w)
+            for i, (c, w) in enumerate(zip(row, widths, strict=True))
+        ]
+        lines.append("  ".join(parts).rstrip())
+    return "\n".join(lines)
+
+
+def short_run_line(short: dict[str, Any], env: dict[str, Any]) -> str:
+    """The short training run of ``train.main`` beside the committed best of its id."""
+
+    def score(name: str | None) -> str:
+        p = env["policies"].get(name) if name else None
+        return f"{p['metric']:.4f}" if p else "n/a"
+
+    lo, hi = short["ci95"]
+    return (
+        f"short run `{short['run']}` ({short['timesteps']:,} steps, {short['training_s']:.0f} s) "
+        f"on `{short['env_id']}`: {short['metric']:.4f} [{lo:.4f}, {hi:.4f}]; committed best "
+        f"learned `{env.get('best_learned')}` {score(env.get('best_learned'))}, best classical "
+        f"`{env.get('best_classical')}` {score(env.get('best_classical'))}"
+    )
+
+
+def markdown(summary: dict[str, Any], short: dict[str, Any] | None = None) -> str:
+    """``summary.md`` of an evaluation: the README's table (:func:`block`), the short run
+    (:func:`short_run_line`) when there is one, and every policy of every id
+    (:func:`detail`, with the comparison lines of docs/training.md)."""
+    parts = [
+        "# Evaluation on the held-out episodes",
+        "",
+        "Best learned against best classical policy per id (the table of README.md):",
+        "",
+        block(summary).rstrip(),
+        "",
+    ]
+    if short is not None:
+        env = summary["envs"].get(short["env_id"], {"policies": {}})
+        parts += [short_run_line(short, env) + ".", ""]
+    parts += ["## Every policy", "", detail(summary).rstrip(), ""]
+    return "\n".join(parts)
+
+
+def write_markdown(
+    out: str | Path, summary: dict[str, Any], short: dict[str, Any] | None = None
+) -> Path:
+    """Writes :func:`markdown` to ``out/summary.md`` and returns its path."""
+    path = Path(out) / "summary.md"
+    path.write_text(markdown(summary, short))
+    return path
 
 
 def between(text: str, marker: str) -> tuple[int, int]:
