@@ -1,7 +1,8 @@
 //! What the irregular-sea tasks (transit, waypoints, station) share: their arguments (the
 //! sea's ranges, the rudder and autopilot, sensor noise, randomisation), the episode's sea
 //! draw and its installation, the steered command, the sensed observation and the reset
-//! info. Each task file calls these and adds its goals and its reward.
+//! info. A task in irregular seas implements [`SeaTask`] (its name, own arguments, goals and
+//! reward); the [`Task`] implementation around it is this file's.
 
 use std::f64::consts::{PI, TAU};
 use std::sync::Arc;
@@ -21,11 +22,157 @@ use crate::config::{
 };
 use crate::core::{EnvCore, StepStart};
 use crate::draw::Episode;
+use crate::episode::Termination;
 use crate::error::EnvError;
+use crate::info::InfoField;
 use crate::info::ResetValue;
+use crate::observation::Entry;
 use crate::rng::Stream;
 use crate::sensed::{self, Context, SensedEntry};
-use crate::tasks::{OptionRange, StartNoise};
+use crate::tasks::{Metric, OptionRange, Outcome, StartNoise, Task};
+
+/// A task in irregular seas: what differs between them. Every such type is a [`Task`]
+/// through this file's shared parts.
+pub trait SeaTask: Send + Sync + 'static {
+    /// The task's name (`spec["task"]`).
+    fn name(&self) -> &'static str;
+
+    /// Its arguments besides [`KEYS`] (and the common ones).
+    fn own_arguments(&self) -> &'static [&'static str];
+
+    /// Its defaults on top of the shared ones.
+    fn defaults(&self, base: EnvConfig) -> EnvConfig;
+
+    /// Checks its own arguments (after [`validate`]).
+    fn validate_own(&self, config: &EnvConfig) -> Result<(), ConfigError>;
+
+    /// Whether it has a goal point (waypoints or a station).
+    fn has_goal(&self) -> bool;
+
+    /// Whether the observation counts the waypoints left.
+    fn counts_waypoints(&self) -> bool {
+        false
+    }
+
+    /// Names of the reward terms, in the order they are summed.
+    fn reward_terms(&self) -> &'static [&'static str];
+
+    /// The step info's entries.
+    fn info(&self) -> &'static [InfoField];
+
+    /// The main metric.
+    fn metric(&self) -> Metric;
+
+    /// Draws the goals of an episode whose sea [`draw_sea`] drew (into `episode`, from
+    /// `core.rng`) and returns the start heading (rad, compass).
+    fn draw_goals(&self, core: &mut EnvCore, episode: &mut Episode) -> f64;
+
+    /// The reward of a step (see [`Task::outcome`]).
+    fn outcome(
+        &self,
+        core: &mut EnvCore,
+        start: &StepStart,
+        termination: &mut Termination,
+    ) -> Outcome;
+}
+
+impl<T: SeaTask> Task for T {
+    fn name(&self) -> &'static str {
+        SeaTask::name(self)
+    }
+
+    fn arguments(&self) -> Vec<&'static str> {
+        [&KEYS[..], self.own_arguments()].concat()
+    }
+
+    fn default_vehicle(&self) -> &'static str {
+        "stabilised"
+    }
+
+    fn defaults(&self, base: EnvConfig) -> EnvConfig {
+        SeaTask::defaults(self, base)
+    }
+
+    fn validate(&self, config: &EnvConfig) -> Result<(), ConfigError> {
+        validate(config)?;
+        self.validate_own(config)
+    }
+
+    fn check_model(&self, config: &EnvConfig, sim: &mut Simulator) -> Result<(), ConfigError> {
+        check_model(config, sim)
+    }
+
+    fn actions(&self, config: &EnvConfig) -> Vec<ActionEntry> {
+        let mut a = action::stops_and_thrust(config);
+        a.extend(action::steering(config, self.has_goal()));
+        a
+    }
+
+    fn sensed_layout(&self, config: &EnvConfig) -> Vec<SensedEntry> {
+        sensed::layout(config, self.has_goal(), self.counts_waypoints())
+    }
+
+    fn observation(&self, core: &EnvCore) -> Vec<(Entry, f64)> {
+        core.layout.iter().map(|e| (e.entry, e.noise)).collect()
+    }
+
+    fn reward_terms(&self) -> &'static [&'static str] {
+        SeaTask::reward_terms(self)
+    }
+
+    fn info(&self) -> &'static [InfoField] {
+        SeaTask::info(self)
+    }
+
+    fn reset_options(&self) -> &'static [OptionRange] {
+        &OPTIONS
+    }
+
+    fn metric(&self) -> Metric {
+        SeaTask::metric(self)
+    }
+
+    fn reset_info(&self, core: &EnvCore) -> Vec<(&'static str, ResetValue)> {
+        reset_info(core, self.has_goal())
+    }
+
+    /// [`draw_sea`], the task's goals ([`SeaTask::draw_goals`]), then [`start`].
+    fn reset(&self, core: &mut EnvCore, options: &[Option<f64>]) -> Result<(), EnvError> {
+        let (mut e, noise) = draw_sea(core, options)?;
+        let heading = self.draw_goals(core, &mut e);
+        start(core, e, noise, heading)
+    }
+
+    fn install(
+        &self,
+        config: &EnvConfig,
+        sim: &mut Simulator,
+        _sea: &crate::draw::SeaState,
+        episode: &Episode,
+    ) -> Result<(), ConfigError> {
+        install(config, sim, episode)
+    }
+
+    #[inline]
+    fn command(&self, core: &EnvCore, action: &[f32]) -> Command {
+        command(core, action)
+    }
+
+    #[inline]
+    fn outcome(
+        &self,
+        core: &mut EnvCore,
+        start: &StepStart,
+        termination: &mut Termination,
+    ) -> Outcome {
+        SeaTask::outcome(self, core, start, termination)
+    }
+
+    #[inline]
+    fn observe(&self, core: &mut EnvCore, obs: &mut [f32]) {
+        observe(core, obs);
+    }
+}
 
 /// Arguments of every task in irregular seas.
 pub const KEYS: [&str; 13] = [
@@ -148,24 +295,6 @@ pub fn check_model(config: &EnvConfig, sim: &mut Simulator) -> Result<(), Config
             })?;
     }
     sim.perturb(&Perturbation::NONE)
-}
-
-/// The actions: the stops, the thrust where commanded, and the steering entry (`goal`: the
-/// task has a goal).
-pub fn actions(config: &EnvConfig, goal: bool) -> Vec<ActionEntry> {
-    let mut a = action::stops_and_thrust(config);
-    a.extend(action::steering(config, goal));
-    a
-}
-
-/// The sensed layout (`goal`: the task has a goal; `waypoints`: it counts waypoints left).
-pub fn layout(config: &EnvConfig, goal: bool, waypoints: bool) -> Vec<SensedEntry> {
-    sensed::layout(config, goal, waypoints)
-}
-
-/// The observation's entries of a sensed layout.
-pub fn observation(core: &EnvCore) -> Vec<(crate::observation::Entry, f64)> {
-    core.layout.iter().map(|e| (e.entry, e.noise)).collect()
 }
 
 /// The first part of an episode's draw, always in this order from the env's stream: H_s,

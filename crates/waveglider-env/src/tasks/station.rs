@@ -2,39 +2,29 @@
 //! an irregular sea with a weak current. The reward is minus the distance from the station
 //! in station radii per second, less the priced electrical energy.
 
-use waveglider_sim::{Command, ConfigError, Simulator};
+use waveglider_sim::ConfigError;
 
-use crate::action::ActionEntry;
 use crate::config::{EnvConfig, RudderMode, check};
 use crate::core::{EnvCore, StepStart};
-use crate::draw::{Episode, SeaState};
+use crate::draw::Episode;
 use crate::episode::Termination;
-use crate::error::EnvError;
-use crate::info::{DISTANCE, ELAPSED, ENERGY, InfoField, PROGRESS, ResetValue};
-use crate::observation::Entry;
-use crate::sensed::SensedEntry;
-use crate::tasks::{Metric, OptionRange, Outcome, Task, sea};
+use crate::info::{DISTANCE, ELAPSED, ENERGY, InfoField, PROGRESS};
+use crate::tasks::sea::{self, SeaTask};
+use crate::tasks::{Metric, Outcome};
 
 /// The station-keeping task.
 #[derive(Debug, Clone, Copy)]
 pub struct Station;
 
-/// The arguments of this task besides the irregular sea's.
-const KEYS: [&str; 1] = ["station_radius_m"];
-
 const INFO: [InfoField; 4] = [PROGRESS, ENERGY, ELAPSED, DISTANCE];
 
-impl Task for Station {
+impl SeaTask for Station {
     fn name(&self) -> &'static str {
         "StationV0"
     }
 
-    fn arguments(&self) -> Vec<&'static str> {
-        [&sea::KEYS[..], &KEYS[..]].concat()
-    }
-
-    fn default_vehicle(&self) -> &'static str {
-        "stabilised"
+    fn own_arguments(&self) -> &'static [&'static str] {
+        &["station_radius_m"]
     }
 
     fn defaults(&self, base: EnvConfig) -> EnvConfig {
@@ -46,25 +36,12 @@ impl Task for Station {
         }
     }
 
-    fn validate(&self, c: &EnvConfig) -> Result<(), ConfigError> {
-        sea::validate(c)?;
+    fn validate_own(&self, c: &EnvConfig) -> Result<(), ConfigError> {
         check("station_radius_m", c.station_radius_m, 0.1, 1e4)
     }
 
-    fn check_model(&self, config: &EnvConfig, sim: &mut Simulator) -> Result<(), ConfigError> {
-        sea::check_model(config, sim)
-    }
-
-    fn actions(&self, config: &EnvConfig) -> Vec<ActionEntry> {
-        sea::actions(config, true)
-    }
-
-    fn sensed_layout(&self, config: &EnvConfig) -> Vec<SensedEntry> {
-        sea::layout(config, true, false)
-    }
-
-    fn observation(&self, core: &EnvCore) -> Vec<(Entry, f64)> {
-        sea::observation(core)
+    fn has_goal(&self) -> bool {
+        true
     }
 
     fn reward_terms(&self) -> &'static [&'static str] {
@@ -75,10 +52,6 @@ impl Task for Station {
         &INFO
     }
 
-    fn reset_options(&self) -> &'static [OptionRange] {
-        &sea::OPTIONS
-    }
-
     fn metric(&self) -> Metric {
         Metric {
             name: "mean distance from the station (m)",
@@ -86,31 +59,10 @@ impl Task for Station {
         }
     }
 
-    fn reset_info(&self, core: &EnvCore) -> Vec<(&'static str, ResetValue)> {
-        sea::reset_info(core, true)
-    }
-
-    /// [`sea::draw_sea`]; the station at the start point; [`sea::start`] heading upwave.
-    fn reset(&self, core: &mut EnvCore, options: &[Option<f64>]) -> Result<(), EnvError> {
-        let (mut e, noise) = sea::draw_sea(core, options)?;
+    /// The station at the start point (no draws); the start heading is upwave.
+    fn draw_goals(&self, _core: &mut EnvCore, e: &mut Episode) -> f64 {
         e.waypoint_count = 1;
-        let heading = sea::upwave(&e);
-        sea::start(core, e, noise, heading)
-    }
-
-    fn install(
-        &self,
-        config: &EnvConfig,
-        sim: &mut Simulator,
-        _sea: &SeaState,
-        episode: &Episode,
-    ) -> Result<(), ConfigError> {
-        sea::install(config, sim, episode)
-    }
-
-    #[inline]
-    fn command(&self, core: &EnvCore, action: &[f32]) -> Command {
-        sea::command(core, action)
+        sea::upwave(e)
     }
 
     #[inline]
@@ -132,10 +84,5 @@ impl Task for Station {
             terms,
             distance_m: distance_after,
         }
-    }
-
-    #[inline]
-    fn observe(&self, core: &mut EnvCore, obs: &mut [f32]) {
-        sea::observe(core, obs);
     }
 }

@@ -3,18 +3,15 @@
 //! sea with a current, the autopilot holding the course by default. The reward is the
 //! distance made good along the course (−x, m) less the priced electrical energy.
 
-use waveglider_sim::{Command, ConfigError, Simulator};
+use waveglider_sim::ConfigError;
 
-use crate::action::ActionEntry;
 use crate::config::{EnvConfig, RudderMode};
 use crate::core::{EnvCore, StepStart};
-use crate::draw::{Episode, SeaState};
+use crate::draw::Episode;
 use crate::episode::Termination;
-use crate::error::EnvError;
-use crate::info::{ELAPSED, ENERGY, InfoField, PROGRESS, ResetValue};
-use crate::observation::Entry;
-use crate::sensed::SensedEntry;
-use crate::tasks::{Metric, OptionRange, Outcome, Task, sea};
+use crate::info::{ELAPSED, ENERGY, InfoField, PROGRESS};
+use crate::tasks::sea::{self, SeaTask};
+use crate::tasks::{Metric, Outcome};
 
 /// The transit task.
 #[derive(Debug, Clone, Copy)]
@@ -22,17 +19,13 @@ pub struct Transit;
 
 const INFO: [InfoField; 3] = [PROGRESS, ENERGY, ELAPSED];
 
-impl Task for Transit {
+impl SeaTask for Transit {
     fn name(&self) -> &'static str {
         "TransitV1"
     }
 
-    fn arguments(&self) -> Vec<&'static str> {
-        sea::KEYS.to_vec()
-    }
-
-    fn default_vehicle(&self) -> &'static str {
-        "stabilised"
+    fn own_arguments(&self) -> &'static [&'static str] {
+        &[]
     }
 
     fn defaults(&self, base: EnvConfig) -> EnvConfig {
@@ -42,24 +35,12 @@ impl Task for Transit {
         }
     }
 
-    fn validate(&self, config: &EnvConfig) -> Result<(), ConfigError> {
-        sea::validate(config)
+    fn validate_own(&self, _config: &EnvConfig) -> Result<(), ConfigError> {
+        Ok(())
     }
 
-    fn check_model(&self, config: &EnvConfig, sim: &mut Simulator) -> Result<(), ConfigError> {
-        sea::check_model(config, sim)
-    }
-
-    fn actions(&self, config: &EnvConfig) -> Vec<ActionEntry> {
-        sea::actions(config, false)
-    }
-
-    fn sensed_layout(&self, config: &EnvConfig) -> Vec<SensedEntry> {
-        sea::layout(config, false, false)
-    }
-
-    fn observation(&self, core: &EnvCore) -> Vec<(Entry, f64)> {
-        sea::observation(core)
+    fn has_goal(&self) -> bool {
+        false
     }
 
     fn reward_terms(&self) -> &'static [&'static str] {
@@ -70,10 +51,6 @@ impl Task for Transit {
         &INFO
     }
 
-    fn reset_options(&self) -> &'static [OptionRange] {
-        &sea::OPTIONS
-    }
-
     fn metric(&self) -> Metric {
         Metric {
             name: "mean speed made good (m/s)",
@@ -81,29 +58,9 @@ impl Task for Transit {
         }
     }
 
-    fn reset_info(&self, core: &EnvCore) -> Vec<(&'static str, ResetValue)> {
-        sea::reset_info(core, false)
-    }
-
-    /// [`sea::draw_sea`], then [`sea::start`] heading −x.
-    fn reset(&self, core: &mut EnvCore, options: &[Option<f64>]) -> Result<(), EnvError> {
-        let (e, noise) = sea::draw_sea(core, options)?;
-        sea::start(core, e, noise, std::f64::consts::PI)
-    }
-
-    fn install(
-        &self,
-        config: &EnvConfig,
-        sim: &mut Simulator,
-        _sea: &SeaState,
-        episode: &Episode,
-    ) -> Result<(), ConfigError> {
-        sea::install(config, sim, episode)
-    }
-
-    #[inline]
-    fn command(&self, core: &EnvCore, action: &[f32]) -> Command {
-        sea::command(core, action)
+    /// No goals; the start heading is −x, against the mean waves of the task's frame.
+    fn draw_goals(&self, _core: &mut EnvCore, _episode: &mut Episode) -> f64 {
+        std::f64::consts::PI
     }
 
     #[inline]
@@ -125,10 +82,5 @@ impl Task for Transit {
             terms,
             distance_m: core.goal_distance(),
         }
-    }
-
-    #[inline]
-    fn observe(&self, core: &mut EnvCore, obs: &mut [f32]) {
-        sea::observe(core, obs);
     }
 }

@@ -5,44 +5,34 @@
 
 use std::f64::consts::PI;
 
-use waveglider_sim::{Command, ConfigError, Simulator};
+use waveglider_sim::ConfigError;
 
-use crate::action::ActionEntry;
 use crate::config::{EnvConfig, MAX_WAYPOINTS, RudderMode, check, check_interval};
 use crate::core::{EnvCore, StepStart};
-use crate::draw::{Episode, SeaState};
+use crate::draw::Episode;
 use crate::episode::Termination;
-use crate::error::EnvError;
-use crate::info::{DISTANCE, ELAPSED, ENERGY, InfoField, PROGRESS, ResetValue, WAYPOINT};
-use crate::observation::Entry;
-use crate::sensed::SensedEntry;
-use crate::tasks::{Metric, OptionRange, Outcome, Task, sea};
+use crate::info::{DISTANCE, ELAPSED, ENERGY, InfoField, PROGRESS, WAYPOINT};
+use crate::tasks::sea::{self, SeaTask};
+use crate::tasks::{Metric, Outcome};
 
 /// The waypoint task.
 #[derive(Debug, Clone, Copy)]
 pub struct Waypoint;
 
-/// The arguments of this task besides the irregular sea's.
-const KEYS: [&str; 4] = [
-    "waypoint_count",
-    "leg_length_range_m",
-    "arrival_radius_m",
-    "arrival_bonus",
-];
-
 const INFO: [InfoField; 5] = [PROGRESS, ENERGY, ELAPSED, DISTANCE, WAYPOINT];
 
-impl Task for Waypoint {
+impl SeaTask for Waypoint {
     fn name(&self) -> &'static str {
         "WaypointV0"
     }
 
-    fn arguments(&self) -> Vec<&'static str> {
-        [&sea::KEYS[..], &KEYS[..]].concat()
-    }
-
-    fn default_vehicle(&self) -> &'static str {
-        "stabilised"
+    fn own_arguments(&self) -> &'static [&'static str] {
+        &[
+            "waypoint_count",
+            "leg_length_range_m",
+            "arrival_radius_m",
+            "arrival_bonus",
+        ]
     }
 
     fn defaults(&self, base: EnvConfig) -> EnvConfig {
@@ -54,8 +44,7 @@ impl Task for Waypoint {
         }
     }
 
-    fn validate(&self, c: &EnvConfig) -> Result<(), ConfigError> {
-        sea::validate(c)?;
+    fn validate_own(&self, c: &EnvConfig) -> Result<(), ConfigError> {
         check(
             "waypoint_count",
             c.waypoint_count as f64,
@@ -67,20 +56,12 @@ impl Task for Waypoint {
         check("arrival_bonus", c.arrival_bonus, 0.0, 1e6)
     }
 
-    fn check_model(&self, config: &EnvConfig, sim: &mut Simulator) -> Result<(), ConfigError> {
-        sea::check_model(config, sim)
+    fn has_goal(&self) -> bool {
+        true
     }
 
-    fn actions(&self, config: &EnvConfig) -> Vec<ActionEntry> {
-        sea::actions(config, true)
-    }
-
-    fn sensed_layout(&self, config: &EnvConfig) -> Vec<SensedEntry> {
-        sea::layout(config, true, true)
-    }
-
-    fn observation(&self, core: &EnvCore) -> Vec<(Entry, f64)> {
-        sea::observation(core)
+    fn counts_waypoints(&self) -> bool {
+        true
     }
 
     fn reward_terms(&self) -> &'static [&'static str] {
@@ -91,10 +72,6 @@ impl Task for Waypoint {
         &INFO
     }
 
-    fn reset_options(&self) -> &'static [OptionRange] {
-        &sea::OPTIONS
-    }
-
     fn metric(&self) -> Metric {
         Metric {
             name: "waypoints reached (fraction)",
@@ -102,18 +79,13 @@ impl Task for Waypoint {
         }
     }
 
-    fn reset_info(&self, core: &EnvCore) -> Vec<(&'static str, ResetValue)> {
-        sea::reset_info(core, true)
-    }
-
-    /// [`sea::draw_sea`]; the course (three draws shuffling the four quadrants around the
-    /// upwave direction, then per leg a bearing jitter and a length); [`sea::start`] heading
-    /// for the first waypoint.
-    fn reset(&self, core: &mut EnvCore, options: &[Option<f64>]) -> Result<(), EnvError> {
-        let (mut e, noise) = sea::draw_sea(core, options)?;
+    /// The course: three draws shuffling the four quadrants around the upwave direction,
+    /// then per leg a bearing jitter and a length; the start heading is toward the first
+    /// waypoint.
+    fn draw_goals(&self, core: &mut EnvCore, e: &mut Episode) -> f64 {
         let c = &*core.config;
         let rng = &mut core.rng;
-        let upwave = sea::upwave(&e);
+        let upwave = sea::upwave(e);
         let mut quadrants = [0.0, 0.5 * PI, PI, 1.5 * PI];
         for k in (1..4).rev() {
             let j = ((rng.uniform(0.0, 1.0) * (k + 1) as f64) as usize).min(k);
@@ -132,23 +104,7 @@ impl Task for Waypoint {
             e.waypoints[k] = at;
         }
         e.waypoint_count = c.waypoint_count as u32;
-        let heading = e.waypoints[0][1].atan2(e.waypoints[0][0]);
-        sea::start(core, e, noise, heading)
-    }
-
-    fn install(
-        &self,
-        config: &EnvConfig,
-        sim: &mut Simulator,
-        _sea: &SeaState,
-        episode: &Episode,
-    ) -> Result<(), ConfigError> {
-        sea::install(config, sim, episode)
-    }
-
-    #[inline]
-    fn command(&self, core: &EnvCore, action: &[f32]) -> Command {
-        sea::command(core, action)
+        e.waypoints[0][1].atan2(e.waypoints[0][0])
     }
 
     #[inline]
@@ -181,10 +137,5 @@ impl Task for Waypoint {
             terms,
             distance_m,
         }
-    }
-
-    #[inline]
-    fn observe(&self, core: &mut EnvCore, obs: &mut [f32]) {
-        sea::observe(core, obs);
     }
 }
