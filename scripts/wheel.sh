@@ -11,7 +11,7 @@
 #                     install of this checkout) and fail unless both print the same digests.
 # Cargo builds into $CARGO_TARGET_DIR (default target/). After `pip install -e .` of the same
 # tree, cargo finds the extension already built and the wheel takes seconds; alone, this
-# builds the extension (about 3 minutes on 2 cores). maturin comes from a throwaway virtual
+# builds the extension (2 CPU-minutes, 4 minutes on 2 busy cores). maturin comes from a throwaway virtual
 # environment, at the version the [build-system] of pyproject.toml asks for.
 set -euo pipefail
 cd "$(dirname "$0")/.."
