@@ -185,3 +185,34 @@ def test_the_package_never_imports_train():
             elif isinstance(node, ast.ImportFrom) and node.level == 0:
                 names = [node.module or ""]
             assert not [n for n in names if n.split(".")[0] == "train"], path.name
+
+
+def test_a_residual_run_copied_out_of_the_checkout_replays_the_same(tmp_path):
+    # Nothing of the checkout is needed: the run's own run.json names its controller's gains.
+    import os
+    import subprocess
+    import sys
+
+    run_dir = copy_run("ppo_wings_v1_residual", tmp_path)
+    code = (
+        "import importlib.util, torch\n"
+        "assert importlib.util.find_spec('train') is None\n"
+        "torch.set_num_threads(1)\n"
+        "from waveglider.replay import rollout\n"
+        f"r = rollout(policy={str(run_dir)!r}, seed=900000, steps=6, frames=False)\n"
+        "print(repr(r['progress_m']))\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert out.returncode == 0, out.stderr
+    inside = replay.rollout(
+        policy=RESULTS / "ppo_wings_v1_residual", seed=900_000, steps=6, frames=False
+    )
+    assert float(out.stdout.strip()) == inside["progress_m"]
