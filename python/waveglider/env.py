@@ -235,6 +235,7 @@ class WaveGliderEnv(gym.Env):
         self._seeded = False
         self._closed = False
         self._renderer = None
+        self._sea_info: dict[str, Any] | None = None
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -248,6 +249,8 @@ class WaveGliderEnv(gym.Env):
         obs, info = self._core.reset(
             rust_seed, reset_options(options, self.task_spec["reset_options"])
         )
+        # The frame's title names the episode's sea from what the reset drew.
+        self._sea_info = dict(info)
         if self.numeric_info:
             info = numeric_reset_info(info)
         self._seeded = True
@@ -277,7 +280,11 @@ class WaveGliderEnv(gym.Env):
 
         if self._renderer is None:
             self._renderer = Renderer()
-        frame = self._renderer.frame(snapshot(self._core))
+        snap = snapshot(self._core)
+        sea = getattr(self, "_sea_info", None)
+        if sea:
+            snap["sea"] = sea
+        frame = self._renderer.frame(snap)
         if self.render_mode == "human":
             self._renderer.show(frame)
             return None
