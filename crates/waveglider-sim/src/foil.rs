@@ -132,6 +132,8 @@ impl Default for Foil {
     }
 }
 
+// By hand, not by `pack_fields!`: the tables are the process's one pair (nothing to compare;
+// any two foils can share a pack).
 impl Pack for Foil {
     type Packed<L: Lane4> = Foil<L>;
     fn pack<L: Lane4>(l: [&Self; 4]) -> Foil<L> {

@@ -7,7 +7,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use crate::error::ConfigError;
 use crate::foil::Foil;
 use crate::params::{BuoyancyModel, Config};
-use crate::simd::{Lane, Lane4, Pack};
+use crate::simd::{Lane, Pack, pack_fields};
 use crate::spatial::{RigidInertia, Transform, skew};
 
 /// Index of the joint axis (+y of the wing frame) in a Fossen-order spatial vector.
@@ -254,21 +254,6 @@ impl std::ops::DerefMut for Model {
     }
 }
 
-macro_rules! pack_fields {
-    ($ty:ident { $($f:ident),* } $(keep { $($k:ident),* })?) => {
-        impl Pack for $ty {
-            type Packed<L: Lane4> = $ty<L>;
-            #[inline(always)]
-            fn pack<L: Lane4>(l: [&Self; 4]) -> $ty<L> {
-                $ty {
-                    $($f: Pack::pack(l.map(|x| &x.$f)),)*
-                    $($($k: l[0].$k,)*)?
-                }
-            }
-        }
-    };
-}
-
 pack_fields!(HullModel {
     semi_axes, dry_volume, mass, centre_of_gravity, rigid_inertia, added_mass, total_inertia,
     fixed_vehicle_inertia, linear_inertia_inverse, fixed_first_moment, fixed_rotational,
@@ -319,12 +304,11 @@ pack_fields!(Physics {
 });
 
 impl Physics {
-    /// True when `other` makes the same structural choices, so that the two can share a pack.
+    /// True when `other` makes the same structural choices (the buoyancy model, the strip
+    /// count, which vertical foils are fitted: every `keep` field above), so that the two can
+    /// share a pack.
     pub fn same_structure(&self, other: &Physics) -> bool {
-        self.hull.buoyancy_model == other.hull.buoyancy_model
-            && self.hull.strip_slices == other.hull.strip_slices
-            && self.rudder.enabled == other.rudder.enabled
-            && self.fin.enabled == other.fin.enabled
+        self.packable(other)
     }
 }
 

@@ -6,7 +6,7 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
-use crate::simd::{Lane, Lane4, Pack, cross};
+use crate::simd::{Lane, cross, pack_fields};
 
 /// Linear part of a spatial vector.
 #[inline(always)]
@@ -129,16 +129,11 @@ pub struct RigidInertia<T: Lane = f64> {
     pub inertia_com: Matrix3<T>,
 }
 
-impl Pack for RigidInertia {
-    type Packed<L: Lane4> = RigidInertia<L>;
-    fn pack<L: Lane4>(l: [&Self; 4]) -> RigidInertia<L> {
-        RigidInertia {
-            mass: f64::pack(l.map(|b| &b.mass)),
-            com: Pack::pack(l.map(|b| &b.com)),
-            inertia_com: Pack::pack(l.map(|b| &b.inertia_com)),
-        }
-    }
-}
+pack_fields!(RigidInertia {
+    mass,
+    com,
+    inertia_com
+});
 
 impl<T: Lane> RigidInertia<T> {
     /// I v for a motion vector v = [v; ω], without forming the 6×6 matrix:

@@ -10,7 +10,7 @@
 use nalgebra::Vector3;
 
 use crate::params::SeaParams;
-use crate::simd::{Lane, Lane4, Pack, Select};
+use crate::simd::{Lane, Select, pack_fields};
 
 /// A regular wave travelling toward +x (for k > 0), with its derived wavenumber.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,18 +25,12 @@ pub struct Wave<T: Lane = f64> {
     pub phase: T,
 }
 
-impl Pack for Wave {
-    type Packed<L: Lane4> = Wave<L>;
-    #[inline(always)]
-    fn pack<L: Lane4>(l: [&Self; 4]) -> Wave<L> {
-        Wave {
-            amplitude: f64::pack(l.map(|w| &w.amplitude)),
-            frequency: f64::pack(l.map(|w| &w.frequency)),
-            wavenumber: f64::pack(l.map(|w| &w.wavenumber)),
-            phase: f64::pack(l.map(|w| &w.phase)),
-        }
-    }
-}
+pack_fields!(Wave {
+    amplitude,
+    frequency,
+    wavenumber,
+    phase
+});
 
 /// The wave's state at one point and time.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -33,6 +33,7 @@ use std::ops::{
 use nalgebra::{Matrix3, SMatrix, Scalar, Vector3};
 use num_traits::{One, Zero};
 
+pub(crate) use pack::pack_fields;
 pub use pack::{F64x4, Mask4, Pack, WIDTH, lane_of};
 
 /// A lane type of [`WIDTH`] lanes, convertible to and from arrays (one value per env).

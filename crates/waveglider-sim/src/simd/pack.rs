@@ -257,7 +257,37 @@ pub trait Pack {
     type Packed<L: Lane4>;
     /// Packs four values.
     fn pack<L: Lane4>(lanes: [&Self; WIDTH]) -> Self::Packed<L>;
+    /// Whether `self` and `other` can share a pack: they make the same structural choices
+    /// (the plain values a pack takes from its first lane). Always, for numbers.
+    #[inline(always)]
+    fn packable(&self, _other: &Self) -> bool {
+        true
+    }
 }
+
+/// [`Pack`] for a struct generic over its lane type (`T: Lane = f64`), from one list of its
+/// fields: the lane fields, each packed lane by lane, then (after `keep`) the structural
+/// fields, plain values that a pack takes from its first lane and that [`Pack::packable`]
+/// compares. Every field is named once.
+macro_rules! pack_fields {
+    ($ty:ident { $($f:ident),* $(,)? } $(keep { $($k:ident),* $(,)? })?) => {
+        impl $crate::simd::Pack for $ty {
+            type Packed<L: $crate::simd::Lane4> = $ty<L>;
+            #[inline(always)]
+            fn pack<L: $crate::simd::Lane4>(l: [&Self; $crate::simd::WIDTH]) -> $ty<L> {
+                $ty {
+                    $($f: $crate::simd::Pack::pack(l.map(|x| &x.$f)),)*
+                    $($($k: l[0].$k,)*)?
+                }
+            }
+            fn packable(&self, other: &Self) -> bool {
+                true $(&& $crate::simd::Pack::packable(&self.$f, &other.$f))*
+                    $($(&& self.$k == other.$k)*)?
+            }
+        }
+    };
+}
+pub(crate) use pack_fields;
 
 impl Pack for f64 {
     type Packed<L: Lane4> = L;
@@ -282,6 +312,9 @@ impl<X: Pack, const N: usize> Pack for [X; N] {
     #[inline(always)]
     fn pack<L: Lane4>(l: [&Self; WIDTH]) -> Self::Packed<L> {
         std::array::from_fn(|k| X::pack([&l[0][k], &l[1][k], &l[2][k], &l[3][k]]))
+    }
+    fn packable(&self, other: &Self) -> bool {
+        self.iter().zip(other).all(|(a, b)| a.packable(b))
     }
 }
 
