@@ -36,6 +36,7 @@ pub mod sim;
 pub mod simd;
 pub mod spatial;
 pub mod state;
+pub(crate) mod step;
 pub mod trig;
 
 pub use error::{ConfigError, SimError};

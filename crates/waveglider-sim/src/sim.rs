@@ -1,26 +1,25 @@
 //! The simulator: an immutable vehicle model, a sea, a state, a physics step. The control period is the caller's: a
 //! command (stop angles, thrust) holds until changed, and `step` advances whole physics steps.
 
-use nalgebra::{Quaternion, SVector, Vector3};
+use nalgebra::{Quaternion, Vector3};
 
-use crate::dynamics::forward;
 use crate::dynamics::mass_matrix::{self, Matrix8};
 use crate::error::{ConfigError, SimError};
-use crate::integrate::rk4_lanes;
 use crate::kinematics::Kinematics;
-use crate::loads::{self, Actuation, Generalized, GeneralizedOf, Loads};
+use crate::loads::{self, Actuation, Generalized, Loads};
 use crate::model::{Model, Perturbation, Physics};
 use crate::params::{Config, CurrentParams, SeaParams};
-use crate::sea::{Sea, SeaPack, Water};
-use crate::simd::{Lane, Lane4, Pack, Select, WIDTH};
+use crate::sea::{Sea, SeaPack};
+use crate::simd::{Lane4, Pack, WIDTH};
 use crate::state::State;
+use crate::step::accept::StepBounds;
+use crate::step::stage::{self, PackStep};
+use crate::step::{self, Carried, Controls};
+
+pub use crate::step::stage::DynamicsPath;
 
 /// Default physics step (s): resolves the stop contacts and the foil stall (docs/model.md §6).
 pub const DEFAULT_DT: f64 = 0.001;
-
-/// The integrated coordinates: [η₁ (3), quaternion w x y z (4), q (2), ν (6), q̇ (2),
-/// thrust (1), propeller energy (1), rudder energy (1)].
-type Coordinates<T = f64> = SVector<T, 20>;
 
 /// The actuators' commands, held between calls.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,16 +31,6 @@ pub struct Command {
     /// Rudder deflection command δ (rad; positive turns to starboard), in [−δ_max, δ_max];
     /// 0 without a rudder.
     pub rudder: f64,
-}
-
-/// Which forward-dynamics path the integrator uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum DynamicsPath {
-    /// Composite rigid bodies, solved through their structure without forming M (default).
-    #[default]
-    Fast,
-    /// The paper's Algorithm 1 (reference; about 4× slower).
-    Algorithm1,
 }
 
 /// A simulated glider.
@@ -258,58 +247,37 @@ impl Simulator {
     /// asks to stop, the state is left at the last completed step and
     /// [`SimError::Interrupted`] is returned.
     pub fn step(&mut self, n: usize) -> Result<(), SimError> {
-        for _ in 0..n {
-            if crate::interrupt::requested() {
-                return Err(SimError::Interrupted {
-                    time: self.state.time,
-                });
-            }
-            let next = self.advanced(&self.state).ok_or(SimError::Diverged {
-                time: self.state.time,
-            })?;
-            self.state = next;
-        }
-        Ok(())
-    }
-
-    /// The state one physics step after `state` under the current command.
-    fn advanced(&self, state: &State) -> Option<State> {
-        let dt = self.dt;
-        let stop_move = self.model.joint.limit_rate * dt;
-        let (commanded, held) = (self.command.limits, state.limits);
-        let limits = [
-            toward(held[0], commanded[0], stop_move),
-            toward(held[1], commanded[1], stop_move),
-        ];
-        // The rudder moves like a stop: toward its command at a limited rate, held at its
-        // end-of-step value through the step.
-        let rudder = toward(
-            state.rudder,
-            self.command.rudder,
-            self.model.rudder.rate * dt,
+        let controls = self.controls();
+        let (model, sea, path) = (&self.model, &self.sea, self.path);
+        let mut x = Carried::of(&self.state);
+        let mut outcome = Ok(());
+        step::run(
+            &mut x,
+            true,
+            &controls,
+            n,
+            |t, y, h, actuators| stage::rk4(model, sea, path, t, y, h, actuators),
+            |_, time, why| outcome = Err(why.error(time)),
         );
-        let y = pack(state);
-        let (model, sea) = (&self.model, &self.sea);
-        let (thrust_cmd, path) = (self.command.thrust, self.path);
-        let actuators = Actuators {
-            limits,
-            thrust_cmd,
-            rudder,
-            rudder_rate: (rudder - state.rudder) / dt,
-        };
-        let (y1, ok) = rk4_lanes(state.time, &y, dt, |t, y| {
-            derivative(model, sea, path, t, y, &actuators)
-        });
-        if !ok {
-            return None;
-        }
-        let next = with_unit_attitude(&y1);
-        let bounds = self.step_bounds();
-        accepted(&y, &next, state.time + dt, limits, rudder, &bounds)
-            .then(|| unpack(&next, state.time + dt, limits, rudder))
+        self.state = x.state();
+        outcome
     }
 
-    /// The bounds [`accepted`] holds a step from this simulator to.
+    /// What holds through this simulator's physics steps until the command changes.
+    fn controls(&self) -> Controls {
+        let dt = self.dt;
+        Controls {
+            dt,
+            limits: self.command.limits,
+            thrust: self.command.thrust,
+            rudder: self.command.rudder,
+            stop_move: self.model.joint.limit_rate * dt,
+            rudder_move: self.model.rudder.rate * dt,
+            bounds: self.step_bounds(),
+        }
+    }
+
+    /// The bounds an accepted step from this simulator stays within.
     fn step_bounds(&self) -> StepBounds {
         let reach = MAX_STEP_FACTOR * crate::state::envelope::MAX_SPEED_M_S * self.dt;
         StepBounds {
@@ -417,244 +385,6 @@ pub fn velocity_of(s: &State) -> Generalized {
     v
 }
 
-fn pack(s: &State) -> Coordinates {
-    let mut y = Coordinates::zeros();
-    y.fixed_rows_mut::<3>(0).copy_from(&s.position);
-    y[3] = s.attitude.w;
-    y[4] = s.attitude.i;
-    y[5] = s.attitude.j;
-    y[6] = s.attitude.k;
-    y[7] = s.joints[0];
-    y[8] = s.joints[1];
-    y.fixed_rows_mut::<6>(9).copy_from(&s.twist);
-    y[15] = s.joint_rates[0];
-    y[16] = s.joint_rates[1];
-    y[17] = s.thrust;
-    y[18] = s.propeller_energy;
-    y[19] = s.rudder_energy;
-    y
-}
-
-fn unpack(y: &Coordinates, time: f64, limits: [f64; 2], rudder: f64) -> State {
-    State {
-        time,
-        position: y.fixed_rows::<3>(0).into_owned(),
-        attitude: Quaternion::new(y[3], y[4], y[5], y[6]),
-        joints: [y[7], y[8]],
-        twist: y.fixed_rows::<6>(9).into_owned(),
-        joint_rates: [y[15], y[16]],
-        limits,
-        thrust: y[17],
-        propeller_energy: y[18],
-        rudder,
-        rudder_energy: y[19],
-    }
-}
-
-/// `y` with its attitude quaternion (y₃…y₆ = w, x, y, z) scaled to unit norm, as nalgebra's
-/// `UnitQuaternion::new_normalize` does it: n = √(0 + ((x² + z²) + (y² + w²))), each
-/// coordinate divided by n.
-#[inline(always)]
-fn with_unit_attitude<T: Lane>(y: &Coordinates<T>) -> Coordinates<T> {
-    let (w, i, j, k) = (y[3], y[4], y[5], y[6]);
-    let norm = (T::zero() + ((i * i + k * k) + (j * j + w * w))).sqrt();
-    let mut out = *y;
-    out[3] = w / norm;
-    out[4] = i / norm;
-    out[5] = j / norm;
-    out[6] = k / norm;
-    out
-}
-
-/// What an accepted step may do, per simulator: the squared distance the hull may move and
-/// the propeller energy it may use.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct StepBounds<T: Lane = f64> {
-    reach_squared: T,
-    energy: T,
-}
-
-/// Whether the step from coordinates `before` to `next` (attitude already unit, reached at
-/// `time` with the stops at `limits` and the rudder at `rudder`) is accepted: every number
-/// of the next state finite, inside the physical envelope, the hull moved within the reach
-/// and the propeller energy grown by at most the bound. Per lane; for one env the same
-/// decision as [`State::is_physical`] of the next state and the step checks.
-#[inline(always)]
-#[allow(clippy::eq_op)] // v − v is the finiteness test, per lane
-fn accepted<T: Lane>(
-    before: &Coordinates<T>,
-    next: &Coordinates<T>,
-    time: T,
-    limits: [T; 2],
-    rudder: T,
-    bounds: &StepBounds<T>,
-) -> T::Mask {
-    use crate::state::envelope::*;
-    let c = T::splat;
-    // Finite: v − v is 0 exactly for every finite v, NaN for NaN and ±∞.
-    let zero = T::zero();
-    let finite = |v: T| (v - v).eq_mask(zero);
-    let mut ok = finite(time) & finite(limits[0]) & finite(limits[1]) & finite(rudder);
-    for k in 0..20 {
-        ok = ok & finite(next[k]);
-    }
-    let speed2 = next[9] * next[9] + next[10] * next[10] + next[11] * next[11];
-    let rate2 = next[12] * next[12] + next[13] * next[13] + next[14] * next[14];
-    ok = ok
-        & speed2.le(c(MAX_SPEED_M_S * MAX_SPEED_M_S))
-        & rate2.le(c(MAX_BODY_RATE_RAD_S * MAX_BODY_RATE_RAD_S))
-        & next[15].abs().le(c(MAX_JOINT_RATE_RAD_S))
-        & next[16].abs().le(c(MAX_JOINT_RATE_RAD_S))
-        & next[7].abs().le(c(MAX_JOINT_ANGLE_RAD))
-        & next[8].abs().le(c(MAX_JOINT_ANGLE_RAD))
-        & next[2].abs().le(c(MAX_DEPTH_M));
-    // nalgebra's norm_squared of the move: 0 + ((d₀² + d₁²) + d₂²).
-    let (d0, d1, d2) = (
-        next[0] - before[0],
-        next[1] - before[1],
-        next[2] - before[2],
-    );
-    let moved = zero + (d0 * d0 + d1 * d1 + d2 * d2);
-    let gained = next[18] - before[18];
-    ok & moved.le(bounds.reach_squared) & zero.le(gained) & gained.le(bounds.energy)
-}
-
-/// `current` moved toward `command` by at most `max_move`.
-#[inline(always)]
-fn toward<T: Lane>(current: T, command: T, max_move: T) -> T {
-    current + (command - current).clamp(-max_move, max_move)
-}
-
-/// The actuators through one physics step.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Actuators<T: Lane = f64> {
-    /// Stop angles (rad), held.
-    pub(crate) limits: [T; 2],
-    /// Thrust command (N), which the thrust lags.
-    pub(crate) thrust_cmd: T,
-    /// Rudder deflection (rad), held.
-    pub(crate) rudder: T,
-    /// Rudder rate over the step (rad/s).
-    pub(crate) rudder_rate: T,
-}
-
-/// ẏ at (t, y) for one env, on the chosen dynamics path, and whether it is valid.
-#[inline(never)]
-fn derivative(
-    model: &Model,
-    sea: &Sea,
-    path: DynamicsPath,
-    t: f64,
-    y: &Coordinates,
-    actuators: &Actuators,
-) -> (Coordinates, bool) {
-    match path {
-        DynamicsPath::Fast => {
-            let physics = &model.physics;
-            derivative_lanes(physics, sea, t, y, actuators, |kin, v, l, _| {
-                forward::accelerations_lanes(physics, kin, v, l)
-            })
-        }
-        DynamicsPath::Algorithm1 => {
-            derivative_lanes(&model.physics, sea, t, y, actuators, |kin, v, l, a| {
-                match forward::accelerations_algorithm1(model, sea, kin, v, l, a, t) {
-                    Some(acc) => (acc, true),
-                    None => (Generalized::zeros(), false),
-                }
-            })
-        }
-    }
-}
-
-/// ẏ at (t, y), with the stops and the rudder held and the thrust lagging its command, for
-/// one env or a pack; `accelerations` solves the dynamics. Also where it is valid.
-#[inline(always)]
-pub(crate) fn derivative_lanes<T: Lane, W: Water<T>>(
-    model: &Physics<T>,
-    sea: &W,
-    t: T,
-    y: &Coordinates<T>,
-    actuators: &Actuators<T>,
-    accelerations: impl Fn(
-        &Kinematics<T>,
-        &GeneralizedOf<T>,
-        &Loads<T>,
-        &Actuation<T>,
-    ) -> (GeneralizedOf<T>, T::Mask),
-) -> (Coordinates<T>, T::Mask) {
-    let (limits, thrust_cmd) = (actuators.limits, actuators.thrust_cmd);
-    let position = Vector3::new(y[0], y[1], y[2]);
-    let attitude = Quaternion::from_vector(nalgebra::Vector4::new(y[4], y[5], y[6], y[3]));
-    let joints = [y[7], y[8]];
-    let velocity = GeneralizedOf::<T>::from_array_storage(nalgebra::ArrayStorage([[
-        y[9], y[10], y[11], y[12], y[13], y[14], y[15], y[16],
-    ]]));
-    let thrust = y[17];
-    let kin = Kinematics::new(model, &position, &attitude, &joints);
-    let actuation = Actuation {
-        limits,
-        thrust,
-        rudder: actuators.rudder,
-        rudder_rate: actuators.rudder_rate,
-    };
-    let l = loads::compute(model, sea, &kin, &velocity, &actuation, t, true);
-    let (acc, ok) = accelerations(&kin, &velocity, &l, &actuation);
-    let linear = Vector3::new(velocity[0], velocity[1], velocity[2]);
-    // q̇ = q ⊗ (0, ω) / 2, as nalgebra's quaternion product writes it (coordinates i, j, k, w).
-    let (a0, a1, a2, a3) = (y[4], y[5], y[6], y[3]);
-    let (b0, b1, b2, b3) = (velocity[3], velocity[4], velocity[5], T::zero());
-    let half = T::splat(0.5);
-    let q_w = (a3 * b3 - a0 * b0 - a1 * b1 - a2 * b2) * half;
-    let q_i = (a3 * b0 + a0 * b3 + a1 * b2 - a2 * b1) * half;
-    let q_j = (a3 * b1 - a0 * b2 + a1 * b3 + a2 * b0) * half;
-    let q_k = (a3 * b2 + a0 * b1 - a1 * b0 + a2 * b3) * half;
-    let mut dy = crate::simd::zeros::<T, 20, 1>();
-    dy.fixed_rows_mut::<3>(0)
-        .copy_from(&crate::simd::mat_vec(&kin.rotation, &linear));
-    dy[3] = q_w;
-    dy[4] = q_i;
-    dy[5] = q_j;
-    dy[6] = q_k;
-    dy[7] = velocity[6];
-    dy[8] = velocity[7];
-    dy.fixed_rows_mut::<8>(9).copy_from(&acc);
-    dy[17] = (thrust_cmd - thrust) / model.propeller.time_constant;
-    dy[18] = l.propeller_power;
-    dy[19] = l.rudder_power;
-    (dy, ok)
-}
-
-/// One physics step of the lane kernel: RK4 for a pack of envs on the fast path, and where
-/// it is valid ([`crate::simd::kernel`] compiles it once per instruction set).
-pub(crate) type PackStep<L> = fn(
-    &Physics<L>,
-    &SeaPack<'_, L>,
-    L,
-    &Coordinates<L>,
-    L,
-    &Actuators<L>,
-) -> (Coordinates<L>, <L as Lane>::Mask);
-
-/// ẏ for a pack on the fast path: [`derivative_lanes`] for a four-lane type.
-#[inline(always)]
-pub(crate) fn derivative_pack<L: Lane4>(
-    model: &Physics<L>,
-    sea: &SeaPack<'_, L>,
-    t: L,
-    y: &Coordinates<L>,
-    actuators: &Actuators<L>,
-) -> (Coordinates<L>, L::Mask) {
-    derivative_lanes(
-        model,
-        sea,
-        t,
-        y,
-        actuators,
-        #[inline(always)]
-        |kin, v, l, _| forward::accelerations_lanes(model, kin, v, l),
-    )
-}
-
 /// The outcome of a pack step for each lane: None for a lane that held no simulator.
 pub type PackResults = [Option<Result<(), SimError>>; WIDTH];
 
@@ -669,8 +399,8 @@ impl Simulator {
     }
 }
 
-/// [`Simulator::step`]`(n)` for up to [`WIDTH`] simulators at once, in lanes, with `stage`
-/// computing the derivatives. Each lane's result and final state are bitwise those of its
+/// [`Simulator::step`]`(n)` for up to [`WIDTH`] simulators at once, in lanes, with
+/// `integrate` the RK4 step of a pack. Each lane's result and final state are bitwise those of its
 /// own `step(n)`: a lane that diverges keeps its last accepted state and stops while the
 /// others go on. Simulators that cannot share a pack ([`Simulator::packable_with`]) are
 /// stepped one by one.
@@ -678,7 +408,7 @@ impl Simulator {
 pub(crate) fn step_pack_with<L: Lane4>(
     sims: &mut [Option<&mut Simulator>; WIDTH],
     n: usize,
-    stage: PackStep<L>,
+    integrate: PackStep<L>,
 ) -> PackResults {
     let Some(first) = sims.iter().position(Option::is_some) else {
         return [const { None }; WIDTH];
@@ -692,100 +422,37 @@ pub(crate) fn step_pack_with<L: Lane4>(
         return std::array::from_fn(|l| sims[l].as_deref_mut().map(|s| s.step(n)));
     }
     let mut results: PackResults = std::array::from_fn(|l| active[l].then_some(Ok(())));
-    let mut states: [State; WIDTH];
-    {
+    let lanes: [Carried; WIDTH] = {
         let lead: &Simulator = sims[first].as_deref().expect("the first active lane");
         // Empty lanes compute a copy of the first simulator; their results are dropped.
         let refs: [&Simulator; WIDTH] = std::array::from_fn(|l| sims[l].as_deref().unwrap_or(lead));
-        states = refs.map(|s| s.state);
         let physics: Physics<L> = Physics::pack(refs.map(|s| &s.model.physics));
         let sea = SeaPack::new(refs.map(|s| &s.sea));
-        let lanes = |f: &dyn Fn(&Simulator) -> f64| L::from_array(refs.map(f));
-        let dt = lanes(&|s| s.dt);
-        let thrust_cmd = lanes(&|s| s.command.thrust);
-        let commanded = [
-            lanes(&|s| s.command.limits[0]),
-            lanes(&|s| s.command.limits[1]),
-        ];
-        let commanded_rudder = lanes(&|s| s.command.rudder);
-        let stop_move = lanes(&|s| s.model.joint.limit_rate * s.dt);
-        let rudder_move = lanes(&|s| s.model.rudder.rate * s.dt);
-        let scalar_bounds = refs.map(|s| s.step_bounds());
-        let bounds = StepBounds {
-            reach_squared: L::from_array(scalar_bounds.map(|b| b.reach_squared)),
-            energy: L::from_array(scalar_bounds.map(|b| b.energy)),
-        };
-        // The state stays packed through the n steps: coordinates, time, stops and rudder.
-        let ys = states.map(|s| pack(&s));
-        let mut y =
-            Coordinates::<L>::from_fn(|i, _| L::from_array(std::array::from_fn(|l| ys[l][i])));
-        let mut time = L::from_array(states.map(|s| s.time));
-        let mut held = [
-            L::from_array(states.map(|s| s.limits[0])),
-            L::from_array(states.map(|s| s.limits[1])),
-        ];
-        let mut held_rudder = L::from_array(states.map(|s| s.rudder));
-        let mut live = L::mask_from_array(active);
-        for _ in 0..n {
-            if crate::interrupt::requested() {
-                let (live, time) = (L::mask_to_array(live), time.to_array());
+        let controls = refs.map(|s| s.controls());
+        let controls: Controls<L> = Pack::pack(controls.each_ref());
+        // The state stays packed through the n steps.
+        let carried = refs.map(|s| Carried::of(&s.state));
+        let mut x: Carried<L> = Pack::pack(carried.each_ref());
+        step::run(
+            &mut x,
+            L::mask_from_array(active),
+            &controls,
+            n,
+            |t, y, h, actuators| integrate(&physics, &sea, t, y, h, actuators),
+            |stopped, time, why| {
+                let (stopped, time) = (L::mask_to_array(stopped), time.to_array());
                 for l in 0..WIDTH {
-                    if live[l] {
-                        results[l] = Some(Err(SimError::Interrupted { time: time[l] }));
+                    if stopped[l] {
+                        results[l] = Some(Err(why.error(time[l])));
                     }
                 }
-                break;
-            }
-            let limits = [
-                toward(held[0], commanded[0], stop_move),
-                toward(held[1], commanded[1], stop_move),
-            ];
-            let rudder = toward(held_rudder, commanded_rudder, rudder_move);
-            let actuators = Actuators {
-                limits,
-                thrust_cmd,
-                rudder,
-                rudder_rate: (rudder - held_rudder) / dt,
-            };
-            let (y1, ok) = stage(&physics, &sea, time, &y, dt, &actuators);
-            let next = with_unit_attitude(&y1);
-            let next_time = time + dt;
-            let accept = live & ok & accepted(&y, &next, next_time, limits, rudder, &bounds);
-            let refused = live & !accept;
-            if L::any(refused) {
-                let (refused, time) = (L::mask_to_array(refused), time.to_array());
-                for l in 0..WIDTH {
-                    if refused[l] {
-                        results[l] = Some(Err(SimError::Diverged { time: time[l] }));
-                    }
-                }
-            }
-            live = accept;
-            y = Select::select(accept, next, y);
-            time = L::select(accept, next_time, time);
-            held = [
-                L::select(accept, limits[0], held[0]),
-                L::select(accept, limits[1], held[1]),
-            ];
-            held_rudder = L::select(accept, rudder, held_rudder);
-            if !L::any(live) {
-                break;
-            }
-        }
-        let (time, held, held_rudder) = (
-            time.to_array(),
-            held.map(|h| h.to_array()),
-            held_rudder.to_array(),
+            },
         );
-        let columns: [[f64; WIDTH]; 20] = std::array::from_fn(|i| y[i].to_array());
-        for l in 0..WIDTH {
-            let y = Coordinates::from_fn(|i, _| columns[i][l]);
-            states[l] = unpack(&y, time[l], [held[0][l], held[1][l]], held_rudder[l]);
-        }
-    }
-    for (sim, state) in sims.iter_mut().zip(states) {
+        x.lanes()
+    };
+    for (sim, x) in sims.iter_mut().zip(lanes) {
         if let Some(sim) = sim {
-            sim.state = state;
+            sim.state = x.state();
         }
     }
     results
@@ -1134,6 +801,7 @@ fn check_stops_hold(model: &Model) -> Result<(), ConfigError> {
 mod tests {
     use super::*;
     use crate::state::envelope::*;
+    use crate::step::accept::accepted;
 
     /// The step acceptance in lanes makes the decision the state's own checks make:
     /// [`State::is_physical`] of the next state, the reach and the energy bound.
@@ -1186,14 +854,7 @@ mod tests {
             let expected = next.is_physical()
                 && (next.position - before.position).norm_squared() <= bounds.reach_squared
                 && (0.0..=bounds.energy).contains(&gained);
-            let got = accepted(
-                &pack(&before),
-                &pack(&next),
-                next.time,
-                next.limits,
-                next.rudder,
-                &bounds,
-            );
+            let got = accepted(&Carried::of(&before).y, &Carried::of(&next), &bounds);
             assert_eq!(got, expected, "{next:?}");
             if got {
                 accepted_count += 1;

@@ -26,7 +26,9 @@ use crate::integrate::rk4_lanes;
 use crate::model::Physics;
 use crate::sea::SeaPack;
 pub use crate::sim::PackResults;
-use crate::sim::{Actuators, Simulator, derivative_pack, step_pack_with};
+use crate::sim::{Simulator, step_pack_with};
+use crate::step::coords::Coordinates;
+use crate::step::stage::{Actuators, derivative_pack};
 
 use super::{F64x4, Mask4, WIDTH};
 
@@ -104,8 +106,6 @@ pub fn step_pack_on(
     }
 }
 
-type Coordinates<L> = nalgebra::SVector<L, 20>;
-
 /// The baseline build of the pack step.
 #[inline(never)]
 fn portable_run(sims: &mut [Option<&mut Simulator>; WIDTH], n: usize) -> PackResults {
@@ -153,8 +153,8 @@ mod avx2 {
     use crate::integrate::rk4_lanes;
     use crate::model::Physics;
     use crate::sea::SeaPack;
-    use crate::sim::{Actuators, derivative_pack};
     use crate::simd::{Lane, Lane4, WIDTH};
+    use crate::step::stage::{Actuators, derivative_pack};
 
     /// Four f64 lanes in an AVX register. Every operation is the IEEE operation per lane
     /// (add, sub, mul, div, sqrt are correctly rounded; negation and |x| only touch the sign
