@@ -20,6 +20,7 @@
 //! ```
 
 pub mod autopilot;
+mod checks;
 pub mod dynamics;
 pub mod error;
 pub mod foil;
@@ -35,6 +36,7 @@ pub mod sea;
 pub mod sim;
 pub mod simd;
 pub mod spatial;
+pub mod stability;
 pub mod state;
 pub(crate) mod step;
 pub mod trig;

@@ -1,8 +1,9 @@
 //! The simulator: an immutable vehicle model, a sea, a state, a physics step. The control period is the caller's: a
 //! command (stop angles, thrust) holds until changed, and `step` advances whole physics steps.
 
-use nalgebra::{Quaternion, Vector3};
+use nalgebra::Vector3;
 
+use crate::checks;
 use crate::dynamics::mass_matrix::{self, Matrix8};
 use crate::error::{ConfigError, SimError};
 use crate::kinematics::Kinematics;
@@ -15,6 +16,8 @@ use crate::state::State;
 use crate::step::accept::StepBounds;
 use crate::step::stage::{self, PackStep};
 use crate::step::{self, Carried, Controls};
+
+pub use crate::stability::{REFERENCE_SPEED_M_S, RK4_STABLE_PRODUCT, StiffestMode, stiffest_mode};
 
 pub use crate::step::stage::DynamicsPath;
 
@@ -48,26 +51,11 @@ pub struct Simulator {
 impl Simulator {
     /// A simulator for `config` with physics step `dt` (s), at the paper's initial state.
     pub fn new(config: Config, dt: f64) -> Result<Self, ConfigError> {
-        if !(dt.is_finite() && dt > 0.0 && dt <= 0.05) {
-            return Err(ConfigError::OutOfRange {
-                field: "dt".into(),
-                value: dt,
-                range: "(0, 0.05] s".into(),
-            });
-        }
+        checks::check_dt(dt)?;
         let sea = Sea::new(&config.sea, &config.current)?;
         let model = Model::new(config)?;
-        check_thrust_within_envelope(&model)?;
-        check_stops_hold(&model)?;
-        let stiffest = stiffest_mode(&model);
-        let max_dt = stiffest.max_dt();
-        if max_dt.is_nan() || dt > max_dt {
-            return Err(ConfigError::OutOfRange {
-                field: "dt".into(),
-                value: dt,
-                range: stiffest.stable_range(),
-            });
-        }
+        checks::check_thrust_within_envelope(&model)?;
+        checks::check_stops_and_step(&model, dt)?;
         let limit = model.joint.limit;
         let state = paper_initial_state(limit);
         Ok(Simulator {
@@ -162,19 +150,7 @@ impl Simulator {
     /// changes.
     pub fn perturb(&mut self, p: &Perturbation) -> Result<(), ConfigError> {
         self.model.perturb(p);
-        let checked = check_stops_hold(&self.model).and_then(|()| {
-            let stiffest = stiffest_mode(&self.model);
-            let max_dt = stiffest.max_dt();
-            if max_dt.is_nan() || self.dt > max_dt {
-                Err(ConfigError::OutOfRange {
-                    field: "dt".into(),
-                    value: self.dt,
-                    range: stiffest.stable_range(),
-                })
-            } else {
-                Ok(())
-            }
-        });
+        let checked = checks::check_stops_and_step(&self.model, self.dt);
         if checked.is_err() {
             // Back to the perturbation in effect (each application starts from the config).
             let previous = self.perturbation;
@@ -224,9 +200,9 @@ impl Simulator {
         let max = self.model.joint.limit_max;
         // Static names: a valid command allocates nothing (this runs every control step).
         for (name, l) in ["limits[0]", "limits[1]"].iter().zip(command.limits) {
-            check_range(name, l, 0.0, max)?;
+            checks::check_range(name, l, 0.0, max)?;
         }
-        check_range(
+        checks::check_range(
             "thrust",
             command.thrust,
             0.0,
@@ -234,7 +210,7 @@ impl Simulator {
         )?;
         // Without a rudder the only valid command is 0 (the range [0, 0]).
         let rudder_max = self.model.rudder.max_deflection;
-        check_range("rudder", command.rudder, -rudder_max, rudder_max)?;
+        checks::check_range("rudder", command.rudder, -rudder_max, rudder_max)?;
         self.command = command;
         Ok(())
     }
@@ -359,23 +335,6 @@ pub fn paper_initial_state(limit: f64) -> State {
     )
 }
 
-fn check_range(name: &str, value: f64, lo: f64, hi: f64) -> Result<(), SimError> {
-    if !value.is_finite() {
-        return Err(SimError::NotFinite {
-            name: name.into(),
-            value,
-        });
-    }
-    if value < lo || value > hi {
-        return Err(SimError::OutOfRange {
-            name: name.into(),
-            value,
-            range: format!("[{lo}, {hi}]"),
-        });
-    }
-    Ok(())
-}
-
 /// [ν, q̇] of a state.
 pub fn velocity_of(s: &State) -> Generalized {
     let mut v = Generalized::zeros();
@@ -462,143 +421,6 @@ pub(crate) fn step_pack_with<L: Lane4>(
 /// times the envelope speed × dt, the propeller uses at most this times its power bound × dt.
 pub const MAX_STEP_FACTOR: f64 = 2.0;
 
-/// RK4's stability limit used for the physics step: dt · λ ≤ 2.5 for the fastest rate λ
-/// (1/s) that the parameters imply (RK4 is stable to 2.78 on the negative real axis and 2.83
-/// on the imaginary axis; the margin covers the estimate).
-pub const RK4_STABLE_PRODUCT: f64 = 2.5;
-
-/// Reference speed for the velocity-dependent rates (m/s, and rad/s for the hull's rotation):
-/// the fastest wave orbital speed A ω in the validity range (1 m × 4 rad/s).
-pub const REFERENCE_SPEED_M_S: f64 = 4.0;
-
-/// Largest force coefficient of the foil tables used for the foils' damping rate (–): the
-/// flat plate's drag at 90°, about 2.
-const FOIL_COEFFICIENT: f64 = 2.0;
-
-/// The stiffest mode of a model: its rate λ (1/s) and what it is.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StiffestMode {
-    /// λ (1/s): the largest eigenvalue magnitude estimated for the linearised dynamics.
-    pub rate: f64,
-    /// Which mode it is.
-    pub mode: &'static str,
-}
-
-impl StiffestMode {
-    /// The largest physics step RK4 is stable with: [`RK4_STABLE_PRODUCT`] / λ (s).
-    pub fn max_dt(&self) -> f64 {
-        RK4_STABLE_PRODUCT / self.rate
-    }
-
-    /// The accepted dt range, with the bound and its reason, for an error message.
-    pub fn stable_range(&self) -> String {
-        format!(
-            "(0, {:.3e}] s for this configuration (RK4 needs dt·λ ≤ {RK4_STABLE_PRODUCT}; its \
-             stiffest mode, {}, has λ = {:.3e} 1/s)",
-            self.max_dt(),
-            self.mode,
-            self.rate
-        )
-    }
-}
-
-/// The fastest rate the parameters imply, from the inverse mass matrix's diagonal at rest
-/// (its largest value over joint angles 0 and ±L_max, which gives the lightest effective
-/// inertia of each coordinate):
-/// - each wing on its stop: the roots of I s² + (c_s + b + c_foil) s + k_s, with I the
-///   lightest effective inertia of the wings' modes (from the joints' 2×2 block of M⁻¹), c_foil = ρ S C r² V (foil damping at the reference speed V, r the
-///   hinge-to-pressure-centre distance, C = 2); a free wing: (b + c_foil)/I;
-/// - the hull's linear and quadratic damping (at the reference speed) and the foils' drag on
-///   it, per coordinate: c / m;
-/// - the hull's hydrostatic heave, roll and pitch: √(k / m) from the waterplane;
-/// - the propeller lag: 1/τ_T.
-pub fn stiffest_mode(model: &Model) -> StiffestMode {
-    let (minv, coupling) = inverse_mass_diagonal(model);
-    // The two wings move each other through the hull: their joint rates respond to joint
-    // torques through the 2×2 block [[a, b], [b, d]] of M⁻¹, whose largest eigenvalue (not
-    // a alone) is the lightest effective inertia of a wing mode (both wings together or
-    // against each other).
-    let (a, d) = (minv[6], minv[7]);
-    let wing_mode = 0.5 * (a + d) + (0.25 * (a - d) * (a - d) + coupling * coupling).sqrt();
-    let mut worst = StiffestMode {
-        rate: 1.0 / model.propeller.time_constant,
-        mode: "the propeller lag",
-    };
-    let mut consider = |rate: f64, mode: &'static str| {
-        // A NaN rate (a degenerate inertia) counts as the stiffest: it is refused.
-        if rate.is_nan() || rate > worst.rate {
-            worst = StiffestMode { rate, mode };
-        }
-    };
-    let (rho, g, v) = (model.density, model.gravity, REFERENCE_SPEED_M_S);
-    let j = &model.joint;
-    for wing in &model.wings {
-        let inertia = 1.0 / wing_mode;
-        let r = wing.pressure_centre.norm();
-        let foil = rho * wing.area * FOIL_COEFFICIENT * r * r * v;
-        let (k, c) = (j.stop_stiffness, j.stop_damping + j.friction + foil);
-        let disc = c * c - 4.0 * k * inertia;
-        let stop = if disc >= 0.0 {
-            (c + disc.sqrt()) / (2.0 * inertia)
-        } else {
-            (k / inertia).sqrt()
-        };
-        consider(
-            stop,
-            "a wing on its stop (stiffness, damping, foil and inertia)",
-        );
-        consider(
-            (j.friction + foil) / inertia,
-            "a free wing (friction and foil damping)",
-        );
-        let foil_on_hull = rho * wing.area * FOIL_COEFFICIENT * v;
-        for (k, &m) in minv.iter().take(3).enumerate() {
-            let h = &model.hull;
-            let c = h.linear_damping[k] + 2.0 * h.quadratic_damping[k] * v + 2.0 * foil_on_hull;
-            consider(c * m, "the hull's damping and the foils' drag on it");
-        }
-    }
-    let h = &model.hull;
-    for (k, &m) in minv.iter().enumerate().take(6).skip(3) {
-        let c = h.linear_damping[k] + 2.0 * h.quadratic_damping[k] * v;
-        consider(c * m, "the hull's rotational damping");
-    }
-    let (a, b) = (h.semi_axes.x, h.semi_axes.y);
-    let area = std::f64::consts::PI * a * b;
-    consider((rho * g * area * minv[2]).sqrt(), "the hull's heave");
-    consider(
-        (rho * g * area * b * b / 4.0 * minv[3]).sqrt(),
-        "the hull's roll",
-    );
-    consider(
-        (rho * g * area * a * a / 4.0 * minv[4]).sqrt(),
-        "the hull's pitch",
-    );
-    worst
-}
-
-/// The diagonal of M⁻¹ at rest and its joint-joint coupling |(M⁻¹)₆₇|, each the largest over
-/// the joint angles 0 and ±L_max (kg⁻¹, kg⁻¹m⁻²).
-fn inverse_mass_diagonal(model: &Model) -> ([f64; 8], f64) {
-    let mut out = [0.0f64; 8];
-    let mut coupling = 0.0f64;
-    let l = model.joint.limit_max;
-    for joints in [[0.0, 0.0], [l, -l], [-l, l]] {
-        let kin = Kinematics::new(model, &Vector3::zeros(), &Quaternion::identity(), &joints);
-        let m = mass_matrix::composite(model, &kin).to_dense();
-        // M is symmetric positive definite for every validated config; a failed inverse
-        // would mean an infinitely light coordinate, refused by an infinite rate.
-        let inv = m
-            .try_inverse()
-            .unwrap_or_else(|| Matrix8::from_element(f64::INFINITY));
-        for (k, o) in out.iter_mut().enumerate() {
-            *o = o.max(inv[(k, k)].abs());
-        }
-        coupling = coupling.max(inv[(6, 7)].abs());
-    }
-    (out, coupling)
-}
-
 impl Simulator {
     /// An upper bound of the propeller's electrical power at full thrust and any speed in the
     /// envelope (W): T (u + √(2T/(ρA))) / η_p ≥ T (u + v_i) / η_p.
@@ -614,187 +436,8 @@ impl Simulator {
     /// propeller energy and the physical envelope. The error names the entry, the range and
     /// the value.
     pub fn check_state(&self, state: &State) -> Result<(), SimError> {
-        const NAMES: [&str; 24] = [
-            "time",
-            "position[0]",
-            "position[1]",
-            "position[2]",
-            "attitude_wxyz[0]",
-            "attitude_wxyz[1]",
-            "attitude_wxyz[2]",
-            "attitude_wxyz[3]",
-            "joints[0]",
-            "joints[1]",
-            "twist[0]",
-            "twist[1]",
-            "twist[2]",
-            "twist[3]",
-            "twist[4]",
-            "twist[5]",
-            "joint_rates[0]",
-            "joint_rates[1]",
-            "limits[0]",
-            "limits[1]",
-            "thrust",
-            "propeller_energy",
-            "rudder",
-            "rudder_energy",
-        ];
-        for (name, value) in NAMES.iter().zip(state.to_array()) {
-            if !value.is_finite() {
-                return Err(SimError::NotFinite {
-                    name: format!("state.{name}"),
-                    value,
-                });
-            }
-        }
-        let tolerance = crate::state::envelope::QUATERNION_NORM_TOLERANCE;
-        let norm = state.attitude.norm();
-        if (norm - 1.0).abs() > tolerance {
-            return Err(SimError::OutOfRange {
-                name: "state.attitude_wxyz (its norm)".into(),
-                value: norm,
-                range: format!("[1 − {tolerance:e}, 1 + {tolerance:e}] (a unit quaternion)"),
-            });
-        }
-        // The integration may leave a stop angle or the thrust a rounding error past its
-        // bound: such a state is the simulator's own and is accepted.
-        let within = |name: &str, value: f64, hi: f64, unit: &str| {
-            let slack = 1e-9 * hi.max(1.0);
-            if (-slack..=hi + slack).contains(&value) {
-                Ok(())
-            } else {
-                Err(SimError::OutOfRange {
-                    name: name.into(),
-                    value,
-                    range: format!("[0, {hi}] {unit}"),
-                })
-            }
-        };
-        let max = self.model.joint.limit_max;
-        within("state.limits[0]", state.limits[0], max, "rad")?;
-        within("state.limits[1]", state.limits[1], max, "rad")?;
-        within(
-            "state.thrust",
-            state.thrust,
-            self.model.propeller.max_thrust,
-            "N",
-        )?;
-        if state.propeller_energy < 0.0 {
-            return Err(SimError::OutOfRange {
-                name: "state.propeller_energy".into(),
-                value: state.propeller_energy,
-                range: "[0, inf) J".into(),
-            });
-        }
-        let rudder_max = self.model.rudder.max_deflection;
-        if state.rudder.abs() > rudder_max + 1e-9 * rudder_max.max(1.0) {
-            return Err(SimError::OutOfRange {
-                name: "state.rudder".into(),
-                value: state.rudder,
-                range: format!("[−{rudder_max}, {rudder_max}] rad (0 without a rudder)"),
-            });
-        }
-        if state.rudder_energy < 0.0 {
-            return Err(SimError::OutOfRange {
-                name: "state.rudder_energy".into(),
-                value: state.rudder_energy,
-                range: "[0, inf) J".into(),
-            });
-        }
-        if let Some((quantity, value, bound)) = state.envelope_violation() {
-            return Err(SimError::OutOfRange {
-                name: format!("state: {quantity}"),
-                value,
-                range: format!("[−{bound}, {bound}] (the physical envelope)"),
-            });
-        }
-        Ok(())
+        checks::check_state(&self.model, state)
     }
-}
-
-/// Refuses a propeller that could drive the hull out of the physical envelope: at full thrust
-/// the hull's terminal surge speed (where D_l u + D_q u² = T, the foils' drag left out)
-/// must stay within half the envelope speed, and the terminal pitch and yaw rates from the
-/// thrust's moment within half the envelope rate (the other half is left to the waves), and
-/// the thrust may accelerate the whole vehicle by at most one g. The error states the largest
-/// thrust this vehicle allows.
-fn check_thrust_within_envelope(model: &Model) -> Result<(), ConfigError> {
-    use crate::state::envelope::{MAX_BODY_RATE_RAD_S, MAX_SPEED_M_S};
-    let h = &model.hull;
-    let p = &model.propeller;
-    let resisted = |k: usize, v: f64| h.linear_damping[k] * v + h.quadratic_damping[k] * v * v;
-    // The largest thrust per axis: surge force, pitch moment p_z T, yaw moment p_y T.
-    let limits = [
-        (
-            resisted(0, 0.5 * MAX_SPEED_M_S),
-            1.0,
-            "its terminal surge speed",
-        ),
-        (
-            resisted(4, 0.5 * MAX_BODY_RATE_RAD_S),
-            p.position.z.abs(),
-            "its terminal pitch rate",
-        ),
-        (
-            resisted(5, 0.5 * MAX_BODY_RATE_RAD_S),
-            p.position.y.abs(),
-            "its terminal yaw rate",
-        ),
-    ];
-    // And no faster than one g on the whole vehicle (hull, wings, surge added mass): a
-    // propeller that accelerates it harder reaches the envelope speed within a second.
-    let vehicle_mass = 1.0 / h.linear_inertia_inverse.x;
-    let by_mass = [(
-        vehicle_mass * model.gravity,
-        1.0,
-        "its acceleration of the whole vehicle",
-    )];
-    for (resistance, lever, what) in limits.into_iter().chain(by_mass) {
-        if lever > 0.0 && p.max_thrust * lever > resistance {
-            let max = resistance / lever;
-            return Err(ConfigError::OutOfRange {
-                field: "propeller.max_thrust_n".into(),
-                value: p.max_thrust,
-                range: format!(
-                    "[0, {max:.4e}] N for this hull's damping ({what} at full thrust must stay \
-                     within half the physical envelope)"
-                ),
-            });
-        }
-    }
-    Ok(())
-}
-
-/// Refuses stops too weak to hold their wing: a stop at L_max must keep the wing short of
-/// 180° (the envelope's joint angle) under the foil torque at the reference speed,
-/// ½ ρ S C V² r, plus the wing's weight in water times its lever (an acceleration of one g on
-/// its centre of mass): k_s (π − L_max − w) ≥ that torque. The error states the least
-/// stiffness this wing needs.
-fn check_stops_hold(model: &Model) -> Result<(), ConfigError> {
-    let j = &model.joint;
-    let travel = crate::state::envelope::MAX_JOINT_ANGLE_RAD - j.limit_max - j.stop_transition;
-    let v = REFERENCE_SPEED_M_S;
-    let torque = model
-        .wings
-        .iter()
-        .map(|w| {
-            let foil = 0.5 * model.density * w.area * FOIL_COEFFICIENT * v * v;
-            foil * w.pressure_centre.norm() + w.body.mass * model.gravity * w.body.com.norm()
-        })
-        .fold(0.0, f64::max);
-    let needed = torque / travel.max(f64::MIN_POSITIVE);
-    if j.stop_stiffness < needed {
-        return Err(ConfigError::OutOfRange {
-            field: "joint.stop_stiffness_n_m_rad".into(),
-            value: j.stop_stiffness,
-            range: format!(
-                "[{needed:.4e}, 1e7] N m/rad for this wing (its stops must hold the foil torque \
-                 at {v} m/s and the wing's inertia short of 180°)"
-            ),
-        });
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -1,0 +1,145 @@
+//! Stability analysis, out of the step: the fastest rate the parameters imply (the
+//! linearised dynamics' stiffest mode) and the largest physics step RK4 is stable with.
+
+use nalgebra::{Quaternion, Vector3};
+
+use crate::dynamics::mass_matrix::{self, Matrix8};
+use crate::kinematics::Kinematics;
+use crate::model::Model;
+
+/// RK4's stability limit used for the physics step: dt · λ ≤ 2.5 for the fastest rate λ
+/// (1/s) that the parameters imply (RK4 is stable to 2.78 on the negative real axis and 2.83
+/// on the imaginary axis; the margin covers the estimate).
+pub const RK4_STABLE_PRODUCT: f64 = 2.5;
+
+/// Reference speed for the velocity-dependent rates (m/s, and rad/s for the hull's rotation):
+/// the fastest wave orbital speed A ω in the validity range (1 m × 4 rad/s).
+pub const REFERENCE_SPEED_M_S: f64 = 4.0;
+
+/// Largest force coefficient of the foil tables used for the foils' damping rate (–): the
+/// flat plate's drag at 90°, about 2.
+pub(crate) const FOIL_COEFFICIENT: f64 = 2.0;
+
+/// The stiffest mode of a model: its rate λ (1/s) and what it is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StiffestMode {
+    /// λ (1/s): the largest eigenvalue magnitude estimated for the linearised dynamics.
+    pub rate: f64,
+    /// Which mode it is.
+    pub mode: &'static str,
+}
+
+impl StiffestMode {
+    /// The largest physics step RK4 is stable with: [`RK4_STABLE_PRODUCT`] / λ (s).
+    pub fn max_dt(&self) -> f64 {
+        RK4_STABLE_PRODUCT / self.rate
+    }
+
+    /// The accepted dt range, with the bound and its reason, for an error message.
+    pub fn stable_range(&self) -> String {
+        format!(
+            "(0, {:.3e}] s for this configuration (RK4 needs dt·λ ≤ {RK4_STABLE_PRODUCT}; its \
+             stiffest mode, {}, has λ = {:.3e} 1/s)",
+            self.max_dt(),
+            self.mode,
+            self.rate
+        )
+    }
+}
+
+/// The fastest rate the parameters imply, from the inverse mass matrix's diagonal at rest
+/// (its largest value over joint angles 0 and ±L_max, which gives the lightest effective
+/// inertia of each coordinate):
+/// - each wing on its stop: the roots of I s² + (c_s + b + c_foil) s + k_s, with I the
+///   lightest effective inertia of the wings' modes (from the joints' 2×2 block of M⁻¹), c_foil = ρ S C r² V (foil damping at the reference speed V, r the
+///   hinge-to-pressure-centre distance, C = 2); a free wing: (b + c_foil)/I;
+/// - the hull's linear and quadratic damping (at the reference speed) and the foils' drag on
+///   it, per coordinate: c / m;
+/// - the hull's hydrostatic heave, roll and pitch: √(k / m) from the waterplane;
+/// - the propeller lag: 1/τ_T.
+pub fn stiffest_mode(model: &Model) -> StiffestMode {
+    let (minv, coupling) = inverse_mass_diagonal(model);
+    // The two wings move each other through the hull: their joint rates respond to joint
+    // torques through the 2×2 block [[a, b], [b, d]] of M⁻¹, whose largest eigenvalue (not
+    // a alone) is the lightest effective inertia of a wing mode (both wings together or
+    // against each other).
+    let (a, d) = (minv[6], minv[7]);
+    let wing_mode = 0.5 * (a + d) + (0.25 * (a - d) * (a - d) + coupling * coupling).sqrt();
+    let mut worst = StiffestMode {
+        rate: 1.0 / model.propeller.time_constant,
+        mode: "the propeller lag",
+    };
+    let mut consider = |rate: f64, mode: &'static str| {
+        // A NaN rate (a degenerate inertia) counts as the stiffest: it is refused.
+        if rate.is_nan() || rate > worst.rate {
+            worst = StiffestMode { rate, mode };
+        }
+    };
+    let (rho, g, v) = (model.density, model.gravity, REFERENCE_SPEED_M_S);
+    let j = &model.joint;
+    for wing in &model.wings {
+        let inertia = 1.0 / wing_mode;
+        let r = wing.pressure_centre.norm();
+        let foil = rho * wing.area * FOIL_COEFFICIENT * r * r * v;
+        let (k, c) = (j.stop_stiffness, j.stop_damping + j.friction + foil);
+        let disc = c * c - 4.0 * k * inertia;
+        let stop = if disc >= 0.0 {
+            (c + disc.sqrt()) / (2.0 * inertia)
+        } else {
+            (k / inertia).sqrt()
+        };
+        consider(
+            stop,
+            "a wing on its stop (stiffness, damping, foil and inertia)",
+        );
+        consider(
+            (j.friction + foil) / inertia,
+            "a free wing (friction and foil damping)",
+        );
+        let foil_on_hull = rho * wing.area * FOIL_COEFFICIENT * v;
+        for (k, &m) in minv.iter().take(3).enumerate() {
+            let h = &model.hull;
+            let c = h.linear_damping[k] + 2.0 * h.quadratic_damping[k] * v + 2.0 * foil_on_hull;
+            consider(c * m, "the hull's damping and the foils' drag on it");
+        }
+    }
+    let h = &model.hull;
+    for (k, &m) in minv.iter().enumerate().take(6).skip(3) {
+        let c = h.linear_damping[k] + 2.0 * h.quadratic_damping[k] * v;
+        consider(c * m, "the hull's rotational damping");
+    }
+    let (a, b) = (h.semi_axes.x, h.semi_axes.y);
+    let area = std::f64::consts::PI * a * b;
+    consider((rho * g * area * minv[2]).sqrt(), "the hull's heave");
+    consider(
+        (rho * g * area * b * b / 4.0 * minv[3]).sqrt(),
+        "the hull's roll",
+    );
+    consider(
+        (rho * g * area * a * a / 4.0 * minv[4]).sqrt(),
+        "the hull's pitch",
+    );
+    worst
+}
+
+/// The diagonal of M⁻¹ at rest and its joint-joint coupling |(M⁻¹)₆₇|, each the largest over
+/// the joint angles 0 and ±L_max (kg⁻¹, kg⁻¹m⁻²).
+fn inverse_mass_diagonal(model: &Model) -> ([f64; 8], f64) {
+    let mut out = [0.0f64; 8];
+    let mut coupling = 0.0f64;
+    let l = model.joint.limit_max;
+    for joints in [[0.0, 0.0], [l, -l], [-l, l]] {
+        let kin = Kinematics::new(model, &Vector3::zeros(), &Quaternion::identity(), &joints);
+        let m = mass_matrix::composite(model, &kin).to_dense();
+        // M is symmetric positive definite for every validated config; a failed inverse
+        // would mean an infinitely light coordinate, refused by an infinite rate.
+        let inv = m
+            .try_inverse()
+            .unwrap_or_else(|| Matrix8::from_element(f64::INFINITY));
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = o.max(inv[(k, k)].abs());
+        }
+        coupling = coupling.max(inv[(6, 7)].abs());
+    }
+    (out, coupling)
+}
