@@ -17,7 +17,6 @@
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-use crate::sea::Sea;
 use crate::simd::{Lane, Select, if_else};
 
 /// Submerged volume and its centroid.
@@ -145,20 +144,21 @@ pub fn ellipsoid_sliced(
     }
 }
 
-/// Strip buoyancy: each slice cut by the wave height at its own inertial position.
+/// Strip buoyancy: each slice cut by the wave height at its own inertial position, where
+/// `surface(x, y)` is the surface's height h (NED z) at the inertial point (x, y) (the
+/// sea's height at the time of the evaluation).
 pub fn ellipsoid_strips(
     semi_axes: &Vector3<f64>,
     rotation: &Matrix3<f64>,
     position: &Vector3<f64>,
-    sea: &Sea,
-    time: f64,
+    surface: impl Fn(f64, f64) -> f64,
     slices: usize,
 ) -> Hydrostatics {
     let down_in_body = rotation.row(2).transpose();
     let forward = rotation.column(0).into_owned();
     ellipsoid_sliced(semi_axes, &down_in_body, slices, |x| {
         let p = position + forward * x;
-        sea.height(p.x, p.y, time) - position.z
+        surface(p.x, p.y) - position.z
     })
 }
 

@@ -22,12 +22,10 @@ use nalgebra::{Matrix3, Vector3};
 use crate::error::ConfigError;
 use crate::hull::{self, Hydrostatics};
 use crate::params::{CurrentParams, SeaKind, SeaParams};
-use crate::simd::{Lane, Lane4, Pack, if_else};
-use wide::f64x4;
-
-use crate::trig::lanes::{exp_neg4, sin_cos4};
+use crate::simd::{F64x4, Lane, Lane4, Pack, exp_neg, if_else, sin_cos_lanes};
 use crate::trig::{BRANCHLESS_LIMIT, sin_cos};
 pub use current::Current;
+use num_traits::Zero;
 pub use regular::{Wave, WaveSample};
 pub use spectrum::Components;
 
@@ -136,7 +134,7 @@ impl Sea {
     }
 
     /// The sum over the components: one sin/cos pair and (when `velocity`) one exp each,
-    /// four components at a time in SIMD lanes, with four partial sums added in a fixed order
+    /// four components at a time in lanes, with four partial sums added in a fixed order
     /// at the end. Phases beyond the branch-free reduction's range (hours of simulated time,
     /// kilometres from the origin) take the exact sin/cos lane by lane, with the same bits
     /// wherever both are valid.
@@ -150,8 +148,9 @@ impl Sea {
     }
 }
 
-/// Σ over the packs of components at `p` and `t`; `exact` takes each lane's sin/cos from the
-/// scalar [`sin_cos`] (valid for any phase) instead of the branch-free [`sin_cos4`].
+/// Σ over the packs of components at `p` and `t`, four components at a time in the lane
+/// type ([`F64x4`]); `exact` takes each lane's sin/cos from the scalar [`sin_cos`] (valid for
+/// any phase) instead of the branch-free [`sin_cos_lanes`].
 #[inline(always)]
 fn spectral_sum(
     c: &Components,
@@ -160,36 +159,28 @@ fn spectral_sum(
     velocity: bool,
     exact: bool,
 ) -> WaveSample {
-    let (x, y, time) = (f64x4::splat(p.x), f64x4::splat(p.y), f64x4::splat(t));
-    let depth = f64x4::splat(p.z.max(0.0));
-    let zero = f64x4::splat(0.0);
+    let (x, y, time) = (F64x4::splat(p.x), F64x4::splat(p.y), F64x4::splat(t));
+    let depth = F64x4::splat(p.z.max(0.0));
+    let zero = F64x4::zero();
     let (mut elevation, mut vx, mut vy, mut vz) = (zero, zero, zero, zero);
     for pack in &c.packs {
-        let theta = f64x4::from(pack.kx) * x + f64x4::from(pack.ky) * y
-            - f64x4::from(pack.omega) * time
-            + f64x4::from(pack.phase);
+        let theta =
+            F64x4(pack.kx) * x + F64x4(pack.ky) * y - F64x4(pack.omega) * time + F64x4(pack.phase);
         let (s, cs) = if exact {
-            let pairs = theta.to_array().map(sin_cos);
-            (
-                f64x4::from(pairs.map(|(s, _)| s)),
-                f64x4::from(pairs.map(|(_, c)| c)),
-            )
+            F64x4::from_lane_pairs(|l| sin_cos(theta.0[l]))
         } else {
-            sin_cos4(theta)
+            sin_cos_lanes(theta)
         };
-        elevation += f64x4::from(pack.amplitude) * cs;
+        elevation += F64x4(pack.amplitude) * cs;
         if velocity {
-            let orbital = f64x4::from(pack.speed) * exp_neg4(-f64x4::from(pack.k) * depth);
+            let orbital = F64x4(pack.speed) * exp_neg(-F64x4(pack.k) * depth);
             let horizontal = orbital * cs;
-            vx += horizontal * f64x4::from(pack.cos_dir);
-            vy += horizontal * f64x4::from(pack.sin_dir);
+            vx += horizontal * F64x4(pack.cos_dir);
+            vy += horizontal * F64x4(pack.sin_dir);
             vz -= orbital * s;
         }
     }
-    let sum = |v: f64x4| {
-        let v = v.to_array();
-        (v[0] + v[1]) + (v[2] + v[3])
-    };
+    let sum = |v: F64x4| (v.0[0] + v.0[1]) + (v.0[2] + v.0[3]);
     WaveSample {
         height: -sum(elevation),
         velocity: Vector3::new(sum(vx), sum(vy), sum(vz)),
@@ -276,7 +267,13 @@ impl Water<f64> for Sea {
         time: f64,
         slices: usize,
     ) -> Hydrostatics {
-        hull::ellipsoid_strips(semi_axes, rotation, position, self, time, slices)
+        hull::ellipsoid_strips(
+            semi_axes,
+            rotation,
+            position,
+            |x, y| self.height(x, y, time),
+            slices,
+        )
     }
     #[inline(always)]
     fn current_velocity(&self) -> Vector3<f64> {
@@ -362,8 +359,7 @@ impl<L: Lane4> Water<L> for SeaPack<'_, L> {
                 &lane3(semi_axes, l),
                 &crate::simd::lane_of(rotation, l),
                 &lane3(position, l),
-                self.seas[l],
-                time[l],
+                |x, y| self.seas[l].height(x, y, time[l]),
                 slices,
             )
         });

@@ -61,8 +61,8 @@ pub struct Components {
     pub(crate) max_frequency: f64,
 }
 
-/// Components per [`Pack`].
-pub const LANES: usize = 4;
+/// Components per [`Pack`]: the lanes of the lane type the sum runs in.
+pub const LANES: usize = crate::simd::WIDTH;
 
 /// [`LANES`] components, column by column, in the form the sampling loop reads.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -4,7 +4,7 @@
 //! - [`Isa::Avx2`]: the generic physics on `avx2::Avx4`, a lane type whose operations are
 //!   the AVX instructions themselves (four lanes in one 256-bit register), with the pack step
 //!   and the derivative compiled with AVX2 (x86-64 CPUs since 2013);
-//! - [`Isa::Portable`]: the same on [`F64x4`] (plain arrays), compiled for the
+//! - [`Isa::Portable`]: the same on [`F64x4`] (`wide`'s vectors), compiled for the
 //!   build's baseline target (on x86-64, SSE2: two lanes per instruction); used everywhere
 //!   else.
 //!

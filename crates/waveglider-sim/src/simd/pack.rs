@@ -1,8 +1,9 @@
-//! [`F64x4`]: four f64 lanes as a plain array, every operation written lane by lane with the
-//! scalar operation: the portable build of the lane kernel (compiled for the baseline target,
-//! where the optimiser packs pairs of lanes into SSE2 registers). Each lane is computed by
-//! the scalar IEEE operation (no fused multiply–add: Rust never contracts). The AVX2 build
-//! has its own lane type on the AVX instructions ([`super::kernel`]). Also the [`Pack`]
+//! [`F64x4`]: four f64 lanes, the portable build's lane type (of the lane kernel and of the
+//! spectral sea's sum over its components): +, −, ×, ÷, √, |x|, negation, the comparisons and
+//! the selects are `wide`'s vector instructions for the build's baseline target (on x86-64,
+//! SSE2: two lanes per instruction), each the IEEE operation per lane; the rest goes lane by
+//! lane through the scalar functions. No fused multiply–add. The AVX2 build has its own lane
+//! type on the AVX instructions ([`super::kernel`]). Also the [`Pack`]
 //! trait, which packs four scalar models, waves or matrices into any four-lane type.
 
 use std::fmt::Debug;
@@ -12,20 +13,25 @@ use std::ops::{
 
 use nalgebra::SMatrix;
 use num_traits::{One, Zero};
+use wide::f64x4;
 
-use super::{Lane, Lane4};
-
-/// Lanes per pack.
-pub const WIDTH: usize = 4;
+use super::lane::{Lane, Lane4, WIDTH};
 
 /// Four f64 lanes: lane *l* belongs to env *l* of a pack.
 #[derive(Clone, Copy, PartialEq, Debug, Default)]
 #[repr(C, align(32))]
 pub struct F64x4(pub [f64; WIDTH]);
 
-/// A truth value per lane of an [`F64x4`].
+/// A truth value per lane of an [`F64x4`]: all ones or all zeros, as a vector comparison
+/// gives it, so that comparisons, mask logic and selects compile to vector instructions.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
-pub struct Mask4(pub [bool; WIDTH]);
+pub struct Mask4(pub [u64; WIDTH]);
+
+/// All ones for true, zero for false.
+#[inline(always)]
+fn mask_bits(b: bool) -> u64 {
+    0u64.wrapping_sub(u64::from(b))
+}
 
 /// `[f(0), f(1), f(2), f(3)]`, written out: the optimiser keeps it in registers (an
 /// iterator or `array::from_fn` goes through memory one lane at a time).
@@ -54,12 +60,7 @@ macro_rules! each {
 
 macro_rules! lanewise {
     ($a:expr, $b:expr, $op:tt) => {
-        F64x4([
-            $a.0[0] $op $b.0[0],
-            $a.0[1] $op $b.0[1],
-            $a.0[2] $op $b.0[2],
-            $a.0[3] $op $b.0[3],
-        ])
+        F64x4::of($a.wide() $op $b.wide())
     };
 }
 
@@ -90,7 +91,8 @@ impl Neg for F64x4 {
     type Output = F64x4;
     #[inline(always)]
     fn neg(self) -> F64x4 {
-        F64x4(each!(|i| -self.0[i]))
+        // Flips the sign bit of each lane, as f64's negation does.
+        F64x4::of(-self.wide())
     }
 }
 
@@ -147,14 +149,27 @@ impl Not for Mask4 {
 }
 
 impl F64x4 {
+    /// The same lanes as `wide`'s four-lane type (whose operations are the SSE2 or AVX
+    /// instructions of the build's target: the IEEE operation per lane).
     #[inline(always)]
-    fn compare(self, o: F64x4, f: impl Fn(f64, f64) -> bool) -> Mask4 {
-        Mask4([
-            f(self.0[0], o.0[0]),
-            f(self.0[1], o.0[1]),
-            f(self.0[2], o.0[2]),
-            f(self.0[3], o.0[3]),
-        ])
+    fn wide(self) -> f64x4 {
+        f64x4::from(self.0)
+    }
+    #[inline(always)]
+    fn of(v: f64x4) -> Self {
+        F64x4(v.to_array())
+    }
+    /// A comparison's all-ones-or-zeros lanes as a mask.
+    #[inline(always)]
+    fn mask(v: f64x4) -> Mask4 {
+        Mask4(v.to_array().map(f64::to_bits))
+    }
+}
+
+impl Mask4 {
+    #[inline(always)]
+    fn wide(self) -> f64x4 {
+        f64x4::from(self.0.map(f64::from_bits))
     }
 }
 
@@ -179,7 +194,7 @@ impl Lane for F64x4 {
     }
     #[inline(always)]
     fn mask_from_lanes(mut f: impl FnMut(usize) -> bool) -> Mask4 {
-        Mask4(each!(|i| f(i)))
+        Mask4(each!(|i| mask_bits(f(i))))
     }
     #[inline(always)]
     fn map(self, f: impl Fn(f64) -> f64) -> Self {
@@ -191,44 +206,46 @@ impl Lane for F64x4 {
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
-        F64x4(each!(|i| f64::sqrt(self.0[i])))
+        // Correctly rounded, as f64::sqrt.
+        F64x4::of(self.wide().sqrt())
     }
     #[inline(always)]
     fn abs(self) -> Self {
-        F64x4(each!(|i| f64::abs(self.0[i])))
+        // Clears the sign bit, as f64::abs.
+        F64x4::of(self.wide().abs())
     }
     #[inline(always)]
     fn lt(self, other: Self) -> Mask4 {
-        self.compare(other, |a, b| a < b)
+        // Ordered: false for NaN, as the scalar comparison.
+        F64x4::mask(self.wide().simd_lt(other.wide()))
     }
     #[inline(always)]
     fn le(self, other: Self) -> Mask4 {
-        self.compare(other, |a, b| a <= b)
+        // Ordered: false for NaN, as the scalar comparison.
+        F64x4::mask(self.wide().simd_le(other.wide()))
     }
     #[inline(always)]
     fn ge(self, other: Self) -> Mask4 {
-        self.compare(other, |a, b| a >= b)
+        // Ordered: false for NaN, as the scalar comparison.
+        F64x4::mask(self.wide().simd_ge(other.wide()))
     }
     #[inline(always)]
     fn eq_mask(self, other: Self) -> Mask4 {
-        self.compare(other, |a, b| a == b)
+        // Ordered: false for NaN, as the scalar comparison.
+        F64x4::mask(self.wide().simd_eq(other.wide()))
     }
     #[inline(always)]
     fn select(mask: Mask4, a: Self, b: Self) -> Self {
-        F64x4([
-            if mask.0[0] { a.0[0] } else { b.0[0] },
-            if mask.0[1] { a.0[1] } else { b.0[1] },
-            if mask.0[2] { a.0[2] } else { b.0[2] },
-            if mask.0[3] { a.0[3] } else { b.0[3] },
-        ])
+        // Bit for bit `a` where the mask is all ones, `b` where it is zero.
+        F64x4::of(mask.wide().bitselect(a.wide(), b.wide()))
     }
     #[inline(always)]
     fn all(mask: Mask4) -> bool {
-        mask.0[0] & mask.0[1] & mask.0[2] & mask.0[3]
+        mask.0[0] & mask.0[1] & mask.0[2] & mask.0[3] != 0
     }
     #[inline(always)]
     fn any(mask: Mask4) -> bool {
-        mask.0[0] | mask.0[1] | mask.0[2] | mask.0[3]
+        mask.0[0] | mask.0[1] | mask.0[2] | mask.0[3] != 0
     }
 }
 
@@ -243,11 +260,11 @@ impl Lane4 for F64x4 {
     }
     #[inline(always)]
     fn mask_from_array(a: [bool; WIDTH]) -> Mask4 {
-        Mask4(a)
+        Mask4(a.map(mask_bits))
     }
     #[inline(always)]
     fn mask_to_array(m: Mask4) -> [bool; WIDTH] {
-        m.0
+        m.0.map(|b| b != 0)
     }
 }
 
@@ -271,17 +288,17 @@ pub trait Pack {
 /// compares. Every field is named once.
 macro_rules! pack_fields {
     ($ty:ident { $($f:ident),* $(,)? } $(keep { $($k:ident),* $(,)? })?) => {
-        impl $crate::simd::Pack for $ty {
-            type Packed<L: $crate::simd::Lane4> = $ty<L>;
+        impl $crate::simd::pack::Pack for $ty {
+            type Packed<L: $crate::simd::lane::Lane4> = $ty<L>;
             #[inline(always)]
-            fn pack<L: $crate::simd::Lane4>(l: [&Self; $crate::simd::WIDTH]) -> $ty<L> {
+            fn pack<L: $crate::simd::lane::Lane4>(l: [&Self; $crate::simd::lane::WIDTH]) -> $ty<L> {
                 $ty {
-                    $($f: $crate::simd::Pack::pack(l.map(|x| &x.$f)),)*
+                    $($f: $crate::simd::pack::Pack::pack(l.map(|x| &x.$f)),)*
                     $($($k: l[0].$k,)*)?
                 }
             }
             fn packable(&self, other: &Self) -> bool {
-                true $(&& $crate::simd::Pack::packable(&self.$f, &other.$f))*
+                true $(&& $crate::simd::pack::Pack::packable(&self.$f, &other.$f))*
                     $($(&& self.$k == other.$k)*)?
             }
         }
@@ -345,6 +362,45 @@ mod tests {
         ] {
             for l in 0..WIDTH {
                 assert_eq!(r.0[l].to_bits(), f(a.0[l], b.0[l]).to_bits(), "lane {l}");
+            }
+        }
+        // The vector forms of the unary operations, comparisons and selects, against the
+        // scalar ones, over signed zeros, NaN, infinities and subnormals.
+        let values = [
+            0.0,
+            -0.0,
+            1.5,
+            -2.25,
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            5e-324,
+            -3e300,
+            2.0,
+            0.25,
+        ];
+        for x in values.chunks_exact(WIDTH) {
+            for y in values.chunks_exact(WIDTH) {
+                let (x, y) = (
+                    F64x4([x[0], x[1], x[2], x[3]]),
+                    F64x4([y[0], y[1], y[2], y[3]]),
+                );
+                let (sqrt, abs, neg) = (x.sqrt(), x.abs(), -x);
+                let picked = F64x4::select(x.lt(y), x, y);
+                let masks = [x.lt(y), x.le(y), x.ge(y), x.eq_mask(y), x.gt(y)];
+                for l in 0..WIDTH {
+                    let (a, b) = (x.0[l], y.0[l]);
+                    assert_eq!(sqrt.0[l].to_bits(), a.sqrt().to_bits(), "sqrt {a}");
+                    assert_eq!(abs.0[l].to_bits(), a.abs().to_bits(), "abs {a}");
+                    assert_eq!(neg.0[l].to_bits(), (-a).to_bits(), "neg {a}");
+                    let expected = if a < b { a } else { b };
+                    assert_eq!(picked.0[l].to_bits(), expected.to_bits(), "{a} {b}");
+                    let truth = [a < b, a <= b, a >= b, a == b, a > b];
+                    for (m, t) in masks.iter().zip(truth) {
+                        assert_eq!(F64x4::mask_to_array(*m)[l], t, "{a} {b}");
+                    }
+                }
             }
         }
         let (s, c) = F64x4([0.3, -2.0, 1e7, 5.5]).sin_cos();

@@ -187,7 +187,7 @@ mod tests {
         s.twist = nalgebra::Vector6::new(0.3, -0.1, 0.05, 0.02, -0.01, 0.03);
         s.joint_rates = [0.7, -0.4];
         s.thrust = 2.0;
-        let y = super::super::coords::of_state(&s);
+        let y = crate::step::coords::of_state(&s);
         let actuators = Actuators {
             limits: s.limits,
             thrust_cmd: 5.0,

@@ -6,21 +6,21 @@
 //! Accuracy: within 1 ulp of the platform's, asserted over all four quadrants in the tests.
 
 /// atan(½), atan(1), atan(3/2), atan(∞) = π/2: heads.
-pub(super) const ATAN_HI: [f64; 4] = [
+pub(crate) const ATAN_HI: [f64; 4] = [
     f64::from_bits(0x3FDD_AC67_0561_BB4F),
     f64::from_bits(0x3FE9_21FB_5444_2D18),
     f64::from_bits(0x3FEF_730B_D281_F69B),
     f64::from_bits(0x3FF9_21FB_5444_2D18),
 ];
 /// … and tails.
-pub(super) const ATAN_LO: [f64; 4] = [
+pub(crate) const ATAN_LO: [f64; 4] = [
     f64::from_bits(0x3C7A_2B7F_222F_65E2),
     f64::from_bits(0x3C81_A626_3314_5C07),
     f64::from_bits(0x3C70_0788_7AF0_CBBD),
     f64::from_bits(0x3C91_A626_3314_5C07),
 ];
 /// The polynomial's coefficients (≈ 1/3, −1/5, 1/7, …), by their bits.
-pub(super) const AT: [f64; 11] = [
+pub(crate) const AT: [f64; 11] = [
     f64::from_bits(0x3FD5_5555_5555_550D),
     f64::from_bits(0xBFC9_9999_9998_EBC4),
     f64::from_bits(0x3FC2_4924_9200_83FF),
@@ -34,10 +34,10 @@ pub(super) const AT: [f64; 11] = [
     f64::from_bits(0x3F90_AD3A_E322_DA11),
 ];
 /// Beyond this ratio of |y| and |x| (2⁶⁰) the platform's handles the near-axis cases.
-pub(super) const RATIO_LIMIT: f64 = (1u64 << 60) as f64;
+pub(crate) const RATIO_LIMIT: f64 = (1u64 << 60) as f64;
 /// π = `PI_HI` + `PI_LO`.
-pub(super) const PI_HI: f64 = std::f64::consts::PI;
-pub(super) const PI_LO: f64 = f64::from_bits(0x3CA1_A626_3314_5C07);
+pub(crate) const PI_HI: f64 = std::f64::consts::PI;
+pub(crate) const PI_LO: f64 = f64::from_bits(0x3CA1_A626_3314_5C07);
 
 /// The angle of the point (x, y) from the +x axis, in [−π, π].
 #[inline]

@@ -8,34 +8,34 @@
 
 use std::f64::consts::FRAC_2_PI;
 
-/// |x| below which the branch-free four-lane form ([`super::lanes::sin_cos4`]) has the same
+/// |x| below which the branch-free lane form (`crate::simd::sin_cos_lanes`) has the same
 /// bits as [`sin_cos`].
 pub const BRANCHLESS_LIMIT: f64 = REDUCTION_LIMIT;
 
 /// π/2 to 33 bits.
-pub(super) const PIO2_HI: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
+pub(crate) const PIO2_HI: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
 /// π/2 − `PIO2_HI` (the residual is 3.5 × 10⁻²⁷).
-pub(super) const PIO2_LO: f64 = f64::from_bits(0x3DD0_B461_1A62_6331);
+pub(crate) const PIO2_LO: f64 = f64::from_bits(0x3DD0_B461_1A62_6331);
 /// Above this |x| the two-part reduction is no longer exact enough: use the platform's.
 const REDUCTION_LIMIT: f64 = 524_288.0 * std::f64::consts::FRAC_PI_2;
 /// 1.5 × 2⁵²: adding and subtracting it rounds a |v| < 2⁵¹ to the nearest integer.
-pub(super) const ROUND_SHIFT: f64 = 6_755_399_441_055_744.0;
+pub(crate) const ROUND_SHIFT: f64 = 6_755_399_441_055_744.0;
 
 /// fdlibm's sin kernel coefficients (≈ −1/3!, 1/5!, …), by their bits.
-pub(super) const S1: f64 = f64::from_bits(0xBFC5_5555_5555_5549);
-pub(super) const S2: f64 = f64::from_bits(0x3F81_1111_1110_F8A6);
-pub(super) const S3: f64 = f64::from_bits(0xBF2A_01A0_19C1_61D5);
-pub(super) const S4: f64 = f64::from_bits(0x3EC7_1DE3_57B1_FE7D);
-pub(super) const S5: f64 = f64::from_bits(0xBE5A_E5E6_8A2B_9CEB);
-pub(super) const S6: f64 = f64::from_bits(0x3DE5_D93A_5ACF_D57C);
+pub(crate) const S1: f64 = f64::from_bits(0xBFC5_5555_5555_5549);
+pub(crate) const S2: f64 = f64::from_bits(0x3F81_1111_1110_F8A6);
+pub(crate) const S3: f64 = f64::from_bits(0xBF2A_01A0_19C1_61D5);
+pub(crate) const S4: f64 = f64::from_bits(0x3EC7_1DE3_57B1_FE7D);
+pub(crate) const S5: f64 = f64::from_bits(0xBE5A_E5E6_8A2B_9CEB);
+pub(crate) const S6: f64 = f64::from_bits(0x3DE5_D93A_5ACF_D57C);
 
 /// fdlibm's cos kernel coefficients (≈ 1/4!, −1/6!, …), by their bits.
-pub(super) const C1: f64 = f64::from_bits(0x3FA5_5555_5555_554C);
-pub(super) const C2: f64 = f64::from_bits(0xBF56_C16C_16C1_5177);
-pub(super) const C3: f64 = f64::from_bits(0x3EFA_01A0_19CB_1590);
-pub(super) const C4: f64 = f64::from_bits(0xBE92_7E4F_809C_52AD);
-pub(super) const C5: f64 = f64::from_bits(0x3E21_EE9E_BDB4_B1C4);
-pub(super) const C6: f64 = f64::from_bits(0xBDA8_FAE9_BE88_38D4);
+pub(crate) const C1: f64 = f64::from_bits(0x3FA5_5555_5555_554C);
+pub(crate) const C2: f64 = f64::from_bits(0xBF56_C16C_16C1_5177);
+pub(crate) const C3: f64 = f64::from_bits(0x3EFA_01A0_19CB_1590);
+pub(crate) const C4: f64 = f64::from_bits(0xBE92_7E4F_809C_52AD);
+pub(crate) const C5: f64 = f64::from_bits(0x3E21_EE9E_BDB4_B1C4);
+pub(crate) const C6: f64 = f64::from_bits(0xBDA8_FAE9_BE88_38D4);
 
 /// (sin x, cos x).
 #[inline]
