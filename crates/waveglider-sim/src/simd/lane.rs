@@ -243,10 +243,11 @@ impl Lane for f64 {
     }
 }
 
-/// (sin x, cos x) for any lane type, from its arithmetic and selects alone: the same
-/// reduction and kernels as [`trig::sin_cos`], the quadrant k mod 4 found with float
-/// operations (exact for these small integers) instead of bits. The same bits as the scalar
-/// function per lane for |x| < [`trig::BRANCHLESS_LIMIT`] (the caller checks).
+/// (sin x, cos x) for any lane type, with no data-dependent branch: the same reduction and
+/// kernels as [`trig::sin_cos`], the quadrant k mod 4 read from the rounding's low bits lane
+/// by lane (integer operations the optimiser keeps in vector registers) and applied by a
+/// select and the sign bits. The same bits as the scalar function per lane for
+/// |x| < [`trig::BRANCHLESS_LIMIT`] (the caller checks).
 #[inline(always)]
 pub fn sin_cos_lanes<T: Lane>(x: T) -> (T, T) {
     use trig::sin_cos::{
@@ -264,24 +265,19 @@ pub fn sin_cos_lanes<T: Lane>(x: T) -> (T, T) {
     let half = c(0.5) * z;
     let w = c(1.0) - half;
     let cs = w + (((c(1.0) - w) - half) + z * tail);
-    // k mod 4 = 2b + o, its two low bits: the rounding leaves k's two's complement in the
-    // low bits of `shifted`; each bit becomes 0.0 or 1.0 through the exponent of 2⁵².
+    // k mod 4 is the two low bits of `shifted` (the rounding leaves k's two's complement
+    // there). The quadrant swaps sin and cos where bit 0 is set, negates sin where bit 1 is
+    // and cos where bit 1 of k + 1 is: by its sign bit, as the scalar function's negation.
     const TWO_52: f64 = 4_503_599_627_370_496.0;
-    let bit = |i: u32| {
-        shifted.map(|v| f64::from_bits(((v.to_bits() >> i) & 1) | TWO_52.to_bits())) - c(TWO_52)
-    };
-    let (o, b) = (bit(0), bit(1));
-    // The quadrant swaps sin and cos where o = 1 and gives sin the sign 1 − 2b and cos
-    // (1 − 2b)(1 − 2o): products by ±1, which have the bits of the scalar function's
-    // negations.
-    let (one, two) = (c(1.0), c(2.0));
-    let sin_sign = one - two * b;
-    let cos_sign = sin_sign * (one - two * o);
-    let swap = o.eq_mask(one);
-    (
-        T::select(swap, cs, s) * sin_sign,
-        T::select(swap, s, cs) * cos_sign,
-    )
+    let odd = shifted.map(|v| f64::from_bits((v.to_bits() & 1) | TWO_52.to_bits())) - c(TWO_52);
+    let swap = odd.eq_mask(c(1.0));
+    let sin = T::select(swap, cs, s).zip(shifted, |v, q| {
+        f64::from_bits(v.to_bits() ^ ((q.to_bits() >> 1) << 63))
+    });
+    let cos = T::select(swap, s, cs).zip(shifted, |v, q| {
+        f64::from_bits(v.to_bits() ^ ((q.to_bits().wrapping_add(1) >> 1) << 63))
+    });
+    (sin, cos)
 }
 
 /// atan2(y, x) for any lane type: every reduction interval computed and each lane's chosen
