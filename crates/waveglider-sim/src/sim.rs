@@ -1,26 +1,28 @@
 //! The simulator: an immutable vehicle model, a sea, a state, a physics step. The control period is the caller's: a
 //! command (stop angles, thrust) holds until changed, and `step` advances whole physics steps.
 
-use nalgebra::{Quaternion, SVector, Vector3};
+use nalgebra::Vector3;
 
-use crate::dynamics::forward;
+use crate::checks;
 use crate::dynamics::mass_matrix::{self, Matrix8};
 use crate::error::{ConfigError, SimError};
-use crate::integrate::rk4_lanes;
 use crate::kinematics::Kinematics;
-use crate::loads::{self, Actuation, Generalized, GeneralizedOf, Loads};
+use crate::loads::{self, Actuation, Generalized, Loads};
 use crate::model::{Model, Perturbation, Physics};
 use crate::params::{Config, CurrentParams, SeaParams};
-use crate::sea::{Sea, SeaPack, Water};
-use crate::simd::{Lane, Lane4, Pack, Select, WIDTH};
+use crate::sea::{Sea, SeaPack};
+use crate::simd::{Lane4, Pack, WIDTH};
 use crate::state::State;
+use crate::step::accept::StepBounds;
+use crate::step::stage::{self, PackStep};
+use crate::step::{self, Carried, Controls};
+
+pub use crate::stability::{REFERENCE_SPEED_M_S, RK4_STABLE_PRODUCT, StiffestMode, stiffest_mode};
+
+pub use crate::step::stage::DynamicsPath;
 
 /// Default physics step (s): resolves the stop contacts and the foil stall (docs/model.md §6).
 pub const DEFAULT_DT: f64 = 0.001;
-
-/// The integrated coordinates: [η₁ (3), quaternion w x y z (4), q (2), ν (6), q̇ (2),
-/// thrust (1), propeller energy (1), rudder energy (1)].
-type Coordinates<T = f64> = SVector<T, 20>;
 
 /// The actuators' commands, held between calls.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,16 +34,6 @@ pub struct Command {
     /// Rudder deflection command δ (rad; positive turns to starboard), in [−δ_max, δ_max];
     /// 0 without a rudder.
     pub rudder: f64,
-}
-
-/// Which forward-dynamics path the integrator uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum DynamicsPath {
-    /// Composite rigid bodies, solved through their structure without forming M (default).
-    #[default]
-    Fast,
-    /// The paper's Algorithm 1 (reference; about 4× slower).
-    Algorithm1,
 }
 
 /// A simulated glider.
@@ -59,26 +51,11 @@ pub struct Simulator {
 impl Simulator {
     /// A simulator for `config` with physics step `dt` (s), at the paper's initial state.
     pub fn new(config: Config, dt: f64) -> Result<Self, ConfigError> {
-        if !(dt.is_finite() && dt > 0.0 && dt <= 0.05) {
-            return Err(ConfigError::OutOfRange {
-                field: "dt".into(),
-                value: dt,
-                range: "(0, 0.05] s".into(),
-            });
-        }
+        checks::check_dt(dt)?;
         let sea = Sea::new(&config.sea, &config.current)?;
         let model = Model::new(config)?;
-        check_thrust_within_envelope(&model)?;
-        check_stops_hold(&model)?;
-        let stiffest = stiffest_mode(&model);
-        let max_dt = stiffest.max_dt();
-        if max_dt.is_nan() || dt > max_dt {
-            return Err(ConfigError::OutOfRange {
-                field: "dt".into(),
-                value: dt,
-                range: stiffest.stable_range(),
-            });
-        }
+        checks::check_thrust_within_envelope(&model)?;
+        checks::check_stops_and_step(&model, dt)?;
         let limit = model.joint.limit;
         let state = paper_initial_state(limit);
         Ok(Simulator {
@@ -173,19 +150,7 @@ impl Simulator {
     /// changes.
     pub fn perturb(&mut self, p: &Perturbation) -> Result<(), ConfigError> {
         self.model.perturb(p);
-        let checked = check_stops_hold(&self.model).and_then(|()| {
-            let stiffest = stiffest_mode(&self.model);
-            let max_dt = stiffest.max_dt();
-            if max_dt.is_nan() || self.dt > max_dt {
-                Err(ConfigError::OutOfRange {
-                    field: "dt".into(),
-                    value: self.dt,
-                    range: stiffest.stable_range(),
-                })
-            } else {
-                Ok(())
-            }
-        });
+        let checked = checks::check_stops_and_step(&self.model, self.dt);
         if checked.is_err() {
             // Back to the perturbation in effect (each application starts from the config).
             let previous = self.perturbation;
@@ -235,9 +200,9 @@ impl Simulator {
         let max = self.model.joint.limit_max;
         // Static names: a valid command allocates nothing (this runs every control step).
         for (name, l) in ["limits[0]", "limits[1]"].iter().zip(command.limits) {
-            check_range(name, l, 0.0, max)?;
+            checks::check_range(name, l, 0.0, max)?;
         }
-        check_range(
+        checks::check_range(
             "thrust",
             command.thrust,
             0.0,
@@ -245,7 +210,7 @@ impl Simulator {
         )?;
         // Without a rudder the only valid command is 0 (the range [0, 0]).
         let rudder_max = self.model.rudder.max_deflection;
-        check_range("rudder", command.rudder, -rudder_max, rudder_max)?;
+        checks::check_range("rudder", command.rudder, -rudder_max, rudder_max)?;
         self.command = command;
         Ok(())
     }
@@ -258,58 +223,37 @@ impl Simulator {
     /// asks to stop, the state is left at the last completed step and
     /// [`SimError::Interrupted`] is returned.
     pub fn step(&mut self, n: usize) -> Result<(), SimError> {
-        for _ in 0..n {
-            if crate::interrupt::requested() {
-                return Err(SimError::Interrupted {
-                    time: self.state.time,
-                });
-            }
-            let next = self.advanced(&self.state).ok_or(SimError::Diverged {
-                time: self.state.time,
-            })?;
-            self.state = next;
-        }
-        Ok(())
-    }
-
-    /// The state one physics step after `state` under the current command.
-    fn advanced(&self, state: &State) -> Option<State> {
-        let dt = self.dt;
-        let stop_move = self.model.joint.limit_rate * dt;
-        let (commanded, held) = (self.command.limits, state.limits);
-        let limits = [
-            toward(held[0], commanded[0], stop_move),
-            toward(held[1], commanded[1], stop_move),
-        ];
-        // The rudder moves like a stop: toward its command at a limited rate, held at its
-        // end-of-step value through the step.
-        let rudder = toward(
-            state.rudder,
-            self.command.rudder,
-            self.model.rudder.rate * dt,
+        let controls = self.controls();
+        let (model, sea, path) = (&self.model, &self.sea, self.path);
+        let mut x = Carried::of(&self.state);
+        let mut outcome = Ok(());
+        step::run(
+            &mut x,
+            true,
+            &controls,
+            n,
+            |t, y, h, actuators| stage::rk4(model, sea, path, t, y, h, actuators),
+            |_, time, why| outcome = Err(why.error(time)),
         );
-        let y = pack(state);
-        let (model, sea) = (&self.model, &self.sea);
-        let (thrust_cmd, path) = (self.command.thrust, self.path);
-        let actuators = Actuators {
-            limits,
-            thrust_cmd,
-            rudder,
-            rudder_rate: (rudder - state.rudder) / dt,
-        };
-        let (y1, ok) = rk4_lanes(state.time, &y, dt, |t, y| {
-            derivative(model, sea, path, t, y, &actuators)
-        });
-        if !ok {
-            return None;
-        }
-        let next = with_unit_attitude(&y1);
-        let bounds = self.step_bounds();
-        accepted(&y, &next, state.time + dt, limits, rudder, &bounds)
-            .then(|| unpack(&next, state.time + dt, limits, rudder))
+        self.state = x.state();
+        outcome
     }
 
-    /// The bounds [`accepted`] holds a step from this simulator to.
+    /// What holds through this simulator's physics steps until the command changes.
+    fn controls(&self) -> Controls {
+        let dt = self.dt;
+        Controls {
+            dt,
+            limits: self.command.limits,
+            thrust: self.command.thrust,
+            rudder: self.command.rudder,
+            stop_move: self.model.joint.limit_rate * dt,
+            rudder_move: self.model.rudder.rate * dt,
+            bounds: self.step_bounds(),
+        }
+    }
+
+    /// The bounds an accepted step from this simulator stays within.
     fn step_bounds(&self) -> StepBounds {
         let reach = MAX_STEP_FACTOR * crate::state::envelope::MAX_SPEED_M_S * self.dt;
         StepBounds {
@@ -391,23 +335,6 @@ pub fn paper_initial_state(limit: f64) -> State {
     )
 }
 
-fn check_range(name: &str, value: f64, lo: f64, hi: f64) -> Result<(), SimError> {
-    if !value.is_finite() {
-        return Err(SimError::NotFinite {
-            name: name.into(),
-            value,
-        });
-    }
-    if value < lo || value > hi {
-        return Err(SimError::OutOfRange {
-            name: name.into(),
-            value,
-            range: format!("[{lo}, {hi}]"),
-        });
-    }
-    Ok(())
-}
-
 /// [ν, q̇] of a state.
 pub fn velocity_of(s: &State) -> Generalized {
     let mut v = Generalized::zeros();
@@ -415,244 +342,6 @@ pub fn velocity_of(s: &State) -> Generalized {
     v[6] = s.joint_rates[0];
     v[7] = s.joint_rates[1];
     v
-}
-
-fn pack(s: &State) -> Coordinates {
-    let mut y = Coordinates::zeros();
-    y.fixed_rows_mut::<3>(0).copy_from(&s.position);
-    y[3] = s.attitude.w;
-    y[4] = s.attitude.i;
-    y[5] = s.attitude.j;
-    y[6] = s.attitude.k;
-    y[7] = s.joints[0];
-    y[8] = s.joints[1];
-    y.fixed_rows_mut::<6>(9).copy_from(&s.twist);
-    y[15] = s.joint_rates[0];
-    y[16] = s.joint_rates[1];
-    y[17] = s.thrust;
-    y[18] = s.propeller_energy;
-    y[19] = s.rudder_energy;
-    y
-}
-
-fn unpack(y: &Coordinates, time: f64, limits: [f64; 2], rudder: f64) -> State {
-    State {
-        time,
-        position: y.fixed_rows::<3>(0).into_owned(),
-        attitude: Quaternion::new(y[3], y[4], y[5], y[6]),
-        joints: [y[7], y[8]],
-        twist: y.fixed_rows::<6>(9).into_owned(),
-        joint_rates: [y[15], y[16]],
-        limits,
-        thrust: y[17],
-        propeller_energy: y[18],
-        rudder,
-        rudder_energy: y[19],
-    }
-}
-
-/// `y` with its attitude quaternion (y₃…y₆ = w, x, y, z) scaled to unit norm, as nalgebra's
-/// `UnitQuaternion::new_normalize` does it: n = √(0 + ((x² + z²) + (y² + w²))), each
-/// coordinate divided by n.
-#[inline(always)]
-fn with_unit_attitude<T: Lane>(y: &Coordinates<T>) -> Coordinates<T> {
-    let (w, i, j, k) = (y[3], y[4], y[5], y[6]);
-    let norm = (T::zero() + ((i * i + k * k) + (j * j + w * w))).sqrt();
-    let mut out = *y;
-    out[3] = w / norm;
-    out[4] = i / norm;
-    out[5] = j / norm;
-    out[6] = k / norm;
-    out
-}
-
-/// What an accepted step may do, per simulator: the squared distance the hull may move and
-/// the propeller energy it may use.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct StepBounds<T: Lane = f64> {
-    reach_squared: T,
-    energy: T,
-}
-
-/// Whether the step from coordinates `before` to `next` (attitude already unit, reached at
-/// `time` with the stops at `limits` and the rudder at `rudder`) is accepted: every number
-/// of the next state finite, inside the physical envelope, the hull moved within the reach
-/// and the propeller energy grown by at most the bound. Per lane; for one env the same
-/// decision as [`State::is_physical`] of the next state and the step checks.
-#[inline(always)]
-#[allow(clippy::eq_op)] // v − v is the finiteness test, per lane
-fn accepted<T: Lane>(
-    before: &Coordinates<T>,
-    next: &Coordinates<T>,
-    time: T,
-    limits: [T; 2],
-    rudder: T,
-    bounds: &StepBounds<T>,
-) -> T::Mask {
-    use crate::state::envelope::*;
-    let c = T::splat;
-    // Finite: v − v is 0 exactly for every finite v, NaN for NaN and ±∞.
-    let zero = T::zero();
-    let finite = |v: T| (v - v).eq_mask(zero);
-    let mut ok = finite(time) & finite(limits[0]) & finite(limits[1]) & finite(rudder);
-    for k in 0..20 {
-        ok = ok & finite(next[k]);
-    }
-    let speed2 = next[9] * next[9] + next[10] * next[10] + next[11] * next[11];
-    let rate2 = next[12] * next[12] + next[13] * next[13] + next[14] * next[14];
-    ok = ok
-        & speed2.le(c(MAX_SPEED_M_S * MAX_SPEED_M_S))
-        & rate2.le(c(MAX_BODY_RATE_RAD_S * MAX_BODY_RATE_RAD_S))
-        & next[15].abs().le(c(MAX_JOINT_RATE_RAD_S))
-        & next[16].abs().le(c(MAX_JOINT_RATE_RAD_S))
-        & next[7].abs().le(c(MAX_JOINT_ANGLE_RAD))
-        & next[8].abs().le(c(MAX_JOINT_ANGLE_RAD))
-        & next[2].abs().le(c(MAX_DEPTH_M));
-    // nalgebra's norm_squared of the move: 0 + ((d₀² + d₁²) + d₂²).
-    let (d0, d1, d2) = (
-        next[0] - before[0],
-        next[1] - before[1],
-        next[2] - before[2],
-    );
-    let moved = zero + (d0 * d0 + d1 * d1 + d2 * d2);
-    let gained = next[18] - before[18];
-    ok & moved.le(bounds.reach_squared) & zero.le(gained) & gained.le(bounds.energy)
-}
-
-/// `current` moved toward `command` by at most `max_move`.
-#[inline(always)]
-fn toward<T: Lane>(current: T, command: T, max_move: T) -> T {
-    current + (command - current).clamp(-max_move, max_move)
-}
-
-/// The actuators through one physics step.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Actuators<T: Lane = f64> {
-    /// Stop angles (rad), held.
-    pub(crate) limits: [T; 2],
-    /// Thrust command (N), which the thrust lags.
-    pub(crate) thrust_cmd: T,
-    /// Rudder deflection (rad), held.
-    pub(crate) rudder: T,
-    /// Rudder rate over the step (rad/s).
-    pub(crate) rudder_rate: T,
-}
-
-/// ẏ at (t, y) for one env, on the chosen dynamics path, and whether it is valid.
-#[inline(never)]
-fn derivative(
-    model: &Model,
-    sea: &Sea,
-    path: DynamicsPath,
-    t: f64,
-    y: &Coordinates,
-    actuators: &Actuators,
-) -> (Coordinates, bool) {
-    match path {
-        DynamicsPath::Fast => {
-            let physics = &model.physics;
-            derivative_lanes(physics, sea, t, y, actuators, |kin, v, l, _| {
-                forward::accelerations_lanes(physics, kin, v, l)
-            })
-        }
-        DynamicsPath::Algorithm1 => {
-            derivative_lanes(&model.physics, sea, t, y, actuators, |kin, v, l, a| {
-                match forward::accelerations_algorithm1(model, sea, kin, v, l, a, t) {
-                    Some(acc) => (acc, true),
-                    None => (Generalized::zeros(), false),
-                }
-            })
-        }
-    }
-}
-
-/// ẏ at (t, y), with the stops and the rudder held and the thrust lagging its command, for
-/// one env or a pack; `accelerations` solves the dynamics. Also where it is valid.
-#[inline(always)]
-pub(crate) fn derivative_lanes<T: Lane, W: Water<T>>(
-    model: &Physics<T>,
-    sea: &W,
-    t: T,
-    y: &Coordinates<T>,
-    actuators: &Actuators<T>,
-    accelerations: impl Fn(
-        &Kinematics<T>,
-        &GeneralizedOf<T>,
-        &Loads<T>,
-        &Actuation<T>,
-    ) -> (GeneralizedOf<T>, T::Mask),
-) -> (Coordinates<T>, T::Mask) {
-    let (limits, thrust_cmd) = (actuators.limits, actuators.thrust_cmd);
-    let position = Vector3::new(y[0], y[1], y[2]);
-    let attitude = Quaternion::from_vector(nalgebra::Vector4::new(y[4], y[5], y[6], y[3]));
-    let joints = [y[7], y[8]];
-    let velocity = GeneralizedOf::<T>::from_array_storage(nalgebra::ArrayStorage([[
-        y[9], y[10], y[11], y[12], y[13], y[14], y[15], y[16],
-    ]]));
-    let thrust = y[17];
-    let kin = Kinematics::new(model, &position, &attitude, &joints);
-    let actuation = Actuation {
-        limits,
-        thrust,
-        rudder: actuators.rudder,
-        rudder_rate: actuators.rudder_rate,
-    };
-    let l = loads::compute(model, sea, &kin, &velocity, &actuation, t, true);
-    let (acc, ok) = accelerations(&kin, &velocity, &l, &actuation);
-    let linear = Vector3::new(velocity[0], velocity[1], velocity[2]);
-    // q̇ = q ⊗ (0, ω) / 2, as nalgebra's quaternion product writes it (coordinates i, j, k, w).
-    let (a0, a1, a2, a3) = (y[4], y[5], y[6], y[3]);
-    let (b0, b1, b2, b3) = (velocity[3], velocity[4], velocity[5], T::zero());
-    let half = T::splat(0.5);
-    let q_w = (a3 * b3 - a0 * b0 - a1 * b1 - a2 * b2) * half;
-    let q_i = (a3 * b0 + a0 * b3 + a1 * b2 - a2 * b1) * half;
-    let q_j = (a3 * b1 - a0 * b2 + a1 * b3 + a2 * b0) * half;
-    let q_k = (a3 * b2 + a0 * b1 - a1 * b0 + a2 * b3) * half;
-    let mut dy = crate::simd::zeros::<T, 20, 1>();
-    dy.fixed_rows_mut::<3>(0)
-        .copy_from(&crate::simd::mat_vec(&kin.rotation, &linear));
-    dy[3] = q_w;
-    dy[4] = q_i;
-    dy[5] = q_j;
-    dy[6] = q_k;
-    dy[7] = velocity[6];
-    dy[8] = velocity[7];
-    dy.fixed_rows_mut::<8>(9).copy_from(&acc);
-    dy[17] = (thrust_cmd - thrust) / model.propeller.time_constant;
-    dy[18] = l.propeller_power;
-    dy[19] = l.rudder_power;
-    (dy, ok)
-}
-
-/// One physics step of the lane kernel: RK4 for a pack of envs on the fast path, and where
-/// it is valid ([`crate::simd::kernel`] compiles it once per instruction set).
-pub(crate) type PackStep<L> = fn(
-    &Physics<L>,
-    &SeaPack<'_, L>,
-    L,
-    &Coordinates<L>,
-    L,
-    &Actuators<L>,
-) -> (Coordinates<L>, <L as Lane>::Mask);
-
-/// ẏ for a pack on the fast path: [`derivative_lanes`] for a four-lane type.
-#[inline(always)]
-pub(crate) fn derivative_pack<L: Lane4>(
-    model: &Physics<L>,
-    sea: &SeaPack<'_, L>,
-    t: L,
-    y: &Coordinates<L>,
-    actuators: &Actuators<L>,
-) -> (Coordinates<L>, L::Mask) {
-    derivative_lanes(
-        model,
-        sea,
-        t,
-        y,
-        actuators,
-        #[inline(always)]
-        |kin, v, l, _| forward::accelerations_lanes(model, kin, v, l),
-    )
 }
 
 /// The outcome of a pack step for each lane: None for a lane that held no simulator.
@@ -669,8 +358,8 @@ impl Simulator {
     }
 }
 
-/// [`Simulator::step`]`(n)` for up to [`WIDTH`] simulators at once, in lanes, with `stage`
-/// computing the derivatives. Each lane's result and final state are bitwise those of its
+/// [`Simulator::step`]`(n)` for up to [`WIDTH`] simulators at once, in lanes, with
+/// `integrate` the RK4 step of a pack. Each lane's result and final state are bitwise those of its
 /// own `step(n)`: a lane that diverges keeps its last accepted state and stops while the
 /// others go on. Simulators that cannot share a pack ([`Simulator::packable_with`]) are
 /// stepped one by one.
@@ -678,7 +367,7 @@ impl Simulator {
 pub(crate) fn step_pack_with<L: Lane4>(
     sims: &mut [Option<&mut Simulator>; WIDTH],
     n: usize,
-    stage: PackStep<L>,
+    integrate: PackStep<L>,
 ) -> PackResults {
     let Some(first) = sims.iter().position(Option::is_some) else {
         return [const { None }; WIDTH];
@@ -692,100 +381,37 @@ pub(crate) fn step_pack_with<L: Lane4>(
         return std::array::from_fn(|l| sims[l].as_deref_mut().map(|s| s.step(n)));
     }
     let mut results: PackResults = std::array::from_fn(|l| active[l].then_some(Ok(())));
-    let mut states: [State; WIDTH];
-    {
+    let lanes: [Carried; WIDTH] = {
         let lead: &Simulator = sims[first].as_deref().expect("the first active lane");
         // Empty lanes compute a copy of the first simulator; their results are dropped.
         let refs: [&Simulator; WIDTH] = std::array::from_fn(|l| sims[l].as_deref().unwrap_or(lead));
-        states = refs.map(|s| s.state);
         let physics: Physics<L> = Physics::pack(refs.map(|s| &s.model.physics));
         let sea = SeaPack::new(refs.map(|s| &s.sea));
-        let lanes = |f: &dyn Fn(&Simulator) -> f64| L::from_array(refs.map(f));
-        let dt = lanes(&|s| s.dt);
-        let thrust_cmd = lanes(&|s| s.command.thrust);
-        let commanded = [
-            lanes(&|s| s.command.limits[0]),
-            lanes(&|s| s.command.limits[1]),
-        ];
-        let commanded_rudder = lanes(&|s| s.command.rudder);
-        let stop_move = lanes(&|s| s.model.joint.limit_rate * s.dt);
-        let rudder_move = lanes(&|s| s.model.rudder.rate * s.dt);
-        let scalar_bounds = refs.map(|s| s.step_bounds());
-        let bounds = StepBounds {
-            reach_squared: L::from_array(scalar_bounds.map(|b| b.reach_squared)),
-            energy: L::from_array(scalar_bounds.map(|b| b.energy)),
-        };
-        // The state stays packed through the n steps: coordinates, time, stops and rudder.
-        let ys = states.map(|s| pack(&s));
-        let mut y =
-            Coordinates::<L>::from_fn(|i, _| L::from_array(std::array::from_fn(|l| ys[l][i])));
-        let mut time = L::from_array(states.map(|s| s.time));
-        let mut held = [
-            L::from_array(states.map(|s| s.limits[0])),
-            L::from_array(states.map(|s| s.limits[1])),
-        ];
-        let mut held_rudder = L::from_array(states.map(|s| s.rudder));
-        let mut live = L::mask_from_array(active);
-        for _ in 0..n {
-            if crate::interrupt::requested() {
-                let (live, time) = (L::mask_to_array(live), time.to_array());
+        let controls = refs.map(|s| s.controls());
+        let controls: Controls<L> = Pack::pack(controls.each_ref());
+        // The state stays packed through the n steps.
+        let carried = refs.map(|s| Carried::of(&s.state));
+        let mut x: Carried<L> = Pack::pack(carried.each_ref());
+        step::run(
+            &mut x,
+            L::mask_from_array(active),
+            &controls,
+            n,
+            |t, y, h, actuators| integrate(&physics, &sea, t, y, h, actuators),
+            |stopped, time, why| {
+                let (stopped, time) = (L::mask_to_array(stopped), time.to_array());
                 for l in 0..WIDTH {
-                    if live[l] {
-                        results[l] = Some(Err(SimError::Interrupted { time: time[l] }));
+                    if stopped[l] {
+                        results[l] = Some(Err(why.error(time[l])));
                     }
                 }
-                break;
-            }
-            let limits = [
-                toward(held[0], commanded[0], stop_move),
-                toward(held[1], commanded[1], stop_move),
-            ];
-            let rudder = toward(held_rudder, commanded_rudder, rudder_move);
-            let actuators = Actuators {
-                limits,
-                thrust_cmd,
-                rudder,
-                rudder_rate: (rudder - held_rudder) / dt,
-            };
-            let (y1, ok) = stage(&physics, &sea, time, &y, dt, &actuators);
-            let next = with_unit_attitude(&y1);
-            let next_time = time + dt;
-            let accept = live & ok & accepted(&y, &next, next_time, limits, rudder, &bounds);
-            let refused = live & !accept;
-            if L::any(refused) {
-                let (refused, time) = (L::mask_to_array(refused), time.to_array());
-                for l in 0..WIDTH {
-                    if refused[l] {
-                        results[l] = Some(Err(SimError::Diverged { time: time[l] }));
-                    }
-                }
-            }
-            live = accept;
-            y = Select::select(accept, next, y);
-            time = L::select(accept, next_time, time);
-            held = [
-                L::select(accept, limits[0], held[0]),
-                L::select(accept, limits[1], held[1]),
-            ];
-            held_rudder = L::select(accept, rudder, held_rudder);
-            if !L::any(live) {
-                break;
-            }
-        }
-        let (time, held, held_rudder) = (
-            time.to_array(),
-            held.map(|h| h.to_array()),
-            held_rudder.to_array(),
+            },
         );
-        let columns: [[f64; WIDTH]; 20] = std::array::from_fn(|i| y[i].to_array());
-        for l in 0..WIDTH {
-            let y = Coordinates::from_fn(|i, _| columns[i][l]);
-            states[l] = unpack(&y, time[l], [held[0][l], held[1][l]], held_rudder[l]);
-        }
-    }
-    for (sim, state) in sims.iter_mut().zip(states) {
+        x.lanes()
+    };
+    for (sim, x) in sims.iter_mut().zip(lanes) {
         if let Some(sim) = sim {
-            sim.state = state;
+            sim.state = x.state();
         }
     }
     results
@@ -794,143 +420,6 @@ pub(crate) fn step_pack_with<L: Lane4>(
 /// Bound of one accepted physics step relative to the envelope: the hull moves at most this
 /// times the envelope speed × dt, the propeller uses at most this times its power bound × dt.
 pub const MAX_STEP_FACTOR: f64 = 2.0;
-
-/// RK4's stability limit used for the physics step: dt · λ ≤ 2.5 for the fastest rate λ
-/// (1/s) that the parameters imply (RK4 is stable to 2.78 on the negative real axis and 2.83
-/// on the imaginary axis; the margin covers the estimate).
-pub const RK4_STABLE_PRODUCT: f64 = 2.5;
-
-/// Reference speed for the velocity-dependent rates (m/s, and rad/s for the hull's rotation):
-/// the fastest wave orbital speed A ω in the validity range (1 m × 4 rad/s).
-pub const REFERENCE_SPEED_M_S: f64 = 4.0;
-
-/// Largest force coefficient of the foil tables used for the foils' damping rate (–): the
-/// flat plate's drag at 90°, about 2.
-const FOIL_COEFFICIENT: f64 = 2.0;
-
-/// The stiffest mode of a model: its rate λ (1/s) and what it is.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StiffestMode {
-    /// λ (1/s): the largest eigenvalue magnitude estimated for the linearised dynamics.
-    pub rate: f64,
-    /// Which mode it is.
-    pub mode: &'static str,
-}
-
-impl StiffestMode {
-    /// The largest physics step RK4 is stable with: [`RK4_STABLE_PRODUCT`] / λ (s).
-    pub fn max_dt(&self) -> f64 {
-        RK4_STABLE_PRODUCT / self.rate
-    }
-
-    /// The accepted dt range, with the bound and its reason, for an error message.
-    pub fn stable_range(&self) -> String {
-        format!(
-            "(0, {:.3e}] s for this configuration (RK4 needs dt·λ ≤ {RK4_STABLE_PRODUCT}; its \
-             stiffest mode, {}, has λ = {:.3e} 1/s)",
-            self.max_dt(),
-            self.mode,
-            self.rate
-        )
-    }
-}
-
-/// The fastest rate the parameters imply, from the inverse mass matrix's diagonal at rest
-/// (its largest value over joint angles 0 and ±L_max, which gives the lightest effective
-/// inertia of each coordinate):
-/// - each wing on its stop: the roots of I s² + (c_s + b + c_foil) s + k_s, with I the
-///   lightest effective inertia of the wings' modes (from the joints' 2×2 block of M⁻¹), c_foil = ρ S C r² V (foil damping at the reference speed V, r the
-///   hinge-to-pressure-centre distance, C = 2); a free wing: (b + c_foil)/I;
-/// - the hull's linear and quadratic damping (at the reference speed) and the foils' drag on
-///   it, per coordinate: c / m;
-/// - the hull's hydrostatic heave, roll and pitch: √(k / m) from the waterplane;
-/// - the propeller lag: 1/τ_T.
-pub fn stiffest_mode(model: &Model) -> StiffestMode {
-    let (minv, coupling) = inverse_mass_diagonal(model);
-    // The two wings move each other through the hull: their joint rates respond to joint
-    // torques through the 2×2 block [[a, b], [b, d]] of M⁻¹, whose largest eigenvalue (not
-    // a alone) is the lightest effective inertia of a wing mode (both wings together or
-    // against each other).
-    let (a, d) = (minv[6], minv[7]);
-    let wing_mode = 0.5 * (a + d) + (0.25 * (a - d) * (a - d) + coupling * coupling).sqrt();
-    let mut worst = StiffestMode {
-        rate: 1.0 / model.propeller.time_constant,
-        mode: "the propeller lag",
-    };
-    let mut consider = |rate: f64, mode: &'static str| {
-        // A NaN rate (a degenerate inertia) counts as the stiffest: it is refused.
-        if rate.is_nan() || rate > worst.rate {
-            worst = StiffestMode { rate, mode };
-        }
-    };
-    let (rho, g, v) = (model.density, model.gravity, REFERENCE_SPEED_M_S);
-    let j = &model.joint;
-    for wing in &model.wings {
-        let inertia = 1.0 / wing_mode;
-        let r = wing.pressure_centre.norm();
-        let foil = rho * wing.area * FOIL_COEFFICIENT * r * r * v;
-        let (k, c) = (j.stop_stiffness, j.stop_damping + j.friction + foil);
-        let disc = c * c - 4.0 * k * inertia;
-        let stop = if disc >= 0.0 {
-            (c + disc.sqrt()) / (2.0 * inertia)
-        } else {
-            (k / inertia).sqrt()
-        };
-        consider(
-            stop,
-            "a wing on its stop (stiffness, damping, foil and inertia)",
-        );
-        consider(
-            (j.friction + foil) / inertia,
-            "a free wing (friction and foil damping)",
-        );
-        let foil_on_hull = rho * wing.area * FOIL_COEFFICIENT * v;
-        for (k, &m) in minv.iter().take(3).enumerate() {
-            let h = &model.hull;
-            let c = h.linear_damping[k] + 2.0 * h.quadratic_damping[k] * v + 2.0 * foil_on_hull;
-            consider(c * m, "the hull's damping and the foils' drag on it");
-        }
-    }
-    let h = &model.hull;
-    for (k, &m) in minv.iter().enumerate().take(6).skip(3) {
-        let c = h.linear_damping[k] + 2.0 * h.quadratic_damping[k] * v;
-        consider(c * m, "the hull's rotational damping");
-    }
-    let (a, b) = (h.semi_axes.x, h.semi_axes.y);
-    let area = std::f64::consts::PI * a * b;
-    consider((rho * g * area * minv[2]).sqrt(), "the hull's heave");
-    consider(
-        (rho * g * area * b * b / 4.0 * minv[3]).sqrt(),
-        "the hull's roll",
-    );
-    consider(
-        (rho * g * area * a * a / 4.0 * minv[4]).sqrt(),
-        "the hull's pitch",
-    );
-    worst
-}
-
-/// The diagonal of M⁻¹ at rest and its joint-joint coupling |(M⁻¹)₆₇|, each the largest over
-/// the joint angles 0 and ±L_max (kg⁻¹, kg⁻¹m⁻²).
-fn inverse_mass_diagonal(model: &Model) -> ([f64; 8], f64) {
-    let mut out = [0.0f64; 8];
-    let mut coupling = 0.0f64;
-    let l = model.joint.limit_max;
-    for joints in [[0.0, 0.0], [l, -l], [-l, l]] {
-        let kin = Kinematics::new(model, &Vector3::zeros(), &Quaternion::identity(), &joints);
-        let m = mass_matrix::composite(model, &kin).to_dense();
-        // M is symmetric positive definite for every validated config; a failed inverse
-        // would mean an infinitely light coordinate, refused by an infinite rate.
-        let inv = m
-            .try_inverse()
-            .unwrap_or_else(|| Matrix8::from_element(f64::INFINITY));
-        for (k, o) in out.iter_mut().enumerate() {
-            *o = o.max(inv[(k, k)].abs());
-        }
-        coupling = coupling.max(inv[(6, 7)].abs());
-    }
-    (out, coupling)
-}
 
 impl Simulator {
     /// An upper bound of the propeller's electrical power at full thrust and any speed in the
@@ -947,193 +436,15 @@ impl Simulator {
     /// propeller energy and the physical envelope. The error names the entry, the range and
     /// the value.
     pub fn check_state(&self, state: &State) -> Result<(), SimError> {
-        const NAMES: [&str; 24] = [
-            "time",
-            "position[0]",
-            "position[1]",
-            "position[2]",
-            "attitude_wxyz[0]",
-            "attitude_wxyz[1]",
-            "attitude_wxyz[2]",
-            "attitude_wxyz[3]",
-            "joints[0]",
-            "joints[1]",
-            "twist[0]",
-            "twist[1]",
-            "twist[2]",
-            "twist[3]",
-            "twist[4]",
-            "twist[5]",
-            "joint_rates[0]",
-            "joint_rates[1]",
-            "limits[0]",
-            "limits[1]",
-            "thrust",
-            "propeller_energy",
-            "rudder",
-            "rudder_energy",
-        ];
-        for (name, value) in NAMES.iter().zip(state.to_array()) {
-            if !value.is_finite() {
-                return Err(SimError::NotFinite {
-                    name: format!("state.{name}"),
-                    value,
-                });
-            }
-        }
-        let tolerance = crate::state::envelope::QUATERNION_NORM_TOLERANCE;
-        let norm = state.attitude.norm();
-        if (norm - 1.0).abs() > tolerance {
-            return Err(SimError::OutOfRange {
-                name: "state.attitude_wxyz (its norm)".into(),
-                value: norm,
-                range: format!("[1 − {tolerance:e}, 1 + {tolerance:e}] (a unit quaternion)"),
-            });
-        }
-        // The integration may leave a stop angle or the thrust a rounding error past its
-        // bound: such a state is the simulator's own and is accepted.
-        let within = |name: &str, value: f64, hi: f64, unit: &str| {
-            let slack = 1e-9 * hi.max(1.0);
-            if (-slack..=hi + slack).contains(&value) {
-                Ok(())
-            } else {
-                Err(SimError::OutOfRange {
-                    name: name.into(),
-                    value,
-                    range: format!("[0, {hi}] {unit}"),
-                })
-            }
-        };
-        let max = self.model.joint.limit_max;
-        within("state.limits[0]", state.limits[0], max, "rad")?;
-        within("state.limits[1]", state.limits[1], max, "rad")?;
-        within(
-            "state.thrust",
-            state.thrust,
-            self.model.propeller.max_thrust,
-            "N",
-        )?;
-        if state.propeller_energy < 0.0 {
-            return Err(SimError::OutOfRange {
-                name: "state.propeller_energy".into(),
-                value: state.propeller_energy,
-                range: "[0, inf) J".into(),
-            });
-        }
-        let rudder_max = self.model.rudder.max_deflection;
-        if state.rudder.abs() > rudder_max + 1e-9 * rudder_max.max(1.0) {
-            return Err(SimError::OutOfRange {
-                name: "state.rudder".into(),
-                value: state.rudder,
-                range: format!("[−{rudder_max}, {rudder_max}] rad (0 without a rudder)"),
-            });
-        }
-        if state.rudder_energy < 0.0 {
-            return Err(SimError::OutOfRange {
-                name: "state.rudder_energy".into(),
-                value: state.rudder_energy,
-                range: "[0, inf) J".into(),
-            });
-        }
-        if let Some((quantity, value, bound)) = state.envelope_violation() {
-            return Err(SimError::OutOfRange {
-                name: format!("state: {quantity}"),
-                value,
-                range: format!("[−{bound}, {bound}] (the physical envelope)"),
-            });
-        }
-        Ok(())
+        checks::check_state(&self.model, state)
     }
-}
-
-/// Refuses a propeller that could drive the hull out of the physical envelope: at full thrust
-/// the hull's terminal surge speed (where D_l u + D_q u² = T, the foils' drag left out)
-/// must stay within half the envelope speed, and the terminal pitch and yaw rates from the
-/// thrust's moment within half the envelope rate (the other half is left to the waves), and
-/// the thrust may accelerate the whole vehicle by at most one g. The error states the largest
-/// thrust this vehicle allows.
-fn check_thrust_within_envelope(model: &Model) -> Result<(), ConfigError> {
-    use crate::state::envelope::{MAX_BODY_RATE_RAD_S, MAX_SPEED_M_S};
-    let h = &model.hull;
-    let p = &model.propeller;
-    let resisted = |k: usize, v: f64| h.linear_damping[k] * v + h.quadratic_damping[k] * v * v;
-    // The largest thrust per axis: surge force, pitch moment p_z T, yaw moment p_y T.
-    let limits = [
-        (
-            resisted(0, 0.5 * MAX_SPEED_M_S),
-            1.0,
-            "its terminal surge speed",
-        ),
-        (
-            resisted(4, 0.5 * MAX_BODY_RATE_RAD_S),
-            p.position.z.abs(),
-            "its terminal pitch rate",
-        ),
-        (
-            resisted(5, 0.5 * MAX_BODY_RATE_RAD_S),
-            p.position.y.abs(),
-            "its terminal yaw rate",
-        ),
-    ];
-    // And no faster than one g on the whole vehicle (hull, wings, surge added mass): a
-    // propeller that accelerates it harder reaches the envelope speed within a second.
-    let vehicle_mass = 1.0 / h.linear_inertia_inverse.x;
-    let by_mass = [(
-        vehicle_mass * model.gravity,
-        1.0,
-        "its acceleration of the whole vehicle",
-    )];
-    for (resistance, lever, what) in limits.into_iter().chain(by_mass) {
-        if lever > 0.0 && p.max_thrust * lever > resistance {
-            let max = resistance / lever;
-            return Err(ConfigError::OutOfRange {
-                field: "propeller.max_thrust_n".into(),
-                value: p.max_thrust,
-                range: format!(
-                    "[0, {max:.4e}] N for this hull's damping ({what} at full thrust must stay \
-                     within half the physical envelope)"
-                ),
-            });
-        }
-    }
-    Ok(())
-}
-
-/// Refuses stops too weak to hold their wing: a stop at L_max must keep the wing short of
-/// 180° (the envelope's joint angle) under the foil torque at the reference speed,
-/// ½ ρ S C V² r, plus the wing's weight in water times its lever (an acceleration of one g on
-/// its centre of mass): k_s (π − L_max − w) ≥ that torque. The error states the least
-/// stiffness this wing needs.
-fn check_stops_hold(model: &Model) -> Result<(), ConfigError> {
-    let j = &model.joint;
-    let travel = crate::state::envelope::MAX_JOINT_ANGLE_RAD - j.limit_max - j.stop_transition;
-    let v = REFERENCE_SPEED_M_S;
-    let torque = model
-        .wings
-        .iter()
-        .map(|w| {
-            let foil = 0.5 * model.density * w.area * FOIL_COEFFICIENT * v * v;
-            foil * w.pressure_centre.norm() + w.body.mass * model.gravity * w.body.com.norm()
-        })
-        .fold(0.0, f64::max);
-    let needed = torque / travel.max(f64::MIN_POSITIVE);
-    if j.stop_stiffness < needed {
-        return Err(ConfigError::OutOfRange {
-            field: "joint.stop_stiffness_n_m_rad".into(),
-            value: j.stop_stiffness,
-            range: format!(
-                "[{needed:.4e}, 1e7] N m/rad for this wing (its stops must hold the foil torque \
-                 at {v} m/s and the wing's inertia short of 180°)"
-            ),
-        });
-    }
-    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::state::envelope::*;
+    use crate::step::accept::accepted;
 
     /// The step acceptance in lanes makes the decision the state's own checks make:
     /// [`State::is_physical`] of the next state, the reach and the energy bound.
@@ -1186,14 +497,7 @@ mod tests {
             let expected = next.is_physical()
                 && (next.position - before.position).norm_squared() <= bounds.reach_squared
                 && (0.0..=bounds.energy).contains(&gained);
-            let got = accepted(
-                &pack(&before),
-                &pack(&next),
-                next.time,
-                next.limits,
-                next.rudder,
-                &bounds,
-            );
+            let got = accepted(&Carried::of(&before).y, &Carried::of(&next), &bounds);
             assert_eq!(got, expected, "{next:?}");
             if got {
                 accepted_count += 1;

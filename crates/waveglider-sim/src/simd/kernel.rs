@@ -4,7 +4,7 @@
 //! - [`Isa::Avx2`]: the generic physics on `avx2::Avx4`, a lane type whose operations are
 //!   the AVX instructions themselves (four lanes in one 256-bit register), with the pack step
 //!   and the derivative compiled with AVX2 (x86-64 CPUs since 2013);
-//! - [`Isa::Portable`]: the same on [`F64x4`] (plain arrays), compiled for the
+//! - [`Isa::Portable`]: the same on [`F64x4`] (`wide`'s vectors), compiled for the
 //!   build's baseline target (on x86-64, SSE2: two lanes per instruction); used everywhere
 //!   else.
 //!
@@ -26,7 +26,9 @@ use crate::integrate::rk4_lanes;
 use crate::model::Physics;
 use crate::sea::SeaPack;
 pub use crate::sim::PackResults;
-use crate::sim::{Actuators, Simulator, derivative_pack, step_pack_with};
+use crate::sim::{Simulator, step_pack_with};
+use crate::step::coords::Coordinates;
+use crate::step::stage::{Actuators, derivative_pack};
 
 use super::{F64x4, Mask4, WIDTH};
 
@@ -104,8 +106,6 @@ pub fn step_pack_on(
     }
 }
 
-type Coordinates<L> = nalgebra::SVector<L, 20>;
-
 /// The baseline build of the pack step.
 #[inline(never)]
 fn portable_run(sims: &mut [Option<&mut Simulator>; WIDTH], n: usize) -> PackResults {
@@ -153,8 +153,8 @@ mod avx2 {
     use crate::integrate::rk4_lanes;
     use crate::model::Physics;
     use crate::sea::SeaPack;
-    use crate::sim::{Actuators, derivative_pack};
     use crate::simd::{Lane, Lane4, WIDTH};
+    use crate::step::stage::{Actuators, derivative_pack};
 
     /// Four f64 lanes in an AVX register. Every operation is the IEEE operation per lane
     /// (add, sub, mul, div, sqrt are correctly rounded; negation and |x| only touch the sign
