@@ -61,7 +61,7 @@ pub struct Components {
     pub(crate) max_frequency: f64,
 }
 
-/// Components per [`Pack`]: the lanes of the lane type the sum runs in.
+/// Components per pack: the lanes of the lane type the sum runs in.
 pub const LANES: usize = crate::simd::WIDTH;
 
 /// [`LANES`] components, column by column, in the form the sampling loop reads.

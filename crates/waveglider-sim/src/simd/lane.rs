@@ -30,7 +30,8 @@ pub trait Lane4: Lane {
     fn mask_to_array(m: Self::Mask) -> [bool; WIDTH];
 }
 
-/// A number of the physics: one env's (`f64`) or one per lane of a pack ([`F64x4`]).
+/// A number of the physics: one env's (`f64`) or one per lane of a pack (`F64x4`, the AVX2
+/// kernel's `Avx4`).
 pub trait Lane:
     Scalar
     + Copy
