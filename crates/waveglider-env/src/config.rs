@@ -221,7 +221,12 @@ impl EnvConfig {
     /// Checks the arguments every task takes and the vehicle (a task checks its own with
     /// [`crate::tasks::Task::validate`]).
     pub fn validate_common(&self) -> Result<(), ConfigError> {
-        check("physics_dt", self.physics_dt, 1e-5, 0.05)?;
+        check(
+            "physics_dt",
+            self.physics_dt,
+            1e-5,
+            waveglider_sim::sim::MAX_DT,
+        )?;
         check("control_dt", self.control_dt, self.physics_dt, 10.0)?;
         let ratio = self.control_dt / self.physics_dt;
         if (ratio - ratio.round()).abs() > 1e-6 * ratio {

@@ -9,7 +9,7 @@ use crate::stability::{FOIL_COEFFICIENT, REFERENCE_SPEED_M_S, stiffest_mode};
 use crate::state::State;
 
 /// The largest physics step a simulator accepts (s), whatever its model.
-pub(crate) const MAX_DT: f64 = 0.05;
+pub const MAX_DT: f64 = 0.05;
 
 /// Checks a physics step before any model is built: finite and in (0, [`MAX_DT`]] s.
 pub(crate) fn check_dt(dt: f64) -> Result<(), ConfigError> {
@@ -64,33 +64,7 @@ pub(crate) fn check_range(name: &str, value: f64, lo: f64, hi: f64) -> Result<()
 /// propeller energy and the physical envelope. The error names the entry, the range and
 /// the value.
 pub(crate) fn check_state(model: &Model, state: &State) -> Result<(), SimError> {
-    const NAMES: [&str; 24] = [
-        "time",
-        "position[0]",
-        "position[1]",
-        "position[2]",
-        "attitude_wxyz[0]",
-        "attitude_wxyz[1]",
-        "attitude_wxyz[2]",
-        "attitude_wxyz[3]",
-        "joints[0]",
-        "joints[1]",
-        "twist[0]",
-        "twist[1]",
-        "twist[2]",
-        "twist[3]",
-        "twist[4]",
-        "twist[5]",
-        "joint_rates[0]",
-        "joint_rates[1]",
-        "limits[0]",
-        "limits[1]",
-        "thrust",
-        "propeller_energy",
-        "rudder",
-        "rudder_energy",
-    ];
-    for (name, value) in NAMES.iter().zip(state.to_array()) {
+    for (name, value) in State::ENTRY_NAMES.iter().zip(state.to_array()) {
         if !value.is_finite() {
             return Err(SimError::NotFinite {
                 name: format!("state.{name}"),

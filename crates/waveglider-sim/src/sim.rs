@@ -19,6 +19,7 @@ use crate::step::{self, Carried, Controls};
 
 pub use crate::stability::{REFERENCE_SPEED_M_S, RK4_STABLE_PRODUCT, StiffestMode, stiffest_mode};
 
+pub use crate::checks::MAX_DT;
 pub use crate::step::stage::DynamicsPath;
 
 /// Default physics step (s): resolves the stop contacts and the foil stall (docs/model.md §6).
