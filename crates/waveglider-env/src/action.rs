@@ -113,9 +113,9 @@ fn unit(a: f32) -> f64 {
 /// rudder's) are the task's.
 #[inline]
 pub fn to_command(model: &Model, action: &[f32], propeller: bool) -> Command {
-    let limit_max = model.joint.limit_max;
+    let limit_max = model.physics.joint.limit_max;
     let thrust = match action.get(2) {
-        Some(a) if propeller => unit(*a) * model.propeller.max_thrust,
+        Some(a) if propeller => unit(*a) * model.physics.propeller.max_thrust,
         _ => 0.0,
     };
     Command {
@@ -135,11 +135,14 @@ pub fn from_command(model: &Model, command: &Command, with_propeller: bool) -> V
         }
     };
     let mut a = vec![
-        to_action(command.limits[0], model.joint.limit_max),
-        to_action(command.limits[1], model.joint.limit_max),
+        to_action(command.limits[0], model.physics.joint.limit_max),
+        to_action(command.limits[1], model.physics.joint.limit_max),
     ];
     if with_propeller {
-        a.push(to_action(command.thrust, model.propeller.max_thrust));
+        a.push(to_action(
+            command.thrust,
+            model.physics.propeller.max_thrust,
+        ));
     }
     a
 }

@@ -433,8 +433,8 @@ impl Env {
         let sim = &self.core.sim;
         sim.check_state(&state.sim)
             .map_err(|e| EnvError::InvalidState(e.to_string()))?;
-        let max = sim.model().joint.limit_max;
-        let t_max = sim.model().propeller.max_thrust;
+        let max = sim.model().physics.joint.limit_max;
+        let t_max = sim.model().physics.propeller.max_thrust;
         for (name, value, hi) in [
             ("command_limits[0]", state.command.limits[0], max),
             ("command_limits[1]", state.command.limits[1], max),
@@ -446,7 +446,7 @@ impl Env {
                 )));
             }
         }
-        let max_rudder = sim.model().rudder.max_deflection;
+        let max_rudder = sim.model().physics.rudder.max_deflection;
         if !(state.command.rudder.is_finite() && state.command.rudder.abs() <= max_rudder) {
             return Err(EnvError::InvalidState(format!(
                 "`state.command_rudder` must be in [-{max_rudder}, {max_rudder}], got {}",

@@ -117,7 +117,7 @@ pub fn write(sim: &Simulator, out: &mut [f32]) {
         wave.amplitude,
         wave.frequency,
     ];
-    let max_thrust = model.propeller.max_thrust.max(1e-6);
+    let max_thrust = model.physics.propeller.max_thrust.max(1e-6);
     for (i, (slot, v)) in out.iter_mut().zip(values).enumerate() {
         let high = if i == THRUST {
             max_thrust

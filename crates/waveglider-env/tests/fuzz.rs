@@ -121,7 +121,7 @@ proptest! {
                 return Ok(());
             }
         };
-        let (low, high) = bounds(env.simulator().model().propeller.max_thrust);
+        let (low, high) = bounds(env.simulator().model().physics.propeller.max_thrust);
         let (max_progress, max_energy) = env.step_bounds();
         let mut obs = [0.0f32; OBS_DIM];
         let options = ResetOptions::default().with("amplitude", amplitude).with("frequency", frequency);

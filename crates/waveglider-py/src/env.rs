@@ -268,11 +268,11 @@ fn snapshot_dict<'py>(
     d.set_item("surface", surface)?;
     d.set_item(
         "semi_axes",
-        m.hull.semi_axes.iter().copied().collect::<Vec<_>>(),
+        m.physics.hull.semi_axes.iter().copied().collect::<Vec<_>>(),
     )?;
     d.set_item(
         "hinge",
-        m.wings[0].hinge.iter().copied().collect::<Vec<_>>(),
+        m.physics.wings[0].hinge.iter().copied().collect::<Vec<_>>(),
     )?;
     d.set_item("chord", m.config.wing.chord_m)?;
     d.set_item("hinge_chord_fraction", m.config.wing.hinge_chord_fraction)?;

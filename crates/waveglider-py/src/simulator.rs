@@ -104,7 +104,12 @@ impl PySimulator {
         let j = finite("joints", joints)?;
         let v = finite("velocity", velocity.unwrap_or([0.0; 8]))?;
         let t = finite("time", [time])?[0];
-        let mut state = State::at_rest(Vector3::from(p), a, j, this.inner.model().joint.limit);
+        let mut state = State::at_rest(
+            Vector3::from(p),
+            a,
+            j,
+            this.inner.model().physics.joint.limit,
+        );
         state.time = t;
         state.twist = Vector6::from_row_slice(&v[..6]);
         state.joint_rates = [v[6], v[7]];

@@ -106,7 +106,7 @@ fn benches(c: &mut Criterion) {
 
     let model = sim.model();
     let s = *sim.state();
-    let kin = Kinematics::new(model, &s.position, &s.attitude, &s.joints);
+    let kin = Kinematics::new(&model.physics, &s.position, &s.attitude, &s.joints);
     let vel = velocity_of(&s);
     let act = Actuation {
         limits: s.limits,
@@ -115,27 +115,46 @@ fn benches(c: &mut Criterion) {
         rudder_rate: 0.0,
     };
     c.bench_function("kinematics", |b| {
-        b.iter(|| Kinematics::new(model, black_box(&s.position), &s.attitude, &s.joints))
+        b.iter(|| {
+            Kinematics::new(
+                &model.physics,
+                black_box(&s.position),
+                &s.attitude,
+                &s.joints,
+            )
+        })
     });
     c.bench_function("loads_all", |b| {
-        b.iter(|| loads::compute(model, sim.sea(), black_box(&kin), &vel, &act, s.time, true))
+        b.iter(|| {
+            loads::compute(
+                &model.physics,
+                sim.sea(),
+                black_box(&kin),
+                &vel,
+                &act,
+                s.time,
+                true,
+            )
+        })
     });
     c.bench_function("hydrostatics_closed_form", |b| {
         b.iter(|| {
             waveglider_sim::hull::ellipsoid_below_plane(
-                &model.hull.semi_axes,
+                &model.physics.hull.semi_axes,
                 black_box(&kin.down_in_body()),
                 0.1,
             )
         })
     });
-    let l = loads::compute(model, sim.sea(), &kin, &vel, &act, s.time, true);
+    let l = loads::compute(&model.physics, sim.sea(), &kin, &vel, &act, s.time, true);
     let relative = nalgebra::Vector3::new(-0.4, 0.05, 0.3);
     c.bench_function("wing_foil_force", |b| {
         b.iter(|| {
-            model
-                .foil
-                .force(black_box(&relative), model.wings[0].area, model.density)
+            model.physics.foil.force(
+                black_box(&relative),
+                model.physics.wings[0].area,
+                model.physics.density,
+            )
         })
     });
     c.bench_function("inverse_dynamics_rnea", |b| {

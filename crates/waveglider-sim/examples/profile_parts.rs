@@ -24,7 +24,7 @@ fn main() {
     sim.step(5000).expect("finite");
     let model = sim.model();
     let s = *sim.state();
-    let kin = Kinematics::new(model, &s.position, &s.attitude, &s.joints);
+    let kin = Kinematics::new(&model.physics, &s.position, &s.attitude, &s.joints);
     let vel = velocity_of(&s);
     let act = Actuation {
         limits: s.limits,
@@ -32,16 +32,30 @@ fn main() {
         rudder: s.rudder,
         rudder_rate: 0.0,
     };
-    let l = loads::compute(model, sim.sea(), &kin, &vel, &act, s.time, true);
+    let l = loads::compute(&model.physics, sim.sea(), &kin, &vel, &act, s.time, true);
     let mut sink = 0.0;
     for _ in 0..n {
         sink += match part.as_str() {
             "kinematics" => {
-                Kinematics::new(model, black_box(&s.position), &s.attitude, &s.joints).rotation
-                    [(0, 0)]
+                Kinematics::new(
+                    &model.physics,
+                    black_box(&s.position),
+                    &s.attitude,
+                    &s.joints,
+                )
+                .rotation[(0, 0)]
             }
             "loads" => {
-                loads::compute(model, sim.sea(), black_box(&kin), &vel, &act, s.time, true).hull[0]
+                loads::compute(
+                    &model.physics,
+                    sim.sea(),
+                    black_box(&kin),
+                    &vel,
+                    &act,
+                    s.time,
+                    true,
+                )
+                .hull[0]
             }
             "bias" => forward::bias(model, black_box(&kin), &vel, &l)[0],
             "mass_matrix" => mass_matrix::composite(model, black_box(&kin)).hull[(0, 0)],

@@ -25,7 +25,7 @@ fn mean_vx(config: &Config, duration: f64) -> (f64, f64, f64) {
         if i >= tail_start && i % 10 == 0 {
             let (_, l) = sim.loads();
             depth += sim.state().position.z - l.surface_height;
-            wet += l.hydrostatics.volume / sim.model().hull.dry_volume;
+            wet += l.hydrostatics.volume / sim.model().physics.hull.dry_volume;
             n += 1.0;
         }
     }

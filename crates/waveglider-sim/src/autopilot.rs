@@ -48,7 +48,12 @@ impl HeadingHold {
     pub fn rudder_for(&self, sim: &Simulator, target: f64) -> f64 {
         let s = sim.state();
         let [_, _, yaw] = s.rpy();
-        self.rudder(yaw, s.twist[5], target, sim.model().rudder.max_deflection)
+        self.rudder(
+            yaw,
+            s.twist[5],
+            target,
+            sim.model().physics.rudder.max_deflection,
+        )
     }
 
     /// `command` with the rudder set for the simulator's present state.

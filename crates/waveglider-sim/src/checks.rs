@@ -95,13 +95,13 @@ pub(crate) fn check_state(model: &Model, state: &State) -> Result<(), SimError> 
             })
         }
     };
-    let max = model.joint.limit_max;
+    let max = model.physics.joint.limit_max;
     within("state.limits[0]", state.limits[0], max, "rad")?;
     within("state.limits[1]", state.limits[1], max, "rad")?;
     within(
         "state.thrust",
         state.thrust,
-        model.propeller.max_thrust,
+        model.physics.propeller.max_thrust,
         "N",
     )?;
     if state.propeller_energy < 0.0 {
@@ -111,7 +111,7 @@ pub(crate) fn check_state(model: &Model, state: &State) -> Result<(), SimError> 
             range: "[0, inf) J".into(),
         });
     }
-    let rudder_max = model.rudder.max_deflection;
+    let rudder_max = model.physics.rudder.max_deflection;
     if state.rudder.abs() > rudder_max + 1e-9 * rudder_max.max(1.0) {
         return Err(SimError::OutOfRange {
             name: "state.rudder".into(),
@@ -144,8 +144,8 @@ pub(crate) fn check_state(model: &Model, state: &State) -> Result<(), SimError> 
 /// thrust this vehicle allows.
 pub(crate) fn check_thrust_within_envelope(model: &Model) -> Result<(), ConfigError> {
     use crate::state::envelope::{MAX_BODY_RATE_RAD_S, MAX_SPEED_M_S};
-    let h = &model.hull;
-    let p = &model.propeller;
+    let h = &model.physics.hull;
+    let p = &model.physics.propeller;
     let resisted = |k: usize, v: f64| h.linear_damping[k] * v + h.quadratic_damping[k] * v * v;
     // The largest thrust per axis: surge force, pitch moment p_z T, yaw moment p_y T.
     let limits = [
@@ -169,7 +169,7 @@ pub(crate) fn check_thrust_within_envelope(model: &Model) -> Result<(), ConfigEr
     // propeller that accelerates it harder reaches the envelope speed within a second.
     let vehicle_mass = 1.0 / h.linear_inertia_inverse.x;
     let by_mass = [(
-        vehicle_mass * model.gravity,
+        vehicle_mass * model.physics.gravity,
         1.0,
         "its acceleration of the whole vehicle",
     )];
@@ -195,15 +195,17 @@ pub(crate) fn check_thrust_within_envelope(model: &Model) -> Result<(), ConfigEr
 /// its centre of mass): k_s (π − L_max − w) ≥ that torque. The error states the least
 /// stiffness this wing needs.
 fn check_stops_hold(model: &Model) -> Result<(), ConfigError> {
-    let j = &model.joint;
+    let j = &model.physics.joint;
     let travel = crate::state::envelope::MAX_JOINT_ANGLE_RAD - j.limit_max - j.stop_transition;
     let v = REFERENCE_SPEED_M_S;
     let torque = model
+        .physics
         .wings
         .iter()
         .map(|w| {
-            let foil = 0.5 * model.density * w.area * FOIL_COEFFICIENT * v * v;
-            foil * w.pressure_centre.norm() + w.body.mass * model.gravity * w.body.com.norm()
+            let foil = 0.5 * model.physics.density * w.area * FOIL_COEFFICIENT * v * v;
+            foil * w.pressure_centre.norm()
+                + w.body.mass * model.physics.gravity * w.body.com.norm()
         })
         .fold(0.0, f64::max);
     let needed = torque / travel.max(f64::MIN_POSITIVE);

@@ -239,21 +239,6 @@ pub struct Model {
     pub physics: Physics,
 }
 
-impl std::ops::Deref for Model {
-    type Target = Physics;
-    #[inline(always)]
-    fn deref(&self) -> &Physics {
-        &self.physics
-    }
-}
-
-impl std::ops::DerefMut for Model {
-    #[inline(always)]
-    fn deref_mut(&mut self) -> &mut Physics {
-        &mut self.physics
-    }
-}
-
 pack_fields!(HullModel {
     semi_axes, dry_volume, mass, centre_of_gravity, rigid_inertia, added_mass, total_inertia,
     fixed_vehicle_inertia, linear_inertia_inverse, fixed_first_moment, fixed_rotational,
@@ -560,7 +545,7 @@ mod tests {
     #[test]
     fn paper_literal_mass_matrix_is_the_papers() {
         let m = Model::new(Config::paper_literal()).unwrap();
-        let rb = m.hull.rigid_inertia;
+        let rb = m.physics.hull.rigid_inertia;
         assert!((rb[(0, 0)] - 30.0).abs() < 1e-9);
         assert!((rb[(0, 4)] - 1.5).abs() < 1e-9);
         assert!((rb[(1, 3)] + 1.5).abs() < 1e-9);
@@ -575,7 +560,11 @@ mod tests {
         let mut c = Config::paper_literal();
         c.hull.inertia_kg_m2 = None;
         let derived = Model::new(c).unwrap();
-        assert!((derived.hull.rigid_inertia[(4, 4)] - m.hull.rigid_inertia[(4, 4)]).abs() < 0.01);
+        assert!(
+            (derived.physics.hull.rigid_inertia[(4, 4)] - m.physics.hull.rigid_inertia[(4, 4)])
+                .abs()
+                < 0.01
+        );
     }
 
     #[test]
@@ -600,7 +589,7 @@ mod tests {
     #[test]
     fn wing_inertia_polynomials_equal_the_general_transforms() {
         let model = Model::new(Config::calibrated()).unwrap();
-        for wing in &model.wings {
+        for wing in &model.physics.wings {
             for q in [-1.3, -0.4, 0.0, 0.2, 0.7, 1.2, 3.0] {
                 let frame = Transform::about_y(q, wing.hinge);
                 let moved = wing.body.to_parent(&frame);
@@ -616,8 +605,8 @@ mod tests {
     #[test]
     fn wings_mirror_and_hinge_at_leading_edge() {
         let m = Model::new(Config::calibrated()).unwrap();
-        assert_eq!(m.wings[0].hinge.y, -m.wings[1].hinge.y);
-        assert!((m.wings[0].body.com.x + 0.1).abs() < 1e-15);
-        assert!((m.wings[0].pressure_centre.x + 0.05).abs() < 1e-15);
+        assert_eq!(m.physics.wings[0].hinge.y, -m.physics.wings[1].hinge.y);
+        assert!((m.physics.wings[0].body.com.x + 0.1).abs() < 1e-15);
+        assert!((m.physics.wings[0].pressure_centre.x + 0.05).abs() < 1e-15);
     }
 }

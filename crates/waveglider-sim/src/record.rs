@@ -56,7 +56,7 @@ const TABLE: [(&str, Column); 42] = [
     ("aoa1", |x| x.l.foils[0].angle_of_attack),
     ("aoa2", |x| x.l.foils[1].angle_of_attack),
     ("submerged_fraction", |x| {
-        let dry = x.sim.model().hull.dry_volume;
+        let dry = x.sim.model().physics.hull.dry_volume;
         (x.l.hydrostatics.volume / dry).clamp(0.0, 1.0)
     }),
     ("wave_height", |x| x.l.surface_height),

@@ -57,7 +57,7 @@ impl Simulator {
         let model = Model::new(config)?;
         checks::check_thrust_within_envelope(&model)?;
         checks::check_stops_and_step(&model, dt)?;
-        let limit = model.joint.limit;
+        let limit = model.physics.joint.limit;
         let state = paper_initial_state(limit);
         Ok(Simulator {
             command: Command {
@@ -189,7 +189,7 @@ impl Simulator {
     pub fn reset(&mut self, state: State) -> Result<(), SimError> {
         self.set_state(state)?;
         self.command = Command {
-            limits: [self.model.joint.limit; 2],
+            limits: [self.model.physics.joint.limit; 2],
             thrust: 0.0,
             rudder: 0.0,
         };
@@ -198,7 +198,7 @@ impl Simulator {
 
     /// Sets the stop-angle commands (rad) and thrust command (N), validated.
     pub fn set_command(&mut self, command: Command) -> Result<(), SimError> {
-        let max = self.model.joint.limit_max;
+        let max = self.model.physics.joint.limit_max;
         // Static names: a valid command allocates nothing (this runs every control step).
         for (name, l) in ["limits[0]", "limits[1]"].iter().zip(command.limits) {
             checks::check_range(name, l, 0.0, max)?;
@@ -207,10 +207,10 @@ impl Simulator {
             "thrust",
             command.thrust,
             0.0,
-            self.model.propeller.max_thrust,
+            self.model.physics.propeller.max_thrust,
         )?;
         // Without a rudder the only valid command is 0 (the range [0, 0]).
-        let rudder_max = self.model.rudder.max_deflection;
+        let rudder_max = self.model.physics.rudder.max_deflection;
         checks::check_range("rudder", command.rudder, -rudder_max, rudder_max)?;
         self.command = command;
         Ok(())
@@ -248,8 +248,8 @@ impl Simulator {
             limits: self.command.limits,
             thrust: self.command.thrust,
             rudder: self.command.rudder,
-            stop_move: self.model.joint.limit_rate * dt,
-            rudder_move: self.model.rudder.rate * dt,
+            stop_move: self.model.physics.joint.limit_rate * dt,
+            rudder_move: self.model.physics.rudder.rate * dt,
             bounds: self.step_bounds(),
         }
     }
@@ -266,7 +266,7 @@ impl Simulator {
     /// Loads and kinematics at the current state (for diagnostics and logging).
     pub fn loads(&self) -> (Kinematics, Loads) {
         let s = &self.state;
-        let kin = Kinematics::new(&self.model, &s.position, &s.attitude, &s.joints);
+        let kin = Kinematics::new(&self.model.physics, &s.position, &s.attitude, &s.joints);
         let act = Actuation {
             limits: s.limits,
             thrust: s.thrust,
@@ -274,7 +274,7 @@ impl Simulator {
             rudder_rate: 0.0,
         };
         let l = loads::compute(
-            &self.model,
+            &self.model.physics,
             &self.sea,
             &kin,
             &velocity_of(s),
@@ -288,7 +288,7 @@ impl Simulator {
     /// M(q) at the current state (composite rigid bodies), dense 8×8.
     pub fn mass_matrix(&self) -> Matrix8 {
         let s = &self.state;
-        let kin = Kinematics::new(&self.model, &s.position, &s.attitude, &s.joints);
+        let kin = Kinematics::new(&self.model.physics, &s.position, &s.attitude, &s.joints);
         mass_matrix::composite(&self.model, &kin).to_dense()
     }
 
@@ -302,14 +302,14 @@ impl Simulator {
         let kinetic = 0.5 * v.dot(&(mass_matrix::composite(&self.model, &kin).to_dense() * v));
         let m = &self.model;
         let centre_of_buoyancy = s.position + kin.rotation * l.hydrostatics.centroid;
-        let buoyancy = m.density
-            * m.gravity
+        let buoyancy = m.physics.density
+            * m.physics.gravity
             * l.hydrostatics.volume
             * (centre_of_buoyancy.z - l.surface_height);
-        let centre_of_gravity = s.position + kin.rotation * m.hull.centre_of_gravity;
-        let weight = -m.hull.mass * m.gravity * centre_of_gravity.z;
+        let centre_of_gravity = s.position + kin.rotation * m.physics.hull.centre_of_gravity;
+        let weight = -m.physics.hull.mass * m.physics.gravity * centre_of_gravity.z;
         let stops: f64 = (0..2)
-            .map(|i| loads::stop_energy(&m.joint, s.limits[i], s.joints[i]))
+            .map(|i| loads::stop_energy(&m.physics.joint, s.limits[i], s.joints[i]))
             .sum();
         kinetic + buoyancy + weight + stops
     }
@@ -318,7 +318,7 @@ impl Simulator {
     /// (kg m/s, kg m²/s), inertial frame (added mass included, as fluid momentum).
     pub fn momentum(&self) -> (Vector3<f64>, Vector3<f64>) {
         let s = &self.state;
-        let kin = Kinematics::new(&self.model, &s.position, &s.attitude, &s.joints);
+        let kin = Kinematics::new(&self.model.physics, &s.position, &s.attitude, &s.joints);
         let h = mass_matrix::composite(&self.model, &kin).to_dense() * velocity_of(s);
         let linear = kin.rotation * Vector3::new(h[0], h[1], h[2]);
         let angular = kin.rotation * Vector3::new(h[3], h[4], h[5]) + s.position.cross(&linear);
@@ -426,9 +426,9 @@ impl Simulator {
     /// An upper bound of the propeller's electrical power at full thrust and any speed in the
     /// envelope (W): T (u + √(2T/(ρA))) / η_p ≥ T (u + v_i) / η_p.
     pub fn max_propeller_power(&self) -> f64 {
-        let p = &self.model.propeller;
+        let p = &self.model.physics.propeller;
         let t = p.max_thrust;
-        let induced = (2.0 * t / (self.model.density * p.disk_area)).sqrt();
+        let induced = (2.0 * t / (self.model.physics.density * p.disk_area)).sqrt();
         t * (crate::state::envelope::MAX_SPEED_M_S + induced) / p.efficiency
     }
 

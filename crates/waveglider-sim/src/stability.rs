@@ -66,7 +66,7 @@ pub fn stiffest_mode(model: &Model) -> StiffestMode {
     let (a, d) = (minv[6], minv[7]);
     let wing_mode = 0.5 * (a + d) + (0.25 * (a - d) * (a - d) + coupling * coupling).sqrt();
     let mut worst = StiffestMode {
-        rate: 1.0 / model.propeller.time_constant,
+        rate: 1.0 / model.physics.propeller.time_constant,
         mode: "the propeller lag",
     };
     let mut consider = |rate: f64, mode: &'static str| {
@@ -75,9 +75,13 @@ pub fn stiffest_mode(model: &Model) -> StiffestMode {
             worst = StiffestMode { rate, mode };
         }
     };
-    let (rho, g, v) = (model.density, model.gravity, REFERENCE_SPEED_M_S);
-    let j = &model.joint;
-    for wing in &model.wings {
+    let (rho, g, v) = (
+        model.physics.density,
+        model.physics.gravity,
+        REFERENCE_SPEED_M_S,
+    );
+    let j = &model.physics.joint;
+    for wing in &model.physics.wings {
         let inertia = 1.0 / wing_mode;
         let r = wing.pressure_centre.norm();
         let foil = rho * wing.area * FOIL_COEFFICIENT * r * r * v;
@@ -98,12 +102,12 @@ pub fn stiffest_mode(model: &Model) -> StiffestMode {
         );
         let foil_on_hull = rho * wing.area * FOIL_COEFFICIENT * v;
         for (k, &m) in minv.iter().take(3).enumerate() {
-            let h = &model.hull;
+            let h = &model.physics.hull;
             let c = h.linear_damping[k] + 2.0 * h.quadratic_damping[k] * v + 2.0 * foil_on_hull;
             consider(c * m, "the hull's damping and the foils' drag on it");
         }
     }
-    let h = &model.hull;
+    let h = &model.physics.hull;
     for (k, &m) in minv.iter().enumerate().take(6).skip(3) {
         let c = h.linear_damping[k] + 2.0 * h.quadratic_damping[k] * v;
         consider(c * m, "the hull's rotational damping");
@@ -127,9 +131,14 @@ pub fn stiffest_mode(model: &Model) -> StiffestMode {
 fn inverse_mass_diagonal(model: &Model) -> ([f64; 8], f64) {
     let mut out = [0.0f64; 8];
     let mut coupling = 0.0f64;
-    let l = model.joint.limit_max;
+    let l = model.physics.joint.limit_max;
     for joints in [[0.0, 0.0], [l, -l], [-l, l]] {
-        let kin = Kinematics::new(model, &Vector3::zeros(), &Quaternion::identity(), &joints);
+        let kin = Kinematics::new(
+            &model.physics,
+            &Vector3::zeros(),
+            &Quaternion::identity(),
+            &joints,
+        );
         let m = mass_matrix::composite(model, &kin).to_dense();
         // M is symmetric positive definite for every validated config; a failed inverse
         // would mean an infinitely light coordinate, refused by an infinite rate.

@@ -160,7 +160,7 @@ fn hold(sea: SeaParams, relative_deg: f64, duration: f64) -> (f64, f64) {
         Vector3::new(0.0, 0.0, 0.05),
         [0.0, 0.0, target + 20f64.to_radians()],
         [0.0, 0.0],
-        sim.model().joint.limit,
+        sim.model().physics.joint.limit,
     );
     sim.reset(start).unwrap();
     let pd = HeadingHold::default();

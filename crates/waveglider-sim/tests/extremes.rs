@@ -21,8 +21,8 @@ fn extreme_sea(amplitude: f64, frequency: f64) -> Config {
 fn extreme_seas_stay_finite_and_bounded() {
     for (amplitude, frequency) in [(1.0, 0.5), (1.0, 1.5), (1.0, 2.5), (0.6, 4.0), (1.0, 4.0)] {
         let mut sim = Simulator::new(extreme_sea(amplitude, frequency), DEFAULT_DT).unwrap();
-        let max_limit = sim.model().joint.limit_max;
-        let max_thrust = sim.model().propeller.max_thrust;
+        let max_limit = sim.model().physics.joint.limit_max;
+        let max_thrust = sim.model().physics.propeller.max_thrust;
         let mut max_energy = 0.0f64;
         for k in 0..240 {
             let limit = if k % 2 == 0 { 0.0 } else { max_limit };

@@ -62,7 +62,7 @@ fn energy_is_conserved_in_calm_water_without_dissipation() {
     let mut config = conservative_config();
     config.joint.limit_deg = 70.0;
     let mut sim = Simulator::new(config, DEFAULT_DT).unwrap();
-    let limit = sim.model().joint.limit;
+    let limit = sim.model().physics.joint.limit;
     let start = State::at_rest(
         Vector3::new(0.0, 0.0, 0.06),
         [0.01, 0.02, std::f64::consts::PI],
@@ -86,7 +86,7 @@ fn energy_error_through_stop_contacts_is_fourth_order() {
     // halving dt cuts the drift by ~16 (the stiff stop, ω ≈ 220 rad/s, dominates the error).
     let run = |dt: f64| {
         let mut sim = Simulator::new(conservative_config(), dt).unwrap();
-        let limit = sim.model().joint.limit;
+        let limit = sim.model().physics.joint.limit;
         sim.reset(displaced_state(limit)).unwrap();
         energy_drift(&mut sim)
     };
@@ -110,7 +110,7 @@ fn momentum_is_conserved_without_gravity_or_fluid() {
     c.joint.stop_damping_n_m_s_rad = 5.0; // internal: still conserves momentum
     c.joint.friction_n_m_s_rad = 0.1;
     let mut sim = Simulator::new(c, DEFAULT_DT).unwrap();
-    let limit = sim.model().joint.limit;
+    let limit = sim.model().physics.joint.limit;
     sim.reset(displaced_state(limit)).unwrap();
     let (l0, a0) = sim.momentum();
     let mut swing = 0.0f64;
@@ -181,7 +181,7 @@ fn sample_states(model: &Model) -> Vec<State> {
                 Vector3::new(next() * 5.0, next(), 0.1 + 0.3 * next()),
                 [0.5 * next(), 0.5 * next(), 3.0 * next()],
                 [next(), next()],
-                model.joint.limit,
+                model.physics.joint.limit,
             );
             s.twist = Vector6::from_fn(|_, _| next());
             s.joint_rates = [3.0 * next(), 3.0 * next()];
@@ -201,7 +201,7 @@ fn mass_matrix_is_symmetric_positive_definite_and_algorithm1_agrees() {
         let sea = Sea::new(&config.sea, &config.current).unwrap();
         let model = Model::new(config).unwrap();
         for s in sample_states(&model) {
-            let kin = Kinematics::new(&model, &s.position, &s.attitude, &s.joints);
+            let kin = Kinematics::new(&model.physics, &s.position, &s.attitude, &s.joints);
             let act = Actuation {
                 limits: s.limits,
                 thrust: 1.0,
@@ -220,7 +220,7 @@ fn mass_matrix_is_symmetric_positive_definite_and_algorithm1_agrees() {
             );
 
             let v = velocity_of(&s);
-            let l = loads::compute(&model, &sea, &kin, &v, &act, s.time, true);
+            let l = loads::compute(&model.physics, &sea, &kin, &v, &act, s.time, true);
             let a_fast = forward::accelerations(&model, &kin, &v, &l).unwrap();
             let a_ref = forward::accelerations_algorithm1(&model, &sea, &kin, &v, &l, &act, s.time)
                 .unwrap();
@@ -242,7 +242,7 @@ fn forward_dynamics_inverts_inverse_dynamics() {
     let sea = Sea::new(&config.sea, &config.current).unwrap();
     let model = Model::new(config).unwrap();
     for s in sample_states(&model).into_iter().take(10) {
-        let kin = Kinematics::new(&model, &s.position, &s.attitude, &s.joints);
+        let kin = Kinematics::new(&model.physics, &s.position, &s.attitude, &s.joints);
         let act = Actuation {
             limits: s.limits,
             thrust: 0.5,
@@ -250,7 +250,7 @@ fn forward_dynamics_inverts_inverse_dynamics() {
             rudder_rate: 0.0,
         };
         let v = velocity_of(&s);
-        let l = loads::compute(&model, &sea, &kin, &v, &act, s.time, true);
+        let l = loads::compute(&model.physics, &sea, &kin, &v, &act, s.time, true);
         let a = forward::accelerations(&model, &kin, &v, &l).unwrap();
         let residual =
             waveglider_sim::dynamics::rnea::inverse_dynamics(&model, &kin, &v, &a, Some(&l));

@@ -110,9 +110,9 @@ fn simulator(shape: Shape, d: &LaneDraw) -> Simulator {
     sim.perturb(&Perturbation::from_array(d.perturbation))
         .expect("a valid perturbation");
     let model = sim.model();
-    let max_limit = model.joint.limit_max;
-    let max_thrust = model.propeller.max_thrust;
-    let max_rudder = model.rudder.max_deflection;
+    let max_limit = model.physics.joint.limit_max;
+    let max_thrust = model.physics.propeller.max_thrust;
+    let max_rudder = model.physics.rudder.max_deflection;
     let mut state = *sim.state();
     state.position.x = d.start_x;
     sim.set_state(state).unwrap();

@@ -385,7 +385,7 @@ pub fn start(
     let noise_seed = rng.next_u64();
     core.sim.set_sea(sea_of(c, &e), current_of(&e))?;
     core.sim.perturb(&e.perturbation)?;
-    let limit = core.sim.model().joint.limit;
+    let limit = core.sim.model().physics.joint.limit;
     let start = State::at_rest(
         Vector3::new(0.0, 0.0, 0.05 + dz),
         [0.0, 0.0, heading + dyaw],
@@ -445,7 +445,7 @@ pub fn command(core: &EnvCore, action: &[f32]) -> Command {
     let steer = action.get(2 + usize::from(c.propeller)).copied();
     let state = core.sim.state();
     let yaw = state.rpy()[2];
-    let max_rudder = model.rudder.max_deflection;
+    let max_rudder = model.physics.rudder.max_deflection;
     command.rudder = match c.rudder {
         RudderMode::Action => f64::from(steer.unwrap_or(0.0)).clamp(-1.0, 1.0) * max_rudder,
         RudderMode::Autopilot => {

@@ -146,7 +146,7 @@ impl Task for Upwave {
         };
         core.sim
             .set_sea(regular_sea(c, &core.sea), c.vehicle.current)?;
-        let limit = core.sim.model().joint.limit;
+        let limit = core.sim.model().physics.joint.limit;
         let start = State::at_rest(
             Vector3::new(0.0, 0.0, 0.05 + dz),
             [0.0, 0.0, PI + dyaw],

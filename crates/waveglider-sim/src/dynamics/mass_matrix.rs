@@ -85,8 +85,8 @@ fn wing_terms<T: Lane>(model: &Physics<T>, kin: &Kinematics<T>) -> WingTerms<T> 
 /// M(q) by composite rigid bodies, as a matrix (for diagnostics, energy and momentum; the
 /// integrator uses [`solve`]).
 pub fn composite(model: &Model, kin: &Kinematics) -> ArrowMassMatrix {
-    let w = wing_terms(model, kin);
-    let mut hull = model.hull.fixed_vehicle_inertia;
+    let w = wing_terms(&model.physics, kin);
+    let mut hull = model.physics.hull.fixed_vehicle_inertia;
     let s = skew(&w.first_moment);
     let mut upper = hull.fixed_view_mut::<3, 3>(0, 3);
     upper -= s;
@@ -105,7 +105,7 @@ pub fn composite(model: &Model, kin: &Kinematics) -> ArrowMassMatrix {
 /// and a 5×5 LDLᵀ (see the module notes); None if M is not positive definite.
 #[inline(always)]
 pub fn solve(model: &Model, kin: &Kinematics, b: &Generalized) -> Option<Generalized> {
-    let (a, ok) = solve_lanes(model, kin, b);
+    let (a, ok) = solve_lanes(&model.physics, kin, b);
     ok.then_some(a)
 }
 
@@ -196,7 +196,7 @@ pub fn algorithm1(
     time: f64,
 ) -> Matrix8 {
     let zero = Generalized::zeros();
-    let loads = loads::compute(model, sea, kin, &zero, actuation, time, false);
+    let loads = loads::compute(&model.physics, sea, kin, &zero, actuation, time, false);
     let offset = inverse_dynamics(model, kin, &zero, &zero, Some(&loads));
     let mut m = Matrix8::zeros();
     for i in 0..8 {

@@ -29,7 +29,7 @@ pub fn inverse_dynamics(
 ) -> Generalized {
     let twist = velocity.fixed_rows::<6>(0).into_owned();
     let twist_rate = acceleration.fixed_rows::<6>(0).into_owned();
-    let hull = &model.hull;
+    let hull = &model.physics.hull;
     let mut hull_force =
         hull.total_inertia * twist_rate + cross_force(&twist, &(hull.rigid_inertia * twist));
     if let Some(l) = loads {
@@ -43,7 +43,7 @@ pub fn inverse_dynamics(
         joint_rate[JOINT_AXIS] = velocity[6 + i];
         let mut a = x.motion_to_child(&twist_rate) + cross_motion(&v, &joint_rate);
         a[JOINT_AXIS] += acceleration[6 + i];
-        let inertia = &model.wings[i].inertia;
+        let inertia = &model.physics.wings[i].inertia;
         let mut f = inertia * a + cross_force(&v, &(inertia * v));
         let mut tau = 0.0;
         if let Some(l) = loads {

@@ -182,7 +182,7 @@ mod tests {
             Vector3::new(0.0, 0.0, 0.05),
             [0.1, -0.05, 3.0],
             [0.2, -0.3],
-            model.joint.limit,
+            model.physics.joint.limit,
         );
         s.twist = nalgebra::Vector6::new(0.3, -0.1, 0.05, 0.02, -0.01, 0.03);
         s.joint_rates = [0.7, -0.4];
@@ -200,7 +200,10 @@ mod tests {
         let moved = rotation * Vector3::new(0.3, -0.1, 0.05);
         assert!((vector3(&dy, POSITION) - moved).norm() < 1e-12);
         assert_eq!(part::<f64, 2>(&dy, JOINTS), s.joint_rates);
-        assert_eq!(dy[THRUST], (5.0 - 2.0) / model.propeller.time_constant);
+        assert_eq!(
+            dy[THRUST],
+            (5.0 - 2.0) / model.physics.propeller.time_constant
+        );
         let q_rate = s.attitude * Quaternion::new(0.0, 0.02, -0.01, 0.03) * 0.5;
         let [w, i, j, k] = part(&dy, ATTITUDE);
         assert!((Quaternion::new(w, i, j, k) - q_rate).norm() < 1e-15);
