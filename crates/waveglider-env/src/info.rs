@@ -34,22 +34,23 @@ pub struct StepInfo {
 /// Most reward terms of a task.
 pub const MAX_REWARD_TERMS: usize = 3;
 
-/// A value of the step info.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum InfoValue {
-    /// A real number (float64 in a batch).
-    Float(f64),
-    /// A count or an index (int64 in a batch).
-    Int(i64),
+/// How a step-info entry is read from a [`StepInfo`]: a real number (float64 in a batch) or
+/// a count or an index (int64 in a batch).
+#[derive(Clone, Copy)]
+pub enum InfoGet {
+    /// A real number.
+    Float(fn(&StepInfo) -> f64),
+    /// A count or an index.
+    Int(fn(&StepInfo) -> i64),
 }
 
-/// One entry of a task's step info: its key and how it is read from a [`StepInfo`].
+/// One entry of a task's step info: its key and how it is read.
 #[derive(Clone, Copy)]
 pub struct InfoField {
     /// The key (`info[key]`).
     pub name: &'static str,
     /// Its value in a step's result.
-    pub get: fn(&StepInfo) -> InfoValue,
+    pub get: InfoGet,
 }
 
 impl std::fmt::Debug for InfoField {
@@ -61,27 +62,27 @@ impl std::fmt::Debug for InfoField {
 /// `progress_m`: displacement made good during the step (m).
 pub const PROGRESS: InfoField = InfoField {
     name: "progress_m",
-    get: |i| InfoValue::Float(i.progress_m),
+    get: InfoGet::Float(|i| i.progress_m),
 };
 /// `energy_j`: electrical energy used during the step (J).
 pub const ENERGY: InfoField = InfoField {
     name: "energy_j",
-    get: |i| InfoValue::Float(i.energy_j),
+    get: InfoGet::Float(|i| i.energy_j),
 };
 /// `elapsed_steps`: env steps since the reset.
 pub const ELAPSED: InfoField = InfoField {
     name: "elapsed_steps",
-    get: |i| InfoValue::Int(i64::from(i.elapsed_steps)),
+    get: InfoGet::Int(|i| i64::from(i.elapsed_steps)),
 };
 /// `distance_m`: distance to the active goal after the step (m).
 pub const DISTANCE: InfoField = InfoField {
     name: "distance_m",
-    get: |i| InfoValue::Float(i.distance_m),
+    get: InfoGet::Float(|i| i.distance_m),
 };
 /// `waypoint`: index of the active waypoint after the step.
 pub const WAYPOINT: InfoField = InfoField {
     name: "waypoint",
-    get: |i| InfoValue::Int(i64::from(i.waypoint)),
+    get: InfoGet::Int(|i| i64::from(i.waypoint)),
 };
 
 /// A value a reset drew, for the reset info.

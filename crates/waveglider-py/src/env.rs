@@ -13,7 +13,7 @@ use waveglider_env::batch::{AutoresetMode, Batch, Kernel};
 use waveglider_env::env::{Env, ResetOptions, StepInfo};
 use waveglider_env::episode::Termination;
 use waveglider_env::error::EnvError;
-use waveglider_env::info::{InfoValue, ResetValue};
+use waveglider_env::info::{InfoGet, ResetValue};
 use waveglider_env::tasks::{ENV_IDS, EnvId, Task};
 use waveglider_sim::sea::Wave;
 use waveglider_sim::{ConfigError, Preset};
@@ -102,11 +102,11 @@ fn reset_options(task: &dyn Task, options: Option<&Bound<'_, PyDict>>) -> PyResu
     Ok(o)
 }
 
-/// An info value as a Python number.
-fn info_value<'py>(py: Python<'py>, value: InfoValue) -> PyResult<Bound<'py, PyAny>> {
-    Ok(match value {
-        InfoValue::Float(v) => v.into_pyobject(py)?.into_any(),
-        InfoValue::Int(v) => v.into_pyobject(py)?.into_any(),
+/// An info entry of `info` as a Python number.
+fn info_value<'py>(py: Python<'py>, get: InfoGet, info: &StepInfo) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match get {
+        InfoGet::Float(f) => f(info).into_pyobject(py)?.into_any(),
+        InfoGet::Int(f) => f(info).into_pyobject(py)?.into_any(),
     })
 }
 
@@ -119,7 +119,7 @@ fn info_dict<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for field in task.info() {
-        d.set_item(field.name, info_value(py, (field.get)(info))?)?;
+        d.set_item(field.name, info_value(py, field.get, info)?)?;
     }
     for (name, value) in task.reward_terms().iter().zip(info.terms) {
         d.set_item(*name, value)?;
@@ -697,27 +697,14 @@ impl PyBatch {
         let task = this.inner.envs()[0].task();
         let arrays = PyDict::new(py);
         for field in task.info() {
-            // The column's type is the field's (every env runs the same task).
-            match slots.first().map(|s| (field.get)(&s.info)) {
-                Some(InfoValue::Int(_)) => arrays.set_item(
+            match field.get {
+                InfoGet::Float(f) => arrays.set_item(
                     field.name,
-                    PyArray1::from_iter(
-                        py,
-                        slots.iter().map(|s| match (field.get)(&s.info) {
-                            InfoValue::Int(v) => v,
-                            InfoValue::Float(v) => v as i64,
-                        }),
-                    ),
+                    PyArray1::from_iter(py, slots.iter().map(|s| f(&s.info))),
                 )?,
-                _ => arrays.set_item(
+                InfoGet::Int(f) => arrays.set_item(
                     field.name,
-                    PyArray1::from_iter(
-                        py,
-                        slots.iter().map(|s| match (field.get)(&s.info) {
-                            InfoValue::Float(v) => v,
-                            InfoValue::Int(v) => v as f64,
-                        }),
-                    ),
+                    PyArray1::from_iter(py, slots.iter().map(|s| f(&s.info))),
                 )?,
             }
         }

@@ -1,7 +1,7 @@
 //! The physics step, written once over the lane type: `f64` for one simulator
 //! ([`Simulator::step`](crate::sim::Simulator::step)), a four-lane type for a pack of them
-//! (the lane kernel, which compiles it once per instruction set). Each physics step slews the stops and the rudder toward their
-//! commands, integrates the coordinates over the step with the actuators held ([`stage`]),
+//! (the lane kernel, which compiles it once per instruction set). Each physics step slews the
+//! stops and the rudder toward their commands, integrates the coordinates over the step with the actuators held ([`stage`]),
 //! scales the attitude back to a unit quaternion ([`coords`]) and accepts or refuses the
 //! result ([`accept`]); a refused lane keeps its last accepted state and stops.
 
