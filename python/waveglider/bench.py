@@ -1,7 +1,15 @@
 """Throughput of the simulator and the environments, as a table and JSON.
 
     waveglider bench [--quick] [--json out.json] [--ppo]
+    waveglider bench --env ID|all [--num-envs N ...] [--threads T ...]
+                     [--kernel scalar|auto ...] [--steps S] [--json out.json] [--ppo]
     python bench/throughput.py ...   (the same)
+
+With ``--env``, one id (or every registered id) is measured through its vector env: for each
+batch size, thread count and kernel, env steps/s, env steps/s per core, physics steps/s per
+core, the real-time factor per core (simulated seconds per wall second per core) and the
+lane kernel's gain over the scalar one; with ``--ppo``, the env's share of an SB3 PPO run's
+wall time on that id (N = 16, torch on one thread).
 
 Measures, on this machine:
 - physics steps/s through ``Simulator.step(n)``;
@@ -77,10 +85,14 @@ def vector_env_steps_per_s(
     repeats: int,
     copy: bool = True,
     kernel: str = "auto",
+    env_id: str = "WaveGlider-v0",
 ) -> float:
-    venv = WaveGliderVectorEnv(num_envs, num_threads=threads, copy=copy, kernel=kernel)
+    venv = WaveGliderVectorEnv(
+        num_envs, env_id=env_id, num_threads=threads, copy=copy, kernel=kernel
+    )
     venv.reset(seed=0)
-    actions = np.random.default_rng(0).uniform(-1, 1, (steps, num_envs, 3)).astype(np.float32)
+    dim = venv.single_action_space.shape[0]
+    actions = np.random.default_rng(0).uniform(-1, 1, (steps, num_envs, dim)).astype(np.float32)
 
     def run() -> None:
         for a in actions:
@@ -170,7 +182,9 @@ def sb3_steps_per_s(num_envs: int, threads: int, steps: int, repeats: int) -> fl
     return num_envs * steps / best_time(run, repeats)
 
 
-def ppo_env_share(timesteps: int, kernel: str = "auto") -> float | None:
+def ppo_env_share(
+    timesteps: int, kernel: str = "auto", env_id: str = "WaveGlider-v0", threads: int = 2
+) -> float | None:
     """Share of an SB3 PPO run's wall time spent inside the environment (step and reset)."""
     try:
         from stable_baselines3 import PPO
@@ -200,7 +214,7 @@ def ppo_env_share(timesteps: int, kernel: str = "auto") -> float | None:
     import torch
 
     torch.set_num_threads(1)
-    venv = Timed(WaveGliderVecEnv(16, num_threads=2, seed=0, kernel=kernel))
+    venv = Timed(WaveGliderVecEnv(16, env_id=env_id, num_threads=threads, seed=0, kernel=kernel))
     model = PPO("MlpPolicy", venv, n_steps=256, batch_size=512, seed=0, device="cpu")
     start = time.perf_counter()
     model.learn(total_timesteps=timesteps)
@@ -242,12 +256,131 @@ def machine() -> dict[str, Any]:
     }
 
 
+KERNELS = ("scalar", "auto")
+"""The physics kernels, as the vector envs spell them."""
+
+
+def env_bench(
+    env_ids: list[str],
+    num_envs: list[int],
+    threads: list[int],
+    kernels: list[str],
+    env_steps: int,
+    repeats: int,
+    ppo_timesteps: int | None = None,
+) -> dict[str, Any]:
+    """Per id, for every (N, threads, kernel): env steps/s, per core, physics steps/s per
+    core and the real-time factor per core; the lane kernel's gain where both kernels ran;
+    with ``ppo_timesteps``, the env's share of a PPO run (N = 16, torch on one thread)."""
+    out: dict[str, Any] = {}
+    for env_id in env_ids:
+        spec = _core.spec(env_id)
+        control_dt, physics_dt = float(spec["control_dt"]), float(spec["physics_dt"])
+        substeps = round(control_dt / physics_dt)
+        rows: dict[str, Any] = {}
+        for n in num_envs:
+            for t in threads:
+                for kernel in kernels:
+                    steps = max(2, int(env_steps * 16 / max(n, 16)))
+                    rate = vector_env_steps_per_s(
+                        n, t, steps, repeats, kernel=kernel, env_id=env_id
+                    )
+                    per_core = rate / t
+                    rows[f"n{n}_t{t}_{kernel}"] = {
+                        "num_envs": n,
+                        "threads": t,
+                        "kernel": kernel,
+                        "env_steps_per_s": rate,
+                        "env_steps_per_s_per_core": per_core,
+                        "physics_steps_per_s_per_core": per_core * substeps,
+                        "real_time_factor_per_core": per_core * control_dt,
+                    }
+        gains = {
+            f"n{n}_t{t}": rows[f"n{n}_t{t}_auto"]["env_steps_per_s"]
+            / rows[f"n{n}_t{t}_scalar"]["env_steps_per_s"]
+            for n in num_envs
+            for t in threads
+            if f"n{n}_t{t}_auto" in rows and f"n{n}_t{t}_scalar" in rows
+        }
+        entry: dict[str, Any] = {
+            "control_dt_s": control_dt,
+            "physics_dt_s": physics_dt,
+            "physics_steps_per_env_step": substeps,
+            "runs": rows,
+            "lane_gain": gains,
+        }
+        if ppo_timesteps:
+            entry["ppo_env_share"] = ppo_env_share(ppo_timesteps, "auto", env_id=env_id)
+        out[env_id] = entry
+    return out
+
+
+def print_env_bench(results: dict[str, Any]) -> None:
+    """The per-id table: one line per (id, N, threads, kernel)."""
+    print(
+        f"waveglider {waveglider.__version__}, {os.cpu_count()} cores; env steps/s (per core), "
+        "physics steps/s per core, real-time factor per core"
+    )
+    head = f"{'id':<24} {'N':>5} {'thr':>3} {'kernel':<6} {'env/s':>9} {'per core':>9} "
+    print(head + f"{'phys/s/core':>12} {'RTF/core':>9}")
+    for env_id, entry in results.items():
+        for row in entry["runs"].values():
+            print(
+                f"{env_id:<24} {row['num_envs']:>5} {row['threads']:>3} {row['kernel']:<6} "
+                f"{row['env_steps_per_s']:>9,.0f} {row['env_steps_per_s_per_core']:>9,.0f} "
+                f"{row['physics_steps_per_s_per_core']:>12,.0f} "
+                f"{row['real_time_factor_per_core']:>9,.0f}"
+            )
+        for key, gain in entry["lane_gain"].items():
+            print(f"{env_id:<24} lane kernel / scalar at {key}: {gain:.2f}x")
+        if "ppo_env_share" in entry:
+            share = entry["ppo_env_share"]
+            text = "n/a" if share is None else f"{100 * share:.0f} %"
+            print(f"{env_id:<24} env share of SB3 PPO wall time (N=16, 2 threads): {text}")
+
+
 def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer steps and repeats")
     parser.add_argument("--json", help="write the results to this file")
     parser.add_argument("--ppo", action="store_true", help="also time an SB3 PPO run")
+    parser.add_argument(
+        "--env", help="measure this registered id (or 'all') through its vector env"
+    )
+    parser.add_argument("--num-envs", type=int, nargs="+", default=[64], metavar="N")
+    parser.add_argument("--threads", type=int, nargs="+", default=[1, 2], metavar="T")
+    parser.add_argument("--kernel", nargs="+", default=list(KERNELS), choices=KERNELS)
+    parser.add_argument("--steps", type=int, default=None, help="env steps per batch of 16")
     args = parser.parse_args(argv)
+    if args.env is not None:
+        ids = _core.env_ids() if args.env == "all" else [args.env]
+        unknown = [i for i in ids if i not in _core.env_ids()]
+        if unknown:
+            parser.error(
+                f"--env: expected one of {', '.join(_core.env_ids())} or all, got {unknown[0]!r}"
+            )
+        for name, values in (("--num-envs", args.num_envs), ("--threads", args.threads)):
+            if any(v < 1 for v in values):
+                parser.error(f"{name}: expected positive integers, got {values}")
+        scale = 0.2 if args.quick else 1.0
+        steps = args.steps if args.steps is not None else max(10, int(100 * scale))
+        results = {
+            "machine": machine(),
+            "envs": env_bench(
+                ids,
+                args.num_envs,
+                args.threads,
+                args.kernel,
+                steps,
+                2 if args.quick else 3,
+                int(20_480 * scale) if args.ppo else None,
+            ),
+        }
+        print_env_bench(results["envs"])
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(results, f, indent=2)
+        return results
     scale = 0.2 if args.quick else 1.0
     repeats = 2 if args.quick else 3
     env_steps = max(20, int(200 * scale))

@@ -4,6 +4,8 @@
                      [--preset NAME | --config PATH.toml] [--dt S] [--no-progress]
     waveglider replay [--env ID] [--policy scripted|DIR] [--out VIDEO.mp4|.gif] [--seed N]
                       [--steps N] [--no-video] [--no-progress]
+    waveglider bench [--quick] [--json PATH] [--ppo]
+                     [--env ID|all [--num-envs N...] [--threads T...] [--kernel K...] [--steps S]]
     waveglider --version
 
 Exit codes (``EXIT_*``): 0 success, 1 simulation failure, 2 bad arguments or configuration
@@ -141,6 +143,24 @@ def _add_bench_command(commands: argparse._SubParsersAction) -> None:
     bench.add_argument("--quick", action="store_true", help="fewer steps and repeats")
     bench.add_argument("--json", help="also write the results to this JSON file")
     bench.add_argument("--ppo", action="store_true", help="also time an SB3 PPO run")
+    bench.add_argument(
+        "--env",
+        metavar="ID",
+        help="measure one registered id (or 'all') through its vector env instead",
+    )
+    bench.add_argument(
+        "--num-envs", type=int, nargs="+", metavar="N", help="batch sizes for --env (64)"
+    )
+    bench.add_argument(
+        "--threads", type=int, nargs="+", metavar="T", help="thread counts for --env (1 2)"
+    )
+    bench.add_argument(
+        "--kernel",
+        nargs="+",
+        choices=("scalar", "auto"),
+        help="physics kernels for --env (both)",
+    )
+    bench.add_argument("--steps", type=int, metavar="S", help="env steps per batch of 16 (--env)")
     bench.set_defaults(handler=_run_bench_command)
 
 
@@ -183,14 +203,32 @@ def writable_file_problem(option: str, path: Path) -> str | None:
 
 
 def _run_bench_command(args: argparse.Namespace) -> int:
-    from waveglider import bench
+    from waveglider import _core, bench
 
     if args.json and (problem := writable_file_problem("--json", Path(args.json))):
         return _usage_error(problem)
 
+    per_env = [args.num_envs, args.threads, args.kernel, args.steps]
+    if args.env is None and any(v is not None for v in per_env):
+        return _usage_error("--num-envs, --threads, --kernel and --steps need --env ID")
+    if args.env is not None and args.env != "all" and args.env not in _core.env_ids():
+        known = ", ".join(_core.env_ids())
+        return _usage_error(f"--env: expected one of {known} or all, got {args.env!r}")
+    for name, values in (("--num-envs", args.num_envs), ("--threads", args.threads)):
+        if values is not None and any(v < 1 for v in values):
+            return _usage_error(f"{name}: expected positive integers, got {values}")
+    if args.steps is not None and args.steps < 1:
+        return _usage_error(f"--steps: expected a positive integer, got {args.steps}")
+
     argv = ["--quick"] if args.quick else []
     argv += ["--json", args.json] if args.json else []
     argv += ["--ppo"] if args.ppo else []
+    if args.env is not None:
+        argv += ["--env", args.env]
+        argv += ["--num-envs", *map(str, args.num_envs)] if args.num_envs else []
+        argv += ["--threads", *map(str, args.threads)] if args.threads else []
+        argv += ["--kernel", *args.kernel] if args.kernel else []
+        argv += ["--steps", str(args.steps)] if args.steps else []
     bench.main(argv)
     return EXIT_OK
 
