@@ -193,14 +193,15 @@ def evaluate_task(
     # The engineer's first guess, where the search starts: a tuned controller that does
     # worse on the held-out set than its starting point overfitted its tuning episodes, and
     # the learners are measured against the better of the two.
-    first = guidance.START[spec["task"]]
+    kind = controllers.task_kind(env_id)
+    first = guidance.START[kind]
     play(
-        f"{controllers.CONTROLLERS[spec['task']].__name__}_first_guess",
+        f"{controllers.CONTROLLERS[kind].__name__}_first_guess",
         controllers.controller_policy(env_id, first),
         False,
         gains=dataclasses.asdict(first),
     )
-    if spec["task"] == "TransitV1":
+    if kind == "Transit":
         grid = {
             limit: held_out_run(
                 f"{env_id} fixed {limit}°", controllers.fixed_policy(env_id, limit), env_id, n
@@ -228,7 +229,7 @@ def evaluate_task(
         "held_out": harness.held_out(env_id).describe(n),
         "policies": policies,
     }
-    entry.update(comparison(entry, spec["task"] == "WaypointV0"))
+    entry.update(comparison(entry, kind == "Waypoint"))
     entry["significant_height_m"] = [s["significant_height_m"] for s in seas]
     entry["peak_period_s"] = [s["peak_period_s"] for s in seas]
     return entry, recorded

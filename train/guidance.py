@@ -28,7 +28,7 @@ import numpy as np
 import waveglider
 from train import harness
 from train.controllers import search
-from waveglider.controllers import CONTROLLERS, action_table, controller_policy
+from waveglider.controllers import CONTROLLERS, action_table, controller_policy, task_kind
 from waveglider.controllers import GuidanceGains as Gains
 
 # The search space per task kind: (gain, low, high); the thrust ranges only where there is a
@@ -38,9 +38,9 @@ STOPS += [("pitch_rate_deg_per_rad_s", -60.0, 60.0)]
 THRUST = [("thrust_n", 0.0, 2.0), ("thrust_per_speed_n_s_m", 0.0, 4.0)]
 STEERING = [("kp", 0.2, 4.0), ("kd_s", -2.0, 4.0), ("crab", 0.0, 1.0)]
 SPACES = {
-    "TransitV1": STOPS,
-    "WaypointV0": STOPS + STEERING,
-    "StationV0": STOPS + STEERING + [("dead_band_m", 0.0, 8.0), ("ramp_m", 1.0, 15.0)],
+    "Transit": STOPS,
+    "Waypoint": STOPS + STEERING,
+    "Station": STOPS + STEERING + [("dead_band_m", 0.0, 8.0), ("ramp_m", 1.0, 15.0)],
 }
 
 
@@ -49,7 +49,7 @@ def has_propeller(env_id: str) -> bool:
 
 
 def search_space(env_id: str) -> list[tuple[str, float, float]]:
-    space = list(SPACES[waveglider.spec(env_id)["task"]])
+    space = list(SPACES[task_kind(env_id)])
     return space + (THRUST if has_propeller(env_id) else [])
 
 
@@ -77,9 +77,9 @@ TUNING = {
 station)."""
 
 START = {
-    "TransitV1": Gains(base_deg=30.0),
-    "WaypointV0": Gains(base_deg=30.0, thrust_n=0.5, kp=1.0, kd_s=1.0),
-    "StationV0": Gains(base_deg=30.0, thrust_n=0.5, kp=1.0, kd_s=1.0),
+    "Transit": Gains(base_deg=30.0),
+    "Waypoint": Gains(base_deg=30.0, thrust_n=0.5, kp=1.0, kd_s=1.0),
+    "Station": Gains(base_deg=30.0, thrust_n=0.5, kp=1.0, kd_s=1.0),
 }
 """Where each search starts: an engineer's first guess."""
 
@@ -96,7 +96,7 @@ def main(argv: list[str] | None = None) -> int:
         budget, episodes = TUNING[env_id]
         budget = max(2, int(budget * args.budget_scale))
         started = time.perf_counter()
-        kind = waveglider.spec(env_id)["task"]
+        kind = task_kind(env_id)
         gains, tuned, used = tune(env_id, budget, episodes, start=START[kind])
         result[env_id] = {
             "controller": CONTROLLERS[kind].__name__,

@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 
 import waveglider
+from waveglider.controllers import task_kind
 from waveglider.policy import SPEED_METRIC, episode_metric, load_policy
 from waveglider.vector import WaveGliderVectorEnv
 
@@ -155,7 +156,8 @@ class Episode:
 
     @property
     def kind(self) -> str:
-        return waveglider.spec(self.env_id)["task"]
+        """The task's kind (``"Transit"``, ``"Waypoint"``, ``"Station"``, ``"Upwave"``)."""
+        return task_kind(self.env_id)
 
     @property
     def metric_name(self) -> str:
@@ -185,6 +187,7 @@ class Episode:
             waypoints_reached=self.waypoints_reached,
             waypoint_count=self.waypoint_count,
             mean_distance_m=self.mean_distance_m,
+            episode_return=self.reward,
         )
 
 
@@ -324,7 +327,7 @@ def summarize(episodes: list[Episode]) -> dict[str, Any]:
         "faults": sum(e.termination not in ("", "completed") for e in episodes),
         "metric_per_episode": [e.metric for e in episodes],
     }
-    if episodes and episodes[0].kind == "WaypointV0":
+    if episodes and episodes[0].kind == "Waypoint":
         out["completion_rate"] = float(np.mean([e.completed for e in episodes]))
         out["time_s"] = float(np.mean([e.time_s for e in episodes]))
     if episodes and episodes[0].metric_name == SPEED_METRIC:

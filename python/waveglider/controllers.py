@@ -47,6 +47,7 @@ docs/training.md); a saved residual run records the gains it was trained on in i
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, fields
 from functools import cache
@@ -255,16 +256,22 @@ def steered(obs: np.ndarray, g: GuidanceGains, env_id: str, drive: Any) -> np.nd
 
 
 CONTROLLERS: dict[str, Callable[[np.ndarray, GuidanceGains, str], np.ndarray]] = {
-    "TransitV1": transit,
-    "WaypointV0": waypoint,
-    "StationV0": station,
+    "Transit": transit,
+    "Waypoint": waypoint,
+    "Station": station,
 }
-"""The controller of each irregular-sea task kind (``waveglider.spec(env_id)["task"]``)."""
+"""The controller of each irregular-sea task kind (:func:`task_kind`)."""
+
+
+def task_kind(env_id: str) -> str:
+    """The kind of ``env_id``'s task: its spec's ``task`` without the version
+    (``"TransitV2"`` → ``"Transit"``), shared by every id of one mission."""
+    return re.sub(r"V\d+$", "", waveglider.spec(env_id)["task"])
 
 
 def controller_policy(env_id: str, g: GuidanceGains) -> BatchPolicy:
     """The controller of ``env_id``'s task (:data:`CONTROLLERS`) with gains ``g``, as a policy."""
-    controller = CONTROLLERS[waveglider.spec(env_id)["task"]]
+    controller = CONTROLLERS[task_kind(env_id)]
     return _batch_or_single(lambda obs: controller(obs, g, env_id))
 
 

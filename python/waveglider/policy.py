@@ -30,6 +30,8 @@ Policy = Callable[[np.ndarray], np.ndarray]
 SPEED_METRIC = "mean speed made good (m/s)"
 WAYPOINT_METRIC = "waypoints reached (fraction)"
 STATION_METRIC = "mean distance from the station (m)"
+RETURN_METRIC = "episode return"
+"""The fast ids' main metric: the sum of the episode's rewards (what the reward optimizes)."""
 
 
 def episode_metric(
@@ -40,10 +42,16 @@ def episode_metric(
     waypoints_reached: int = 0,
     waypoint_count: int = 0,
     mean_distance_m: float = 0.0,
+    episode_return: float | None = None,
 ) -> float:
     """An episode's value of ``metric`` (``waveglider.spec(env_id)["metric"]``): the speed
     made good against the waves over the whole episode time (progress / duration), the
-    fraction of waypoints reached, or the mean distance from the station."""
+    fraction of waypoints reached, the mean distance from the station, or (the fast ids)
+    the episode's return, which must then be given."""
+    if metric == RETURN_METRIC:
+        if episode_return is None:
+            raise InvalidInputError(f"metric {metric!r} needs episode_return, got None")
+        return episode_return
     if metric == SPEED_METRIC:
         return progress_m / duration_s
     if metric == WAYPOINT_METRIC:

@@ -11,6 +11,10 @@ ENTRY_POINTS = {
     "WaveGliderWings-v1": "waveglider.tasks:WaveGliderTransitEnv",
     "WaveGliderWaypoint-v0": "waveglider.tasks:WaveGliderWaypointEnv",
     "WaveGliderStation-v0": "waveglider.tasks:WaveGliderStationEnv",
+    "WaveGlider-v2": "waveglider.tasks:WaveGliderTransitEnv",
+    "WaveGliderWings-v2": "waveglider.tasks:WaveGliderTransitEnv",
+    "WaveGliderWaypoint-v1": "waveglider.tasks:WaveGliderWaypointEnv",
+    "WaveGliderStation-v1": "waveglider.tasks:WaveGliderStationEnv",
 }
 """The single-env class of every id."""
 

@@ -21,6 +21,7 @@ import numpy as np
 
 from waveglider.errors import InvalidInputError
 from waveglider.policy import (
+    RETURN_METRIC,
     SPEED_METRIC,
     STATION_METRIC,
     WAYPOINT_METRIC,
@@ -34,6 +35,7 @@ from waveglider.policy import (
 )
 
 __all__ = [  # the loader's names, re-exported where the replay has always offered them
+    "RETURN_METRIC",
     "SPEED_METRIC",
     "STATION_METRIC",
     "WAYPOINT_METRIC",
@@ -187,6 +189,7 @@ def rollout(
         waypoints_reached=reached,
         waypoint_count=len(info.get("waypoints", [])),
         mean_distance_m=distance / max(played, 1),
+        episode_return=total,
     )
     return {
         "env_id": env_id,
@@ -238,7 +241,7 @@ def map_figure(result: dict[str, Any]) -> Any:
     ax.plot(p[:, 1], p[:, 0], "-", color="C0", label="track")
     ax.plot(p[0, 1], p[0, 0], "o", color="C0", label="start")
     goals = [tuple(w) for w in info.get("waypoints", [])]
-    if result.get("task") == "StationV0" and goals:
+    if str(result.get("task", "")).startswith("Station") and goals:
         (sx, sy), radius = goals[0], float(config.get("station_radius_m", 0.0))
         ax.plot(sy, sx, "*", color="C3", markersize=12, label="station")
         if radius > 0:

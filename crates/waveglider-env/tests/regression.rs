@@ -183,7 +183,8 @@ fn every_ids_rollouts_are_bitwise_unchanged() {
             0x029d_380d_3499_664b,
         ),
     ];
-    assert_eq!(expected.len(), ENV_IDS.len());
+    // The first six ids, in registry order; the fast ids follow them.
+    assert!(ENV_IDS.len() > expected.len());
     for (index, (id, seed3, seed11)) in expected.into_iter().enumerate() {
         assert_eq!(ENV_IDS[index].id, id);
         assert_eq!(id_hash(index, 3), seed3, "{id}, seed 3");

@@ -41,7 +41,7 @@ fn vehicle_config(
     id: EnvId,
     vehicle: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<waveglider_sim::Config> {
-    let preset = id.task.default_vehicle();
+    let preset = id.default_vehicle();
     match vehicle {
         None => Preset::from_name(preset)
             .map(|p| p.config())
@@ -211,7 +211,7 @@ fn spec_dict<'py>(py: Python<'py>, id: EnvId, env: &Env) -> PyResult<Bound<'py, 
     let metric = task.metric();
     d.set_item("metric", metric.name)?;
     d.set_item("lower_is_better", metric.lower_is_better)?;
-    d.set_item("default_vehicle", task.default_vehicle())?;
+    d.set_item("default_vehicle", id.default_vehicle())?;
     d.set_item("control_dt", c.control_dt)?;
     d.set_item("physics_dt", c.physics_dt)?;
     d.set_item("max_episode_steps", c.max_episode_steps)?;

@@ -25,7 +25,7 @@ pub mod waypoint;
 use waveglider_sim::{Command, Config, ConfigError, Preset, Simulator};
 
 use crate::action::ActionEntry;
-use crate::config::EnvConfig;
+use crate::config::{EnvConfig, PHYSICS_DT};
 use crate::core::{EnvCore, StepStart};
 use crate::draw::{Episode, SeaState};
 use crate::episode::Termination;
@@ -37,6 +37,25 @@ use crate::sensed::SensedEntry;
 
 /// A reset option's name and accepted range.
 pub type OptionRange = (&'static str, [f64; 2]);
+
+/// The main metric of the fast ids (`WaveGlider-v2`, `WaveGliderWings-v2`,
+/// `WaveGliderWaypoint-v1`, `WaveGliderStation-v1`): the episode's return, the sum of the
+/// rewards, so that the metric ranks policies as the reward trains them.
+pub const RETURN: Metric = Metric {
+    name: "episode return",
+    lower_is_better: false,
+};
+
+/// Which ids of a task: the first ones keep the reward, metric and defaults they were
+/// published with; the fast ones ([`RETURN`] as the metric, harder defaults where a
+/// baseline reached the ceiling) are new ids, so they may differ.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Release {
+    /// `WaveGlider-v1`, `WaveGliderWings-v1`, `WaveGliderWaypoint-v0`, `WaveGliderStation-v0`.
+    First,
+    /// `WaveGlider-v2`, `WaveGliderWings-v2`, `WaveGliderWaypoint-v1`, `WaveGliderStation-v1`.
+    Fast,
+}
 
 /// A task's main metric for comparing policies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -160,6 +179,11 @@ pub struct EnvId {
     pub task: &'static dyn Task,
     /// Whether the agent commands the propeller by default.
     pub propeller: bool,
+    /// The vehicle preset of this id when the task's own ([`Task::default_vehicle`]) is not
+    /// it: the fast ids' vehicle carries the fast numerics.
+    pub vehicle: Option<&'static str>,
+    /// The physics step (s) by default.
+    pub physics_dt: f64,
 }
 
 impl std::fmt::Debug for EnvId {
@@ -168,6 +192,8 @@ impl std::fmt::Debug for EnvId {
             .field("id", &self.id)
             .field("task", &self.task.name())
             .field("propeller", &self.propeller)
+            .field("vehicle", &self.vehicle)
+            .field("physics_dt", &self.physics_dt)
             .finish()
     }
 }
@@ -178,38 +204,46 @@ impl PartialEq for EnvId {
     }
 }
 
+/// An id of the first physics (RK4 at [`PHYSICS_DT`], the task's own vehicle).
+const fn first(id: &'static str, task: &'static dyn Task, propeller: bool) -> EnvId {
+    EnvId {
+        id,
+        task,
+        propeller,
+        vehicle: None,
+        physics_dt: PHYSICS_DT,
+    }
+}
+
+/// An id of the fast physics: the [`FAST_VEHICLE`] preset at [`FAST_PHYSICS_DT`].
+const fn fast(id: &'static str, task: &'static dyn Task, propeller: bool) -> EnvId {
+    EnvId {
+        id,
+        task,
+        propeller,
+        vehicle: Some(FAST_VEHICLE),
+        physics_dt: FAST_PHYSICS_DT,
+    }
+}
+
+/// The fast ids' vehicle preset.
+pub const FAST_VEHICLE: &str = "stabilised";
+
+/// The fast ids' physics step (s).
+pub const FAST_PHYSICS_DT: f64 = PHYSICS_DT;
+
 /// Every registered id.
-pub const ENV_IDS: [EnvId; 6] = [
-    EnvId {
-        id: "WaveGlider-v0",
-        task: &upwave::Upwave,
-        propeller: true,
-    },
-    EnvId {
-        id: "WaveGliderWings-v0",
-        task: &upwave::Upwave,
-        propeller: false,
-    },
-    EnvId {
-        id: "WaveGlider-v1",
-        task: &transit::Transit,
-        propeller: true,
-    },
-    EnvId {
-        id: "WaveGliderWings-v1",
-        task: &transit::Transit,
-        propeller: false,
-    },
-    EnvId {
-        id: "WaveGliderWaypoint-v0",
-        task: &waypoint::Waypoint,
-        propeller: true,
-    },
-    EnvId {
-        id: "WaveGliderStation-v0",
-        task: &station::Station,
-        propeller: true,
-    },
+pub const ENV_IDS: [EnvId; 10] = [
+    first("WaveGlider-v0", &upwave::Upwave, true),
+    first("WaveGliderWings-v0", &upwave::Upwave, false),
+    first("WaveGlider-v1", &transit::V1, true),
+    first("WaveGliderWings-v1", &transit::V1, false),
+    first("WaveGliderWaypoint-v0", &waypoint::V0, true),
+    first("WaveGliderStation-v0", &station::V0, true),
+    fast("WaveGlider-v2", &transit::V2, true),
+    fast("WaveGliderWings-v2", &transit::V2, false),
+    fast("WaveGliderWaypoint-v1", &waypoint::V1, true),
+    fast("WaveGliderStation-v1", &station::V1, true),
 ];
 
 /// Arguments every task takes.
@@ -255,12 +289,19 @@ impl EnvId {
         keys
     }
 
-    /// The default arguments (with the task's default vehicle).
+    /// The vehicle preset an env of this id starts from when `vehicle` is not given (or is
+    /// a dict of overrides without a `preset`).
+    pub fn default_vehicle(&self) -> &'static str {
+        self.vehicle.unwrap_or(self.task.default_vehicle())
+    }
+
+    /// The default arguments (with the id's default vehicle).
     pub fn defaults(&self) -> EnvConfig {
         let base = EnvConfig {
             id: self.id,
             propeller: self.propeller,
-            vehicle: Preset::from_name(self.task.default_vehicle())
+            physics_dt: self.physics_dt,
+            vehicle: Preset::from_name(self.default_vehicle())
                 .map(|p| p.config())
                 .unwrap_or_default(),
             ..EnvConfig::default()

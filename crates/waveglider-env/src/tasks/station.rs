@@ -1,6 +1,9 @@
-//! Station keeping (`WaveGliderStation-v0`; docs/tasks.md): holding station near a point in
-//! an irregular sea with a weak current. The reward is minus the distance from the station
-//! in station radii per second, less the priced electrical energy.
+//! Station keeping (`WaveGliderStation-v0`; on the fast physics `WaveGliderStation-v1`;
+//! docs/tasks.md): holding station near a point in an irregular sea with a current. The
+//! reward is minus the distance from the station in station radii per second, less the
+//! priced electrical energy. The first id (a weak current, up to 0.1 m/s) reports the mean
+//! distance as its main metric; the fast id (currents up to 0.25 m/s, near the glider's own
+//! speed) the episode return.
 
 use waveglider_sim::ConfigError;
 
@@ -10,17 +13,32 @@ use crate::draw::Episode;
 use crate::episode::Termination;
 use crate::info::{DISTANCE, ELAPSED, ENERGY, InfoField, PROGRESS};
 use crate::tasks::sea::{self, SeaTask};
-use crate::tasks::{Metric, Outcome};
+use crate::tasks::{Metric, Outcome, RETURN, Release};
 
 /// The station-keeping task.
 #[derive(Debug, Clone, Copy)]
-pub struct Station;
+pub struct Station {
+    release: Release,
+}
+
+/// `WaveGliderStation-v0`.
+pub const V0: Station = Station {
+    release: Release::First,
+};
+
+/// `WaveGliderStation-v1`.
+pub const V1: Station = Station {
+    release: Release::Fast,
+};
 
 const INFO: [InfoField; 4] = [PROGRESS, ENERGY, ELAPSED, DISTANCE];
 
 impl SeaTask for Station {
     fn name(&self) -> &'static str {
-        "StationV0"
+        match self.release {
+            Release::First => "StationV0",
+            Release::Fast => "StationV1",
+        }
     }
 
     fn own_arguments(&self) -> &'static [&'static str] {
@@ -31,7 +49,10 @@ impl SeaTask for Station {
         EnvConfig {
             rudder: RudderMode::Action,
             max_episode_steps: 960,
-            current_speed_range_m_s: [0.0, 0.1],
+            current_speed_range_m_s: match self.release {
+                Release::First => [0.0, 0.1],
+                Release::Fast => [0.0, 0.25],
+            },
             ..base
         }
     }
@@ -53,9 +74,12 @@ impl SeaTask for Station {
     }
 
     fn metric(&self) -> Metric {
-        Metric {
-            name: "mean distance from the station (m)",
-            lower_is_better: true,
+        match self.release {
+            Release::First => Metric {
+                name: "mean distance from the station (m)",
+                lower_is_better: true,
+            },
+            Release::Fast => RETURN,
         }
     }
 

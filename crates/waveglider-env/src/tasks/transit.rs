@@ -1,7 +1,9 @@
-//! Upwave transit (`WaveGlider-v1`, `WaveGliderWings-v1`; docs/tasks.md): the `stabilised`
-//! vehicle (rudder and fin) making way against the mean waves of an irregular, directional
-//! sea with a current, the autopilot holding the course by default. The reward is the
-//! distance made good along the course (−x, m) less the priced electrical energy.
+//! Upwave transit (`WaveGlider-v1`, `WaveGliderWings-v1`; on the fast physics `WaveGlider-v2`,
+//! `WaveGliderWings-v2`; docs/tasks.md): the `stabilised` vehicle (rudder and fin) making way
+//! against the mean waves of an irregular, directional sea with a current, the autopilot
+//! holding the course by default. The reward is the distance made good along the course
+//! (−x, m) less the priced electrical energy. The first ids' main metric is the mean speed
+//! made good (it leaves the energy out); the fast ids' is the episode return.
 
 use waveglider_sim::ConfigError;
 
@@ -11,17 +13,32 @@ use crate::draw::Episode;
 use crate::episode::Termination;
 use crate::info::{ELAPSED, ENERGY, InfoField, PROGRESS};
 use crate::tasks::sea::{self, SeaTask};
-use crate::tasks::{Metric, Outcome};
+use crate::tasks::{Metric, Outcome, RETURN, Release};
 
 /// The transit task.
 #[derive(Debug, Clone, Copy)]
-pub struct Transit;
+pub struct Transit {
+    release: Release,
+}
+
+/// `WaveGlider-v1`, `WaveGliderWings-v1`.
+pub const V1: Transit = Transit {
+    release: Release::First,
+};
+
+/// `WaveGlider-v2`, `WaveGliderWings-v2`.
+pub const V2: Transit = Transit {
+    release: Release::Fast,
+};
 
 const INFO: [InfoField; 3] = [PROGRESS, ENERGY, ELAPSED];
 
 impl SeaTask for Transit {
     fn name(&self) -> &'static str {
-        "TransitV1"
+        match self.release {
+            Release::First => "TransitV1",
+            Release::Fast => "TransitV2",
+        }
     }
 
     fn own_arguments(&self) -> &'static [&'static str] {
@@ -52,9 +69,12 @@ impl SeaTask for Transit {
     }
 
     fn metric(&self) -> Metric {
-        Metric {
-            name: "mean speed made good (m/s)",
-            lower_is_better: false,
+        match self.release {
+            Release::First => Metric {
+                name: "mean speed made good (m/s)",
+                lower_is_better: false,
+            },
+            Release::Fast => RETURN,
         }
     }
 

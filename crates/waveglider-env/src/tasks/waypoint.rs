@@ -1,7 +1,10 @@
-//! Waypoints (`WaveGliderWaypoint-v0`; docs/tasks.md): a course of waypoints all around the
-//! compass relative to the mean waves of an irregular sea with a current. The reward is the
-//! distance closed on the active waypoint (m) less the priced electrical energy, plus a bonus
-//! on reaching each; the episode completes at the last.
+//! Waypoints (`WaveGliderWaypoint-v0`; on the fast physics `WaveGliderWaypoint-v1`;
+//! docs/tasks.md): a course of waypoints all around the compass relative to the mean waves of
+//! an irregular sea with a current. The reward is the distance closed on the active waypoint
+//! (m) less the priced electrical energy, plus a bonus on reaching each; the episode
+//! completes at the last. The first id's main metric is the fraction of waypoints reached
+//! (a plain law saturates it); the fast id's is the episode return, on a course of longer
+//! legs than its horizon lets a baseline finish, in currents comparable to the glider's speed.
 
 use std::f64::consts::PI;
 
@@ -13,17 +16,32 @@ use crate::draw::Episode;
 use crate::episode::Termination;
 use crate::info::{DISTANCE, ELAPSED, ENERGY, InfoField, PROGRESS, WAYPOINT};
 use crate::tasks::sea::{self, SeaTask};
-use crate::tasks::{Metric, Outcome};
+use crate::tasks::{Metric, Outcome, RETURN, Release};
 
 /// The waypoint task.
 #[derive(Debug, Clone, Copy)]
-pub struct Waypoint;
+pub struct Waypoint {
+    release: Release,
+}
+
+/// `WaveGliderWaypoint-v0`.
+pub const V0: Waypoint = Waypoint {
+    release: Release::First,
+};
+
+/// `WaveGliderWaypoint-v1`.
+pub const V1: Waypoint = Waypoint {
+    release: Release::Fast,
+};
 
 const INFO: [InfoField; 5] = [PROGRESS, ENERGY, ELAPSED, DISTANCE, WAYPOINT];
 
 impl SeaTask for Waypoint {
     fn name(&self) -> &'static str {
-        "WaypointV0"
+        match self.release {
+            Release::First => "WaypointV0",
+            Release::Fast => "WaypointV1",
+        }
     }
 
     fn own_arguments(&self) -> &'static [&'static str] {
@@ -36,11 +54,24 @@ impl SeaTask for Waypoint {
     }
 
     fn defaults(&self, base: EnvConfig) -> EnvConfig {
-        EnvConfig {
-            rudder: RudderMode::Action,
-            // 600 s: four legs of up to 30 m at 0.2 m/s made good.
-            max_episode_steps: 2400,
-            ..base
+        match self.release {
+            Release::First => EnvConfig {
+                rudder: RudderMode::Action,
+                // 600 s: four legs of up to 30 m at 0.2 m/s made good.
+                max_episode_steps: 2400,
+                ..base
+            },
+            // 1200 s for eight legs of 40–100 m (560 m on average): at 0.3 m/s made good a
+            // vehicle covers 360 m, so the return keeps ranking policies that all arrive
+            // somewhere; currents up to 0.3 m/s, the glider's own speed.
+            Release::Fast => EnvConfig {
+                rudder: RudderMode::Action,
+                max_episode_steps: 4800,
+                waypoint_count: MAX_WAYPOINTS,
+                leg_length_range_m: [40.0, 100.0],
+                current_speed_range_m_s: [0.0, 0.3],
+                ..base
+            },
         }
     }
 
@@ -73,9 +104,12 @@ impl SeaTask for Waypoint {
     }
 
     fn metric(&self) -> Metric {
-        Metric {
-            name: "waypoints reached (fraction)",
-            lower_is_better: false,
+        match self.release {
+            Release::First => Metric {
+                name: "waypoints reached (fraction)",
+                lower_is_better: false,
+            },
+            Release::Fast => RETURN,
         }
     }
 
