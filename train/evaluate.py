@@ -259,6 +259,14 @@ def comparison(entry: dict[str, Any], waypoints: bool = False) -> dict[str, Any]
         a, b = ps[learned]["metric"], ps[classical]["metric"]
         gain = (b - a) / abs(b) if lower else (a - b) / abs(b)
         out["learned_gain"] = gain if b != 0 else None
+    per_episode = "metric_per_episode"
+    if learned and classical and per_episode in ps[learned] and per_episode in ps[classical]:
+        # The same held-out episodes for both: the paired difference and its interval.
+        out["paired"] = {
+            "learned": learned,
+            "classical": classical,
+            **harness.paired(ps[learned][per_episode], ps[classical][per_episode], lower),
+        }
     return out
 
 

@@ -25,7 +25,6 @@ from pathlib import Path
 
 import numpy as np
 
-import waveglider
 from train import harness
 from train.controllers import search
 from waveglider.controllers import CONTROLLERS, action_table, controller_policy, task_kind

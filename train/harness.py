@@ -313,6 +313,36 @@ def mean_ci95(values: list[float]) -> tuple[float, list[float]]:
     return mean, [mean - half, mean + half]
 
 
+def paired(a: list[float], b: list[float], lower_is_better: bool = False) -> dict[str, Any]:
+    """Policy a against policy b on the same episodes (the same held-out seeds, in order):
+    the per-episode difference d = a − b (b − a when lower is better, so positive favours
+    a), its mean, the Student-t 95 % interval of that mean (mean ± t₀.₉₇₅,ₙ₋₁ s/√n), the
+    relative gain mean(d) / |mean(b)| with its interval, and n. Pairing removes what the
+    episodes share (the sea, the course), so the interval is far narrower than the two
+    policies' intervals side by side."""
+    from scipy import stats
+
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if x.shape != y.shape or x.ndim != 1 or len(x) < 2:
+        raise ValueError(
+            f"paired needs two equal-length sequences of at least 2 episodes, got {len(x)} "
+            f"and {len(y)}"
+        )
+    d = (y - x) if lower_is_better else (x - y)
+    mean = float(d.mean())
+    half = float(stats.t.ppf(0.975, len(d) - 1)) * float(d.std(ddof=1)) / math.sqrt(len(d))
+    scale = abs(float(y.mean()))
+    relative = (lambda v: v / scale) if scale > 0 else (lambda v: None)
+    return {
+        "n": len(d),
+        "mean_difference": mean,
+        "ci95": [mean - half, mean + half],
+        "relative_gain": relative(mean),
+        "relative_ci95": [relative(mean - half), relative(mean + half)],
+        "significant": bool(mean - half > 0 or mean + half < 0),
+    }
+
+
 def summarize(episodes: list[Episode]) -> dict[str, Any]:
     """The main metric with its 95 % interval, energy and reward per episode, the faults, the
     metric per episode (in seed order); for waypoints the completion rate and time; for a

@@ -41,8 +41,28 @@ def number(x: float) -> str:
     return f"{x:.3f}".replace("-", "−")
 
 
-def verdict(gain: float) -> str:
-    return "learning wins" if gain >= 0.10 else "learning does not win by 10 %"
+def verdict(gain: float, paired: dict[str, Any] | None = None) -> str:
+    """Learning wins by 10 % on the main metric, and (where the episodes are paired) the 95 %
+    interval of the paired difference lies above zero."""
+    above = paired is None or paired["ci95"][0] > 0
+    if gain >= 0.10 and above:
+        return "learning wins"
+    if gain >= 0.10:
+        return "learning does not win: the paired interval reaches zero"
+    return "learning does not win by 10 %"
+
+
+def percent(x: float) -> str:
+    return f"{100 * x:+.1f}".replace("-", "−")
+
+
+def paired_text(env: dict[str, Any]) -> str:
+    """The paired relative gain's 95 % interval and its episode count ("" without one)."""
+    pair = env.get("paired")
+    if not pair or pair.get("relative_ci95", [None])[0] is None:
+        return ""
+    lo, hi = pair["relative_ci95"]
+    return f"paired [{percent(lo)}, {percent(hi)}] %, n = {pair['n']}"
 
 
 def block(summary: dict[str, Any]) -> str:
@@ -62,9 +82,11 @@ def block(summary: dict[str, Any]) -> str:
             lo, hi = p["ci95"]
             cells.append(f"`{name}` {number(p['metric'])} [{number(lo)}, {number(hi)}]")
         gain = env["learned_gain"]
+        pair = paired_text(env)
         rows.append(
             f"| `{env_id}` | {env['metric']}{lower} | {cells[0]} | {cells[1]} "
-            f"| {f'{100 * gain:+.1f}'.replace('-', '−')} % ({verdict(gain)}) |"
+            f"| {percent(gain)} %{f'; {pair}' if pair else ''} "
+            f"({verdict(gain, env.get('paired'))}) |"
         )
     return "\n".join(rows) + "\n"
 
@@ -109,10 +131,12 @@ def comparison_line(env: dict[str, Any]) -> str:
     gain = env.get("learned_gain")
     if gain is None:
         return ""
+    pair = paired_text(env)
     return (
         f"Best learned `{env['best_learned']}` against best classical "
-        f"`{env['best_classical']}`: {100 * gain:+.1f} % on the main metric "
-        f"({verdict(gain)})."
+        f"`{env['best_classical']}`: {100 * gain:+.1f} % on the main metric"
+        f"{f' ({pair} on the same held-out episodes)' if pair else ''} "
+        f"({verdict(gain, env.get('paired'))})."
     )
 
 
