@@ -325,3 +325,32 @@ def test_scripted_replay_is_the_env_rollout():
         obs, r, *_ = env.step(act(obs))
         total += r
     assert a["reward"] == total
+
+
+def test_motion_history_and_privileged_info_through_gymnasium():
+    import gymnasium as gym
+
+    from waveglider.privileged import PrivilegedDict, privileged_keys
+
+    plain = gym.make("WaveGliderWings-v2")
+    env = gym.make("WaveGliderWings-v2", motion_history=2, privileged_info=True)
+    assert env.observation_space.shape[0] == plain.observation_space.shape[0] + 2 * 11
+    spec = env.unwrapped.task_spec
+    names = [e["name"] for e in spec["observation"]]
+    assert names[-1] == "dq2_prev2" and "heave_rate_prev1" in names
+    keys = privileged_keys(spec["info_keys"])
+    assert len(keys) == 10 and keys[0] == "privileged_elevation_m"
+    wrapped = PrivilegedDict(env)
+    obs, info = wrapped.reset(seed=3)
+    assert wrapped.observation_space.contains(obs)
+    assert obs["privileged"][6] == np.float32(info["significant_height_m"])
+    obs, _, _, _, info = wrapped.step(wrapped.action_space.sample())
+    assert obs["privileged"].tolist() == [np.float32(info[k]) for k in keys]
+    # The observation is the plain one's, extended: the privileged values are not in it.
+    p_obs, _ = plain.reset(seed=3)
+    o, _ = env.reset(seed=3)
+    assert o[: p_obs.shape[0]].tolist() == p_obs.tolist()
+    with pytest.raises(ValueError, match="privileged_info=True"):
+        PrivilegedDict(plain)
+    with pytest.raises(waveglider.ConfigError, match="motion_history"):
+        gym.make("WaveGliderWings-v2", motion_history=9)

@@ -11,7 +11,8 @@ import numpy as np
 from waveglider.errors import InvalidInputError
 
 _INTEGER_ARGUMENTS = {"max_episode_steps", "components", "waypoint_count"}
-_BOOL_ARGUMENTS = {"propeller", "observe_sea_state"}
+_COUNT_ARGUMENTS = {"motion_history"}
+_BOOL_ARGUMENTS = {"propeller", "observe_sea_state", "privileged_info"}
 
 UNLIMITED_STEPS = 2**32 - 1
 """``max_episode_steps=None`` in the core: the env never truncates (a ``TimeLimit`` does)."""
@@ -41,6 +42,10 @@ def task_kwargs(**kwargs: Any) -> dict[str, Any]:
         elif name in _INTEGER_ARGUMENTS:
             if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
                 raise InvalidInputError(f"{name} must be a positive integer, got {value!r}")
+            task[name] = int(value)
+        elif name in _COUNT_ARGUMENTS:
+            if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 0:
+                raise InvalidInputError(f"{name} must be a non-negative integer, got {value!r}")
             task[name] = int(value)
         elif name in _BOOL_ARGUMENTS:
             if not isinstance(value, bool | np.bool_):

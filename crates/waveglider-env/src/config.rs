@@ -99,6 +99,16 @@ pub struct EnvConfig {
     /// Whether the observation ends with the sea-state estimate (H_s, T_p, mean wave
     /// direction). Default true.
     pub observe_sea_state: bool,
+    /// The last this many control steps' motion readings (roll, pitch, body rates, depth,
+    /// heave rate, wing angles and rates, as they were sensed) appended to the observation,
+    /// newest first: what a feed-forward policy needs to estimate the wave's phase. Default
+    /// 0, at most [`crate::sensed::MAX_HISTORY`].
+    pub motion_history: usize,
+    /// Whether each step's info (and the reset info) also carries what the simulator knows
+    /// and a glider does not ([`crate::tasks::sea::PRIVILEGED`]: the surface and the water at
+    /// the hull, the current, the sea's true draw), for a critic or a teacher trained on it;
+    /// never part of the observation. Default false.
+    pub privileged_info: bool,
     /// Domain randomisation: model factors drawn per episode, uniform in [low, high], by
     /// name (`hull_damping`, `foil_lift`, `foil_drag`, `joint_friction`, `stop_stiffness`,
     /// `propeller_efficiency`). Default none.
@@ -148,6 +158,8 @@ impl Default for EnvConfig {
             current_speed_range_m_s: [0.0, 0.2],
             sensor_noise: 0.0,
             observe_sea_state: true,
+            motion_history: 0,
+            privileged_info: false,
             randomize: BTreeMap::new(),
             waypoint_count: 4,
             leg_length_range_m: [20.0, 30.0],

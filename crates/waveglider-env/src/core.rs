@@ -10,7 +10,7 @@ use waveglider_sim::{Simulator, State};
 use crate::config::EnvConfig;
 use crate::draw::{Episode, SeaState};
 use crate::rng::{Stream, StreamPosition};
-use crate::sensed::SensedEntry;
+use crate::sensed::{MotionHistory, SensedEntry};
 
 /// One environment's data.
 #[derive(Debug, Clone)]
@@ -35,6 +35,11 @@ pub struct EnvCore {
     pub autopilot: HeadingHold,
     /// Physics steps per env step.
     pub substeps: usize,
+    /// The latest observations' motion readings (`motion_history`).
+    pub history: MotionHistory,
+    /// Whether the next observation is a new one (after a reset or a step), not the latest
+    /// written again; the loop sets it, the observation clears it.
+    pub fresh: bool,
 }
 
 /// What a step's reward needs from before its physics.

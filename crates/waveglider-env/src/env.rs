@@ -13,9 +13,10 @@ use crate::core::{EnvCore, StepStart};
 use crate::draw::{Episode, MAX_RESET_OPTIONS, SeaState};
 use crate::episode::{self, Termination};
 use crate::error::EnvError;
+use crate::info::{InfoField, PRIVILEGED_LEN};
 use crate::observation::{Entry, OBS_DIM};
 use crate::rng::{Stream, StreamPosition};
-use crate::sensed::{self, SensedEntry};
+use crate::sensed::{self, MotionHistory, SensedEntry};
 use crate::tasks::{self, EnvId, OptionRange, Task};
 
 pub use crate::draw::ResetOptions;
@@ -40,6 +41,8 @@ pub struct EnvState {
     pub elapsed_steps: u32,
     /// Whether the env is between a reset and the end of its episode.
     pub ready: bool,
+    /// The motion history the latest observation was written with.
+    pub history: MotionHistory,
 }
 
 /// One environment.
@@ -147,6 +150,8 @@ impl Env {
             episode: Episode::default(),
             noise: Stream::new(0),
             noise_mark: StreamPosition::default(),
+            history: MotionHistory::default(),
+            fresh: false,
         };
         let obs_dim = task.observation(&core).len();
         let action_dim = id.action_dim(&core.config);
@@ -163,6 +168,15 @@ impl Env {
     /// The registered id.
     pub fn id(&self) -> EnvId {
         self.id
+    }
+
+    /// The step info's entries: the task's ([`Task::info`]), then the privileged ones the
+    /// env's arguments ask for ([`Task::privileged_fields`]).
+    pub fn info_fields(&self) -> impl Iterator<Item = &'static InfoField> + use<> {
+        let task = self.task();
+        task.info()
+            .iter()
+            .chain(task.privileged_fields(&self.core.config))
     }
 
     /// The task.
@@ -272,6 +286,8 @@ impl Env {
         task.reset(&mut self.core, &values[..table.len()])?;
         self.elapsed_steps = 0;
         self.ready = true;
+        self.core.history = MotionHistory::default();
+        self.core.fresh = true;
         task.observe(&mut self.core, obs);
         Ok(())
     }
@@ -335,7 +351,12 @@ impl Env {
         let terminated = termination != Termination::None;
         let truncated = !terminated && self.elapsed_steps >= self.core.config.max_episode_steps;
         self.ready = !(terminated || truncated);
+        self.core.fresh = true;
         task.observe(&mut self.core, obs);
+        let mut privileged = [0.0; PRIVILEGED_LEN];
+        if !task.privileged_fields(&self.core.config).is_empty() {
+            privileged = task.privileged(&self.core);
+        }
         StepInfo {
             reward: outcome.reward,
             progress_m: outcome.progress_m,
@@ -347,6 +368,7 @@ impl Env {
             truncated,
             termination,
             elapsed_steps: self.elapsed_steps,
+            privileged,
         }
     }
 
@@ -408,6 +430,7 @@ impl Env {
             noise: core.noise_mark,
             elapsed_steps: self.elapsed_steps,
             ready: self.ready,
+            history: core.history,
         }
     }
 
@@ -486,6 +509,7 @@ impl Env {
         self.core.rng = Stream::at(state.rng);
         self.core.sea = state.sea;
         self.core.episode = state.episode;
+        self.core.history = state.history;
         self.resync_noise(state.noise);
         self.elapsed_steps = state.elapsed_steps;
     }

@@ -29,10 +29,44 @@ pub struct StepInfo {
     pub termination: Termination,
     /// Env steps since the reset.
     pub elapsed_steps: u32,
+    /// What the simulator knows and a glider does not, after the step, in the order of
+    /// [`PRIVILEGED`] (zeros unless the env was built with `privileged_info`).
+    pub privileged: [f64; PRIVILEGED_LEN],
 }
 
 /// Most reward terms of a task.
 pub const MAX_REWARD_TERMS: usize = 3;
+
+/// Entries of the privileged info.
+pub const PRIVILEGED_LEN: usize = 10;
+
+macro_rules! privileged_fields {
+    ($($i:literal $name:literal),*) => {
+        [$(InfoField {
+            name: $name,
+            get: InfoGet::Float(|i| i.privileged[$i]),
+        }),*]
+    };
+}
+
+/// The privileged info (`privileged_info=True`), in order: the surface's elevation above the
+/// mean level over the hull (m, up positive) and its rate (m/s, up positive) — together the
+/// phase of the local wave —, the water's velocity at the hull (waves and current) ahead and
+/// to starboard of the heading (m/s), the current ahead and to starboard (m/s), the sea's
+/// true H_s (m) and T_p (s), and the sin and cos of the direction the mean waves come from
+/// relative to the heading (1: from dead ahead).
+pub const PRIVILEGED: [InfoField; PRIVILEGED_LEN] = privileged_fields!(
+    0 "privileged_elevation_m",
+    1 "privileged_elevation_rate_m_s",
+    2 "privileged_water_forward_m_s",
+    3 "privileged_water_starboard_m_s",
+    4 "privileged_current_forward_m_s",
+    5 "privileged_current_starboard_m_s",
+    6 "privileged_significant_height_m",
+    7 "privileged_peak_period_s",
+    8 "privileged_sin_wave_from",
+    9 "privileged_cos_wave_from"
+);
 
 /// How a step-info entry is read from a [`StepInfo`]: a real number (float64 in a batch) or
 /// a count or an index (int64 in a batch).

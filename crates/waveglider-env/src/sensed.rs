@@ -23,8 +23,52 @@ use crate::rng::Stream;
 /// other coordinate only approximately, so courses stay within it).
 pub const GOAL_RANGE_M: f64 = 1000.0;
 
-/// Most entries of a sensed observation.
-pub const MAX_SENSED: usize = 32;
+/// Most control steps of motion history ([`EnvConfig::motion_history`]).
+pub const MAX_HISTORY: usize = 8;
+
+/// The motion channels a history keeps, in order.
+pub const MOTION: [Channel; MOTION_LEN] = [
+    Channel::Roll,
+    Channel::Pitch,
+    Channel::Rate(0),
+    Channel::Rate(1),
+    Channel::Rate(2),
+    Channel::Depth,
+    Channel::HeaveRate,
+    Channel::Joint(0),
+    Channel::Joint(1),
+    Channel::JointRate(0),
+    Channel::JointRate(1),
+];
+
+/// Channels in [`MOTION`].
+pub const MOTION_LEN: usize = 11;
+
+/// The names of the history entries: `HISTORY_NAMES[k - 1][j]` is motion channel j as it was
+/// sensed k control steps ago.
+macro_rules! history_names {
+    ($($k:literal),*) => {
+        [$([
+            concat!("roll_prev", $k),
+            concat!("pitch_prev", $k),
+            concat!("p_prev", $k),
+            concat!("q_prev", $k),
+            concat!("r_prev", $k),
+            concat!("depth_prev", $k),
+            concat!("heave_rate_prev", $k),
+            concat!("q1_prev", $k),
+            concat!("q2_prev", $k),
+            concat!("dq1_prev", $k),
+            concat!("dq2_prev", $k),
+        ]),*]
+    };
+}
+
+/// Names of the history entries (see [`MAX_HISTORY`]).
+pub const HISTORY_NAMES: [[&str; MOTION_LEN]; MAX_HISTORY] = history_names!(1, 2, 3, 4, 5, 6, 7, 8);
+
+/// Most entries of a sensed observation (the base layout's at most 25, then the history).
+pub const MAX_SENSED: usize = 32 + MAX_HISTORY * MOTION_LEN;
 
 /// Most entries of any task's observation (sensed, or upwave's fixed layout).
 pub const MAX_OBS_DIM: usize = if crate::observation::OBS_DIM > MAX_SENSED {
@@ -78,6 +122,81 @@ pub enum Channel {
     SinWaveFrom,
     /// cos of it (1: waves from dead ahead).
     CosWaveFrom,
+    /// Motion channel `motion` of [`MOTION`] as it was sensed `steps_ago` control steps ago
+    /// (from the [`MotionHistory`]; no noise of its own).
+    Past {
+        /// 1 … [`MAX_HISTORY`].
+        steps_ago: usize,
+        /// Index into [`MOTION`].
+        motion: usize,
+    },
+}
+
+/// The motion readings of the latest observations (what [`Channel::Past`] entries read).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MotionHistory {
+    /// The latest observation's motion readings.
+    pub latest: [f32; MOTION_LEN],
+    /// `past[k]`: the readings k + 1 observations before the latest.
+    pub past: [[f32; MOTION_LEN]; MAX_HISTORY],
+    /// Whether an observation of this episode has been recorded (after a reset the first
+    /// fills the whole history with itself).
+    pub filled: bool,
+}
+
+impl MotionHistory {
+    /// Records the motion readings of the observation just written (`obs`, of `layout`):
+    /// a new step's moves the latest into the past; a repeated observation (the same
+    /// step's, replayed) changes nothing. Then writes the [`Channel::Past`] entries of
+    /// `obs`.
+    pub fn record(&mut self, layout: &[SensedEntry], obs: &mut [f32], new_step: bool) {
+        let mut current = [0.0f32; MOTION_LEN];
+        for (e, v) in layout.iter().zip(obs.iter()) {
+            if let Some(j) = MOTION.iter().position(|c| *c == e.channel) {
+                current[j] = *v;
+            }
+        }
+        if !self.filled {
+            self.latest = current;
+            self.past = [current; MAX_HISTORY];
+            self.filled = true;
+        } else if new_step {
+            self.past.rotate_right(1);
+            self.past[0] = self.latest;
+            self.latest = current;
+        }
+        for (e, slot) in layout.iter().zip(obs.iter_mut()) {
+            if let Channel::Past { steps_ago, motion } = e.channel {
+                *slot = self.past[steps_ago - 1][motion];
+            }
+        }
+    }
+
+    /// The state as numbers: latest, then the past, row by row.
+    pub fn to_vec(&self) -> Vec<f32> {
+        let mut out = self.latest.to_vec();
+        for row in &self.past {
+            out.extend_from_slice(row);
+        }
+        out
+    }
+
+    /// The history of [`MotionHistory::to_vec`]'s numbers, or None for a wrong length.
+    pub fn from_slice(values: &[f32], filled: bool) -> Option<Self> {
+        if values.len() != MOTION_LEN * (MAX_HISTORY + 1) {
+            return None;
+        }
+        let mut h = MotionHistory {
+            filled,
+            ..Default::default()
+        };
+        h.latest.copy_from_slice(&values[..MOTION_LEN]);
+        for (k, row) in h.past.iter_mut().enumerate() {
+            let start = MOTION_LEN * (k + 1);
+            row.copy_from_slice(&values[start..start + MOTION_LEN]);
+        }
+        Some(h)
+    }
 }
 
 /// One sensed entry: its name, unit, bounds and noise.
@@ -220,6 +339,21 @@ pub fn layout(config: &EnvConfig, goal: bool, waypoints: bool) -> Vec<SensedEntr
             10.0 * DEG,
         ));
     }
+    for steps_ago in 1..=config.motion_history.min(MAX_HISTORY) {
+        let names = HISTORY_NAMES[steps_ago - 1];
+        for (motion, name) in names.into_iter().enumerate() {
+            let now = l
+                .iter()
+                .find(|e| e.channel == MOTION[motion])
+                .map(|e| e.entry)
+                .expect("every motion channel is in the base layout");
+            l.push(SensedEntry {
+                entry: Entry { name, ..now },
+                channel: Channel::Past { steps_ago, motion },
+                noise: 0.0,
+            });
+        }
+    }
     l
 }
 
@@ -296,6 +430,8 @@ pub fn write(
                 (wave_from + n).sin()
             }
             CosWaveFrom => (wave_from + wave_noise).cos(),
+            // Written by the history afterwards.
+            Past { .. } => 0.0,
         };
         let (lo, hi) = (e.entry.low, e.entry.high);
         *slot = if v.is_finite() {

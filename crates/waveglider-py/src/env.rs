@@ -112,13 +112,10 @@ fn info_value<'py>(py: Python<'py>, get: InfoGet, info: &StepInfo) -> PyResult<B
 
 /// The step info of a single env, from the task's schema: its fields, its reward terms and
 /// the termination's name.
-fn info_dict<'py>(
-    py: Python<'py>,
-    task: &dyn Task,
-    info: &StepInfo,
-) -> PyResult<Bound<'py, PyDict>> {
+fn info_dict<'py>(py: Python<'py>, env: &Env, info: &StepInfo) -> PyResult<Bound<'py, PyDict>> {
+    let task = env.task();
     let d = PyDict::new(py);
-    for field in task.info() {
+    for field in env.info_fields() {
         d.set_item(field.name, info_value(py, field.get, info)?)?;
     }
     for (name, value) in task.reward_terms().iter().zip(info.terms) {
@@ -203,7 +200,7 @@ fn spec_dict<'py>(py: Python<'py>, id: EnvId, env: &Env) -> PyResult<Bound<'py, 
         .collect::<PyResult<_>>()?;
     d.set_item("actions", actions)?;
     d.set_item("reward_terms", task.reward_terms().to_vec())?;
-    let info_keys: Vec<&str> = task.info().iter().map(|f| f.name).collect();
+    let info_keys: Vec<&str> = env.info_fields().map(|f| f.name).collect();
     d.set_item("info_keys", info_keys)?;
     d.set_item("termination_names", Termination::NAMES.to_vec())?;
     let options: Vec<&str> = task.reset_options().iter().map(|o| o.0).collect();
@@ -360,13 +357,12 @@ impl PyEnv {
             return Err(err);
         }
         let info = result.map_err(env_error)?;
-        let task = this.inner.task();
         Ok((
             PyArray1::from_slice(py, &this.obs),
             info.reward,
             info.terminated,
             info.truncated,
-            info_dict(py, task, &info)?,
+            info_dict(py, &this.inner, &info)?,
         ))
     }
 
@@ -694,9 +690,10 @@ impl PyBatch {
             }
         };
         let slots = this.inner.slots();
-        let task = this.inner.envs()[0].task();
+        let lead = &this.inner.envs()[0];
+        let task = lead.task();
         let arrays = PyDict::new(py);
-        for field in task.info() {
+        for field in lead.info_fields() {
             match field.get {
                 InfoGet::Float(f) => arrays.set_item(
                     field.name,

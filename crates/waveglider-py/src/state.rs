@@ -6,6 +6,7 @@ use pyo3::types::PyDict;
 use waveglider_env::draw::{Episode, SeaState};
 use waveglider_env::env::EnvState;
 use waveglider_env::rng::StreamPosition;
+use waveglider_env::sensed::{MAX_HISTORY, MOTION_LEN, MotionHistory};
 use waveglider_sim::state::CommandKeys;
 use waveglider_sim::state::envelope::QUATERNION_NORM_TOLERANCE;
 use waveglider_sim::{Command, State};
@@ -115,6 +116,8 @@ pub fn env_state_to_dict<'py>(py: Python<'py>, s: &EnvState) -> PyResult<Bound<'
     d.set_item("noise_draws", s.noise.draws)?;
     d.set_item("elapsed_steps", s.elapsed_steps)?;
     d.set_item("ready", s.ready)?;
+    d.set_item("history", s.history.to_vec())?;
+    d.set_item("history_filled", s.history.filled)?;
     Ok(d)
 }
 
@@ -156,5 +159,23 @@ pub fn env_state_from_dict(d: &Bound<'_, PyDict>) -> PyResult<EnvState> {
         },
         elapsed_steps: get(d, "elapsed_steps")?,
         ready: get(d, "ready")?,
+        // States saved before the motion history existed have none: an empty one.
+        history: match d.get_item("history")? {
+            Some(h) => {
+                let values: Vec<f32> = h.extract().map_err(|_| {
+                    invalid_input("state[`history`] must be a list of floats".into())
+                })?;
+                MotionHistory::from_slice(&values, get_or(d, "history_filled", false)?).ok_or_else(
+                    || {
+                        invalid_input(format!(
+                            "state[`history`] must hold {} floats, got {}",
+                            MOTION_LEN * (MAX_HISTORY + 1),
+                            values.len()
+                        ))
+                    },
+                )?
+            }
+            None => MotionHistory::default(),
+        },
     })
 }

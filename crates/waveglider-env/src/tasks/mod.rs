@@ -30,7 +30,7 @@ use crate::core::{EnvCore, StepStart};
 use crate::draw::{Episode, SeaState};
 use crate::episode::Termination;
 use crate::error::EnvError;
-use crate::info::{InfoField, MAX_REWARD_TERMS, ResetValue};
+use crate::info::{InfoField, MAX_REWARD_TERMS, PRIVILEGED_LEN, ResetValue};
 use crate::observation::Entry;
 use crate::rng::Stream;
 use crate::sensed::SensedEntry;
@@ -125,6 +125,18 @@ pub trait Task: Send + Sync + 'static {
 
     /// The step info's entries besides the reward terms and `termination`, in order.
     fn info(&self) -> &'static [InfoField];
+
+    /// The privileged info's entries `config` asks for ([`crate::info::PRIVILEGED`] when
+    /// its `privileged_info` is set and the task has them), after [`Task::info`]'s.
+    fn privileged_fields(&self, _config: &EnvConfig) -> &'static [InfoField] {
+        &[]
+    }
+
+    /// The privileged values of the current state, in [`Task::privileged_fields`] order
+    /// (only called when there are fields).
+    fn privileged(&self, _core: &EnvCore) -> [f64; PRIVILEGED_LEN] {
+        [0.0; PRIVILEGED_LEN]
+    }
 
     /// The reset options with their accepted ranges, in order.
     fn reset_options(&self) -> &'static [OptionRange];

@@ -24,8 +24,7 @@ use crate::core::{EnvCore, StepStart};
 use crate::draw::Episode;
 use crate::episode::Termination;
 use crate::error::EnvError;
-use crate::info::InfoField;
-use crate::info::ResetValue;
+use crate::info::{InfoField, PRIVILEGED, PRIVILEGED_LEN, ResetValue};
 use crate::observation::Entry;
 use crate::rng::Stream;
 use crate::sensed::{self, Context, SensedEntry};
@@ -133,7 +132,29 @@ impl<T: SeaTask> Task for T {
     }
 
     fn reset_info(&self, core: &EnvCore) -> Vec<(&'static str, ResetValue)> {
-        reset_info(core, self.has_goal())
+        let mut info = reset_info(core, self.has_goal());
+        let fields = Task::privileged_fields(self, &core.config);
+        let values = privileged(core);
+        info.extend(
+            fields
+                .iter()
+                .zip(values)
+                .map(|(f, v)| (f.name, ResetValue::Float(v))),
+        );
+        info
+    }
+
+    fn privileged_fields(&self, config: &EnvConfig) -> &'static [InfoField] {
+        if config.privileged_info {
+            &PRIVILEGED
+        } else {
+            &[]
+        }
+    }
+
+    #[inline]
+    fn privileged(&self, core: &EnvCore) -> [f64; PRIVILEGED_LEN] {
+        privileged(core)
     }
 
     /// [`draw_sea`], the task's goals ([`SeaTask::draw_goals`]), then [`start`].
@@ -174,8 +195,36 @@ impl<T: SeaTask> Task for T {
     }
 }
 
+/// What the simulator knows and a glider does not ([`crate::info::PRIVILEGED`]'s order).
+pub fn privileged(core: &EnvCore) -> [f64; PRIVILEGED_LEN] {
+    let s = core.sim.state();
+    let sea = core.sim.sea();
+    let [_, _, yaw] = s.rpy();
+    let (sin_yaw, cos_yaw) = yaw.sin_cos();
+    let at_surface = Vector3::new(s.position.x, s.position.y, 0.0);
+    let w = sea.sample(&at_surface, s.time);
+    let at_hull = sea.sample(&s.position, s.time).velocity;
+    let current = sea.current().velocity;
+    let ahead = |v: &Vector3<f64>| v.x * cos_yaw + v.y * sin_yaw;
+    let starboard = |v: &Vector3<f64>| -v.x * sin_yaw + v.y * cos_yaw;
+    let e = &core.episode;
+    let wave_from = e.direction_deg.to_radians() + PI - yaw;
+    [
+        -w.height,
+        -w.velocity.z,
+        ahead(&at_hull),
+        starboard(&at_hull),
+        ahead(&current),
+        starboard(&current),
+        e.significant_height_m,
+        e.peak_period_s,
+        wave_from.sin(),
+        wave_from.cos(),
+    ]
+}
+
 /// Arguments of every task in irregular seas.
-pub const KEYS: [&str; 13] = [
+pub const KEYS: [&str; 15] = [
     "rudder",
     "autopilot_kp",
     "autopilot_kd",
@@ -188,6 +237,8 @@ pub const KEYS: [&str; 13] = [
     "current_speed_range_m_s",
     "sensor_noise",
     "observe_sea_state",
+    "motion_history",
+    "privileged_info",
     "randomize",
 ];
 
@@ -268,6 +319,12 @@ pub fn validate(c: &EnvConfig) -> Result<(), ConfigError> {
         CURRENT_SPEED_VALID_M_S,
     )?;
     check("sensor_noise", c.sensor_noise, 0.0, 100.0)?;
+    check(
+        "motion_history",
+        c.motion_history as f64,
+        0.0,
+        sensed::MAX_HISTORY as f64,
+    )?;
     for (name, range) in &c.randomize {
         if !Perturbation::NAMES.contains(&name.as_str()) {
             return Err(ConfigError::Parse {
@@ -493,6 +550,10 @@ pub fn observe(core: &mut EnvCore, obs: &mut [f32]) {
         &mut core.noise,
         obs,
     );
+    if core.config.motion_history > 0 {
+        core.history.record(&core.layout, obs, core.fresh);
+    }
+    core.fresh = false;
 }
 
 /// The reset info: the sea, the current, the goals (`goal`: the task has them) and the
