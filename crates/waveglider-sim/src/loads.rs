@@ -2,8 +2,14 @@
 //! Coriolis (relative velocity), foil lift and drag, joint friction, the stops, the propeller.
 //!
 //! These enter the Newton–Euler recursion as external wrenches (paper §IV). They depend on
-//! position and velocity only, never on acceleration. Cost: three wave samples (the hull and
-//! each wing), one closed-form hydrostatics, two foil evaluations.
+//! position and velocity only, never on the vehicle's acceleration. Cost: three wave samples
+//! (the hull and each wing), one closed-form hydrostatics, two foil evaluations.
+//!
+//! Beyond the paper, each off in every preset but `realistic` (docs/model.md §3.4, §4.3):
+//! the hull's Froude–Krylov and added-mass inertia forces from the water's acceleration
+//! ([`hull_wave_inertia`]), the wings' added-mass loads ([`wing_added_mass_load`]), and
+//! Wheeler stretching of the velocities. They sample the sea through [`Flow`](crate::sea::Flow) (a slower
+//! path, taken only when one of them is on).
 
 use nalgebra::{Vector3, Vector6};
 
@@ -12,7 +18,7 @@ use crate::hull::{self, Hydrostatics};
 use crate::kinematics::Kinematics;
 use crate::model::{JOINT_AXIS, JointModel, Physics, PropellerModel, VerticalFoilModel};
 use crate::params::BuoyancyModel;
-use crate::sea::Water;
+use crate::sea::{Water, WaveSample};
 use crate::simd::{Lane, cross, dot, if_else, tr_mul};
 use crate::spatial::{ang, cross_force, join, lin};
 
@@ -119,7 +125,9 @@ pub fn compute<T: Lane, W: Water<T>>(
     time: T,
     gravity: bool,
 ) -> Loads<T> {
-    let wave_at_hull = sea.sample(&kin.position, time);
+    let inertial =
+        model.hull.froude_krylov || model.wings[0].added_mass || model.wings[1].added_mass;
+    let (wave_at_hull, hull_water_rate) = water_at(sea, inertial, &kin.position, time);
     let down = kin.down_in_body();
     let hydrostatics = match model.hull.buoyancy_model {
         BuoyancyModel::Plane => hull::ellipsoid_below_plane(
@@ -169,6 +177,17 @@ pub fn compute<T: Lane, W: Water<T>>(
         #[inline(always)]
         || hull_wrench,
     );
+    if model.hull.froude_krylov {
+        hull_wrench += hull_wave_inertia(
+            model,
+            sea,
+            kin,
+            &twist,
+            &hydrostatics,
+            &wave_at_hull,
+            &hull_water_rate,
+        );
+    }
     if gravity {
         hull_wrench += weight_and_buoyancy(model, &down, &hydrostatics);
     }
@@ -203,8 +222,14 @@ pub fn compute<T: Lane, W: Water<T>>(
         wing_velocity(kin, velocity, 0),
         wing_velocity(kin, velocity, 1),
     ];
-    let (wing_1, foil_1) = wing_load(model, sea, kin, &wing_velocities[0], 0, time);
-    let (wing_2, foil_2) = wing_load(model, sea, kin, &wing_velocities[1], 1, time);
+    let (mut wing_1, foil_1) = wing_load(model, sea, kin, &wing_velocities[0], 0, time);
+    let (mut wing_2, foil_2) = wing_load(model, sea, kin, &wing_velocities[1], 1, time);
+    if model.wings[0].added_mass {
+        wing_1 += wing_added_mass_load(model, sea, kin, &wing_velocities[0], 0, time);
+    }
+    if model.wings[1].added_mass {
+        wing_2 += wing_added_mass_load(model, sea, kin, &wing_velocities[1], 1, time);
+    }
     let (j, q) = (&model.joint, &kin.joints);
     let joints = [
         joint_torque(j, velocity[6], actuation.limits[0], q[0]),
@@ -361,7 +386,7 @@ pub fn vertical_foil_load<T: Lane, W: Water<T>>(
     let r = part.stock + offset;
     let point_velocity = lin(twist) + cross(&ang(twist), &r);
     let point = kin.position + crate::simd::mat_vec(&kin.rotation, &r);
-    let water = tr_mul(&kin.rotation, &sea.sample(&point, time).velocity);
+    let water = tr_mul(&kin.rotation, &velocity_at(sea, &point, time));
     let relative = water - point_velocity;
     let in_foil = Vector3::new(dot(&chord, &relative), relative.z, dot(&normal, &relative));
     let foil = model.foil.force(&in_foil, part.area, model.density);
@@ -397,11 +422,109 @@ fn wing_load<T: Lane, W: Water<T>>(
             let r = wing.pressure_centre;
             let point_velocity = lin(v) + cross(&ang(v), &r);
             let point = kin.wing_point_inertial(i, &r);
-            let water = sea.sample(&point, time).velocity;
+            let water = velocity_at(sea, &point, time);
             let water_in_body = tr_mul(&kin.rotation, &water);
             let relative = kin.wings[i].to_child_axes(&water_in_body) - point_velocity;
             let foil = model.foil.force(&relative, wing.area, model.density);
             (join(&foil.force, &cross(&r, &foil.force)), foil)
         },
     )
+}
+
+/// The sea's sample at `p` for the loads, and the water's acceleration there: through [`Flow`](crate::sea::Flow)
+/// when the sea is stretched or `inertial` (an option needs the acceleration), else the
+/// ordinary sample and no acceleration.
+#[inline(always)]
+fn water_at<T: Lane, W: Water<T>>(
+    sea: &W,
+    inertial: bool,
+    p: &Vector3<T>,
+    t: T,
+) -> (WaveSample<T>, Vector3<T>) {
+    if inertial || sea.stretched() {
+        let f = sea.sample_flow(p, t);
+        let s = WaveSample {
+            height: f.height,
+            velocity: f.velocity,
+        };
+        (s, f.acceleration)
+    } else {
+        (sea.sample(p, t), crate::simd::zeros())
+    }
+}
+
+/// The water's velocity at `p` (inertial): stretched when the sea says so.
+#[inline(always)]
+fn velocity_at<T: Lane, W: Water<T>>(sea: &W, p: &Vector3<T>, t: T) -> Vector3<T> {
+    if sea.stretched() {
+        sea.sample_flow(p, t).velocity
+    } else {
+        sea.sample(p, t).velocity
+    }
+}
+
+/// The incident wave's inertia forces on the hull (`hull.froude_krylov`), body axes, at the
+/// body origin, from the water's acceleration a_w and wave velocity u_w at the hull centre
+/// (a small body in linear theory):
+/// - Froude–Krylov beyond the waterplane: ρ V_sub Rᵀ a_w at the centre of buoyancy. The
+///   incident pressure integrated over the wetted surface is, by Gauss, the pressure at the
+///   local surface times the waterplane (what the local-surface buoyancy already carries) plus
+///   ρ ∫ a_w dV over the submerged volume (this term);
+/// - the added mass against the water's acceleration: M_A,lin (Rᵀ a_w − ω × Rᵀ u_w), the
+///   body-frame rate of the wave velocity (the current's −ω × Rᵀ u_c is already a load).
+#[inline(always)]
+pub fn hull_wave_inertia<T: Lane, W: Water<T>>(
+    model: &Physics<T>,
+    sea: &W,
+    kin: &Kinematics<T>,
+    twist: &Vector6<T>,
+    hydro: &Hydrostatics<T>,
+    wave: &WaveSample<T>,
+    water_rate: &Vector3<T>,
+) -> Vector6<T> {
+    let zero = crate::simd::zeros::<T, 3, 1>();
+    let current = crate::simd::Select::select(sea.current_flowing(), sea.current_velocity(), zero);
+    let a = tr_mul(&kin.rotation, water_rate);
+    let u = tr_mul(&kin.rotation, &(wave.velocity - current));
+    let rate = a - cross(&ang(twist), &u);
+    let force = a * (model.density * hydro.volume);
+    let mut w = join(&force, &cross(&hydro.centroid, &force));
+    for k in 0..3 {
+        w[k] += model.hull.added_mass[k] * rate[k];
+    }
+    w
+}
+
+/// The added-mass loads on wing `i` (`wing.added_mass_factor` > 0), wing axes, at the hinge,
+/// with the water's velocity u and acceleration a at its mid-chord (uniform over the wing),
+/// v the wing's spatial velocity and I_a its added inertia:
+/// - against the water's acceleration: I_a [Rᵀa − ω × Rᵀu; 0] (the wing-frame rate of the
+///   water's velocity; the added mass against the wing's own acceleration is in M);
+/// - the added mass's velocity terms relative to the water, −v_r ×* I_a v_r with
+///   v_r = v − [Rᵀu; 0] (Kirchhoff; in calm water these with I_a in M conserve energy);
+/// - Froude–Krylov on the wing's own volume: ρ V_w Rᵀ a at the mid-chord.
+#[inline(always)]
+pub fn wing_added_mass_load<T: Lane, W: Water<T>>(
+    model: &Physics<T>,
+    sea: &W,
+    kin: &Kinematics<T>,
+    v: &Vector6<T>,
+    i: usize,
+    time: T,
+) -> Vector6<T> {
+    let wing = &model.wings[i];
+    let r = wing.body.com;
+    let flow = sea.sample_flow(&kin.wing_point_inertial(i, &r), time);
+    let frame = &kin.wings[i];
+    let u = frame.to_child_axes(&tr_mul(&kin.rotation, &flow.velocity));
+    let a = frame.to_child_axes(&tr_mul(&kin.rotation, &flow.acceleration));
+    let zero = crate::simd::zeros::<T, 3, 1>();
+    let relative = v - join(&u, &zero);
+    let rate = a - cross(&ang(v), &u);
+    let added = &wing.added_inertia;
+    let mut f = crate::simd::mat_vec(added, &join(&rate, &zero))
+        - cross_force(&relative, &crate::simd::mat_vec(added, &relative));
+    let fk = a * wing.displaced_mass;
+    f += join(&fk, &cross(&r, &fk));
+    f
 }

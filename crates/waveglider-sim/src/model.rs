@@ -48,6 +48,9 @@ pub struct HullModel<T: Lane = f64> {
     pub buoyancy_model: BuoyancyModel,
     /// Slices of the strip model.
     pub strip_slices: usize,
+    /// Whether the hull feels the wave's Froude–Krylov and added-mass inertia forces
+    /// (`hull.froude_krylov`).
+    pub froude_krylov: bool,
 }
 
 /// One wing's quantities (wing frame: origin on the hinge at mid-span, x toward the leading
@@ -66,6 +69,15 @@ pub struct WingModel<T: Lane = f64> {
     pub pressure_centre: Vector3<T>,
     /// S used by the foil forces (m²).
     pub area: T,
+    /// The wing's added mass as a 6×6 inertia at the hinge, wing axes (zero without it):
+    /// flat-plate strip theory, I_a = m_a n nᵀ + I_roll e₃e₃ᵀ + I_θ e₄e₄ᵀ (docs/model.md §4.3).
+    pub added_inertia: Matrix6<T>,
+    /// ρ V of the wing's own volume (kg), on which the water's acceleration acts as a
+    /// Froude–Krylov force (zero without added mass).
+    pub displaced_mass: T,
+    /// Whether the wing has added mass (`wing.added_mass_factor` > 0): then the mass matrix
+    /// takes the general path and the loads add the added-mass and water-acceleration terms.
+    pub added_mass: bool,
 }
 
 /// A wing's contributions to M(q), body frame, as exact polynomials in (c, s) = (cos q, sin q):
@@ -243,15 +255,10 @@ pack_fields!(HullModel {
     semi_axes, dry_volume, mass, centre_of_gravity, rigid_inertia, added_mass, total_inertia,
     fixed_vehicle_inertia, linear_inertia_inverse, fixed_first_moment, fixed_rotational,
     linear_damping, quadratic_damping
-} keep { buoyancy_model, strip_slices });
+} keep { buoyancy_model, strip_slices, froude_krylov });
 pack_fields!(WingModel {
-    hinge,
-    body,
-    inertia,
-    inertia_in_body,
-    pressure_centre,
-    area
-});
+    hinge, body, inertia, inertia_in_body, pressure_centre, area, added_inertia, displaced_mass
+} keep { added_mass });
 pack_fields!(WingInertiaInBody {
     first_moment,
     rotational,
@@ -503,6 +510,7 @@ fn hull_model(config: &Config) -> HullModel {
         quadratic_damping: Vector6::from_row_slice(&h.quadratic_damping),
         buoyancy_model: h.buoyancy_model,
         strip_slices: h.strip_slices,
+        froude_krylov: h.froude_krylov,
     }
 }
 
@@ -528,6 +536,7 @@ fn wing_model(config: &Config, side: f64) -> WingModel {
         inertia_com: box_inertia,
     };
     let hinge = Vector3::new(w.hinge_m[0], side * w.hinge_m[1], w.hinge_m[2]);
+    let rho = config.sea.density_kg_m3;
     WingModel {
         hinge,
         body,
@@ -535,7 +544,39 @@ fn wing_model(config: &Config, side: f64) -> WingModel {
         inertia_in_body: WingInertiaInBody::of(&body, &hinge),
         pressure_centre,
         area: w.area_factor * c * span,
+        added_inertia: flat_plate_added_inertia(rho, w.added_mass_factor, c, span, centroid.x),
+        displaced_mass: if w.added_mass_factor > 0.0 {
+            rho * c * span * t
+        } else {
+            0.0
+        },
+        added_mass: w.added_mass_factor > 0.0,
     }
+}
+
+/// A flat plate's added mass by 2-D strip theory, as a 6×6 inertia at the wing frame's
+/// origin (the hinge at mid-span), wing axes: a strip of chord c at span station y moving
+/// with normal velocity w_n = v_z + ω_x y − ω_y x_m at its mid-chord x_m carries
+/// m' = C_a ρ π c²/4 per unit span, and pitching about its mid-chord I' = C_a ρ π c⁴/128 per
+/// unit span (Newman 1977, §4.13, the ellipse of zero thickness). Over the span the terms in
+/// y cancel and ∫ y² dy = span³/12, so with m_a = m' span and n = e₂ − x_m e₄ (Fossen order):
+/// I_a = m_a n nᵀ + m_a span²/12 e₃ e₃ᵀ + I' span e₄ e₄ᵀ. Chordwise and spanwise motion carry
+/// none.
+pub fn flat_plate_added_inertia(
+    density: f64,
+    factor: f64,
+    chord: f64,
+    span: f64,
+    mid_chord: f64,
+) -> Matrix6<f64> {
+    let pi = std::f64::consts::PI;
+    let mass = factor * density * pi * chord * chord / 4.0 * span;
+    let pitch = factor * density * pi * chord.powi(4) / 128.0 * span;
+    let n = Vector6::new(0.0, 0.0, 1.0, 0.0, -mid_chord, 0.0);
+    let mut out = n * n.transpose() * mass;
+    out[(3, 3)] += mass * span * span / 12.0;
+    out[(JOINT_AXIS, JOINT_AXIS)] += pitch;
+    out
 }
 
 #[cfg(test)]

@@ -101,6 +101,59 @@ pub fn solve_spd5_lanes<T: Lane>(a: &Matrix5<T>, b: &Vector5<T>) -> (Vector5<T>,
     (x, ok)
 }
 
+/// A solve of A x = b for a symmetric positive definite N×N matrix by LDLᵀ loops, in
+/// lanes (the lower triangle read): the general path of wings with added mass. Per lane: the
+/// solution and whether every pivot was positive and finite and the solution finite.
+pub fn solve_spd_lanes<T: Lane, const N: usize>(
+    a: &SMatrix<T, N, N>,
+    b: &SVector<T, N>,
+) -> (SVector<T, N>, T::Mask) {
+    let mut l = [[T::zero(); N]; N];
+    let mut d = [T::zero(); N];
+    let mut inv_d = [T::zero(); N];
+    for j in 0..N {
+        let mut w = [T::zero(); N];
+        let mut pivot = a[(j, j)];
+        for k in 0..j {
+            w[k] = l[j][k] * d[k];
+            pivot -= w[k] * l[j][k];
+        }
+        d[j] = pivot;
+        inv_d[j] = T::one() / pivot;
+        for i in j + 1..N {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= l[i][k] * w[k];
+            }
+            l[i][j] = s * inv_d[j];
+        }
+    }
+    let mut x = [T::zero(); N];
+    for i in 0..N {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[i][k] * x[k];
+        }
+        x[i] = s;
+    }
+    for i in 0..N {
+        x[i] *= inv_d[i];
+    }
+    for i in (0..N).rev() {
+        let mut s = x[i];
+        for k in i + 1..N {
+            s -= l[k][i] * x[k];
+        }
+        x[i] = s;
+    }
+    let ok = T::mask_from_lanes(|lane| {
+        d.iter()
+            .all(|p| p.lane(lane) > 0.0 && p.lane(lane).is_finite())
+            && x.iter().all(|v| v.lane(lane).is_finite())
+    });
+    (SVector::from(x), ok)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -15,6 +15,10 @@
 //! G_i = F_ang,i − h × D⁻¹ F_lin,i, solved by a written-out LDLᵀ; the linear accelerations
 //! follow by back-substitution. M is never formed.
 //!
+//! **Wings with added mass.** Their added inertia I_a acts normal to the plate only, so the
+//! linear block of I_c is no longer a constant diagonal: M is then formed densely and solved
+//! by a general LDLᵀ (a slower path, taken only when `wing.added_mass_factor` > 0).
+//!
 //! **Algorithm 1 (the paper's reference path).** Column i is the inverse dynamics at zero
 //! velocity with unit acceleration e_i, minus the same at zero acceleration, with gravity off:
 //! only the acceleration-dependent terms remain. Eight RNEA calls and one more.
@@ -94,11 +98,92 @@ pub fn composite(model: &Model, kin: &Kinematics) -> ArrowMassMatrix {
     lower += s;
     let mut angular = hull.fixed_view_mut::<3, 3>(3, 3);
     angular += w.rotational;
-    ArrowMassMatrix {
+    let mut out = ArrowMassMatrix {
         hull,
         coupling: w.coupling,
         joint: w.joint,
+    };
+    for i in 0..2 {
+        if model.physics.wings[i].added_mass {
+            let (h, f, d) = added_terms(&model.physics.wings[i].added_inertia, &kin.wings[i]);
+            out.hull += h;
+            out.coupling[i] += f;
+            out.joint[i] += d;
+        }
     }
+    out
+}
+
+/// A wing's added inertia I_a (wing axes, at the hinge) seen in M: X_iᵀ I_a X_i in the hull
+/// block, X_iᵀ I_a S in the coupling column, Sᵀ I_a S on the joint's diagonal.
+#[inline(always)]
+pub fn added_terms<T: Lane>(
+    added: &Matrix6<T>,
+    frame: &crate::spatial::Transform<T>,
+) -> (Matrix6<T>, Vector6<T>, T) {
+    let mut hull = crate::simd::zeros::<T, 6, 6>();
+    for k in 0..6 {
+        let mut e = crate::simd::zeros::<T, 6, 1>();
+        e[k] = T::one();
+        let column =
+            frame.force_to_parent(&crate::simd::mat_vec(added, &frame.motion_to_child(&e)));
+        for r in 0..6 {
+            hull[(r, k)] = column[r];
+        }
+    }
+    let mut axis = crate::simd::zeros::<T, 6, 1>();
+    axis[JOINT_AXIS] = T::one();
+    let coupling = frame.force_to_parent(&crate::simd::mat_vec(added, &axis));
+    (hull, coupling, added[(JOINT_AXIS, JOINT_AXIS)])
+}
+
+/// M a = b for wings with added mass: M (composite rigid bodies plus each wing's
+/// [`added_terms`]) formed densely in lanes and solved by an 8×8 LDLᵀ. The added mass is
+/// anisotropic (normal to the plate only), so the linear block is no longer the constant
+/// diagonal the structured [`solve_lanes`] eliminates first.
+#[inline(never)]
+fn solve_general_lanes<T: Lane>(
+    model: &Physics<T>,
+    kin: &Kinematics<T>,
+    b: &GeneralizedOf<T>,
+) -> (GeneralizedOf<T>, T::Mask) {
+    let hull = &model.hull;
+    let w = wing_terms(model, kin);
+    let mut m = crate::simd::zeros::<T, 8, 8>();
+    let s = skew(&w.first_moment);
+    for r in 0..6 {
+        for c in 0..6 {
+            m[(r, c)] = hull.fixed_vehicle_inertia[(r, c)];
+        }
+    }
+    for r in 0..3 {
+        for c in 0..3 {
+            m[(r, 3 + c)] -= s[(r, c)];
+            m[(3 + r, c)] += s[(r, c)];
+            m[(3 + r, 3 + c)] += w.rotational[(r, c)];
+        }
+    }
+    let mut coupling = w.coupling;
+    let mut joint = w.joint;
+    for i in 0..2 {
+        let wing = &model.wings[i];
+        if wing.added_mass {
+            let (h, f, d) = added_terms(&wing.added_inertia, &kin.wings[i]);
+            for r in 0..6 {
+                for c in 0..6 {
+                    m[(r, c)] += h[(r, c)];
+                }
+            }
+            coupling[i] += f;
+            joint[i] += d;
+        }
+        for r in 0..6 {
+            m[(r, 6 + i)] = coupling[i][r];
+            m[(6 + i, r)] = coupling[i][r];
+        }
+        m[(6 + i, 6 + i)] = joint[i];
+    }
+    crate::dynamics::ldlt::solve_spd_lanes(&m, b)
 }
 
 /// Solves M(q) a = b (M by composite rigid bodies) by eliminating the linear accelerations
@@ -116,6 +201,9 @@ pub fn solve_lanes<T: Lane>(
     kin: &Kinematics<T>,
     b: &GeneralizedOf<T>,
 ) -> (GeneralizedOf<T>, T::Mask) {
+    if model.wings[0].added_mass || model.wings[1].added_mass {
+        return solve_general_lanes(model, kin, b);
+    }
     let hull = &model.hull;
     let w = wing_terms(model, kin);
     let h = hull.fixed_first_moment + w.first_moment;

@@ -4,7 +4,8 @@
 //! Backward pass: f_i = I_i a_i + v_i ×* I_i v_i − f_ext,i; τ_i = Sᵀ f_i − τ_joint,i;
 //! hull: f₀ = (M_RB + M_A) ν̇ + ν ×* M_RB ν − f_ext,0 + Σ X_iᵀ f_i.
 //! The hull's added mass resists acceleration here; its Coriolis term C_A(ν_r)ν_r uses the
-//! velocity relative to the water and is an external load (see [`crate::loads`]).
+//! velocity relative to the water and is an external load (see [`crate::loads`]). The same
+//! holds for the wings' added mass I_a when `wing.added_mass_factor` > 0.
 //! Returns the generalised force [f₀ (6); τ₁; τ₂] the motion would need; the vehicle has no
 //! actuators on these coordinates, so forward dynamics solves for the motion that makes it 0.
 //! Cost: about 300 flops; [`bias`], the zero-acceleration case every derivative evaluation
@@ -43,8 +44,14 @@ pub fn inverse_dynamics(
         joint_rate[JOINT_AXIS] = velocity[6 + i];
         let mut a = x.motion_to_child(&twist_rate) + cross_motion(&v, &joint_rate);
         a[JOINT_AXIS] += acceleration[6 + i];
-        let inertia = &model.physics.wings[i].inertia;
+        let wing = &model.physics.wings[i];
+        let inertia = &wing.inertia;
         let mut f = inertia * a + cross_force(&v, &(inertia * v));
+        if wing.added_mass {
+            // The added mass resists the acceleration; its velocity terms are loads
+            // (relative to the water, crate::loads).
+            f += wing.added_inertia * a;
+        }
         let mut tau = 0.0;
         if let Some(l) = loads {
             f -= l.wings[i];
@@ -79,8 +86,13 @@ pub fn bias<T: Lane>(
         let mut joint_rate = crate::simd::zeros::<T, 6, 1>();
         joint_rate[JOINT_AXIS] = velocity[6 + i];
         let a = cross_motion(v, &joint_rate);
-        let body = &model.wings[i].body;
-        let f = body.apply(&a) + cross_force(v, &body.apply(v)) - loads.wings[i];
+        let wing = &model.wings[i];
+        let body = &wing.body;
+        let mut f = body.apply(&a) + cross_force(v, &body.apply(v)) - loads.wings[i];
+        if wing.added_mass {
+            // The added mass against the velocity part of the wing's acceleration, v ×ₘ S q̇.
+            f += crate::simd::mat_vec(&wing.added_inertia, &a);
+        }
         out[6 + i] = f[JOINT_AXIS] - loads.joints[i];
         hull_force += kin.wings[i].force_to_parent(&f);
     }

@@ -73,6 +73,20 @@ pub enum BuoyancyModel {
     Strip,
 }
 
+/// How the orbital velocity's depth attenuation is taken above the mean level (docs/model.md
+/// §2.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Stretching {
+    /// The paper's choice (it is silent there): e^{−k max(z, 0)}, the attenuation clamped at
+    /// its z = 0 value inside a crest.
+    #[default]
+    Clamp,
+    /// Wheeler (1970): the depth measured from the instantaneous surface, e^{−k max(z − h, 0)}
+    /// (deep water), so the surface always carries the linear surface velocity.
+    Wheeler,
+}
+
 /// Which sea the glider sails in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -337,16 +351,51 @@ mod tests {
     /// FNV-1a over every bit of a configuration: its Debug text (every f64 printed so that it
     /// reads back to the same bits, −0 included) and every visited number's bits.
     fn fingerprint(c: &Config) -> u64 {
+        fingerprint_of(c, |text| text, |_| true)
+    }
+
+    /// The fields added with the physics options (docs/model.md §2.3, §3.4, §4.3), as their
+    /// Debug text at the off value and their visited names.
+    const OPTION_FIELDS_TEXT: [&str; 3] = [
+        ", stretching: Clamp",
+        ", froude_krylov: false",
+        ", added_mass_factor: 0.0",
+    ];
+
+    /// [`fingerprint`] of the configuration without the option fields: what it was before
+    /// they were added.
+    fn fingerprint_before_the_options(c: &Config) -> u64 {
+        fingerprint_of(
+            c,
+            |text| {
+                let mut t = text;
+                for f in OPTION_FIELDS_TEXT {
+                    assert_eq!(t.matches(f).count(), 1, "{f}");
+                    t = t.replacen(f, "", 1);
+                }
+                t
+            },
+            |name| name != "wing.added_mass_factor",
+        )
+    }
+
+    fn fingerprint_of(
+        c: &Config,
+        text: impl Fn(String) -> String,
+        keep: impl Fn(&str) -> bool,
+    ) -> u64 {
         let mut h: u64 = 0xcbf2_9ce4_8422_2325;
         let mut eat = |bytes: &[u8]| {
             for b in bytes {
                 h = (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
             }
         };
-        eat(format!("{c:?}").as_bytes());
+        eat(text(format!("{c:?}")).as_bytes());
         let mut bits = Vec::new();
         c.visit(&mut |f| {
-            bits.push((f.full_name(), f.value.map(f64::to_bits)));
+            if keep(f.name) {
+                bits.push((f.full_name(), f.value.map(f64::to_bits)));
+            }
             Ok(())
         })
         .unwrap();
@@ -357,11 +406,30 @@ mod tests {
         h
     }
 
-    /// The presets' fingerprints, taken from the literal functions the preset files replaced.
-    const FINGERPRINTS: [(Preset, u64); 3] = [
+    /// The presets' fingerprints before the physics options were added, taken from the
+    /// literal functions the preset files replaced.
+    const FINGERPRINTS_BEFORE_THE_OPTIONS: [(Preset, u64); 3] = [
         (Preset::Default, 0x413f_85de_3841_8ad4),
         (Preset::PaperLiteral, 0xd7f4_29af_e23f_1677),
         (Preset::Stabilised, 0x2a44_0ac2_8318_cbfd),
+    ];
+
+    #[test]
+    fn presets_without_the_option_fields_are_bitwise_what_they_were() {
+        for (preset, expected) in FINGERPRINTS_BEFORE_THE_OPTIONS {
+            assert_eq!(
+                fingerprint_before_the_options(&preset.config()),
+                expected,
+                "{preset:?}"
+            );
+        }
+    }
+
+    /// The presets' fingerprints, with the option fields (off).
+    const FINGERPRINTS: [(Preset, u64); 3] = [
+        (Preset::Default, 0x586e_d962_2ecd_7c03),
+        (Preset::PaperLiteral, 0x8029_7ebf_68e9_4230),
+        (Preset::Stabilised, 0xe648_4670_f7e1_eae8),
     ];
 
     #[test]
@@ -414,7 +482,7 @@ mod tests {
             })
             .unwrap();
         assert_eq!(Config::ranges(), visited);
-        assert_eq!(visited.len(), 82);
+        assert_eq!(visited.len(), 83);
     }
 
     #[test]

@@ -30,7 +30,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{BuoyancyModel, MAX_COMPONENTS, SeaKind, Spreading, Wavenumber};
+use super::{BuoyancyModel, MAX_COMPONENTS, SeaKind, Spreading, Stretching, Wavenumber};
 use crate::error::ConfigError;
 
 /// One row of the field table, as data.
@@ -585,6 +585,15 @@ parameters! {
             range: closed(0.0, 100.0),
             source: "paper §II-F",
         }
+        /// Beyond the paper (docs/model.md §2.3): `"clamp"` (the paper's silence read as
+        /// e^{−k max(z, 0)}) or `"wheeler"` (depth from the instantaneous surface). Off
+        /// (`"clamp"`) in every preset but `realistic`.
+        stretching: Stretching {
+            what: "How the orbital velocity decays above the mean level",
+            default: Stretching::Clamp,
+            range: none,
+            source: "paper §II-C (clamp); Wheeler 1970",
+        }
     }
 }
 
@@ -703,6 +712,16 @@ parameters! {
             range: integer(2, 10_000),
             source: "project",
         }
+        /// Beyond the paper (docs/model.md §3.4): the incident wave's pressure gradient on the
+        /// submerged volume, ρ V_sub a_w at the centre of buoyancy (Froude–Krylov, beyond the
+        /// waterplane part the local-surface buoyancy already carries), and the water's
+        /// acceleration on the hull's added mass, M_A (Rᵀ a_w − ω × Rᵀ u_w).
+        froude_krylov: bool {
+            what: "Whether the hull feels the wave's Froude–Krylov and added-mass inertia forces",
+            default: false,
+            range: none,
+            source: "linear wave theory; Newman 1977 §4.15, Fossen 2011 §10.4",
+        }
     }
 }
 
@@ -778,6 +797,21 @@ parameters! {
             default: 0.25,
             range: closed(0.0, 1.0),
             source: "quarter chord, thin-aerofoil theory",
+        }
+        /// Beyond the paper (docs/model.md §4.3): 0 leaves the wings without added mass (every
+        /// preset but `realistic`). 1 is 2-D flat-plate strip theory: ρ π c²/4 per unit span
+        /// for motion normal to the plate at mid-chord, ρ π c⁴/128 per unit span for pitch
+        /// about mid-chord; the water's acceleration then acts on that added mass and on the
+        /// wing's displaced volume c × span × thickness. Real chord and span are used
+        /// (`area_factor` does not scale it). A finite plate of aspect ratio 2.25 has about
+        /// 0.7 of the 2-D value.
+        added_mass_factor: f64 {
+            symbol: "C_a",
+            what: "factor on the wings' flat-plate strip-theory added mass",
+            unit: "–",
+            default: 0.0,
+            range: closed(0.0, 2.0),
+            source: "Newman 1977 §4.13; Brennen 1982",
         }
     }
 }

@@ -10,10 +10,12 @@
 //! the velocity is inertial and includes the current. Below the mean level the orbital
 //! velocity of a component decays as e^{−k z}; above it (z < 0, inside a crest) the
 //! attenuation is clamped at its z = 0 value (the paper's choice, kept; Wheeler stretching is
-//! the alternative). Replacing a sea ([`Sea::set`]) allocates nothing once the component count
+//! the option `sea.stretching = "wheeler"`, sampled by [`flow`], which also gives the water's
+//! acceleration). Replacing a sea ([`Sea::set`]) allocates nothing once the component count
 //! is not larger than before.
 
 pub mod current;
+pub mod flow;
 pub mod regular;
 pub mod spectrum;
 
@@ -25,6 +27,7 @@ use crate::params::{CurrentParams, SeaKind, SeaParams};
 use crate::simd::{F64x4, Lane, Lane4, Pack, exp_neg, if_else, sin_cos_lanes};
 use crate::trig::{BRANCHLESS_LIMIT, sin_cos};
 pub use current::Current;
+pub use flow::{Flow, FlowSample};
 use num_traits::Zero;
 pub use regular::{Wave, WaveSample};
 pub use spectrum::Components;
@@ -235,7 +238,7 @@ fn with_current<T: Lane>(
 }
 
 /// What the loads read of the water, for one env ([`Sea`]) or a pack of envs ([`SeaPack`]).
-pub trait Water<T: Lane> {
+pub trait Water<T: Lane>: Flow<T> {
     /// [`Sea::sample`].
     fn sample(&self, p: &Vector3<T>, t: T) -> WaveSample<T>;
     /// The strip model's hydrostatics ([`hull::ellipsoid_strips`]).

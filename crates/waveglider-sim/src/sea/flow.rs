@@ -1,0 +1,235 @@
+//! The water's acceleration and Wheeler stretching: a second way to sample the sea, taken only
+//! when an option needs it (the hull's Froude–Krylov force, the wings' added mass, or
+//! `sea.stretching = "wheeler"`). The ordinary [`Water::sample`] path is untouched.
+//!
+//! Linear theory, deep water. For a component of amplitude a, frequency ω, wavenumber k and
+//! direction β at phase θ = k (x cos β + y sin β) − ω t + φ, with D the depth attenuation:
+//! - velocity u = a ω D [cos θ cos β, cos θ sin β, −sin θ];
+//! - local acceleration ∂u/∂t = a ω² D [sin θ cos β, sin θ sin β, cos θ] (the convective
+//!   part u·∇u is second order in the amplitude and left out).
+//!
+//! D = e^{−k max(z, 0)} with `"clamp"` (bit for bit the ordinary path's velocity), or
+//! e^{−k max(z − h, 0)} with `"wheeler"`, h the total surface height above the point (Wheeler
+//! 1970, deep water: the instantaneous surface is mapped to the mean level). The stretching's
+//! own time rate (k D ∂h/∂t) is second order and left out of ∂u/∂t. A steady current adds to
+//! the velocity and nothing to the acceleration.
+
+use nalgebra::Vector3;
+
+use super::{Sea, SeaPack, lane3, spectral_sum};
+use crate::params::Stretching;
+use crate::sea::regular::Wave;
+use crate::simd::{F64x4, Lane, Lane4, Select, exp_neg, if_else, sin_cos_lanes};
+use crate::trig::{BRANCHLESS_LIMIT, sin_cos};
+use num_traits::Zero;
+
+/// The sea's state at one point and time, with the water's acceleration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlowSample<T: Lane = f64> {
+    /// Surface height h (m, NED).
+    pub height: T,
+    /// Water particle velocity at the point, inertial frame, current included (m/s).
+    pub velocity: Vector3<T>,
+    /// ∂u/∂t at the point, inertial frame (m/s²).
+    pub acceleration: Vector3<T>,
+}
+
+impl<T: Lane> Select<T> for FlowSample<T> {
+    #[inline(always)]
+    fn select(m: T::Mask, a: Self, b: Self) -> Self {
+        FlowSample {
+            height: T::select(m, a.height, b.height),
+            velocity: Select::select(m, a.velocity, b.velocity),
+            acceleration: Select::select(m, a.acceleration, b.acceleration),
+        }
+    }
+}
+
+/// What the loads read of the water when an option needs more than [`Water::sample`]
+/// (a supertrait of [`super::Water`]).
+///
+/// [`Water::sample`]: super::Water::sample
+pub trait Flow<T: Lane> {
+    /// Height, velocity and acceleration at `p` and `t`, with the sea's stretching.
+    fn sample_flow(&self, p: &Vector3<T>, t: T) -> FlowSample<T>;
+    /// Whether some sea here is not the paper's clamp (then velocities come from
+    /// [`Flow::sample_flow`]).
+    fn stretched(&self) -> bool;
+}
+
+impl<T: Lane> Wave<T> {
+    /// [`Wave::sample`] with the water's acceleration; `wheeler` stretches the attenuation
+    /// (else it is the clamp, and height and velocity are [`Wave::sample`]'s bits).
+    #[inline(always)]
+    pub fn sample_flow(&self, p: &Vector3<T>, t: T, wheeler: T::Mask) -> FlowSample<T> {
+        let (s, c) = self.phase_at(p.x, t).sin_cos();
+        let height = -self.amplitude * c;
+        let depth = T::select(wheeler, p.z - height, p.z);
+        let decay = (-self.wavenumber * depth.max(T::zero())).exp();
+        let speed = self.amplitude * self.frequency * decay;
+        let rate = speed * self.frequency;
+        FlowSample {
+            height,
+            velocity: Vector3::new(speed * c, T::zero(), -speed * s),
+            acceleration: Vector3::new(rate * s, T::zero(), rate * c),
+        }
+    }
+}
+
+/// A regular wave along its direction (see [`super::regular_sample`]), with acceleration.
+#[inline(always)]
+fn regular_flow<T: Lane>(
+    wave: &Wave<T>,
+    direction: (T, T),
+    along_x: T::Mask,
+    wheeler: T::Mask,
+    p: &Vector3<T>,
+    t: T,
+) -> FlowSample<T> {
+    if_else(
+        along_x,
+        #[inline(always)]
+        || wave.sample_flow(p, t, wheeler),
+        #[inline(always)]
+        || {
+            let (s, c) = direction;
+            let along = Vector3::new(p.x * c + p.y * s, T::zero(), p.z);
+            let mut w = wave.sample_flow(&along, t, wheeler);
+            let (u, a) = (w.velocity.x, w.acceleration.x);
+            w.velocity.x = u * c;
+            w.velocity.y = u * s;
+            w.acceleration.x = a * c;
+            w.acceleration.y = a * s;
+            w
+        },
+    )
+}
+
+/// The current added where it flows (as [`super::with_current`]).
+#[inline(always)]
+fn flow_with_current<T: Lane>(
+    mut out: FlowSample<T>,
+    current: &Vector3<T>,
+    flowing: T::Mask,
+) -> FlowSample<T> {
+    out.velocity = Select::select(flowing, out.velocity + current, out.velocity);
+    out
+}
+
+/// The spectral sum with acceleration: the ordinary sum's operations in the same order (so
+/// that with the clamp its height and velocity are [`spectral_sum`]'s bits), plus the
+/// acceleration's sums; with `wheeler` the attenuation's depth is measured from the total
+/// surface height, summed first.
+fn spectral_flow(
+    c: &super::Components,
+    p: &Vector3<f64>,
+    t: f64,
+    wheeler: bool,
+    exact: bool,
+) -> FlowSample {
+    let (x, y, time) = (F64x4::splat(p.x), F64x4::splat(p.y), F64x4::splat(t));
+    let depth = if wheeler {
+        let h = spectral_sum(c, p, t, false, exact).height;
+        (p.z - h).max(0.0)
+    } else {
+        p.z.max(0.0)
+    };
+    let depth = F64x4::splat(depth);
+    let zero = F64x4::zero();
+    let (mut elevation, mut vx, mut vy, mut vz) = (zero, zero, zero, zero);
+    let (mut ax, mut ay, mut az) = (zero, zero, zero);
+    for pack in &c.packs {
+        let theta =
+            F64x4(pack.kx) * x + F64x4(pack.ky) * y - F64x4(pack.omega) * time + F64x4(pack.phase);
+        let (s, cs) = if exact {
+            F64x4::from_lane_pairs(|l| sin_cos(theta.0[l]))
+        } else {
+            sin_cos_lanes(theta)
+        };
+        elevation += F64x4(pack.amplitude) * cs;
+        let orbital = F64x4(pack.speed) * exp_neg(-F64x4(pack.k) * depth);
+        let horizontal = orbital * cs;
+        vx += horizontal * F64x4(pack.cos_dir);
+        vy += horizontal * F64x4(pack.sin_dir);
+        vz -= orbital * s;
+        let rate = orbital * F64x4(pack.omega);
+        let horizontal_rate = rate * s;
+        ax += horizontal_rate * F64x4(pack.cos_dir);
+        ay += horizontal_rate * F64x4(pack.sin_dir);
+        az += rate * cs;
+    }
+    let sum = |v: F64x4| (v.0[0] + v.0[1]) + (v.0[2] + v.0[3]);
+    FlowSample {
+        height: -sum(elevation),
+        velocity: Vector3::new(sum(vx), sum(vy), sum(vz)),
+        acceleration: Vector3::new(sum(ax), sum(ay), sum(az)),
+    }
+}
+
+impl Sea {
+    /// Whether this sea stretches with Wheeler's rule.
+    fn wheeler(&self) -> bool {
+        self.params.stretching == Stretching::Wheeler
+    }
+
+    /// Height, velocity (current included) and acceleration at `p` and `t`, with this sea's
+    /// stretching.
+    pub fn sample_flow(&self, p: &Vector3<f64>, t: f64) -> FlowSample {
+        let out = if self.params.kind.is_spectral() {
+            let c = &self.components;
+            let bound = c.max_wavenumber * (p.x.abs() + p.y.abs())
+                + c.max_frequency * t.abs()
+                + 2.0 * std::f64::consts::PI;
+            spectral_flow(c, p, t, self.wheeler(), bound >= BRANCHLESS_LIMIT)
+        } else {
+            regular_flow(
+                &self.regular,
+                self.direction,
+                self.along_x,
+                self.wheeler(),
+                p,
+                t,
+            )
+        };
+        flow_with_current(out, &self.current.velocity, self.current.is_flowing())
+    }
+}
+
+impl Flow<f64> for Sea {
+    #[inline]
+    fn sample_flow(&self, p: &Vector3<f64>, t: f64) -> FlowSample {
+        Sea::sample_flow(self, p, t)
+    }
+    #[inline(always)]
+    fn stretched(&self) -> bool {
+        self.wheeler()
+    }
+}
+
+impl<L: Lane4> Flow<L> for SeaPack<'_, L> {
+    fn sample_flow(&self, p: &Vector3<L>, t: L) -> FlowSample<L> {
+        if let Some((wave, direction, along_x)) = &self.regular {
+            let wheeler = L::mask_from_array(self.seas.map(|s| s.wheeler()));
+            let out = regular_flow(wave, *direction, *along_x, wheeler, p, t);
+            return flow_with_current(out, &self.current, self.flowing);
+        }
+        let t = t.to_array();
+        let w: [FlowSample; 4] =
+            std::array::from_fn(|l| self.seas[l].sample_flow(&lane3(p, l), t[l]));
+        let v3 = |f: fn(&FlowSample) -> Vector3<f64>| {
+            Vector3::new(
+                L::from_array(w.each_ref().map(|s| f(s).x)),
+                L::from_array(w.each_ref().map(|s| f(s).y)),
+                L::from_array(w.each_ref().map(|s| f(s).z)),
+            )
+        };
+        FlowSample {
+            height: L::from_array(w.map(|s| s.height)),
+            velocity: v3(|s| s.velocity),
+            acceleration: v3(|s| s.acceleration),
+        }
+    }
+    fn stretched(&self) -> bool {
+        self.seas.iter().any(|s| s.wheeler())
+    }
+}
