@@ -5,7 +5,7 @@
 //! position and velocity only, never on the vehicle's acceleration. Cost: three wave samples
 //! (the hull and each wing), one closed-form hydrostatics, two foil evaluations.
 //!
-//! Beyond the paper, each off in every preset but `realistic` (docs/model.md §3.4, §4.3):
+//! Beyond the paper, each off in every preset (docs/model.md §3.4, §4.3):
 //! the hull's Froude–Krylov and added-mass inertia forces from the water's acceleration
 //! ([`hull_wave_inertia`]), the wings' added-mass loads ([`wing_added_mass_load`]), and
 //! Wheeler stretching of the velocities. They sample the sea through [`Flow`](crate::sea::Flow) (a slower

@@ -587,7 +587,7 @@ parameters! {
         }
         /// Beyond the paper (docs/model.md §2.3): `"clamp"` (the paper's silence read as
         /// e^{−k max(z, 0)}) or `"wheeler"` (depth from the instantaneous surface). Off
-        /// (`"clamp"`) in every preset but `realistic`.
+        /// (`"clamp"`) in every preset.
         stretching: Stretching {
             what: "How the orbital velocity decays above the mean level",
             default: Stretching::Clamp,
@@ -799,7 +799,7 @@ parameters! {
             source: "quarter chord, thin-aerofoil theory",
         }
         /// Beyond the paper (docs/model.md §4.3): 0 leaves the wings without added mass (every
-        /// preset but `realistic`). 1 is 2-D flat-plate strip theory: ρ π c²/4 per unit span
+        /// preset). 1 is 2-D flat-plate strip theory: ρ π c²/4 per unit span
         /// for motion normal to the plate at mid-chord, ρ π c⁴/128 per unit span for pitch
         /// about mid-chord; the water's acceleration then acts on that added mass and on the
         /// wing's displaced volume c × span × thickness. Real chord and span are used
