@@ -5,7 +5,10 @@
 
 use crate::error::{ConfigError, SimError};
 use crate::model::Model;
-use crate::stability::{FOIL_COEFFICIENT, REFERENCE_SPEED_M_S, stiffest_mode};
+use crate::params::IntegratorMethod;
+use crate::stability::{
+    FOIL_COEFFICIENT, REFERENCE_SPEED_M_S, RK4_STABLE_PRODUCT, modes, stiffest_mode,
+};
 use crate::state::State;
 
 /// The largest physics step a simulator accepts (s), whatever its model.
@@ -25,20 +28,60 @@ pub(crate) fn check_dt(dt: f64) -> Result<(), ConfigError> {
 }
 
 /// What the in-place parameters can break, checked when a simulator is built and after each
-/// perturbation: the stops must hold their wings ([`check_stops_hold`]) and RK4 with step `dt`
-/// must be stable for the model's stiffest mode.
-pub(crate) fn check_stops_and_step(model: &Model, dt: f64) -> Result<(), ConfigError> {
+/// perturbation: the stops must hold their wings ([`check_stops_hold`]) and the integrator
+/// (`integrator.method`) with step `dt` must be stable: RK4 for the model's stiffest mode;
+/// `rk4-split` for its stiffest mode other than the stops', with at most
+/// `integrator.max_stop_substeps` substeps of the stop flow. Returns that substep count
+/// (1 for RK4).
+pub(crate) fn check_stops_and_step(model: &Model, dt: f64) -> Result<f64, ConfigError> {
     check_stops_hold(model)?;
-    let stiffest = stiffest_mode(model);
-    let max_dt = stiffest.max_dt();
-    if max_dt.is_nan() || dt > max_dt {
-        return Err(ConfigError::OutOfRange {
-            field: "dt".into(),
-            value: dt,
-            range: stiffest.stable_range(),
-        });
+    let integrator = &model.config.integrator;
+    match integrator.method {
+        IntegratorMethod::Rk4 => {
+            let stiffest = stiffest_mode(model);
+            let max_dt = stiffest.max_dt();
+            if max_dt.is_nan() || dt > max_dt {
+                return Err(ConfigError::OutOfRange {
+                    field: "dt".into(),
+                    value: dt,
+                    range: stiffest.stable_range(),
+                });
+            }
+            Ok(1.0)
+        }
+        IntegratorMethod::Rk4Split => {
+            let modes = modes(model);
+            let max_dt = modes.max_dt(integrator);
+            let slow_dt = modes.slow.max_dt();
+            if slow_dt.is_nan() || dt > slow_dt {
+                return Err(ConfigError::OutOfRange {
+                    field: "dt".into(),
+                    value: dt,
+                    range: format!(
+                        "(0, {max_dt:.3e}] s for this configuration (rk4-split needs dt·λ ≤ \
+                         {RK4_STABLE_PRODUCT} for its slow part; its stiffest mode other than \
+                         the stops', {}, has λ = {:.3e} 1/s)",
+                        modes.slow.mode, modes.slow.rate
+                    ),
+                });
+            }
+            let substeps = modes.stop_substeps(dt);
+            let most = integrator.max_stop_substeps as f64;
+            if substeps.is_nan() || substeps > most {
+                return Err(ConfigError::OutOfRange {
+                    field: "dt".into(),
+                    value: dt,
+                    range: format!(
+                        "(0, {max_dt:.3e}] s for this configuration (rk4-split's stop flow \
+                         needs (dt/2)·λ/m ≤ {RK4_STABLE_PRODUCT} with m ≤ \
+                         integrator.max_stop_substeps = {most} substeps; {}, has λ = {:.3e} 1/s)",
+                        modes.stop.mode, modes.stop.rate
+                    ),
+                });
+            }
+            Ok(substeps)
+        }
     }
-    Ok(())
 }
 
 /// Checks that `value` (called `name`) is finite and within [lo, hi].

@@ -7,7 +7,7 @@
 //! stern propeller.
 //!
 //! Data flows one way: [`params`] → [`model`] and [`sea`] → [`kinematics`] → [`loads`] → [`dynamics`] →
-//! [`integrate`] → [`sim`]. Parameters are immutable; [`state::State`] is plain data. [`trig`]
+//! [`integrator`] → [`sim`]. Parameters are immutable; [`state::State`] is plain data. [`trig`]
 //! is the hot path's own sin/cos and atan2 (no library call, the same bits on every machine).
 //! All of it is generic over [`simd::Lane`]: `f64` for one simulator, four lanes for four
 //! ([`simd::kernel::step_pack`], bitwise the same per lane).
@@ -25,8 +25,11 @@ pub mod dynamics;
 pub mod error;
 pub mod foil;
 pub mod hull;
-pub mod integrate;
+pub mod integrator;
 pub mod interrupt;
+
+/// The RK4 integrator, by its former name ([`integrator::rk4`]).
+pub use integrator::rk4 as integrate;
 pub mod kinematics;
 pub mod loads;
 pub mod model;

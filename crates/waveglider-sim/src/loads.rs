@@ -285,21 +285,43 @@ pub fn propeller_power<T: Lane>(
 /// through a contact; past w it is −k (δ − w/2). The damping is weighted the same way.
 #[inline(always)]
 pub fn joint_torque<T: Lane>(joint: &JointModel<T>, rate: T, limit: T, angle: T) -> T {
-    let friction = -joint.friction * rate;
+    let friction = joint_friction(joint, rate);
     let over = angle.abs() - limit;
     if_else(
         over.le(T::zero()),
         #[inline(always)]
         || friction,
         #[inline(always)]
-        || {
-            let side = angle.signum();
-            let (spring, engagement) = stop_ramp(over, joint.stop_transition);
-            let push =
-                joint.stop_stiffness * spring + joint.stop_damping * engagement * rate * side;
-            friction - side * push.max(T::zero())
-        },
+        || friction - stop_push(joint, rate, over, angle),
     )
+}
+
+/// The friction part of [`joint_torque`]: −b q̇.
+#[inline(always)]
+pub fn joint_friction<T: Lane>(joint: &JointModel<T>, rate: T) -> T {
+    -joint.friction * rate
+}
+
+/// The stop part of [`joint_torque`] (its spring–damper, zero inside ±limit), which the
+/// `rk4-split` integrator integrates apart from the rest.
+#[inline(always)]
+pub fn stop_torque<T: Lane>(joint: &JointModel<T>, rate: T, limit: T, angle: T) -> T {
+    let over = angle.abs() - limit;
+    if_else(
+        over.le(T::zero()),
+        T::zero,
+        #[inline(always)]
+        || -stop_push(joint, rate, over, angle),
+    )
+}
+
+/// The stop's push back inside, along the side it is penetrated (`over` > 0).
+#[inline(always)]
+fn stop_push<T: Lane>(joint: &JointModel<T>, rate: T, over: T, angle: T) -> T {
+    let side = angle.signum();
+    let (spring, engagement) = stop_ramp(over, joint.stop_transition);
+    let push = joint.stop_stiffness * spring + joint.stop_damping * engagement * rate * side;
+    side * push.max(T::zero())
 }
 
 /// (r(δ), r'(δ)) of the C² stop ramp: r = w (x³ − x⁴/2) for x = δ/w < 1, δ − w/2 beyond.

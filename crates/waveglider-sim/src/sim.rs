@@ -9,15 +9,17 @@ use crate::error::{ConfigError, SimError};
 use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized, Loads};
 use crate::model::{Model, Perturbation, Physics};
-use crate::params::{Config, CurrentParams, SeaParams};
+use crate::params::{Config, CurrentParams, IntegratorMethod, SeaParams};
 use crate::sea::{Sea, SeaPack};
 use crate::simd::{Lane4, Pack, WIDTH};
 use crate::state::State;
 use crate::step::accept::StepBounds;
-use crate::step::stage::{self, PackStep};
+use crate::step::stage::{self, PackSteps};
 use crate::step::{self, Carried, Controls};
 
-pub use crate::stability::{REFERENCE_SPEED_M_S, RK4_STABLE_PRODUCT, StiffestMode, stiffest_mode};
+pub use crate::stability::{
+    Modes, REFERENCE_SPEED_M_S, RK4_STABLE_PRODUCT, StiffestMode, modes, stiffest_mode,
+};
 
 pub use crate::checks::MAX_DT;
 pub use crate::step::stage::DynamicsPath;
@@ -47,6 +49,8 @@ pub struct Simulator {
     dt: f64,
     path: DynamicsPath,
     perturbation: Perturbation,
+    /// `rk4-split`'s substeps of each half step of the stop flow (1 for RK4).
+    stop_substeps: f64,
 }
 
 impl Simulator {
@@ -56,7 +60,7 @@ impl Simulator {
         let sea = Sea::new(&config.sea, &config.current)?;
         let model = Model::new(config)?;
         checks::check_thrust_within_envelope(&model)?;
-        checks::check_stops_and_step(&model, dt)?;
+        let stop_substeps = checks::check_stops_and_step(&model, dt)?;
         let limit = model.physics.joint.limit;
         let state = paper_initial_state(limit);
         Ok(Simulator {
@@ -71,7 +75,25 @@ impl Simulator {
             dt,
             path: DynamicsPath::Fast,
             perturbation: Perturbation::NONE,
+            stop_substeps,
         })
+    }
+
+    /// The largest physics step (s) a simulator of `config` accepts with its integrator
+    /// (`integrator.method`), at most [`MAX_DT`]: what [`Simulator::new`] checks `dt` against.
+    pub fn largest_dt(config: &Config) -> Result<f64, ConfigError> {
+        let model = Model::new(config.clone())?;
+        Ok(modes(&model).max_dt(&model.config.integrator).min(MAX_DT))
+    }
+
+    /// The integrator in use (`integrator.method`).
+    pub fn integrator(&self) -> IntegratorMethod {
+        self.model.config.integrator.method
+    }
+
+    /// `rk4-split`'s RK4 substeps of each half step of the stop flow (1 for RK4).
+    pub fn stop_substeps(&self) -> usize {
+        self.stop_substeps as usize
     }
 
     /// The model.
@@ -136,11 +158,18 @@ impl Simulator {
             let mut config = self.model.config.clone();
             config.sea = sea;
             config.current = current;
-            let model = Model::new(config)?;
+            let mut model = Model::new(config)?;
+            let p = self.perturbation;
+            model.perturb(&p);
+            // The stop flow's substeps follow the water's density (the foils' damping); RK4
+            // keeps the check it had (none here).
+            let stop_substeps = match self.integrator() {
+                IntegratorMethod::Rk4 => self.stop_substeps,
+                IntegratorMethod::Rk4Split => checks::check_stops_and_step(&model, self.dt)?,
+            };
             self.sea.set(&sea, &current)?;
             self.model = model;
-            let p = self.perturbation;
-            self.model.perturb(&p);
+            self.stop_substeps = stop_substeps;
         }
         Ok(())
     }
@@ -151,15 +180,19 @@ impl Simulator {
     /// changes.
     pub fn perturb(&mut self, p: &Perturbation) -> Result<(), ConfigError> {
         self.model.perturb(p);
-        let checked = checks::check_stops_and_step(&self.model, self.dt);
-        if checked.is_err() {
-            // Back to the perturbation in effect (each application starts from the config).
-            let previous = self.perturbation;
-            self.model.perturb(&previous);
-        } else {
-            self.perturbation = *p;
+        match checks::check_stops_and_step(&self.model, self.dt) {
+            Err(e) => {
+                // Back to the perturbation in effect (each application starts from the config).
+                let previous = self.perturbation;
+                self.model.perturb(&previous);
+                Err(e)
+            }
+            Ok(stop_substeps) => {
+                self.perturbation = *p;
+                self.stop_substeps = stop_substeps;
+                Ok(())
+            }
         }
-        checked
     }
 
     /// The perturbation in effect (all 1 unless [`Simulator::perturb`] changed it).
@@ -228,20 +261,32 @@ impl Simulator {
         let (model, sea, path) = (&self.model, &self.sea, self.path);
         let mut x = Carried::of(&self.state);
         let mut outcome = Ok(());
-        step::run(
-            &mut x,
-            true,
-            &controls,
-            n,
-            |t, y, h, actuators| stage::rk4(model, sea, path, t, y, h, actuators),
-            |_, time, why| outcome = Err(why.error(time)),
-        );
+        let stopped = |_, time, why: step::Stop| outcome = Err(why.error(time));
+        // The integrator is chosen once per call, never per stage.
+        match self.integrator() {
+            IntegratorMethod::Rk4 => step::run(
+                &mut x,
+                true,
+                &controls,
+                n,
+                |t, y, h, actuators| stage::rk4(model, sea, path, t, y, h, actuators),
+                stopped,
+            ),
+            IntegratorMethod::Rk4Split => step::run(
+                &mut x,
+                true,
+                &controls,
+                n,
+                |t, y, h, actuators| stage::rk4_split(model, sea, path, t, y, h, actuators),
+                stopped,
+            ),
+        }
         self.state = x.state();
         outcome
     }
 
     /// What holds through this simulator's physics steps until the command changes.
-    fn controls(&self) -> Controls {
+    pub(crate) fn controls(&self) -> Controls {
         let dt = self.dt;
         Controls {
             dt,
@@ -250,6 +295,7 @@ impl Simulator {
             rudder: self.command.rudder,
             stop_move: self.model.physics.joint.limit_rate * dt,
             rudder_move: self.model.physics.rudder.rate * dt,
+            stop_substeps: self.stop_substeps,
             bounds: self.step_bounds(),
         }
     }
@@ -350,17 +396,19 @@ pub type PackResults = [Option<Result<(), SimError>>; WIDTH];
 
 impl Simulator {
     /// True when this simulator and `other` can be stepped in one pack: both on the fast
-    /// dynamics path, with the same structural choices (buoyancy model, strip count, fitted
-    /// vertical foils). Every number may differ.
+    /// dynamics path, with the same integrator and the same structural choices (buoyancy
+    /// model, strip count, fitted vertical foils). Every number may differ (the physics step
+    /// and `rk4-split`'s substep count too).
     pub fn packable_with(&self, other: &Simulator) -> bool {
         self.path == DynamicsPath::Fast
             && other.path == DynamicsPath::Fast
+            && self.integrator() == other.integrator()
             && self.model.physics.same_structure(&other.model.physics)
     }
 }
 
 /// [`Simulator::step`]`(n)` for up to [`WIDTH`] simulators at once, in lanes, with
-/// `integrate` the RK4 step of a pack. Each lane's result and final state are bitwise those of its
+/// `steps` the pack step of each integrator (the simulators' own is used). Each lane's result and final state are bitwise those of its
 /// own `step(n)`: a lane that diverges keeps its last accepted state and stops while the
 /// others go on. Simulators that cannot share a pack ([`Simulator::packable_with`]) are
 /// stepped one by one.
@@ -368,7 +416,7 @@ impl Simulator {
 pub(crate) fn step_pack_with<L: Lane4>(
     sims: &mut [Option<&mut Simulator>; WIDTH],
     n: usize,
-    integrate: PackStep<L>,
+    steps: PackSteps<L>,
 ) -> PackResults {
     let Some(first) = sims.iter().position(Option::is_some) else {
         return [const { None }; WIDTH];
@@ -392,6 +440,10 @@ pub(crate) fn step_pack_with<L: Lane4>(
         let controls: Controls<L> = Pack::pack(controls.each_ref());
         // The state stays packed through the n steps.
         let carried = refs.map(|s| Carried::of(&s.state));
+        let integrate = match lead.integrator() {
+            IntegratorMethod::Rk4 => steps.rk4,
+            IntegratorMethod::Rk4Split => steps.rk4_split,
+        };
         let mut x: Carried<L> = Pack::pack(carried.each_ref());
         step::run(
             &mut x,

@@ -1,11 +1,14 @@
-//! Stability analysis, out of the step: the fastest rate the parameters imply (the
-//! linearised dynamics' stiffest mode) and the largest physics step RK4 is stable with.
+//! Stability analysis, out of the step: the fastest rates the parameters imply (the
+//! linearised dynamics' stiffest modes) and the largest physics step each integrator is
+//! stable with. One analysis ([`modes`]) gives both the stops' mode, which bounds RK4, and
+//! the stiffest of the others, which bounds `rk4-split` (whose stop flow is substepped).
 
 use nalgebra::{Quaternion, Vector3};
 
 use crate::dynamics::mass_matrix::{self, Matrix8};
 use crate::kinematics::Kinematics;
 use crate::model::Model;
+use crate::params::{IntegratorMethod, IntegratorParams};
 
 /// RK4's stability limit used for the physics step: dt · λ ≤ 2.5 for the fastest rate λ
 /// (1/s) that the parameters imply (RK4 is stable to 2.78 on the negative real axis and 2.83
@@ -58,6 +61,22 @@ impl StiffestMode {
 /// - the hull's hydrostatic heave, roll and pitch: √(k / m) from the waterplane;
 /// - the propeller lag: 1/τ_T.
 pub fn stiffest_mode(model: &Model) -> StiffestMode {
+    modes(model).all
+}
+
+/// The stiffest modes of a model, from one analysis ([`stiffest_mode`] lists the modes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Modes {
+    /// The stiffest of all ([`stiffest_mode`]): what bounds RK4.
+    pub all: StiffestMode,
+    /// The stiffer wing on its stop: what sets `rk4-split`'s substeps of the stop flow.
+    pub stop: StiffestMode,
+    /// The stiffest mode other than the stops': what bounds `rk4-split`.
+    pub slow: StiffestMode,
+}
+
+/// The stiffest modes of `model` (see [`stiffest_mode`] for how each rate is estimated).
+pub fn modes(model: &Model) -> Modes {
     let (minv, coupling) = inverse_mass_diagonal(model);
     // The two wings move each other through the hull: their joint rates respond to joint
     // torques through the 2×2 block [[a, b], [b, d]] of M⁻¹, whose largest eigenvalue (not
@@ -65,14 +84,28 @@ pub fn stiffest_mode(model: &Model) -> StiffestMode {
     // against each other).
     let (a, d) = (minv[6], minv[7]);
     let wing_mode = 0.5 * (a + d) + (0.25 * (a - d) * (a - d) + coupling * coupling).sqrt();
-    let mut worst = StiffestMode {
+    let propeller = StiffestMode {
         rate: 1.0 / model.physics.propeller.time_constant,
         mode: "the propeller lag",
     };
+    let (mut worst, mut slow) = (propeller, propeller);
+    let mut stop_mode = StiffestMode {
+        rate: f64::NEG_INFINITY,
+        mode: STOP_MODE,
+    };
+    // A NaN rate (a degenerate inertia) counts as the stiffest: it is refused.
+    let stiffer = |rate: f64, than: &StiffestMode| rate.is_nan() || rate > than.rate;
     let mut consider = |rate: f64, mode: &'static str| {
-        // A NaN rate (a degenerate inertia) counts as the stiffest: it is refused.
-        if rate.is_nan() || rate > worst.rate {
+        if stiffer(rate, &worst) {
             worst = StiffestMode { rate, mode };
+        }
+        let part = if mode == STOP_MODE {
+            &mut stop_mode
+        } else {
+            &mut slow
+        };
+        if stiffer(rate, part) {
+            *part = StiffestMode { rate, mode };
         }
     };
     let (rho, g, v) = (
@@ -92,10 +125,7 @@ pub fn stiffest_mode(model: &Model) -> StiffestMode {
         } else {
             (k / inertia).sqrt()
         };
-        consider(
-            stop,
-            "a wing on its stop (stiffness, damping, foil and inertia)",
-        );
+        consider(stop, STOP_MODE);
         consider(
             (j.friction + foil) / inertia,
             "a free wing (friction and foil damping)",
@@ -123,7 +153,45 @@ pub fn stiffest_mode(model: &Model) -> StiffestMode {
         (rho * g * area * a * a / 4.0 * minv[4]).sqrt(),
         "the hull's pitch",
     );
-    worst
+    Modes {
+        all: worst,
+        stop: stop_mode,
+        slow,
+    }
+}
+
+/// The name of the stops' mode.
+const STOP_MODE: &str = "a wing on its stop (stiffness, damping, foil and inertia)";
+
+impl Modes {
+    /// m, the RK4 substeps of a half step of `rk4-split`'s stop flow for the physics step
+    /// `dt`: the fewest with (dt/2)/m · λ_stop ≤ [`RK4_STABLE_PRODUCT`], at least 1 (NaN when
+    /// the stop's rate is NaN).
+    pub fn stop_substeps(&self, dt: f64) -> f64 {
+        let needed = (0.5 * dt * self.stop.rate / RK4_STABLE_PRODUCT).ceil();
+        if needed.is_nan() {
+            needed
+        } else {
+            needed.max(1.0)
+        }
+    }
+
+    /// The largest physics step `integrator` is stable with (s): RK4's
+    /// [`StiffestMode::max_dt`] of the stiffest mode; `rk4-split`'s the smaller of the slow
+    /// modes' RK4 bound and the step whose stop flow needs `max_stop_substeps` substeps.
+    pub fn max_dt(&self, integrator: &IntegratorParams) -> f64 {
+        match integrator.method {
+            IntegratorMethod::Rk4 => self.all.max_dt(),
+            IntegratorMethod::Rk4Split => {
+                self.slow.max_dt().min(self.max_split_stop_dt(integrator))
+            }
+        }
+    }
+
+    /// The largest step whose stop flow needs at most `max_stop_substeps` substeps (s).
+    pub fn max_split_stop_dt(&self, integrator: &IntegratorParams) -> f64 {
+        2.0 * integrator.max_stop_substeps as f64 * self.stop.max_dt()
+    }
 }
 
 /// The diagonal of M⁻¹ at rest and its joint-joint coupling |(M⁻¹)₆₇|, each the largest over

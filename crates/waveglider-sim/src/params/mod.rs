@@ -30,8 +30,8 @@ pub mod schema;
 pub mod validate;
 
 pub use schema::{
-    CurrentParams, Field, FinParams, HullParams, JointParams, PropellerParams, Range, RudderParams,
-    SeaParams, Spec, Visitor, WingParams,
+    CurrentParams, Field, FinParams, HullParams, IntegratorParams, JointParams, PropellerParams,
+    Range, RudderParams, SeaParams, Spec, Visitor, WingParams,
 };
 
 /// The most components a spectral sea may have.
@@ -41,6 +41,32 @@ pub const MAX_COMPONENTS: usize = 1024;
 /// single wave (Michell 1893); real seas stay below about 1/15. The one owner of this limit:
 /// the env's sea draws check against it too.
 pub const MAX_STEEPNESS: f64 = 1.0 / 7.0;
+
+/// The most substeps `integrator.max_stop_substeps` allows.
+pub const MAX_STOP_SUBSTEPS: usize = 1024;
+
+/// Which integrator the physics step uses (docs/model.md, "Integrators").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorMethod {
+    /// Classical fourth-order Runge–Kutta on the whole vector field (written `"rk4"`).
+    #[default]
+    Rk4,
+    /// Strang splitting (written `"rk4-split"`): half a step of the stops' spring–damper
+    /// (RK4 substeps), one RK4 step of everything else, another half step of the stops.
+    /// Second order; stable up to the slow modes' RK4 bound.
+    Rk4Split,
+}
+
+impl IntegratorMethod {
+    /// The names accepted in a config.
+    pub const NAMES: [&'static str; 2] = ["rk4", "rk4-split"];
+
+    /// The config name.
+    pub fn as_str(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+}
 
 /// How the wavenumber k is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -177,11 +203,14 @@ pub struct Config {
     pub rudder: RudderParams,
     /// The fin.
     pub fin: FinParams,
+    /// The integrator (absent in a file: the default, RK4).
+    #[serde(default)]
+    pub integrator: IntegratorParams,
 }
 
 impl Config {
     /// Every section's rows, in the order of the sections and of [`Config::visit`].
-    pub const SECTIONS: [&'static [Spec]; 8] = [
+    pub const SECTIONS: [&'static [Spec]; 9] = [
         SeaParams::SPECS,
         CurrentParams::SPECS,
         HullParams::SPECS,
@@ -190,6 +219,7 @@ impl Config {
         PropellerParams::SPECS,
         RudderParams::SPECS,
         FinParams::SPECS,
+        IntegratorParams::SPECS,
     ];
 
     /// Every row of the field table, section by section.
@@ -225,7 +255,7 @@ impl Config {
         self.visit_vehicle(f)
     }
 
-    /// The vehicle's sections (all but the sea and the current).
+    /// Every section but the sea and the current: the vehicle's, then the integrator's.
     fn visit_vehicle(&self, f: Visitor<'_>) -> Result<(), ConfigError> {
         self.hull.visit(f)?;
         self.wing.visit(f)?;
@@ -233,6 +263,7 @@ impl Config {
         self.propeller.visit(f)?;
         self.rudder.visit(f)?;
         self.fin.visit(f)?;
+        self.integrator.visit(f)?;
         Ok(())
     }
 
@@ -343,10 +374,29 @@ mod tests {
                 h = (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
             }
         };
-        eat(format!("{c:?}").as_bytes());
+        // The sections the literals had, as `{c:?}` wrote them before the integrator section
+        // came (every preset's integrator is the default: see the test below).
+        let Config {
+            sea,
+            current,
+            hull,
+            wing,
+            joint,
+            propeller,
+            rudder,
+            fin,
+            integrator: _,
+        } = c;
+        eat(format!(
+            "Config {{ sea: {sea:?}, current: {current:?}, hull: {hull:?}, wing: {wing:?}, \
+             joint: {joint:?}, propeller: {propeller:?}, rudder: {rudder:?}, fin: {fin:?} }}"
+        )
+        .as_bytes());
         let mut bits = Vec::new();
         c.visit(&mut |f| {
-            bits.push((f.full_name(), f.value.map(f64::to_bits)));
+            if !f.name.starts_with("integrator.") {
+                bits.push((f.full_name(), f.value.map(f64::to_bits)));
+            }
             Ok(())
         })
         .unwrap();
@@ -368,7 +418,11 @@ mod tests {
     fn presets_are_bitwise_the_literals_they_replaced() {
         for (preset, expected) in FINGERPRINTS {
             assert_eq!(fingerprint(&preset.config()), expected, "{preset:?}");
+            // The section the literals had not: RK4 with the table's defaults.
+            assert_eq!(preset.config().integrator, IntegratorParams::DEFAULT);
         }
+        assert_eq!(IntegratorParams::DEFAULT.method, IntegratorMethod::Rk4);
+        assert_eq!(Config::default().integrator, IntegratorParams::DEFAULT);
         assert_eq!(fingerprint(&Config::default()), FINGERPRINTS[0].1);
         assert_eq!(fingerprint(&Config::calibrated()), FINGERPRINTS[0].1);
         assert_eq!(fingerprint(&Config::paper_literal()), FINGERPRINTS[1].1);
@@ -414,7 +468,8 @@ mod tests {
             })
             .unwrap();
         assert_eq!(Config::ranges(), visited);
-        assert_eq!(visited.len(), 82);
+        // 82 before the integrator's one number, `integrator.max_stop_substeps`.
+        assert_eq!(visited.len(), 83);
     }
 
     #[test]

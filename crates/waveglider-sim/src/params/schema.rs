@@ -30,7 +30,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{BuoyancyModel, MAX_COMPONENTS, SeaKind, Spreading, Wavenumber};
+use super::{
+    BuoyancyModel, IntegratorMethod, MAX_COMPONENTS, MAX_STOP_SUBSTEPS, SeaKind, Spreading,
+    Wavenumber,
+};
 use crate::error::ConfigError;
 
 /// One row of the field table, as data.
@@ -1013,6 +1016,33 @@ parameters! {
             unit: "m",
             default: [-0.95, 0.0, 0.2],
             range: closed(-10.0, 10.0),
+            source: "project",
+        }
+    }
+}
+
+parameters! {
+    /// How the physics step integrates the motion (docs/model.md, "Integrators"): RK4 on the
+    /// whole vector field (the default, every preset), or RK4 with the stops' stiff
+    /// spring–damper split off and substepped, which lets the physics step grow past the
+    /// stops' RK4 bound.
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct IntegratorParams in "integrator" {
+        /// `"rk4"` (classical RK4 on the whole vector field) or `"rk4-split"` (Strang
+        /// splitting: the stops' spring–damper substepped around one RK4 step of the rest).
+        method: IntegratorMethod {
+            what: "Which integrator the physics step uses",
+            default: IntegratorMethod::Rk4,
+            range: none,
+            source: "project",
+        }
+        /// The physics step is refused when a half step of the stop flow would need more.
+        max_stop_substeps: usize {
+            what: "Most RK4 substeps of the stop flow per half step (`\"rk4-split\"`)",
+            unit: "–",
+            default: 64,
+            range: integer(1, MAX_STOP_SUBSTEPS),
             source: "project",
         }
     }

@@ -17,18 +17,18 @@
 //! This is the crate's only module with `unsafe`. Its one invariant: AVX instructions run
 //! only after `is_x86_feature_detected!("avx2")` returned true in this process. They are
 //! inside `avx2`: the operations of `Avx4` (values of that type are created only inside
-//! the AVX2 pack step) and the two `#[target_feature(enable = "avx2")]` functions. The only
-//! ways in, `avx2::run` and `avx2::step`, assert the CPU check before they call them, and the
+//! the AVX2 pack step) and its `#[target_feature(enable = "avx2")]` functions. The only
+//! ways in, `avx2::run`, `avx2::step` and `avx2::split_step`, assert the CPU check before they call them, and the
 //! kernel selects them only when the check holds.
 #![allow(unsafe_code)]
 
-use crate::integrate::rk4_lanes;
+use crate::integrator::rk4::rk4_lanes;
 use crate::model::Physics;
 use crate::sea::SeaPack;
 pub use crate::sim::PackResults;
 use crate::sim::{Simulator, step_pack_with};
 use crate::step::coords::Coordinates;
-use crate::step::stage::{Actuators, derivative_pack};
+use crate::step::stage::{Actuators, PackSteps, derivative_pack, rk4_split_pack};
 
 use super::{F64x4, Mask4, WIDTH};
 
@@ -109,19 +109,38 @@ pub fn step_pack_on(
 /// The baseline build of the pack step.
 #[inline(never)]
 fn portable_run(sims: &mut [Option<&mut Simulator>; WIDTH], n: usize) -> PackResults {
-    step_pack_with::<F64x4>(sims, n, portable_step)
+    let steps = PackSteps {
+        rk4: portable_step,
+        rk4_split: portable_split_step,
+    };
+    step_pack_with::<F64x4>(sims, n, steps)
 }
 
-/// The baseline build of the derivative.
+/// The baseline build of the derivative (the whole one, or without `STOPS` `rk4-split`'s
+/// slow part).
 #[inline(never)]
-fn portable_derivative(
+fn portable_derivative<const STOPS: bool>(
     model: &Physics<F64x4>,
     sea: &SeaPack<'_, F64x4>,
     t: F64x4,
     y: &Coordinates<F64x4>,
     actuators: &Actuators<F64x4>,
 ) -> (Coordinates<F64x4>, Mask4) {
-    derivative_pack(model, sea, t, y, actuators)
+    derivative_pack::<F64x4, STOPS>(model, sea, t, y, actuators)
+}
+
+/// The baseline build of the `rk4-split` physics step.
+fn portable_split_step(
+    model: &Physics<F64x4>,
+    sea: &SeaPack<'_, F64x4>,
+    t: F64x4,
+    y: &Coordinates<F64x4>,
+    h: F64x4,
+    actuators: &Actuators<F64x4>,
+) -> (Coordinates<F64x4>, Mask4) {
+    rk4_split_pack(model, t, y, h, actuators, |t, y| {
+        portable_derivative::<false>(model, sea, t, y, actuators)
+    })
 }
 
 /// The baseline build of the physics step.
@@ -134,7 +153,7 @@ fn portable_step(
     actuators: &Actuators<F64x4>,
 ) -> (Coordinates<F64x4>, Mask4) {
     rk4_lanes(t, y, h, |t, y| {
-        portable_derivative(model, sea, t, y, actuators)
+        portable_derivative::<true>(model, sea, t, y, actuators)
     })
 }
 
@@ -150,11 +169,11 @@ mod avx2 {
     use num_traits::{One, Zero};
 
     use super::{Coordinates, PackResults, Simulator, avx2_detected, step_pack_with};
-    use crate::integrate::rk4_lanes;
+    use crate::integrator::rk4::rk4_lanes;
     use crate::model::Physics;
     use crate::sea::SeaPack;
     use crate::simd::{Lane, Lane4, WIDTH};
-    use crate::step::stage::{Actuators, derivative_pack};
+    use crate::step::stage::{Actuators, PackSteps, derivative_pack, rk4_split_pack};
 
     /// Four f64 lanes in an AVX register. Every operation is the IEEE operation per lane
     /// (add, sub, mul, div, sqrt are correctly rounded; negation and |x| only touch the sign
@@ -386,20 +405,21 @@ mod avx2 {
         }
     }
 
-    /// The derivative compiled with AVX2.
+    /// The derivative compiled with AVX2 (the whole one, or without `STOPS` `rk4-split`'s
+    /// slow part).
     ///
     /// # Safety
     /// The CPU must support AVX2.
     #[target_feature(enable = "avx2")]
     #[inline(never)]
-    unsafe fn derivative(
+    unsafe fn derivative<const STOPS: bool>(
         model: &Physics<Avx4>,
         sea: &SeaPack<'_, Avx4>,
         t: Avx4,
         y: &Coordinates<Avx4>,
         actuators: &Actuators<Avx4>,
     ) -> (Coordinates<Avx4>, AvxMask) {
-        derivative_pack(model, sea, t, y, actuators)
+        derivative_pack::<Avx4, STOPS>(model, sea, t, y, actuators)
     }
 
     /// The physics step compiled with AVX2 (RK4 around [`derivative`]).
@@ -418,7 +438,27 @@ mod avx2 {
     ) -> (Coordinates<Avx4>, AvxMask) {
         rk4_lanes(t, y, h, |t, y| {
             // SAFETY: this runs inside `step_avx2`, whose caller guarantees AVX2.
-            unsafe { derivative(model, sea, t, y, actuators) }
+            unsafe { derivative::<true>(model, sea, t, y, actuators) }
+        })
+    }
+
+    /// The `rk4-split` physics step compiled with AVX2 (around [`derivative`]'s slow part).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    unsafe fn split_step_avx2(
+        model: &Physics<Avx4>,
+        sea: &SeaPack<'_, Avx4>,
+        t: Avx4,
+        y: &Coordinates<Avx4>,
+        h: Avx4,
+        actuators: &Actuators<Avx4>,
+    ) -> (Coordinates<Avx4>, AvxMask) {
+        rk4_split_pack(model, t, y, h, actuators, |t, y| {
+            // SAFETY: this runs inside `split_step_avx2`, whose caller guarantees AVX2.
+            unsafe { derivative::<false>(model, sea, t, y, actuators) }
         })
     }
 
@@ -429,7 +469,11 @@ mod avx2 {
     #[target_feature(enable = "avx2")]
     #[inline(never)]
     unsafe fn run_avx2(sims: &mut [Option<&mut Simulator>; WIDTH], n: usize) -> PackResults {
-        step_pack_with::<Avx4>(sims, n, step)
+        let steps = PackSteps {
+            rk4: step,
+            rk4_split: split_step,
+        };
+        step_pack_with::<Avx4>(sims, n, steps)
     }
 
     /// [`run_avx2`] behind a safe signature, called by the kernel only after
@@ -453,5 +497,19 @@ mod avx2 {
         assert!(avx2_detected(), "the AVX2 kernel needs an AVX2 CPU");
         // SAFETY: the CPU supports AVX2 (asserted above).
         unsafe { step_avx2(model, sea, t, y, h, actuators) }
+    }
+
+    /// [`split_step_avx2`] behind a safe signature, like [`step`].
+    pub fn split_step(
+        model: &Physics<Avx4>,
+        sea: &SeaPack<'_, Avx4>,
+        t: Avx4,
+        y: &Coordinates<Avx4>,
+        h: Avx4,
+        actuators: &Actuators<Avx4>,
+    ) -> (Coordinates<Avx4>, AvxMask) {
+        assert!(avx2_detected(), "the AVX2 kernel needs an AVX2 CPU");
+        // SAFETY: the CPU supports AVX2 (asserted above).
+        unsafe { split_step_avx2(model, sea, t, y, h, actuators) }
     }
 }

@@ -101,6 +101,8 @@ pub(crate) struct Controls<T: Lane = f64> {
     pub(crate) stop_move: T,
     /// The rudder's largest move in one step (rad).
     pub(crate) rudder_move: T,
+    /// `rk4-split`: the RK4 substeps of each half step of the stop flow (1 for RK4).
+    pub(crate) stop_substeps: T,
     /// What an accepted step may do.
     pub(crate) bounds: StepBounds<T>,
 }
@@ -112,6 +114,7 @@ crate::simd::pack_fields!(Controls {
     rudder,
     stop_move,
     rudder_move,
+    stop_substeps,
     bounds
 });
 
@@ -143,6 +146,7 @@ pub(crate) fn step<T: Lane>(
         thrust_cmd: c.thrust,
         rudder,
         rudder_rate: (rudder - x.rudder) / c.dt,
+        stop_substeps: c.stop_substeps,
     };
     let (y1, ok) = integrate(x.time, &x.y, c.dt, &actuators);
     let next = Carried {

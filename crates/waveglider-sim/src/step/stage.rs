@@ -1,5 +1,6 @@
 //! One stage of the step: ẏ at (t, y) with the actuators held, for one env or a pack, on
-//! the chosen dynamics path, and RK4 over it.
+//! the chosen dynamics path, and each integrator over it: RK4 over the whole derivative, or
+//! `rk4-split` over its slow part (the stops' torque left out) and the stop flow.
 
 use nalgebra::Quaternion;
 
@@ -7,8 +8,9 @@ use super::coords::{
     ANGULAR_VELOCITY, ATTITUDE, COUNT, Coordinates, JOINT_RATES, JOINTS, LINEAR_VELOCITY, POSITION,
     PROPELLER_ENERGY, RUDDER_ENERGY, THRUST, VELOCITY, part, set_part, vector3,
 };
-use crate::dynamics::forward;
-use crate::integrate::rk4_lanes;
+use crate::dynamics::{forward, mass_matrix};
+use crate::integrator::rk4::rk4_lanes;
+use crate::integrator::split::{GAIN_AT, JointGain, Stops, rk4_split_lanes};
 use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized, GeneralizedOf, Loads};
 use crate::model::{Model, Physics};
@@ -25,7 +27,7 @@ pub enum DynamicsPath {
     Algorithm1,
 }
 
-/// The actuators through one physics step.
+/// The actuators through one physics step, and the integrator's substep count.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Actuators<T: Lane = f64> {
     /// Stop angles (rad), held.
@@ -36,6 +38,8 @@ pub(crate) struct Actuators<T: Lane = f64> {
     pub(crate) rudder: T,
     /// Rudder rate over the step (rad/s).
     pub(crate) rudder_rate: T,
+    /// `rk4-split`: the RK4 substeps of each half step of the stop flow (unused by RK4).
+    pub(crate) stop_substeps: T,
 }
 
 /// One RK4 step of one env over `h` from (t, y) on `path`, and whether it is valid.
@@ -50,13 +54,68 @@ pub(crate) fn rk4(
     actuators: &Actuators,
 ) -> (Coordinates, bool) {
     rk4_lanes(t, y, h, |t, y| {
-        derivative(model, sea, path, t, y, actuators)
+        derivative::<true>(model, sea, path, t, y, actuators)
     })
 }
 
-/// ẏ at (t, y) for one env, on the chosen dynamics path, and whether it is valid.
+/// One `rk4-split` step of one env over `h` from (t, y): the slow flow on `path`, the stop
+/// flow's gain on the fast path. And whether it is valid.
+#[inline(always)]
+pub(crate) fn rk4_split(
+    model: &Model,
+    sea: &Sea,
+    path: DynamicsPath,
+    t: f64,
+    y: &Coordinates,
+    h: f64,
+    actuators: &Actuators,
+) -> (Coordinates, bool) {
+    let physics = &model.physics;
+    rk4_split_lanes(
+        t,
+        y,
+        h,
+        &stops(physics, actuators),
+        |y| joint_gain(physics, y),
+        |t, y| derivative::<false>(model, sea, path, t, y, actuators),
+    )
+}
+
+/// The stops of a step.
+#[inline(always)]
+pub(crate) fn stops<'a, T: Lane>(model: &'a Physics<T>, actuators: &Actuators<T>) -> Stops<'a, T> {
+    Stops {
+        joint: &model.joint,
+        limits: actuators.limits,
+        substeps: actuators.stop_substeps,
+        gain_at: GAIN_AT,
+    }
+}
+
+/// G = M⁻¹B at the joint angles of y: two solves of the fast path's structured M with a
+/// unit torque on each joint. Also where M was positive definite.
+#[inline(always)]
+pub(crate) fn joint_gain<T: Lane>(
+    model: &Physics<T>,
+    y: &Coordinates<T>,
+) -> (JointGain<T>, T::Mask) {
+    let position = vector3(y, POSITION);
+    let [w, i, j, k] = part(y, ATTITUDE);
+    let joints = part(y, JOINTS);
+    let kin = Kinematics::new(model, &position, &Quaternion::new(w, i, j, k), &joints);
+    let mut unit = crate::simd::zeros::<T, 8, 1>();
+    unit[6] = T::one();
+    let (first, ok_first) = mass_matrix::solve_lanes(model, &kin, &unit);
+    unit[6] = T::zero();
+    unit[7] = T::one();
+    let (second, ok_second) = mass_matrix::solve_lanes(model, &kin, &unit);
+    ([first, second], ok_first & ok_second)
+}
+
+/// ẏ at (t, y) for one env, on the chosen dynamics path, and whether it is valid: the whole
+/// derivative (`STOPS`) or `rk4-split`'s slow part.
 #[inline(never)]
-fn derivative(
+pub(crate) fn derivative<const STOPS: bool>(
     model: &Model,
     sea: &Sea,
     path: DynamicsPath,
@@ -67,12 +126,12 @@ fn derivative(
     match path {
         DynamicsPath::Fast => {
             let physics = &model.physics;
-            derivative_lanes(physics, sea, t, y, actuators, |kin, v, l, _| {
+            derivative_lanes::<_, _, STOPS>(physics, sea, t, y, actuators, |kin, v, l, _| {
                 forward::accelerations_lanes(physics, kin, v, l)
             })
         }
         DynamicsPath::Algorithm1 => {
-            derivative_lanes(&model.physics, sea, t, y, actuators, |kin, v, l, a| {
+            derivative_lanes::<_, _, STOPS>(&model.physics, sea, t, y, actuators, |kin, v, l, a| {
                 match forward::accelerations_algorithm1(model, sea, kin, v, l, a, t) {
                     Some(acc) => (acc, true),
                     None => (Generalized::zeros(), false),
@@ -83,9 +142,11 @@ fn derivative(
 }
 
 /// ẏ at (t, y), with the stops and the rudder held and the thrust lagging its command, for
-/// one env or a pack; `accelerations` solves the dynamics. Also where it is valid.
+/// one env or a pack; `accelerations` solves the dynamics. Also where it is valid. Without
+/// `STOPS`, `rk4-split`'s slow part: the joint torque is the friction alone and the joint
+/// angles stand still.
 #[inline(always)]
-fn derivative_lanes<T: Lane, W: Water<T>>(
+fn derivative_lanes<T: Lane, W: Water<T>, const STOPS: bool>(
     model: &Physics<T>,
     sea: &W,
     t: T,
@@ -113,7 +174,13 @@ fn derivative_lanes<T: Lane, W: Water<T>>(
         rudder: actuators.rudder,
         rudder_rate: actuators.rudder_rate,
     };
-    let l = loads::compute(model, sea, &kin, &velocity, &actuation, t, true);
+    let mut l = loads::compute(model, sea, &kin, &velocity, &actuation, t, true);
+    if !STOPS {
+        l.joints = [
+            loads::joint_friction(&model.joint, velocity[6]),
+            loads::joint_friction(&model.joint, velocity[7]),
+        ];
+    }
     let (acc, ok) = accelerations(&kin, &velocity, &l, &actuation);
     let linear = vector3(y, LINEAR_VELOCITY);
     // q̇ = q ⊗ (0, ω) / 2, as nalgebra's quaternion product writes it (coordinates i, j, k, w).
@@ -129,7 +196,9 @@ fn derivative_lanes<T: Lane, W: Water<T>>(
     dy.fixed_rows_mut::<3>(POSITION.start)
         .copy_from(&crate::simd::mat_vec(&kin.rotation, &linear));
     set_part(&mut dy, ATTITUDE, [q_w, q_i, q_j, q_k]);
-    set_part(&mut dy, JOINTS, part::<T, 2>(y, JOINT_RATES));
+    if STOPS {
+        set_part(&mut dy, JOINTS, part::<T, 2>(y, JOINT_RATES));
+    }
     dy.fixed_rows_mut::<8>(VELOCITY.start).copy_from(&acc);
     dy[THRUST] = (thrust_cmd - thrust) / model.propeller.time_constant;
     dy[PROPELLER_ENERGY] = l.propeller_power;
@@ -137,8 +206,8 @@ fn derivative_lanes<T: Lane, W: Water<T>>(
     (dy, ok)
 }
 
-/// One physics step of the lane kernel: RK4 for a pack of envs on the fast path, and where
-/// it is valid (the kernel compiles it once per instruction set).
+/// One physics step of the lane kernel: one integrator's step for a pack of envs on the fast
+/// path, and where it is valid (the kernel compiles it once per instruction set).
 pub(crate) type PackStep<L> = fn(
     &Physics<L>,
     &SeaPack<'_, L>,
@@ -148,16 +217,26 @@ pub(crate) type PackStep<L> = fn(
     &Actuators<L>,
 ) -> (Coordinates<L>, <L as Lane>::Mask);
 
-/// ẏ for a pack on the fast path: [`derivative_lanes`] for a four-lane type.
+/// The lane kernel's steps, one per integrator, compiled for one instruction set.
+#[derive(Clone, Copy)]
+pub(crate) struct PackSteps<L: Lane4> {
+    /// RK4.
+    pub(crate) rk4: PackStep<L>,
+    /// `rk4-split`.
+    pub(crate) rk4_split: PackStep<L>,
+}
+
+/// ẏ for a pack on the fast path: [`derivative_lanes`] for a four-lane type (the whole
+/// derivative, or without `STOPS` `rk4-split`'s slow part).
 #[inline(always)]
-pub(crate) fn derivative_pack<L: Lane4>(
+pub(crate) fn derivative_pack<L: Lane4, const STOPS: bool>(
     model: &Physics<L>,
     sea: &SeaPack<'_, L>,
     t: L,
     y: &Coordinates<L>,
     actuators: &Actuators<L>,
 ) -> (Coordinates<L>, L::Mask) {
-    derivative_lanes(
+    derivative_lanes::<L, _, STOPS>(
         model,
         sea,
         t,
@@ -165,6 +244,28 @@ pub(crate) fn derivative_pack<L: Lane4>(
         actuators,
         #[inline(always)]
         |kin, v, l, _| forward::accelerations_lanes(model, kin, v, l),
+    )
+}
+
+/// One `rk4-split` step of a pack, `slow` its slow derivative ([`derivative_pack`] without
+/// `STOPS`, compiled for the kernel's instruction set).
+#[inline(always)]
+pub(crate) fn rk4_split_pack<L: Lane4>(
+    model: &Physics<L>,
+    t: L,
+    y: &Coordinates<L>,
+    h: L,
+    actuators: &Actuators<L>,
+    slow: impl FnMut(L, &Coordinates<L>) -> (Coordinates<L>, L::Mask),
+) -> (Coordinates<L>, L::Mask) {
+    rk4_split_lanes(
+        t,
+        y,
+        h,
+        &stops(model, actuators),
+        #[inline(always)]
+        |y| joint_gain(model, y),
+        slow,
     )
 }
 
@@ -193,8 +294,9 @@ mod tests {
             thrust_cmd: 5.0,
             rudder: 0.0,
             rudder_rate: 0.0,
+            stop_substeps: 1.0,
         };
-        let (dy, ok) = derivative(&model, &sea, DynamicsPath::Fast, 0.0, &y, &actuators);
+        let (dy, ok) = derivative::<true>(&model, &sea, DynamicsPath::Fast, 0.0, &y, &actuators);
         assert!(ok);
         let rotation = s.unit_attitude().to_rotation_matrix().into_inner();
         let moved = rotation * Vector3::new(0.3, -0.1, 0.05);

@@ -1,5 +1,5 @@
-//! Fixed-step integration. Classical fourth-order Runge–Kutta (RK4): four derivative
-//! evaluations per step, local error O(h⁵).
+//! Classical fourth-order Runge–Kutta (RK4): four derivative evaluations per step, local
+//! error O(h⁵). The default integrator, and the slow flow of [`super::split`].
 
 use nalgebra::SVector;
 
