@@ -5,7 +5,7 @@
 
 use proptest::prelude::*;
 use waveglider_sim::model::Perturbation;
-use waveglider_sim::params::{BuoyancyModel, CurrentParams, SeaKind, Spreading};
+use waveglider_sim::params::{BuoyancyModel, CurrentParams, IntegratorMethod, SeaKind, Spreading};
 use waveglider_sim::sim::Command;
 use waveglider_sim::simd::kernel::{self, Isa};
 use waveglider_sim::{Config, DEFAULT_DT, Simulator};
@@ -78,6 +78,12 @@ fn shape() -> impl Strategy<Value = Shape> {
 }
 
 fn simulator(shape: Shape, d: &LaneDraw) -> Simulator {
+    simulator_with(shape, d, None)
+}
+
+/// [`simulator`], or with `split = Some(f)` on `rk4-split` at the fraction f of the largest
+/// physics step it accepts (each lane its own step and stop substeps).
+fn simulator_with(shape: Shape, d: &LaneDraw, split: Option<f64>) -> Simulator {
     let mut c = Config::calibrated();
     c.rudder.enabled = shape.rudder;
     c.fin.enabled = shape.fin;
@@ -106,7 +112,14 @@ fn simulator(shape: Shape, d: &LaneDraw) -> Simulator {
         speed_m_s: if d.seed % 4 == 1 { 0.0 } else { d.current },
         direction_deg: d.current_direction,
     };
-    let mut sim = Simulator::new(c, DEFAULT_DT).expect("a valid configuration");
+    let dt = match split {
+        None => DEFAULT_DT,
+        Some(fraction) => {
+            c.integrator.method = IntegratorMethod::Rk4Split;
+            fraction * Simulator::largest_dt(&c).expect("a valid configuration")
+        }
+    };
+    let mut sim = Simulator::new(c, dt).expect("a valid configuration");
     sim.perturb(&Perturbation::from_array(d.perturbation))
         .expect("a valid perturbation");
     let model = sim.model();
@@ -170,6 +183,65 @@ proptest! {
         for isa in isas() {
             check_pack(isa, &lanes, n);
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// The same for `rk4-split`, each lane at its own physics step (and so its own number of
+    /// stop substeps).
+    #[test]
+    fn every_rk4_split_lane_is_its_scalar_env_bit_for_bit(
+        shape in shape(),
+        draws in prop::array::uniform4(lane_draw()),
+        fractions in prop::array::uniform4(0.05..0.7f64),
+        empty in prop::array::uniform4(prop::bool::weighted(0.15)),
+        n in 1usize..40,
+    ) {
+        let lanes: [Option<Simulator>; 4] = std::array::from_fn(|l| {
+            (!empty[l]).then(|| simulator_with(shape, &draws[l], Some(fractions[l])))
+        });
+        for isa in isas() {
+            check_pack(isa, &lanes, n);
+        }
+    }
+}
+
+/// A pack of one RK4 and three `rk4-split` simulators is stepped one by one, each on its
+/// own integrator, as alone.
+#[test]
+fn integrators_do_not_share_a_pack() {
+    let draw = LaneDraw {
+        spectral: 1,
+        amplitude: 0.3,
+        frequency: 2.5,
+        direction: 30.0,
+        seed: 3,
+        current: 0.2,
+        current_direction: 0.0,
+        perturbation: [1.0; 6],
+        limits: [0.3, 0.2],
+        thrust: 0.5,
+        rudder: 0.0,
+        start_x: 0.0,
+    };
+    let shape = Shape {
+        rudder: true,
+        fin: false,
+        strip: false,
+    };
+    let split = simulator_with(shape, &draw, Some(0.5));
+    let rk4 = simulator(shape, &draw);
+    assert!(!rk4.packable_with(&split) && split.packable_with(&split));
+    let lanes = [
+        Some(rk4),
+        Some(split.clone()),
+        Some(split.clone()),
+        Some(split),
+    ];
+    for isa in isas() {
+        check_pack(isa, &lanes, 300);
     }
 }
 
