@@ -59,7 +59,10 @@ impl StiffestMode {
 /// - the hull's linear and quadratic damping (at the reference speed) and the foils' drag on
 ///   it, per coordinate: c / m;
 /// - the hull's hydrostatic heave, roll and pitch: √(k / m) from the waterplane;
-/// - the propeller lag: 1/τ_T.
+/// - the propeller lag: 1/τ_T;
+/// - for `rk4-split`'s slow modes only ([`Modes::slow`]), a fitted rudder's or fin's drag on
+///   the hull: ρ S C V times the square of its lever arm (1 for surge and sway), over the
+///   inertia of each coordinate.
 pub fn stiffest_mode(model: &Model) -> StiffestMode {
     modes(model).all
 }
@@ -153,6 +156,27 @@ pub fn modes(model: &Model) -> Modes {
         (rho * g * area * a * a / 4.0 * minv[4]).sqrt(),
         "the hull's pitch",
     );
+    // The vertical foils' drag on the hull (its surge, sway and rotations, by their lever
+    // arms), a slow mode only: RK4's bound has never counted it (its stop mode is the
+    // stiffer on every preset), and counting it there would refuse steps RK4 accepted.
+    for (part, mode) in [
+        (&model.physics.rudder, "the rudder's drag on the hull"),
+        (&model.physics.fin, "the fin's drag on the hull"),
+    ] {
+        if !part.enabled {
+            continue;
+        }
+        let c = rho * part.area * FOIL_COEFFICIENT * v;
+        let r = part.stock;
+        let x = r.x.abs() + part.pressure_centre_ahead.abs();
+        let levers = [1.0, 1.0, 0.0, r.z * r.z, r.z * r.z, x * x + r.y * r.y];
+        for (lever, &m) in levers.iter().zip(&minv) {
+            let rate = c * lever * m;
+            if stiffer(rate, &slow) {
+                slow = StiffestMode { rate, mode };
+            }
+        }
+    }
     Modes {
         all: worst,
         stop: stop_mode,

@@ -103,6 +103,32 @@ fn the_method_is_read_from_toml_and_refuses_unknown_names() {
     );
 }
 
+/// A denser sea rebuilds the model: `rk4-split`'s substeps follow it (the foils' damping
+/// grows with the density), and a step the new water's bound refuses leaves everything as
+/// it was.
+#[test]
+fn a_new_water_density_rechecks_the_split_step() {
+    let config = split(Config::default());
+    let mut sim = Simulator::new(config.clone(), 0.01).unwrap();
+    let before = sim.stop_substeps();
+    let (mut sea, current) = (config.sea, config.current);
+    sea.density_kg_m3 = 4000.0;
+    match sim.set_sea(sea, current) {
+        Ok(()) => assert!(sim.stop_substeps() >= before),
+        Err(ConfigError::OutOfRange { field, .. }) => {
+            assert_eq!(field, "dt");
+            assert_eq!(sim.config().sea, config.sea);
+            assert_eq!(sim.stop_substeps(), before);
+        }
+        Err(e) => panic!("{e}"),
+    }
+    let mut denser = sea;
+    denser.density_kg_m3 = 1100.0;
+    sim.set_sea(denser, current).unwrap();
+    assert_eq!(sim.config().sea.density_kg_m3, 1100.0);
+    sim.step(100).unwrap();
+}
+
 /// SplitMix64: a small, fixed random stream for the fuzz test.
 struct Draw(u64);
 
@@ -127,7 +153,7 @@ impl Draw {
 
 /// A random configuration: a random sea over the sea's validated ranges (regular,
 /// JONSWAP or Pierson–Moskowitz, any direction, spread or not, a current) and a few random
-/// vehicle fields, each a factor in [½, 2] of the default preset's value (a zero default:
+/// vehicle fields, each a factor in [¼, 4] of the default preset's value (a zero default:
 /// within ±0.1), clamped into the field's range from the table. None when the checker refuses
 /// the draw.
 fn random_config(d: &mut Draw) -> Option<Config> {
@@ -222,7 +248,7 @@ fn random_config(d: &mut Draw) -> Option<Config> {
         })
         .collect();
     let flat = base.to_table();
-    for _ in 0..1 + d.below(4) {
+    for _ in 0..1 + d.below(6) {
         let (name, r) = &vehicle[d.below(vehicle.len())];
         let (path, index) = match name.find('[') {
             Some(i) => (
@@ -246,7 +272,7 @@ fn random_config(d: &mut Draw) -> Option<Config> {
         let drawn = if value == 0.0 {
             d.uniform(-0.1, 0.1)
         } else {
-            value * 2f64.powf(d.uniform(-1.0, 1.0))
+            value * 2f64.powf(d.uniform(-2.0, 2.0))
         };
         let clamped = drawn.clamp(r.low, r.high);
         let v = if r.integer {

@@ -209,7 +209,8 @@ proptest! {
 }
 
 /// A pack of one RK4 and three `rk4-split` simulators is stepped one by one, each on its
-/// own integrator, as alone.
+/// own integrator, as alone; the three `rk4-split` ones, each at its own step and number of
+/// stop substeps, share a pack.
 #[test]
 fn integrators_do_not_share_a_pack() {
     let draw = LaneDraw {
@@ -231,15 +232,18 @@ fn integrators_do_not_share_a_pack() {
         fin: false,
         strip: false,
     };
-    let split = simulator_with(shape, &draw, Some(0.5));
+    let split = [0.1, 0.5, 0.7].map(|f| simulator_with(shape, &draw, Some(f)));
+    // Each its own number of stop substeps.
+    assert_eq!(split.each_ref().map(|s| s.stop_substeps()), [1, 2, 3]);
     let rk4 = simulator(shape, &draw);
-    assert!(!rk4.packable_with(&split) && split.packable_with(&split));
-    let lanes = [
-        Some(rk4),
-        Some(split.clone()),
-        Some(split.clone()),
-        Some(split),
-    ];
+    assert!(!rk4.packable_with(&split[0]) && split[0].packable_with(&split[2]));
+    let [a, b, c] = split;
+    let lanes = [Some(rk4), Some(a.clone()), Some(b.clone()), Some(c.clone())];
+    for isa in isas() {
+        check_pack(isa, &lanes, 300);
+    }
+    // Three rk4-split lanes at their own steps and substeps share one pack.
+    let lanes = [Some(a), None, Some(b), Some(c)];
     for isa in isas() {
         check_pack(isa, &lanes, 300);
     }
