@@ -228,7 +228,7 @@ fn integrators_do_not_share_a_pack() {
         start_x: 0.0,
     };
     let shape = Shape {
-        rudder: true,
+        rudder: false,
         fin: false,
         strip: false,
     };
