@@ -10,7 +10,7 @@ use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized, Loads};
 use crate::model::{Model, Perturbation, Physics};
 use crate::params::{Config, CurrentParams, SeaParams};
-use crate::sea::{Sea, SeaPack};
+use crate::sea::{LaneTable, Sea, SeaPack};
 use crate::simd::{Lane4, Pack, WIDTH};
 use crate::state::State;
 use crate::step::accept::StepBounds;
@@ -382,12 +382,15 @@ pub(crate) fn step_pack_with<L: Lane4>(
         return std::array::from_fn(|l| sims[l].as_deref_mut().map(|s| s.step(n)));
     }
     let mut results: PackResults = std::array::from_fn(|l| active[l].then_some(Ok(())));
-    let lanes: [Carried; WIDTH] = {
+    // The pack's interleaved sea components, in this thread's table: filled here, then read by
+    // every physics step of the call; it keeps its memory, so only the first call on a thread
+    // (or one with more components than any before) allocates.
+    let lanes: [Carried; WIDTH] = LANE_TABLE.with_borrow_mut(|table| {
         let lead: &Simulator = sims[first].as_deref().expect("the first active lane");
         // Empty lanes compute a copy of the first simulator; their results are dropped.
         let refs: [&Simulator; WIDTH] = std::array::from_fn(|l| sims[l].as_deref().unwrap_or(lead));
         let physics: Physics<L> = Physics::pack(refs.map(|s| &s.model.physics));
-        let sea = SeaPack::new(refs.map(|s| &s.sea));
+        let sea = SeaPack::new(refs.map(|s| &s.sea), table);
         let controls = refs.map(|s| s.controls());
         let controls: Controls<L> = Pack::pack(controls.each_ref());
         // The state stays packed through the n steps.
@@ -409,13 +412,18 @@ pub(crate) fn step_pack_with<L: Lane4>(
             },
         );
         x.lanes()
-    };
+    });
     for (sim, x) in sims.iter_mut().zip(lanes) {
         if let Some(sim) = sim {
             sim.state = x.state();
         }
     }
     results
+}
+
+thread_local! {
+    /// The lane kernel's interleaved sea components ([`LaneTable`]), one per thread.
+    static LANE_TABLE: std::cell::RefCell<LaneTable> = std::cell::RefCell::new(LaneTable::default());
 }
 
 /// Bound of one accepted physics step relative to the envelope: the hull moves at most this

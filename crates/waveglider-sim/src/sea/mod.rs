@@ -14,6 +14,7 @@
 //! is not larger than before.
 
 pub mod current;
+pub mod lanes;
 pub mod regular;
 pub mod spectrum;
 
@@ -25,6 +26,8 @@ use crate::params::{CurrentParams, SeaKind, SeaParams};
 use crate::simd::{F64x4, Lane, Lane4, Pack, exp_neg, if_else, sin_cos_lanes};
 use crate::trig::{BRANCHLESS_LIMIT, sin_cos};
 pub use current::Current;
+pub use lanes::LaneTable;
+use lanes::SpectralPack;
 use num_traits::Zero;
 pub use regular::{Wave, WaveSample};
 pub use spectrum::Components;
@@ -288,21 +291,24 @@ impl Water<f64> for Sea {
 /// Each lane's regular wave, direction (sin, cos) and whether it travels along +x.
 type RegularPack<L> = (Wave<L>, (L, L), <L as Lane>::Mask);
 
-/// The seas of a pack of envs. Regular seas are sampled in lanes (each lane its own wave,
-/// direction and current); spectral seas lane by lane by [`Sea::sample`], whose sum over
-/// the components is already four components wide.
+/// The seas of a pack of envs, sampled in lanes: regular seas each with its own wave,
+/// direction and current; spectral seas by the lane sum over their interleaved components
+/// ([`lanes`]), lane l summing env l's components; a pack mixing both takes each lane's
+/// from its own kind by a select. Bitwise each lane's [`Sea::sample`].
 #[derive(Debug, Clone, Copy)]
 pub struct SeaPack<'a, L: Lane4> {
     seas: [&'a Sea; 4],
     regular: Option<RegularPack<L>>,
+    spectral: Option<SpectralPack<'a, L>>,
     current: Vector3<L>,
     flowing: L::Mask,
 }
 
 impl<'a, L: Lane4> SeaPack<'a, L> {
-    /// The pack of `seas` (lane l: `seas[l]`).
-    pub fn new(seas: [&'a Sea; 4]) -> Self {
-        let regular = seas.iter().all(|s| !s.params.kind.is_spectral()).then(|| {
+    /// The pack of `seas` (lane l: `seas[l]`), their spectral components interleaved into
+    /// `table` (which keeps its memory from call to call).
+    pub fn new(seas: [&'a Sea; 4], table: &'a mut LaneTable) -> Self {
+        let regular = seas.iter().any(|s| !s.params.kind.is_spectral()).then(|| {
             (
                 Wave::pack(seas.map(|s| &s.regular)),
                 (
@@ -315,6 +321,7 @@ impl<'a, L: Lane4> SeaPack<'a, L> {
         SeaPack {
             seas,
             regular,
+            spectral: table.fill(seas),
             current: Pack::pack(seas.map(|s| &s.current.velocity)),
             flowing: L::mask_from_array(seas.map(|s| s.current.is_flowing())),
         }
@@ -330,20 +337,21 @@ fn lane3<L: Lane4>(v: &Vector3<L>, l: usize) -> Vector3<f64> {
 impl<L: Lane4> Water<L> for SeaPack<'_, L> {
     #[inline(always)]
     fn sample(&self, p: &Vector3<L>, t: L) -> WaveSample<L> {
-        if let Some((wave, direction, along_x)) = &self.regular {
-            let out = regular_sample(wave, *direction, *along_x, p, t);
-            return with_current(out, &self.current, self.flowing);
-        }
-        let t = t.to_array();
-        let w: [WaveSample; 4] = std::array::from_fn(|l| self.seas[l].sample(&lane3(p, l), t[l]));
-        WaveSample {
-            height: L::from_array(w.map(|s| s.height)),
-            velocity: Vector3::new(
-                L::from_array(w.map(|s| s.velocity.x)),
-                L::from_array(w.map(|s| s.velocity.y)),
-                L::from_array(w.map(|s| s.velocity.z)),
+        let out = match (&self.regular, &self.spectral) {
+            (Some((wave, direction, along_x)), None) => {
+                regular_sample(wave, *direction, *along_x, p, t)
+            }
+            (None, Some(spectral)) => lanes::spectral_lanes(spectral, p, t),
+            (Some((wave, direction, along_x)), Some(spectral)) => if_else(
+                spectral.mask,
+                #[inline(always)]
+                || lanes::spectral_lanes(spectral, p, t),
+                #[inline(always)]
+                || regular_sample(wave, *direction, *along_x, p, t),
             ),
-        }
+            (None, None) => unreachable!("every sea is regular or spectral"),
+        };
+        with_current(out, &self.current, self.flowing)
     }
     fn strip_hydrostatics(
         &self,

@@ -1,0 +1,190 @@
+//! The spectral sum of a pack of envs in lanes: lane l is env l, component by component.
+//!
+//! [`LaneTable`] holds the pack's four component tables interleaved (component j of each
+//! sea as one four-lane value per field), filled once per pack step call and reused across
+//! calls (it grows once to the largest table it has held; nothing is allocated after that).
+//! [`spectral_lanes`] then runs, in every lane, exactly the operations of the one-env sum
+//! (`super::spectral_sum`) in its order: component j goes into partial sum j mod 4, the packs
+//! of four in turn, the sums added as (s₀ + s₁) + (s₂ + s₃) at the end; a sea's padded last
+//! pack is added as the one-env sum adds it; where a lane's sea has fewer packs than another
+//! lane's, its partial sums are kept by a select (nothing is added, so no bit changes, not
+//! even a −0); each lane takes the exact sin/cos where its own bound says so. The result in
+//! each lane is bitwise that of the env's own [`super::Sea::sample`].
+
+use nalgebra::Vector3;
+
+use super::{Sea, WaveSample};
+use crate::simd::{Lane, Lane4, WIDTH, exp_neg, sin_cos_lanes};
+use crate::trig::{BRANCHLESS_LIMIT, sin_cos};
+
+/// Component j of each of a pack's seas, field by field (lane l: sea l's), as the one-env
+/// sum reads them (`spectrum::Pack`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct LaneComponent {
+    pub(crate) kx: [f64; WIDTH],
+    pub(crate) ky: [f64; WIDTH],
+    pub(crate) omega: [f64; WIDTH],
+    pub(crate) phase: [f64; WIDTH],
+    pub(crate) amplitude: [f64; WIDTH],
+    pub(crate) speed: [f64; WIDTH],
+    pub(crate) k: [f64; WIDTH],
+    pub(crate) cos_dir: [f64; WIDTH],
+    pub(crate) sin_dir: [f64; WIDTH],
+}
+
+/// The interleaved component tables of a pack's seas (reused: see the module doc).
+#[derive(Debug, Clone, Default)]
+pub struct LaneTable {
+    components: Vec<LaneComponent>,
+}
+
+/// What the lane sum reads of a pack's spectral seas.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SpectralPack<'a, L: Lane4> {
+    /// 4 × `packs` components (a lane's beyond its own packs are zero and never added).
+    pub(crate) table: &'a [LaneComponent],
+    /// Each lane's number of packs of four components.
+    pub(crate) lane_packs: [usize; WIDTH],
+    /// The largest of them.
+    pub(crate) packs: usize,
+    /// Each lane's largest k and ω (the fast path's bound).
+    pub(crate) max_wavenumber: L,
+    pub(crate) max_frequency: L,
+    /// The lanes whose sea is spectral.
+    pub(crate) mask: L::Mask,
+}
+
+impl LaneTable {
+    /// Fills the table with the components of `seas` (no allocation once it has held as
+    /// many) and returns its view; None when no sea is spectral.
+    pub(crate) fn fill<L: Lane4>(&mut self, seas: [&Sea; WIDTH]) -> Option<SpectralPack<'_, L>> {
+        let spectral = seas.map(|s| s.params.kind.is_spectral());
+        if !spectral.iter().any(|s| *s) {
+            return None;
+        }
+        let lane_packs = seas.map(|s| s.components.packs.len());
+        let packs = lane_packs.iter().copied().max().unwrap_or(0);
+        self.components.clear();
+        self.components
+            .resize(packs * WIDTH, LaneComponent::default());
+        for (l, sea) in seas.iter().enumerate() {
+            for (g, pack) in sea.components.packs.iter().enumerate() {
+                for m in 0..WIDTH {
+                    let c = &mut self.components[g * WIDTH + m];
+                    c.kx[l] = pack.kx[m];
+                    c.ky[l] = pack.ky[m];
+                    c.omega[l] = pack.omega[m];
+                    c.phase[l] = pack.phase[m];
+                    c.amplitude[l] = pack.amplitude[m];
+                    c.speed[l] = pack.speed[m];
+                    c.k[l] = pack.k[m];
+                    c.cos_dir[l] = pack.cos_dir[m];
+                    c.sin_dir[l] = pack.sin_dir[m];
+                }
+            }
+        }
+        Some(SpectralPack {
+            table: &self.components,
+            lane_packs,
+            packs,
+            max_wavenumber: L::from_array(seas.map(|s| s.components.max_wavenumber)),
+            max_frequency: L::from_array(seas.map(|s| s.components.max_frequency)),
+            mask: L::mask_from_array(spectral),
+        })
+    }
+}
+
+/// The partial sums of the elevation and the velocity's x, y, z (in that order), one set for
+/// each component j mod 4.
+pub(crate) type Partials<L> = [[L; 4]; WIDTH];
+
+/// Where each lane takes the exact sin/cos: its own bound, as [`super::Sea::spectral`]
+/// computes it.
+#[inline(always)]
+pub(crate) fn exact_lanes<L: Lane4>(s: &SpectralPack<'_, L>, p: &Vector3<L>, t: L) -> L::Mask {
+    let bound = s.max_wavenumber * (p.x.abs() + p.y.abs())
+        + s.max_frequency * t.abs()
+        + L::splat(2.0 * std::f64::consts::PI);
+    bound.ge(L::splat(BRANCHLESS_LIMIT))
+}
+
+/// (sin θ, cos θ) per lane: branch-free, or the scalar function in the lanes of `exact`.
+#[inline(always)]
+pub(crate) fn sin_cos_masked<L: Lane4>(theta: L, exact: L::Mask, any_exact: bool) -> (L, L) {
+    let (s, c) = sin_cos_lanes(theta);
+    if !any_exact {
+        return (s, c);
+    }
+    let (e, th) = (L::mask_to_array(exact), theta.to_array());
+    let (s, c) = (s.to_array(), c.to_array());
+    L::from_lane_pairs(|l| if e[l] { sin_cos(th[l]) } else { (s[l], c[l]) })
+}
+
+/// The lanes where group `g` (components 4g … 4g + 3) belongs to the lane's sea.
+#[inline(always)]
+pub(crate) fn live_lanes<L: Lane4>(lane_packs: &[usize; WIDTH], g: usize) -> L::Mask {
+    L::mask_from_array(lane_packs.map(|n| g < n))
+}
+
+/// `acc + term` in the live lanes, `acc` elsewhere.
+#[inline(always)]
+pub(crate) fn add_live<L: Lane>(acc: L, term: L, all: bool, live: L::Mask) -> L {
+    if all {
+        acc + term
+    } else {
+        L::select(live, acc + term, acc)
+    }
+}
+
+/// `acc − term` in the live lanes, `acc` elsewhere.
+#[inline(always)]
+pub(crate) fn sub_live<L: Lane>(acc: L, term: L, all: bool, live: L::Mask) -> L {
+    if all {
+        acc - term
+    } else {
+        L::select(live, acc - term, acc)
+    }
+}
+
+/// The sample from the partial sums, added as the one-env sum adds them.
+#[inline(always)]
+pub(crate) fn finish<L: Lane>(acc: &Partials<L>) -> WaveSample<L> {
+    let sum = |f: usize| (acc[0][f] + acc[1][f]) + (acc[2][f] + acc[3][f]);
+    WaveSample {
+        height: -sum(0),
+        velocity: Vector3::new(sum(1), sum(2), sum(3)),
+    }
+}
+
+/// The spectral sum at `p`, `t` in every lane (current not included), bitwise each lane's
+/// one-env sum.
+#[inline(always)]
+pub(crate) fn spectral_lanes<L: Lane4>(
+    s: &SpectralPack<'_, L>,
+    p: &Vector3<L>,
+    t: L,
+) -> WaveSample<L> {
+    let exact = exact_lanes(s, p, t);
+    let any_exact = L::any(exact);
+    let depth = p.z.max(L::zero());
+    let zero = L::zero();
+    let mut acc: Partials<L> = [[zero; 4]; WIDTH];
+    for g in 0..s.packs {
+        let live = live_lanes::<L>(&s.lane_packs, g);
+        let all = L::all(live);
+        let group = &s.table[g * WIDTH..(g + 1) * WIDTH];
+        for (a, c) in acc.iter_mut().zip(group) {
+            let v = L::from_array;
+            let theta = v(c.kx) * p.x + v(c.ky) * p.y - v(c.omega) * t + v(c.phase);
+            let (sin, cos) = sin_cos_masked(theta, exact, any_exact);
+            a[0] = add_live(a[0], v(c.amplitude) * cos, all, live);
+            let orbital = v(c.speed) * exp_neg(-v(c.k) * depth);
+            let horizontal = orbital * cos;
+            a[1] = add_live(a[1], horizontal * v(c.cos_dir), all, live);
+            a[2] = add_live(a[2], horizontal * v(c.sin_dir), all, live);
+            a[3] = sub_live(a[3], orbital * sin, all, live);
+        }
+    }
+    finish(&acc)
+}
