@@ -12,7 +12,7 @@ use crate::hull::{self, Hydrostatics};
 use crate::kinematics::Kinematics;
 use crate::model::{JOINT_AXIS, JointModel, Physics, PropellerModel, VerticalFoilModel};
 use crate::params::BuoyancyModel;
-use crate::sea::Water;
+use crate::sea::{Probe, Water};
 use crate::simd::{Lane, cross, dot, if_else, tr_mul};
 use crate::spatial::{ang, cross_force, join, lin};
 
@@ -119,7 +119,7 @@ pub fn compute<T: Lane, W: Water<T>>(
     time: T,
     gravity: bool,
 ) -> Loads<T> {
-    let wave_at_hull = sea.sample(&kin.position, time);
+    let wave_at_hull = sea.sample_at(Probe::Hull, &kin.position, time);
     let down = kin.down_in_body();
     let hydrostatics = match model.hull.buoyancy_model {
         BuoyancyModel::Plane => hull::ellipsoid_below_plane(
@@ -184,6 +184,7 @@ pub fn compute<T: Lane, W: Water<T>>(
             &model.rudder,
             actuation.rudder,
             time,
+            Probe::Rudder,
         );
         hull_wrench += wrench;
         rudder_power = (load.hinge_torque * actuation.rudder_rate).abs() / model.rudder.efficiency;
@@ -191,8 +192,16 @@ pub fn compute<T: Lane, W: Water<T>>(
     }
     let mut fin = VerticalFoilLoad::default();
     if model.fin.enabled {
-        let (wrench, load) =
-            vertical_foil_load(model, sea, kin, &twist, &model.fin, T::zero(), time);
+        let (wrench, load) = vertical_foil_load(
+            model,
+            sea,
+            kin,
+            &twist,
+            &model.fin,
+            T::zero(),
+            time,
+            Probe::Fin,
+        );
         hull_wrench += wrench;
         fin = load;
     }
@@ -344,7 +353,9 @@ pub fn stop_energy(joint: &JointModel, limit: f64, angle: f64) -> f64 {
 ///
 /// The foil's own axes, for the wings' force law (span along y): x_f along the chord toward
 /// the leading edge, (cos δ, −sin δ, 0) in the body; y_f = z_B along the span; z_f = x_f × y_f.
+/// The water is sampled at `probe`.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub fn vertical_foil_load<T: Lane, W: Water<T>>(
     model: &Physics<T>,
     sea: &W,
@@ -353,6 +364,7 @@ pub fn vertical_foil_load<T: Lane, W: Water<T>>(
     part: &VerticalFoilModel<T>,
     deflection: T,
     time: T,
+    probe: Probe,
 ) -> (Vector6<T>, VerticalFoilLoad<T>) {
     let (s, c) = deflection.sin_cos();
     let chord = Vector3::new(c, -s, T::zero());
@@ -361,7 +373,7 @@ pub fn vertical_foil_load<T: Lane, W: Water<T>>(
     let r = part.stock + offset;
     let point_velocity = lin(twist) + cross(&ang(twist), &r);
     let point = kin.position + crate::simd::mat_vec(&kin.rotation, &r);
-    let water = tr_mul(&kin.rotation, &sea.sample(&point, time).velocity);
+    let water = tr_mul(&kin.rotation, &sea.sample_at(probe, &point, time).velocity);
     let relative = water - point_velocity;
     let in_foil = Vector3::new(dot(&chord, &relative), relative.z, dot(&normal, &relative));
     let foil = model.foil.force(&in_foil, part.area, model.density);
@@ -397,7 +409,7 @@ fn wing_load<T: Lane, W: Water<T>>(
             let r = wing.pressure_centre;
             let point_velocity = lin(v) + cross(&ang(v), &r);
             let point = kin.wing_point_inertial(i, &r);
-            let water = sea.sample(&point, time).velocity;
+            let water = sea.sample_at(Probe::wing(i), &point, time).velocity;
             let water_in_body = tr_mul(&kin.rotation, &water);
             let relative = kin.wings[i].to_child_axes(&water_in_body) - point_velocity;
             let foil = model.foil.force(&relative, wing.area, model.density);

@@ -10,7 +10,7 @@ use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized, Loads};
 use crate::model::{Model, Perturbation, Physics};
 use crate::params::{Config, CurrentParams, SeaParams};
-use crate::sea::{LaneTable, Sea, SeaPack};
+use crate::sea::{LaneTable, Sea, SeaPack, Tracker};
 use crate::simd::{Lane4, Pack, WIDTH};
 use crate::state::State;
 use crate::step::accept::StepBounds;
@@ -47,6 +47,8 @@ pub struct Simulator {
     dt: f64,
     path: DynamicsPath,
     perturbation: Perturbation,
+    /// The incremental sea's probes (docs/model.md §2, "Summation"); idle for a direct sea.
+    tracker: Tracker,
 }
 
 impl Simulator {
@@ -59,6 +61,8 @@ impl Simulator {
         checks::check_stops_and_step(&model, dt)?;
         let limit = model.physics.joint.limit;
         let state = paper_initial_state(limit);
+        let mut tracker = Tracker::default();
+        tracker.prepare(&sea, dt);
         Ok(Simulator {
             command: Command {
                 limits: [limit; 2],
@@ -71,6 +75,7 @@ impl Simulator {
             dt,
             path: DynamicsPath::Fast,
             perturbation: Perturbation::NONE,
+            tracker,
         })
     }
 
@@ -142,6 +147,7 @@ impl Simulator {
             let p = self.perturbation;
             self.model.perturb(&p);
         }
+        self.tracker.prepare(&self.sea, self.dt);
         Ok(())
     }
 
@@ -181,6 +187,9 @@ impl Simulator {
             });
         }
         self.state = state;
+        // The incremental sea starts over from a direct sum (so a run from a state does not
+        // depend on what came before it).
+        self.tracker.invalidate();
         Ok(())
     }
 
@@ -226,6 +235,7 @@ impl Simulator {
     pub fn step(&mut self, n: usize) -> Result<(), SimError> {
         let controls = self.controls();
         let (model, sea, path) = (&self.model, &self.sea, self.path);
+        let tracker = self.tracker.cells();
         let mut x = Carried::of(&self.state);
         let mut outcome = Ok(());
         step::run(
@@ -233,7 +243,7 @@ impl Simulator {
             true,
             &controls,
             n,
-            |t, y, h, actuators| stage::rk4(model, sea, path, t, y, h, actuators),
+            |t, y, h, actuators| stage::rk4(model, sea, tracker, path, t, y, h, actuators),
             |_, time, why| outcome = Err(why.error(time)),
         );
         self.state = x.state();
@@ -390,7 +400,7 @@ pub(crate) fn step_pack_with<L: Lane4>(
         // Empty lanes compute a copy of the first simulator; their results are dropped.
         let refs: [&Simulator; WIDTH] = std::array::from_fn(|l| sims[l].as_deref().unwrap_or(lead));
         let physics: Physics<L> = Physics::pack(refs.map(|s| &s.model.physics));
-        let sea = SeaPack::new(refs.map(|s| &s.sea), table);
+        let sea = SeaPack::new(refs.map(|s| &s.sea), refs.map(|s| &s.tracker), table);
         let controls = refs.map(|s| s.controls());
         let controls: Controls<L> = Pack::pack(controls.each_ref());
         // The state stays packed through the n steps.
@@ -411,7 +421,13 @@ pub(crate) fn step_pack_with<L: Lane4>(
                 }
             },
         );
-        x.lanes()
+        let lanes = x.lanes();
+        for (l, sim) in sims.iter_mut().enumerate() {
+            if let Some(sim) = sim {
+                table.scatter(l, &sim.sea, &mut sim.tracker);
+            }
+        }
+        lanes
     });
     for (sim, x) in sims.iter_mut().zip(lanes) {
         if let Some(sim) = sim {

@@ -104,6 +104,20 @@ impl SeaKind {
     }
 }
 
+/// How a spectral sea's sum over its components is evaluated (docs/model.md §2,
+/// "Summation").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Summation {
+    /// Every sample sums every component afresh (one sin/cos pair and one exp each).
+    #[default]
+    Direct,
+    /// Each probe of the vehicle keeps its components' phasors and depth factors and advances
+    /// them to the next sample by small rotations, resynchronising with the direct sum at
+    /// least every few samples; within a stated bound of the direct sum.
+    Incremental,
+}
+
 /// Directional spreading of an irregular sea.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]

@@ -30,7 +30,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{BuoyancyModel, MAX_COMPONENTS, SeaKind, Spreading, Wavenumber};
+use super::{BuoyancyModel, MAX_COMPONENTS, SeaKind, Spreading, Summation, Wavenumber};
 use crate::error::ConfigError;
 
 /// One row of the field table, as data.
@@ -567,6 +567,13 @@ parameters! {
             unit: "–",
             default: 0,
             range: integer(0, i64::MAX),
+            source: "project",
+        }
+        /// `"incremental"` tracks each probe's phasors between samples (docs/model.md §2).
+        summation: Summation {
+            what: "How a spectral sea's sum is evaluated: `\"direct\"` or `\"incremental\"`",
+            default: Summation::Direct,
+            range: none,
             source: "project",
         }
         density_kg_m3: f64 {

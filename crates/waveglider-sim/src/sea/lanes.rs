@@ -13,8 +13,11 @@
 
 use nalgebra::Vector3;
 
+use super::incremental::{
+    LaneCells, LanePhasor, LaneTracking, Probe, ProbeState, Tracker, advance, decide,
+};
 use super::{Sea, WaveSample};
-use crate::simd::{Lane, Lane4, WIDTH, exp_neg, sin_cos_lanes};
+use crate::simd::{Lane, Lane4, Select, WIDTH, exp_neg, sin_cos_lanes};
 use crate::trig::{BRANCHLESS_LIMIT, sin_cos};
 
 /// Component j of each of a pack's seas, field by field (lane l: sea l's), as the one-env
@@ -33,10 +36,12 @@ pub struct LaneComponent {
     pub(crate) sin_dir: [f64; WIDTH],
 }
 
-/// The interleaved component tables of a pack's seas (reused: see the module doc).
+/// The interleaved component tables of a pack's seas and their incremental trackers
+/// (reused: see the module doc).
 #[derive(Debug, Clone, Default)]
 pub struct LaneTable {
     components: Vec<LaneComponent>,
+    pub(crate) tracking: LaneTracking,
 }
 
 /// What the lane sum reads of a pack's spectral seas.
@@ -56,22 +61,41 @@ pub(crate) struct SpectralPack<'a, L: Lane4> {
 }
 
 impl LaneTable {
-    /// Fills the table with the components of `seas` (no allocation once it has held as
-    /// many) and returns its view; None when no sea is spectral.
-    pub(crate) fn fill<L: Lane4>(&mut self, seas: [&Sea; WIDTH]) -> Option<SpectralPack<'_, L>> {
+    /// Writes lane `l`'s tracker back (its sea has `sea`'s components).
+    pub(crate) fn scatter(&self, l: usize, sea: &Sea, tracker: &mut Tracker) {
+        self.tracking
+            .scatter(l, tracker, sea.components.packs.len());
+    }
+
+    /// Fills the table with the components of `seas` and gathers their `trackers` (no
+    /// allocation once it has held as many) and returns their views; None for the first when
+    /// no sea is spectral, for the second when none is incremental.
+    pub(crate) fn fill<'a, L: Lane4>(
+        &'a mut self,
+        seas: [&Sea; WIDTH],
+        trackers: [&Tracker; WIDTH],
+    ) -> (Option<SpectralPack<'a, L>>, Option<LaneCells<'a, L>>) {
+        let lane_packs = seas.map(|s| s.components.packs.len());
+        let tracking = self.tracking.gather(trackers, lane_packs);
+        (Self::fill_components(&mut self.components, seas), tracking)
+    }
+
+    fn fill_components<'a, L: Lane4>(
+        table: &'a mut Vec<LaneComponent>,
+        seas: [&Sea; WIDTH],
+    ) -> Option<SpectralPack<'a, L>> {
         let spectral = seas.map(|s| s.params.kind.is_spectral());
         if !spectral.iter().any(|s| *s) {
             return None;
         }
         let lane_packs = seas.map(|s| s.components.packs.len());
         let packs = lane_packs.iter().copied().max().unwrap_or(0);
-        self.components.clear();
-        self.components
-            .resize(packs * WIDTH, LaneComponent::default());
+        table.clear();
+        table.resize(packs * WIDTH, LaneComponent::default());
         for (l, sea) in seas.iter().enumerate() {
             for (g, pack) in sea.components.packs.iter().enumerate() {
                 for m in 0..WIDTH {
-                    let c = &mut self.components[g * WIDTH + m];
+                    let c = &mut table[g * WIDTH + m];
                     c.kx[l] = pack.kx[m];
                     c.ky[l] = pack.ky[m];
                     c.omega[l] = pack.omega[m];
@@ -85,7 +109,7 @@ impl LaneTable {
             }
         }
         Some(SpectralPack {
-            table: &self.components,
+            table,
             lane_packs,
             packs,
             max_wavenumber: L::from_array(seas.map(|s| s.components.max_wavenumber)),
@@ -187,4 +211,123 @@ pub(crate) fn spectral_lanes<L: Lane4>(
         }
     }
     finish(&acc)
+}
+
+/// The incremental sample at `probe` in every lane (current not included): each lane
+/// advances its own phasors or, where its decision says so (or its sea is direct), takes the
+/// direct sum and sets them from it, bitwise the one-env incremental sample
+/// ([`super::incremental`]).
+#[inline(always)]
+pub(crate) fn incremental_lanes<L: Lane4>(
+    s: &SpectralPack<'_, L>,
+    cells: &LaneCells<'_, L>,
+    probe: Probe,
+    p: &Vector3<L>,
+    t: L,
+) -> WaveSample<L> {
+    let state = &cells.probes[probe as usize];
+    let last = state.get();
+    let v = L::from_array;
+    let last_lanes = ProbeState {
+        x: v(last.x),
+        y: v(last.y),
+        d: v(last.d),
+        t: v(last.t),
+        since: v(last.since),
+    };
+    let step = decide(
+        &last_lanes,
+        p,
+        t,
+        s.max_wavenumber,
+        s.max_frequency,
+        cells.keys,
+    );
+    let go = step.advance & cells.enabled;
+    let (any_advance, all_advance) = (L::any(go), L::all(go));
+    let any_exact = L::any(step.exact);
+    let depth = step.depth;
+    let (one, zero) = (L::one(), L::zero());
+    let n = cells.components;
+    let phasors = &cells.phasors[probe as usize * n..(probe as usize + 1) * n];
+    let mut acc: Partials<L> = [[zero; 4]; WIDTH];
+    for g in 0..s.packs {
+        let live = live_lanes::<L>(&s.lane_packs, g);
+        let all = L::all(live);
+        let group = &s.table[g * WIDTH..(g + 1) * WIDTH];
+        for (m, (a, c)) in acc.iter_mut().zip(group).enumerate() {
+            let j = g * WIDTH + m;
+            let cell = &phasors[j];
+            let direct = (!all_advance).then(
+                #[inline(always)]
+                || {
+                    let theta = v(c.kx) * p.x + v(c.ky) * p.y - v(c.omega) * t + v(c.phase);
+                    let (sin, cos) = sin_cos_masked(theta, step.exact, any_exact);
+                    (cos, sin, exp_neg(-v(c.k) * depth))
+                },
+            );
+            let advanced = any_advance.then(
+                #[inline(always)]
+                || {
+                    let old = cell.get();
+                    let (h, f) = (&cells.rotors[j], &cells.rotors[n + j]);
+                    let rc =
+                        L::select(step.key_full, v(f.0), L::select(step.key_half, v(h.0), one));
+                    let rs = L::select(
+                        step.key_full,
+                        v(f.1),
+                        L::select(step.key_half, v(h.1), zero),
+                    );
+                    advance(
+                        (v(old.c), v(old.s), v(old.d)),
+                        (rc, rs),
+                        v(c.kx),
+                        v(c.ky),
+                        v(c.omega),
+                        v(c.k),
+                        &step.delta,
+                    )
+                },
+            );
+            let (cs, sin, d) = match (advanced, direct) {
+                (Some(x), Some(y)) => Select::select(go, (x.0, (x.1, x.2)), (y.0, (y.1, y.2))),
+                (Some(x), None) => (x.0, (x.1, x.2)),
+                (None, Some(y)) => (y.0, (y.1, y.2)),
+                (None, None) => unreachable!("every lane advances or not"),
+            }
+            .flatten3();
+            cell.set(LanePhasor {
+                c: cs.to_array(),
+                s: sin.to_array(),
+                d: d.to_array(),
+            });
+            a[0] = add_live(a[0], v(c.amplitude) * cs, all, live);
+            let orbital = v(c.speed) * d;
+            let horizontal = orbital * cs;
+            a[1] = add_live(a[1], horizontal * v(c.cos_dir), all, live);
+            a[2] = add_live(a[2], horizontal * v(c.sin_dir), all, live);
+            a[3] = sub_live(a[3], orbital * sin, all, live);
+        }
+    }
+    let since = L::select(go, last_lanes.since + one, zero);
+    state.set(ProbeState {
+        x: p.x.to_array(),
+        y: p.y.to_array(),
+        d: depth.to_array(),
+        t: t.to_array(),
+        since: since.to_array(),
+    });
+    finish(&acc)
+}
+
+/// (a, (b, c)) as (a, b, c).
+trait Flatten3<T> {
+    fn flatten3(self) -> (T, T, T);
+}
+
+impl<T> Flatten3<T> for (T, (T, T)) {
+    #[inline(always)]
+    fn flatten3(self) -> (T, T, T) {
+        (self.0, self.1.0, self.1.1)
+    }
 }

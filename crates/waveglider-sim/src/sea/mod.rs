@@ -14,6 +14,7 @@
 //! is not larger than before.
 
 pub mod current;
+pub mod incremental;
 pub mod lanes;
 pub mod regular;
 pub mod spectrum;
@@ -26,6 +27,8 @@ use crate::params::{CurrentParams, SeaKind, SeaParams};
 use crate::simd::{F64x4, Lane, Lane4, Pack, exp_neg, if_else, sin_cos_lanes};
 use crate::trig::{BRANCHLESS_LIMIT, sin_cos};
 pub use current::Current;
+use incremental::{LaneCells, TrackerCells};
+pub use incremental::{Probe, Tracker};
 pub use lanes::LaneTable;
 use lanes::SpectralPack;
 use num_traits::Zero;
@@ -241,6 +244,13 @@ fn with_current<T: Lane>(
 pub trait Water<T: Lane> {
     /// [`Sea::sample`].
     fn sample(&self, p: &Vector3<T>, t: T) -> WaveSample<T>;
+    /// The sample at the vehicle's `probe`: [`Water::sample`] unless the sea is summed
+    /// incrementally ([`incremental`]), where each probe advances its own phasors.
+    #[inline(always)]
+    fn sample_at(&self, probe: Probe, p: &Vector3<T>, t: T) -> WaveSample<T> {
+        let _ = probe;
+        self.sample(p, t)
+    }
     /// The strip model's hydrostatics ([`hull::ellipsoid_strips`]).
     fn strip_hydrostatics(
         &self,
@@ -288,6 +298,50 @@ impl Water<f64> for Sea {
     }
 }
 
+/// One env's sea with its incremental tracker: [`Water::sample_at`] advances the probe's
+/// phasors ([`incremental`]); everything else is the sea's.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Tracked<'a> {
+    pub(crate) sea: &'a Sea,
+    pub(crate) cells: TrackerCells<'a>,
+}
+
+impl Water<f64> for Tracked<'_> {
+    #[inline(always)]
+    fn sample(&self, p: &Vector3<f64>, t: f64) -> WaveSample {
+        self.sea.sample(p, t)
+    }
+    #[inline(always)]
+    fn sample_at(&self, probe: Probe, p: &Vector3<f64>, t: f64) -> WaveSample {
+        let out = self.cells.sample(self.sea, probe, p, t);
+        with_current(
+            out,
+            &self.sea.current.velocity,
+            self.sea.current.is_flowing(),
+        )
+    }
+    #[inline]
+    fn strip_hydrostatics(
+        &self,
+        semi_axes: &Vector3<f64>,
+        rotation: &Matrix3<f64>,
+        position: &Vector3<f64>,
+        time: f64,
+        slices: usize,
+    ) -> Hydrostatics {
+        self.sea
+            .strip_hydrostatics(semi_axes, rotation, position, time, slices)
+    }
+    #[inline(always)]
+    fn current_velocity(&self) -> Vector3<f64> {
+        self.sea.current.velocity
+    }
+    #[inline(always)]
+    fn current_flowing(&self) -> bool {
+        self.sea.current.is_flowing()
+    }
+}
+
 /// Each lane's regular wave, direction (sin, cos) and whether it travels along +x.
 type RegularPack<L> = (Wave<L>, (L, L), <L as Lane>::Mask);
 
@@ -300,14 +354,16 @@ pub struct SeaPack<'a, L: Lane4> {
     seas: [&'a Sea; 4],
     regular: Option<RegularPack<L>>,
     spectral: Option<SpectralPack<'a, L>>,
+    tracking: Option<LaneCells<'a, L>>,
     current: Vector3<L>,
     flowing: L::Mask,
 }
 
 impl<'a, L: Lane4> SeaPack<'a, L> {
-    /// The pack of `seas` (lane l: `seas[l]`), their spectral components interleaved into
-    /// `table` (which keeps its memory from call to call).
-    pub fn new(seas: [&'a Sea; 4], table: &'a mut LaneTable) -> Self {
+    /// The pack of `seas` (lane l: `seas[l]`, its incremental tracker `trackers[l]`), their
+    /// spectral components and trackers interleaved into `table` (which keeps its memory from
+    /// call to call; [`LaneTable::scatter`] writes the trackers back).
+    pub fn new(seas: [&'a Sea; 4], trackers: [&Tracker; 4], table: &'a mut LaneTable) -> Self {
         let regular = seas.iter().any(|s| !s.params.kind.is_spectral()).then(|| {
             (
                 Wave::pack(seas.map(|s| &s.regular)),
@@ -318,10 +374,12 @@ impl<'a, L: Lane4> SeaPack<'a, L> {
                 L::mask_from_array(seas.map(|s| s.along_x)),
             )
         });
+        let (spectral, tracking) = table.fill(seas, trackers);
         SeaPack {
             seas,
             regular,
-            spectral: table.fill(seas),
+            spectral,
+            tracking,
             current: Pack::pack(seas.map(|s| &s.current.velocity)),
             flowing: L::mask_from_array(seas.map(|s| s.current.is_flowing())),
         }
@@ -350,6 +408,23 @@ impl<L: Lane4> Water<L> for SeaPack<'_, L> {
                 || regular_sample(wave, *direction, *along_x, p, t),
             ),
             (None, None) => unreachable!("every sea is regular or spectral"),
+        };
+        with_current(out, &self.current, self.flowing)
+    }
+    #[inline(always)]
+    fn sample_at(&self, probe: Probe, p: &Vector3<L>, t: L) -> WaveSample<L> {
+        let (Some(spectral), Some(cells)) = (&self.spectral, &self.tracking) else {
+            return self.sample(p, t);
+        };
+        let out = match &self.regular {
+            None => lanes::incremental_lanes(spectral, cells, probe, p, t),
+            Some((wave, direction, along_x)) => if_else(
+                spectral.mask,
+                #[inline(always)]
+                || lanes::incremental_lanes(spectral, cells, probe, p, t),
+                #[inline(always)]
+                || regular_sample(wave, *direction, *along_x, p, t),
+            ),
         };
         with_current(out, &self.current, self.flowing)
     }

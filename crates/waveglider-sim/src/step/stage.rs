@@ -12,7 +12,8 @@ use crate::integrate::rk4_lanes;
 use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized, GeneralizedOf, Loads};
 use crate::model::{Model, Physics};
-use crate::sea::{Sea, SeaPack, Water};
+use crate::sea::incremental::TrackerCells;
+use crate::sea::{Sea, SeaPack, Tracked, Water};
 use crate::simd::{Lane, Lane4};
 
 /// Which forward-dynamics path the integrator uses.
@@ -40,9 +41,11 @@ pub(crate) struct Actuators<T: Lane = f64> {
 
 /// One RK4 step of one env over `h` from (t, y) on `path`, and whether it is valid.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn rk4(
     model: &Model,
     sea: &Sea,
+    tracker: Option<TrackerCells<'_>>,
     path: DynamicsPath,
     t: f64,
     y: &Coordinates,
@@ -50,7 +53,7 @@ pub(crate) fn rk4(
     actuators: &Actuators,
 ) -> (Coordinates, bool) {
     rk4_lanes(t, y, h, |t, y| {
-        derivative(model, sea, path, t, y, actuators)
+        derivative(model, sea, tracker, path, t, y, actuators)
     })
 }
 
@@ -59,6 +62,7 @@ pub(crate) fn rk4(
 fn derivative(
     model: &Model,
     sea: &Sea,
+    tracker: Option<TrackerCells<'_>>,
     path: DynamicsPath,
     t: f64,
     y: &Coordinates,
@@ -67,9 +71,16 @@ fn derivative(
     match path {
         DynamicsPath::Fast => {
             let physics = &model.physics;
-            derivative_lanes(physics, sea, t, y, actuators, |kin, v, l, _| {
+            let solve = |kin: &Kinematics, v: &Generalized, l: &Loads, _: &Actuation| {
                 forward::accelerations_lanes(physics, kin, v, l)
-            })
+            };
+            match tracker {
+                // The incremental sea's probes advance their phasors.
+                Some(cells) => {
+                    derivative_lanes(physics, &Tracked { sea, cells }, t, y, actuators, solve)
+                }
+                None => derivative_lanes(physics, sea, t, y, actuators, solve),
+            }
         }
         DynamicsPath::Algorithm1 => {
             derivative_lanes(&model.physics, sea, t, y, actuators, |kin, v, l, a| {
@@ -194,7 +205,7 @@ mod tests {
             rudder: 0.0,
             rudder_rate: 0.0,
         };
-        let (dy, ok) = derivative(&model, &sea, DynamicsPath::Fast, 0.0, &y, &actuators);
+        let (dy, ok) = derivative(&model, &sea, None, DynamicsPath::Fast, 0.0, &y, &actuators);
         assert!(ok);
         let rotation = s.unit_attitude().to_rotation_matrix().into_inner();
         let moved = rotation * Vector3::new(0.3, -0.1, 0.05);
