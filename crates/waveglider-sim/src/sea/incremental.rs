@@ -22,8 +22,9 @@
 //! either end (the direct sums' own phase rounding, at most 3 u B each):
 //! |h_inc − h_direct| ≤ (9 R u + 6 u B + 4 u) Σ a and
 //! |v_inc − v_direct| ≤ (12.5 R u + 6 u B + 6 u) Σ a ω. With R = 128 the first term is
-//! 1.3 × 10⁻¹³ (heights) and 1.8 × 10⁻¹³ (velocities); for B ≤ 1500 (x, y within 50 m and
-//! t within 100 s of the origin) the whole bound is below 1.2 × 10⁻¹²; tested on long records.
+//! 1.3 × 10⁻¹³ (heights) and 1.8 × 10⁻¹³ (velocities); for B ≤ 1500 (the T_p = 2.5 s sea within
+//! |x| + |y| ≤ 50 m and 100 s of the origin) the whole bound is below 1.2 × 10⁻¹²; tested on
+//! long records.
 
 use std::cell::Cell;
 
