@@ -246,14 +246,19 @@ pub(crate) fn decide<T: Lane>(
     }
 }
 
-/// One component's phasor and depth factor advanced (any lane type: four components of one
-/// env, or one component of four envs): by the key's rotor (rc, rs), then by e^{iε} and
+/// A phasor turned by a key's rotor (rc, rs) = e^{−iω Δt₀} (a sample with no key, Δt₀ = 0,
+/// skips this).
+#[inline(always)]
+pub(crate) fn rotate<T: Lane>(pc: T, ps: T, rc: T, rs: T) -> (T, T) {
+    (pc * rc - ps * rs, ps * rc + pc * rs)
+}
+
+/// One component's phasor (already turned by its key's rotor) and depth factor advanced (any
+/// lane type: four components of one env, or one component of four envs) by e^{iε} and
 /// e^{−k Δd} from their series.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn advance<T: Lane>(
     phasor: (T, T, T),
-    rotor: (T, T),
     kx: T,
     ky: T,
     omega: T,
@@ -261,9 +266,7 @@ pub(crate) fn advance<T: Lane>(
     s: &Delta<T>,
 ) -> (T, T, T) {
     let c = T::splat;
-    let (pc, ps, pd) = phasor;
-    let (rc, rs) = rotor;
-    let (c1, s1) = (pc * rc - ps * rs, ps * rc + pc * rs);
+    let (c1, s1, pd) = phasor;
     let e = kx * s.dx + ky * s.dy - omega * s.r;
     let e2 = e * e;
     let ce = c(1.0) - e2 * (c(I2) - e2 * (c(I4) - e2 * c(I6)));
@@ -323,17 +326,16 @@ impl TrackerCells<'_> {
             };
             for (g, (pack, cell)) in c.packs.iter().zip(phasors).enumerate() {
                 let old = cell.get();
-                let rotor = match key {
+                let v = F64x4;
+                let (c1, s1) = match key {
                     Some(k) => {
                         let r = &self.rotors[k * packs + g];
-                        (F64x4(r.c), F64x4(r.s))
+                        rotate(v(old.c), v(old.s), v(r.c), v(r.s))
                     }
-                    None => (F64x4::splat(1.0), F64x4::splat(0.0)),
+                    None => (v(old.c), v(old.s)),
                 };
-                let v = F64x4;
                 let next = advance(
-                    (v(old.c), v(old.s), v(old.d)),
-                    rotor,
+                    (c1, s1, v(old.d)),
                     v(pack.kx),
                     v(pack.ky),
                     v(pack.omega),
@@ -615,7 +617,9 @@ mod tests {
         // 1.6 × 10⁵ samples near the origin, 1.6 × 10⁵ at 40 m and 90 s.
         for (x0, t0) in [(0.0, 0.0), (40.0, 90.0)] {
             let (dh, dv, advanced) = worst(&sea, 8_000, x0, t0);
-            eprintln!("x0 {x0} t0 {t0}: heights {dh:.2e}, velocities {dv:.2e}, advanced {advanced}");
+            eprintln!(
+                "x0 {x0} t0 {t0}: heights {dh:.2e}, velocities {dv:.2e}, advanced {advanced}"
+            );
             assert!(dh <= 1e-12 && dv <= 1e-12, "{x0} {t0}: {dh:e} {dv:e}");
             // Almost every sample advanced (one in 128 is a direct sum).
             assert!(advanced > 0.98, "{advanced}");

@@ -14,7 +14,7 @@
 use nalgebra::Vector3;
 
 use super::incremental::{
-    LaneCells, LanePhasor, LaneTracking, Probe, ProbeState, Tracker, advance, decide,
+    LaneCells, LanePhasor, LaneTracking, Probe, ProbeState, Tracker, advance, decide, rotate,
 };
 use super::{Sea, WaveSample};
 use crate::simd::{Lane, Lane4, Select, WIDTH, exp_neg, sin_cos_lanes};
@@ -246,6 +246,8 @@ pub(crate) fn incremental_lanes<L: Lane4>(
     let go = step.advance & cells.enabled;
     let (any_advance, all_advance) = (L::any(go), L::all(go));
     let any_exact = L::any(step.exact);
+    let keyed = step.key_half | step.key_full;
+    let (any_key, all_key) = (L::any(keyed), L::all(keyed));
     let depth = step.depth;
     let (one, zero) = (L::one(), L::zero());
     let n = cells.components;
@@ -270,17 +272,22 @@ pub(crate) fn incremental_lanes<L: Lane4>(
                 #[inline(always)]
                 || {
                     let old = cell.get();
-                    let (h, f) = (&cells.rotors[j], &cells.rotors[n + j]);
-                    let rc =
-                        L::select(step.key_full, v(f.0), L::select(step.key_half, v(h.0), one));
-                    let rs = L::select(
-                        step.key_full,
-                        v(f.1),
-                        L::select(step.key_half, v(h.1), zero),
-                    );
+                    let (pc, ps) = (v(old.c), v(old.s));
+                    let (c1, s1) = if any_key {
+                        let (h, f) = (&cells.rotors[j], &cells.rotors[n + j]);
+                        let rc = L::select(step.key_full, v(f.0), v(h.0));
+                        let rs = L::select(step.key_full, v(f.1), v(h.1));
+                        let turned = rotate(pc, ps, rc, rs);
+                        if all_key {
+                            turned
+                        } else {
+                            Select::select(keyed, turned, (pc, ps))
+                        }
+                    } else {
+                        (pc, ps)
+                    };
                     advance(
-                        (v(old.c), v(old.s), v(old.d)),
-                        (rc, rs),
+                        (c1, s1, v(old.d)),
                         v(c.kx),
                         v(c.ky),
                         v(c.omega),
