@@ -392,10 +392,14 @@ pub(crate) fn step_pack_with<L: Lane4>(
         return std::array::from_fn(|l| sims[l].as_deref_mut().map(|s| s.step(n)));
     }
     let mut results: PackResults = std::array::from_fn(|l| active[l].then_some(Ok(())));
-    // The pack's interleaved sea components, in this thread's table: filled here, then read by
-    // every physics step of the call; it keeps its memory, so only the first call on a thread
-    // (or one with more components than any before) allocates.
-    let lanes: [Carried; WIDTH] = LANE_TABLE.with_borrow_mut(|table| {
+    // The pack's interleaved sea components and trackers, in this thread's table: filled here,
+    // then read by every physics step of the call. It is moved out and back (not borrowed in
+    // a closure, which would leave the pack step outside the kernel's instruction set) and
+    // keeps its memory, so only the first call on a thread (or one with more components than
+    // any before) allocates.
+    let mut table = LANE_TABLE.take();
+    let table = &mut table;
+    let lanes: [Carried; WIDTH] = {
         let lead: &Simulator = sims[first].as_deref().expect("the first active lane");
         // Empty lanes compute a copy of the first simulator; their results are dropped.
         let refs: [&Simulator; WIDTH] = std::array::from_fn(|l| sims[l].as_deref().unwrap_or(lead));
@@ -428,7 +432,8 @@ pub(crate) fn step_pack_with<L: Lane4>(
             }
         }
         lanes
-    });
+    };
+    LANE_TABLE.set(std::mem::take(table));
     for (sim, x) in sims.iter_mut().zip(lanes) {
         if let Some(sim) = sim {
             sim.state = x.state();

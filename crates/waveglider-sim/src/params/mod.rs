@@ -357,7 +357,10 @@ mod tests {
                 h = (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
             }
         };
-        eat(format!("{c:?}").as_bytes());
+        // Fields added after these fingerprints were taken are left out of the text at their
+        // defaults (which are the old behaviour), so the fingerprints still pin every old value.
+        let text = format!("{c:?}").replace(ADDED_AT_DEFAULT, "");
+        eat(text.as_bytes());
         let mut bits = Vec::new();
         c.visit(&mut |f| {
             bits.push((f.full_name(), f.value.map(f64::to_bits)));
@@ -370,6 +373,9 @@ mod tests {
         }
         h
     }
+
+    /// The Debug text of the fields added since, at their defaults.
+    const ADDED_AT_DEFAULT: &str = "summation: Direct, ";
 
     /// The presets' fingerprints, taken from the literal functions the preset files replaced.
     const FINGERPRINTS: [(Preset, u64); 3] = [
@@ -393,6 +399,11 @@ mod tests {
         assert_ne!(fingerprint(&c), FINGERPRINTS[0].1);
         let mut c = Config::default();
         c.hull.centre_of_gravity_m[0] = -0.0;
+        assert_ne!(fingerprint(&c), FINGERPRINTS[0].1);
+        // An added field away from its default is seen too.
+        let mut c = Config::default();
+        assert!(format!("{c:?}").contains(ADDED_AT_DEFAULT));
+        c.sea.summation = Summation::Incremental;
         assert_ne!(fingerprint(&c), FINGERPRINTS[0].1);
     }
 

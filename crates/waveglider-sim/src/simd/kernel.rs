@@ -384,6 +384,26 @@ mod avx2 {
         fn any(mask: AvxMask) -> bool {
             Avx4::bits(mask) != 0
         }
+        #[inline(always)]
+        fn bit_set<const B: u32>(self) -> AvxMask {
+            // SAFETY: see `Avx4`. (bits & 2^B) == 2^B per 64-bit lane: all ones where set.
+            AvxMask(unsafe {
+                let bit = _mm256_set1_epi64x(1i64 << B);
+                let masked = _mm256_and_si256(_mm256_castpd_si256(self.0), bit);
+                _mm256_castsi256_pd(_mm256_cmpeq_epi64(masked, bit))
+            })
+        }
+        #[inline(always)]
+        fn pow2_of_shifted(self) -> Self {
+            // SAFETY: see `Avx4`. The scalar form's wrapping integer operations per lane:
+            // ((bits − ROUND_SHIFT's bits) + 1023) << 52.
+            Avx4(unsafe {
+                let shift = crate::trig::sin_cos::ROUND_SHIFT.to_bits() as i64;
+                let n = _mm256_sub_epi64(_mm256_castpd_si256(self.0), _mm256_set1_epi64x(shift));
+                let e = _mm256_add_epi64(n, _mm256_set1_epi64x(1023));
+                _mm256_castsi256_pd(_mm256_slli_epi64::<52>(e))
+            })
+        }
     }
 
     /// The derivative compiled with AVX2.

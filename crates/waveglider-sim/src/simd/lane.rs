@@ -146,6 +146,26 @@ pub trait Lane:
     fn to_degrees(self) -> Self {
         self.map(f64::to_degrees)
     }
+    /// Where bit `B` of the value's bits is set (an integer operation on the bits).
+    #[inline(always)]
+    fn bit_set<const B: u32>(self) -> Self::Mask {
+        Self::mask_from_lanes(|i| (self.lane(i).to_bits() >> B) & 1 == 1)
+    }
+    /// 2ⁿ by its bits, for the n held by `self` = n + [`trig::sin_cos::ROUND_SHIFT`] (the
+    /// rounding's bits): (n + 1023) in the exponent field, as integer operations on the bits.
+    #[inline(always)]
+    fn pow2_of_shifted(self) -> Self {
+        self.map(pow2_of_shifted)
+    }
+}
+
+/// [`Lane::pow2_of_shifted`] for one value.
+#[inline(always)]
+pub(crate) fn pow2_of_shifted(s: f64) -> f64 {
+    let n_bits = s
+        .to_bits()
+        .wrapping_sub(trig::sin_cos::ROUND_SHIFT.to_bits());
+    f64::from_bits(n_bits.wrapping_add(1023) << 52)
 }
 
 impl Lane for f64 {
@@ -268,16 +288,13 @@ pub fn sin_cos_lanes<T: Lane>(x: T) -> (T, T) {
     let cs = w + (((c(1.0) - w) - half) + z * tail);
     // k mod 4 is the two low bits of `shifted` (the rounding leaves k's two's complement
     // there). The quadrant swaps sin and cos where bit 0 is set, negates sin where bit 1 is
-    // and cos where bit 1 of k + 1 is: by its sign bit, as the scalar function's negation.
-    const TWO_52: f64 = 4_503_599_627_370_496.0;
-    let odd = shifted.map(|v| f64::from_bits((v.to_bits() & 1) | TWO_52.to_bits())) - c(TWO_52);
-    let swap = odd.eq_mask(c(1.0));
-    let sin = T::select(swap, cs, s).zip(shifted, |v, q| {
-        f64::from_bits(v.to_bits() ^ ((q.to_bits() >> 1) << 63))
-    });
-    let cos = T::select(swap, s, cs).zip(shifted, |v, q| {
-        f64::from_bits(v.to_bits() ^ ((q.to_bits().wrapping_add(1) >> 1) << 63))
-    });
+    // and cos where bit 1 of k + 1 is (k mod 4 = 1 or 2: bit 0 xor bit 1), by the sign bit,
+    // as the scalar function's negation.
+    let (bit0, bit1) = (shifted.bit_set::<0>(), shifted.bit_set::<1>());
+    let one_or_two = (bit0 | bit1) & !(bit0 & bit1);
+    let (sin, cos) = (T::select(bit0, cs, s), T::select(bit0, s, cs));
+    let sin = T::select(bit1, -sin, sin);
+    let cos = T::select(one_or_two, -cos, cos);
     (sin, cos)
 }
 
@@ -378,10 +395,7 @@ pub fn exp_neg<T: Lane>(x: T) -> T {
     let poly = c(1.0) + r + (r * r) * p;
     // 2ⁿ by its bits: n as an integer from the rounding's bits (no float-to-integer
     // conversion, which the vector units lack), (n + 1023) in the exponent field.
-    let scale = shifted.map(|s| {
-        let n_bits = s.to_bits().wrapping_sub(ROUND_SHIFT.to_bits());
-        f64::from_bits(n_bits.wrapping_add(1023) << 52)
-    });
+    let scale = shifted.pow2_of_shifted();
     T::select(valid, poly * scale, T::zero())
 }
 
