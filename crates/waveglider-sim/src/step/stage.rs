@@ -69,18 +69,17 @@ fn derivative(
     actuators: &Actuators,
 ) -> (Coordinates, bool) {
     match path {
+        // The incremental sea's probes advance their phasors (its own build, so that the
+        // direct path's stays as it was).
+        DynamicsPath::Fast if tracker.is_some() => {
+            let cells = tracker.expect("checked");
+            derivative_incremental(&model.physics, &Tracked { sea, cells }, t, y, actuators)
+        }
         DynamicsPath::Fast => {
             let physics = &model.physics;
-            let solve = |kin: &Kinematics, v: &Generalized, l: &Loads, _: &Actuation| {
+            derivative_lanes(physics, sea, t, y, actuators, |kin, v, l, _| {
                 forward::accelerations_lanes(physics, kin, v, l)
-            };
-            match tracker {
-                // The incremental sea's probes advance their phasors.
-                Some(cells) => {
-                    derivative_lanes(physics, &Tracked { sea, cells }, t, y, actuators, solve)
-                }
-                None => derivative_lanes(physics, sea, t, y, actuators, solve),
-            }
+            })
         }
         DynamicsPath::Algorithm1 => {
             derivative_lanes(&model.physics, sea, t, y, actuators, |kin, v, l, a| {
@@ -91,6 +90,20 @@ fn derivative(
             })
         }
     }
+}
+
+/// ẏ at (t, y) for one env on the fast path with the incremental sea.
+#[inline(never)]
+fn derivative_incremental(
+    physics: &Physics,
+    sea: &Tracked<'_>,
+    t: f64,
+    y: &Coordinates,
+    actuators: &Actuators,
+) -> (Coordinates, bool) {
+    derivative_lanes(physics, sea, t, y, actuators, |kin, v, l, _| {
+        forward::accelerations_lanes(physics, kin, v, l)
+    })
 }
 
 /// ẏ at (t, y), with the stops and the rudder held and the thrust lagging its command, for
