@@ -18,7 +18,7 @@ use crate::hull::{self, Hydrostatics};
 use crate::kinematics::Kinematics;
 use crate::model::{JOINT_AXIS, JointModel, Physics, PropellerModel, VerticalFoilModel};
 use crate::params::BuoyancyModel;
-use crate::sea::{Water, WaveSample};
+use crate::sea::{Probe, Water, WaveSample};
 use crate::simd::{Lane, cross, dot, if_else, tr_mul};
 use crate::spatial::{ang, cross_force, join, lin};
 
@@ -127,7 +127,7 @@ pub fn compute<T: Lane, W: Water<T>>(
 ) -> Loads<T> {
     let inertial =
         model.hull.froude_krylov || model.wings[0].added_mass || model.wings[1].added_mass;
-    let (wave_at_hull, hull_water_rate) = water_at(sea, inertial, &kin.position, time);
+    let (wave_at_hull, hull_water_rate) = water_at(sea, inertial, Probe::Hull, &kin.position, time);
     let down = kin.down_in_body();
     let hydrostatics = match model.hull.buoyancy_model {
         BuoyancyModel::Plane => hull::ellipsoid_below_plane(
@@ -203,6 +203,7 @@ pub fn compute<T: Lane, W: Water<T>>(
             &model.rudder,
             actuation.rudder,
             time,
+            Probe::Rudder,
         );
         hull_wrench += wrench;
         rudder_power = (load.hinge_torque * actuation.rudder_rate).abs() / model.rudder.efficiency;
@@ -210,8 +211,16 @@ pub fn compute<T: Lane, W: Water<T>>(
     }
     let mut fin = VerticalFoilLoad::default();
     if model.fin.enabled {
-        let (wrench, load) =
-            vertical_foil_load(model, sea, kin, &twist, &model.fin, T::zero(), time);
+        let (wrench, load) = vertical_foil_load(
+            model,
+            sea,
+            kin,
+            &twist,
+            &model.fin,
+            T::zero(),
+            time,
+            Probe::Fin,
+        );
         hull_wrench += wrench;
         fin = load;
     }
@@ -391,7 +400,9 @@ pub fn stop_energy(joint: &JointModel, limit: f64, angle: f64) -> f64 {
 ///
 /// The foil's own axes, for the wings' force law (span along y): x_f along the chord toward
 /// the leading edge, (cos δ, −sin δ, 0) in the body; y_f = z_B along the span; z_f = x_f × y_f.
+/// The water is sampled at `probe`.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub fn vertical_foil_load<T: Lane, W: Water<T>>(
     model: &Physics<T>,
     sea: &W,
@@ -400,6 +411,7 @@ pub fn vertical_foil_load<T: Lane, W: Water<T>>(
     part: &VerticalFoilModel<T>,
     deflection: T,
     time: T,
+    probe: Probe,
 ) -> (Vector6<T>, VerticalFoilLoad<T>) {
     let (s, c) = deflection.sin_cos();
     let chord = Vector3::new(c, -s, T::zero());
@@ -408,7 +420,7 @@ pub fn vertical_foil_load<T: Lane, W: Water<T>>(
     let r = part.stock + offset;
     let point_velocity = lin(twist) + cross(&ang(twist), &r);
     let point = kin.position + crate::simd::mat_vec(&kin.rotation, &r);
-    let water = tr_mul(&kin.rotation, &velocity_at(sea, &point, time));
+    let water = tr_mul(&kin.rotation, &velocity_at(sea, probe, &point, time));
     let relative = water - point_velocity;
     let in_foil = Vector3::new(dot(&chord, &relative), relative.z, dot(&normal, &relative));
     let foil = model.foil.force(&in_foil, part.area, model.density);
@@ -444,7 +456,7 @@ fn wing_load<T: Lane, W: Water<T>>(
             let r = wing.pressure_centre;
             let point_velocity = lin(v) + cross(&ang(v), &r);
             let point = kin.wing_point_inertial(i, &r);
-            let water = velocity_at(sea, &point, time);
+            let water = velocity_at(sea, Probe::wing(i), &point, time);
             let water_in_body = tr_mul(&kin.rotation, &water);
             let relative = kin.wings[i].to_child_axes(&water_in_body) - point_velocity;
             let foil = model.foil.force(&relative, wing.area, model.density);
@@ -460,6 +472,7 @@ fn wing_load<T: Lane, W: Water<T>>(
 fn water_at<T: Lane, W: Water<T>>(
     sea: &W,
     inertial: bool,
+    probe: Probe,
     p: &Vector3<T>,
     t: T,
 ) -> (WaveSample<T>, Vector3<T>) {
@@ -471,17 +484,17 @@ fn water_at<T: Lane, W: Water<T>>(
         };
         (s, f.acceleration)
     } else {
-        (sea.sample(p, t), crate::simd::zeros())
+        (sea.sample_at(probe, p, t), crate::simd::zeros())
     }
 }
 
-/// The water's velocity at `p` (inertial): stretched when the sea says so.
+/// The water's velocity at `p` (inertial), sampled by `probe`: stretched when the sea says so.
 #[inline(always)]
-fn velocity_at<T: Lane, W: Water<T>>(sea: &W, p: &Vector3<T>, t: T) -> Vector3<T> {
+fn velocity_at<T: Lane, W: Water<T>>(sea: &W, probe: Probe, p: &Vector3<T>, t: T) -> Vector3<T> {
     if sea.stretched() {
         sea.sample_flow(p, t).velocity
     } else {
-        sea.sample(p, t).velocity
+        sea.sample_at(probe, p, t).velocity
     }
 }
 

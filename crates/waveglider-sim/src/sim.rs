@@ -10,7 +10,7 @@ use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized, Loads};
 use crate::model::{Model, Perturbation, Physics};
 use crate::params::{Config, CurrentParams, IntegratorMethod, SeaParams};
-use crate::sea::{Sea, SeaPack};
+use crate::sea::{LaneTable, Sea, SeaPack, Tracker};
 use crate::simd::{Lane4, Pack, WIDTH};
 use crate::state::State;
 use crate::step::accept::StepBounds;
@@ -51,6 +51,8 @@ pub struct Simulator {
     perturbation: Perturbation,
     /// `rk4-split`'s substeps of each half step of the stop flow (1 for RK4).
     stop_substeps: f64,
+    /// The incremental sea's probes (docs/model.md §2, "Summation"); idle for a direct sea.
+    tracker: Tracker,
 }
 
 impl Simulator {
@@ -63,6 +65,8 @@ impl Simulator {
         let stop_substeps = checks::check_stops_and_step(&model, dt)?;
         let limit = model.physics.joint.limit;
         let state = paper_initial_state(limit);
+        let mut tracker = Tracker::default();
+        tracker.prepare(&sea, dt);
         Ok(Simulator {
             command: Command {
                 limits: [limit; 2],
@@ -76,6 +80,7 @@ impl Simulator {
             path: DynamicsPath::Fast,
             perturbation: Perturbation::NONE,
             stop_substeps,
+            tracker,
         })
     }
 
@@ -171,6 +176,7 @@ impl Simulator {
             self.model = model;
             self.stop_substeps = stop_substeps;
         }
+        self.tracker.prepare(&self.sea, self.dt);
         Ok(())
     }
 
@@ -214,6 +220,9 @@ impl Simulator {
             });
         }
         self.state = state;
+        // The incremental sea starts over from a direct sum (so a run from a state does not
+        // depend on what came before it).
+        self.tracker.invalidate();
         Ok(())
     }
 
@@ -259,17 +268,19 @@ impl Simulator {
     pub fn step(&mut self, n: usize) -> Result<(), SimError> {
         let controls = self.controls();
         let (model, sea, path) = (&self.model, &self.sea, self.path);
+        let integrator = self.integrator();
+        let tracker = self.tracker.cells();
         let mut x = Carried::of(&self.state);
         let mut outcome = Ok(());
         let stopped = |_, time, why: step::Stop| outcome = Err(why.error(time));
         // The integrator is chosen once per call, never per stage.
-        match self.integrator() {
+        match integrator {
             IntegratorMethod::Rk4 => step::run(
                 &mut x,
                 true,
                 &controls,
                 n,
-                |t, y, h, actuators| stage::rk4(model, sea, path, t, y, h, actuators),
+                |t, y, h, actuators| stage::rk4(model, sea, tracker, path, t, y, h, actuators),
                 stopped,
             ),
             IntegratorMethod::Rk4Split => step::run(
@@ -277,7 +288,9 @@ impl Simulator {
                 true,
                 &controls,
                 n,
-                |t, y, h, actuators| stage::rk4_split(model, sea, path, t, y, h, actuators),
+                |t, y, h, actuators| {
+                    stage::rk4_split(model, sea, tracker, path, t, y, h, actuators)
+                },
                 stopped,
             ),
         }
@@ -430,12 +443,19 @@ pub(crate) fn step_pack_with<L: Lane4>(
         return std::array::from_fn(|l| sims[l].as_deref_mut().map(|s| s.step(n)));
     }
     let mut results: PackResults = std::array::from_fn(|l| active[l].then_some(Ok(())));
+    // The pack's interleaved sea components and trackers, in this thread's table: filled here,
+    // then read by every physics step of the call. It is moved out and back (not borrowed in
+    // a closure, which would leave the pack step outside the kernel's instruction set) and
+    // keeps its memory, so only the first call on a thread (or one with more components than
+    // any before) allocates.
+    let mut table = LANE_TABLE.take();
+    let table = &mut table;
     let lanes: [Carried; WIDTH] = {
         let lead: &Simulator = sims[first].as_deref().expect("the first active lane");
         // Empty lanes compute a copy of the first simulator; their results are dropped.
         let refs: [&Simulator; WIDTH] = std::array::from_fn(|l| sims[l].as_deref().unwrap_or(lead));
         let physics: Physics<L> = Physics::pack(refs.map(|s| &s.model.physics));
-        let sea = SeaPack::new(refs.map(|s| &s.sea));
+        let sea = SeaPack::new(refs.map(|s| &s.sea), refs.map(|s| &s.tracker), table);
         let controls = refs.map(|s| s.controls());
         let controls: Controls<L> = Pack::pack(controls.each_ref());
         // The state stays packed through the n steps.
@@ -460,14 +480,26 @@ pub(crate) fn step_pack_with<L: Lane4>(
                 }
             },
         );
-        x.lanes()
+        let lanes = x.lanes();
+        for (l, sim) in sims.iter_mut().enumerate() {
+            if let Some(sim) = sim {
+                table.scatter(l, &sim.sea, &mut sim.tracker);
+            }
+        }
+        lanes
     };
+    LANE_TABLE.set(std::mem::take(table));
     for (sim, x) in sims.iter_mut().zip(lanes) {
         if let Some(sim) = sim {
             sim.state = x.state();
         }
     }
     results
+}
+
+thread_local! {
+    /// The lane kernel's interleaved sea components ([`LaneTable`]), one per thread.
+    static LANE_TABLE: std::cell::RefCell<LaneTable> = std::cell::RefCell::new(LaneTable::default());
 }
 
 /// Bound of one accepted physics step relative to the envelope: the hull moves at most this

@@ -200,7 +200,7 @@ mod tests {
                     &controls,
                     1,
                     |t, y, h, actuators| match at {
-                        None => crate::step::stage::rk4(model, sea, path, t, y, h, actuators),
+                        None => crate::step::stage::rk4(model, sea, None, path, t, y, h, actuators),
                         Some(at) => {
                             let mut s = stops(physics, actuators);
                             s.gain_at = at;
@@ -210,7 +210,7 @@ mod tests {
                                 h,
                                 &s,
                                 |y| joint_gain(physics, y),
-                                |t, y| derivative::<false>(model, sea, path, t, y, actuators),
+                                |t, y| derivative::<false>(model, sea, None, path, t, y, actuators),
                             )
                         }
                     },

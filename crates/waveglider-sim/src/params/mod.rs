@@ -144,6 +144,20 @@ impl SeaKind {
     }
 }
 
+/// How a spectral sea's sum over its components is evaluated (docs/model.md §2,
+/// "Summation").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Summation {
+    /// Every sample sums every component afresh (one sin/cos pair and one exp each).
+    #[default]
+    Direct,
+    /// Each probe of the vehicle keeps its components' phasors and depth factors and advances
+    /// them to the next sample by small rotations, resynchronising with the direct sum at
+    /// least every few samples; within a stated bound of the direct sum.
+    Incremental,
+}
+
 /// Directional spreading of an irregular sea.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
@@ -422,7 +436,9 @@ mod tests {
             }
         };
         // The sections the literals had, as `{c:?}` wrote them before the integrator section
-        // came (every preset's integrator is the default: see the test below).
+        // came (every preset's integrator is the default: see the test below); fields added
+        // to them since at their defaults (the old behaviour) are left out of the text, so the
+        // fingerprints still pin every old value.
         let Config {
             sea,
             current,
@@ -434,10 +450,13 @@ mod tests {
             fin,
             integrator: _,
         } = c;
-        eat(text(format!(
-            "Config {{ sea: {sea:?}, current: {current:?}, hull: {hull:?}, wing: {wing:?}, \
-             joint: {joint:?}, propeller: {propeller:?}, rudder: {rudder:?}, fin: {fin:?} }}"
-        ))
+        eat(text(
+            format!(
+                "Config {{ sea: {sea:?}, current: {current:?}, hull: {hull:?}, wing: {wing:?}, \
+                 joint: {joint:?}, propeller: {propeller:?}, rudder: {rudder:?}, fin: {fin:?} }}"
+            )
+            .replace(ADDED_AT_DEFAULT, ""),
+        )
         .as_bytes());
         let mut bits = Vec::new();
         c.visit(&mut |f| {
@@ -453,6 +472,10 @@ mod tests {
         }
         h
     }
+
+    /// The Debug text of the fields added since the fingerprints were taken, at their
+    /// defaults (the sea's summation).
+    const ADDED_AT_DEFAULT: &str = "summation: Direct, ";
 
     /// The presets' fingerprints before the physics options were added, taken from the
     /// literal functions the preset files replaced.
@@ -499,6 +522,11 @@ mod tests {
         assert_ne!(fingerprint(&c), FINGERPRINTS[0].1);
         let mut c = Config::default();
         c.hull.centre_of_gravity_m[0] = -0.0;
+        assert_ne!(fingerprint(&c), FINGERPRINTS[0].1);
+        // An added field away from its default is seen too.
+        let mut c = Config::default();
+        assert!(format!("{c:?}").contains(ADDED_AT_DEFAULT));
+        c.sea.summation = Summation::Incremental;
         assert_ne!(fingerprint(&c), FINGERPRINTS[0].1);
     }
 

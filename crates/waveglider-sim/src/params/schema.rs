@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{
     BuoyancyModel, IntegratorMethod, MAX_COMPONENTS, MAX_STOP_SUBSTEPS, SeaKind, Spreading,
-    Stretching, Wavenumber,
+    Stretching, Summation, Wavenumber,
 };
 use crate::error::ConfigError;
 
@@ -570,6 +570,13 @@ parameters! {
             unit: "–",
             default: 0,
             range: integer(0, i64::MAX),
+            source: "project",
+        }
+        /// `"incremental"` tracks each probe's phasors between samples (docs/model.md §2).
+        summation: Summation {
+            what: "How a spectral sea's sum is evaluated: `\"direct\"` or `\"incremental\"`",
+            default: Summation::Direct,
+            range: none,
             source: "project",
         }
         density_kg_m3: f64 {

@@ -208,7 +208,10 @@ impl Flow<f64> for Sea {
 
 impl<L: Lane4> Flow<L> for SeaPack<'_, L> {
     fn sample_flow(&self, p: &Vector3<L>, t: L) -> FlowSample<L> {
-        if let Some((wave, direction, along_x)) = &self.regular {
+        // The regular pack serves the lanes' flow only when every lane's sea is regular (a
+        // pack may mix regular and spectral seas); otherwise lane by lane.
+        let all_regular = self.seas.iter().all(|s| !s.params.kind.is_spectral());
+        if let (true, Some((wave, direction, along_x))) = (all_regular, &self.regular) {
             let wheeler = L::mask_from_array(self.seas.map(|s| s.wheeler()));
             let out = regular_flow(wave, *direction, *along_x, wheeler, p, t);
             return flow_with_current(out, &self.current, self.flowing);

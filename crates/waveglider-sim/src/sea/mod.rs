@@ -16,6 +16,8 @@
 
 pub mod current;
 pub mod flow;
+pub mod incremental;
+pub mod lanes;
 pub mod regular;
 pub mod spectrum;
 
@@ -28,6 +30,10 @@ use crate::simd::{F64x4, Lane, Lane4, Pack, exp_neg, if_else, sin_cos_lanes};
 use crate::trig::{BRANCHLESS_LIMIT, sin_cos};
 pub use current::Current;
 pub use flow::{Flow, FlowSample};
+use incremental::{LaneCells, TrackerCells};
+pub use incremental::{Probe, Tracker};
+pub use lanes::LaneTable;
+use lanes::SpectralPack;
 use num_traits::Zero;
 pub use regular::{Wave, WaveSample};
 pub use spectrum::Components;
@@ -241,6 +247,13 @@ fn with_current<T: Lane>(
 pub trait Water<T: Lane>: Flow<T> {
     /// [`Sea::sample`].
     fn sample(&self, p: &Vector3<T>, t: T) -> WaveSample<T>;
+    /// The sample at the vehicle's `probe`: [`Water::sample`] unless the sea is summed
+    /// incrementally ([`incremental`]), where each probe advances its own phasors.
+    #[inline(always)]
+    fn sample_at(&self, probe: Probe, p: &Vector3<T>, t: T) -> WaveSample<T> {
+        let _ = probe;
+        self.sample(p, t)
+    }
     /// The strip model's hydrostatics ([`hull::ellipsoid_strips`]).
     fn strip_hydrostatics(
         &self,
@@ -288,24 +301,84 @@ impl Water<f64> for Sea {
     }
 }
 
+/// One env's sea with its incremental tracker: [`Water::sample_at`] advances the probe's
+/// phasors ([`incremental`]); everything else is the sea's.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Tracked<'a> {
+    pub(crate) sea: &'a Sea,
+    pub(crate) cells: TrackerCells<'a>,
+}
+
+impl Flow<f64> for Tracked<'_> {
+    #[inline(always)]
+    fn sample_flow(&self, p: &Vector3<f64>, t: f64) -> FlowSample {
+        self.sea.sample_flow(p, t)
+    }
+    #[inline(always)]
+    fn stretched(&self) -> bool {
+        self.sea.stretched()
+    }
+}
+
+impl Water<f64> for Tracked<'_> {
+    #[inline(always)]
+    fn sample(&self, p: &Vector3<f64>, t: f64) -> WaveSample {
+        self.sea.sample(p, t)
+    }
+    #[inline(always)]
+    fn sample_at(&self, probe: Probe, p: &Vector3<f64>, t: f64) -> WaveSample {
+        let out = self.cells.sample(self.sea, probe, p, t);
+        with_current(
+            out,
+            &self.sea.current.velocity,
+            self.sea.current.is_flowing(),
+        )
+    }
+    #[inline]
+    fn strip_hydrostatics(
+        &self,
+        semi_axes: &Vector3<f64>,
+        rotation: &Matrix3<f64>,
+        position: &Vector3<f64>,
+        time: f64,
+        slices: usize,
+    ) -> Hydrostatics {
+        self.sea
+            .strip_hydrostatics(semi_axes, rotation, position, time, slices)
+    }
+    #[inline(always)]
+    fn current_velocity(&self) -> Vector3<f64> {
+        self.sea.current.velocity
+    }
+    #[inline(always)]
+    fn current_flowing(&self) -> bool {
+        self.sea.current.is_flowing()
+    }
+}
+
 /// Each lane's regular wave, direction (sin, cos) and whether it travels along +x.
 type RegularPack<L> = (Wave<L>, (L, L), <L as Lane>::Mask);
 
-/// The seas of a pack of envs. Regular seas are sampled in lanes (each lane its own wave,
-/// direction and current); spectral seas lane by lane by [`Sea::sample`], whose sum over
-/// the components is already four components wide.
+/// The seas of a pack of envs, sampled in lanes: regular seas each with its own wave,
+/// direction and current; spectral seas by the lane sum over their interleaved components
+/// ([`lanes`]), lane l summing env l's components; a pack mixing both takes each lane's
+/// from its own kind by a select. Bitwise each lane's [`Sea::sample`].
 #[derive(Debug, Clone, Copy)]
 pub struct SeaPack<'a, L: Lane4> {
     seas: [&'a Sea; 4],
     regular: Option<RegularPack<L>>,
+    spectral: Option<SpectralPack<'a, L>>,
+    tracking: Option<LaneCells<'a, L>>,
     current: Vector3<L>,
     flowing: L::Mask,
 }
 
 impl<'a, L: Lane4> SeaPack<'a, L> {
-    /// The pack of `seas` (lane l: `seas[l]`).
-    pub fn new(seas: [&'a Sea; 4]) -> Self {
-        let regular = seas.iter().all(|s| !s.params.kind.is_spectral()).then(|| {
+    /// The pack of `seas` (lane l: `seas[l]`, its incremental tracker `trackers[l]`), their
+    /// spectral components and trackers interleaved into `table` (which keeps its memory from
+    /// call to call; [`LaneTable::scatter`] writes the trackers back).
+    pub fn new(seas: [&'a Sea; 4], trackers: [&Tracker; 4], table: &'a mut LaneTable) -> Self {
+        let regular = seas.iter().any(|s| !s.params.kind.is_spectral()).then(|| {
             (
                 Wave::pack(seas.map(|s| &s.regular)),
                 (
@@ -315,9 +388,12 @@ impl<'a, L: Lane4> SeaPack<'a, L> {
                 L::mask_from_array(seas.map(|s| s.along_x)),
             )
         });
+        let (spectral, tracking) = table.fill(seas, trackers);
         SeaPack {
             seas,
             regular,
+            spectral,
+            tracking,
             current: Pack::pack(seas.map(|s| &s.current.velocity)),
             flowing: L::mask_from_array(seas.map(|s| s.current.is_flowing())),
         }
@@ -333,20 +409,38 @@ fn lane3<L: Lane4>(v: &Vector3<L>, l: usize) -> Vector3<f64> {
 impl<L: Lane4> Water<L> for SeaPack<'_, L> {
     #[inline(always)]
     fn sample(&self, p: &Vector3<L>, t: L) -> WaveSample<L> {
-        if let Some((wave, direction, along_x)) = &self.regular {
-            let out = regular_sample(wave, *direction, *along_x, p, t);
-            return with_current(out, &self.current, self.flowing);
-        }
-        let t = t.to_array();
-        let w: [WaveSample; 4] = std::array::from_fn(|l| self.seas[l].sample(&lane3(p, l), t[l]));
-        WaveSample {
-            height: L::from_array(w.map(|s| s.height)),
-            velocity: Vector3::new(
-                L::from_array(w.map(|s| s.velocity.x)),
-                L::from_array(w.map(|s| s.velocity.y)),
-                L::from_array(w.map(|s| s.velocity.z)),
+        let out = match (&self.regular, &self.spectral) {
+            (Some((wave, direction, along_x)), None) => {
+                regular_sample(wave, *direction, *along_x, p, t)
+            }
+            (None, Some(spectral)) => lanes::spectral_lanes(spectral, p, t),
+            (Some((wave, direction, along_x)), Some(spectral)) => if_else(
+                spectral.mask,
+                #[inline(always)]
+                || lanes::spectral_lanes(spectral, p, t),
+                #[inline(always)]
+                || regular_sample(wave, *direction, *along_x, p, t),
             ),
-        }
+            (None, None) => unreachable!("every sea is regular or spectral"),
+        };
+        with_current(out, &self.current, self.flowing)
+    }
+    #[inline(always)]
+    fn sample_at(&self, probe: Probe, p: &Vector3<L>, t: L) -> WaveSample<L> {
+        let (Some(spectral), Some(cells)) = (&self.spectral, &self.tracking) else {
+            return self.sample(p, t);
+        };
+        let out = match &self.regular {
+            None => lanes::incremental_lanes(spectral, cells, probe, p, t),
+            Some((wave, direction, along_x)) => if_else(
+                spectral.mask,
+                #[inline(always)]
+                || lanes::incremental_lanes(spectral, cells, probe, p, t),
+                #[inline(always)]
+                || regular_sample(wave, *direction, *along_x, p, t),
+            ),
+        };
+        with_current(out, &self.current, self.flowing)
     }
     fn strip_hydrostatics(
         &self,

@@ -14,7 +14,8 @@ use crate::integrator::split::{GAIN_AT, JointGain, Stops, rk4_split_lanes};
 use crate::kinematics::Kinematics;
 use crate::loads::{self, Actuation, Generalized, GeneralizedOf, Loads};
 use crate::model::{Model, Physics};
-use crate::sea::{Sea, SeaPack, Water};
+use crate::sea::incremental::TrackerCells;
+use crate::sea::{Sea, SeaPack, Tracked, Water};
 use crate::simd::{Lane, Lane4};
 
 /// Which forward-dynamics path the integrator uses.
@@ -44,9 +45,11 @@ pub(crate) struct Actuators<T: Lane = f64> {
 
 /// One RK4 step of one env over `h` from (t, y) on `path`, and whether it is valid.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn rk4(
     model: &Model,
     sea: &Sea,
+    tracker: Option<TrackerCells<'_>>,
     path: DynamicsPath,
     t: f64,
     y: &Coordinates,
@@ -54,16 +57,18 @@ pub(crate) fn rk4(
     actuators: &Actuators,
 ) -> (Coordinates, bool) {
     rk4_lanes(t, y, h, |t, y| {
-        derivative::<true>(model, sea, path, t, y, actuators)
+        derivative::<true>(model, sea, tracker, path, t, y, actuators)
     })
 }
 
 /// One `rk4-split` step of one env over `h` from (t, y): the slow flow on `path`, the stop
 /// flow's gain on the fast path. And whether it is valid.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn rk4_split(
     model: &Model,
     sea: &Sea,
+    tracker: Option<TrackerCells<'_>>,
     path: DynamicsPath,
     t: f64,
     y: &Coordinates,
@@ -77,7 +82,7 @@ pub(crate) fn rk4_split(
         h,
         &stops(physics, actuators),
         |y| joint_gain(physics, y),
-        |t, y| derivative::<false>(model, sea, path, t, y, actuators),
+        |t, y| derivative::<false>(model, sea, tracker, path, t, y, actuators),
     )
 }
 
@@ -118,12 +123,25 @@ pub(crate) fn joint_gain<T: Lane>(
 pub(crate) fn derivative<const STOPS: bool>(
     model: &Model,
     sea: &Sea,
+    tracker: Option<TrackerCells<'_>>,
     path: DynamicsPath,
     t: f64,
     y: &Coordinates,
     actuators: &Actuators,
 ) -> (Coordinates, bool) {
     match path {
+        // The incremental sea's probes advance their phasors (its own build, so that the
+        // direct path's stays as it was).
+        DynamicsPath::Fast if tracker.is_some() => {
+            let cells = tracker.expect("checked");
+            derivative_incremental::<STOPS>(
+                &model.physics,
+                &Tracked { sea, cells },
+                t,
+                y,
+                actuators,
+            )
+        }
         DynamicsPath::Fast => {
             let physics = &model.physics;
             derivative_lanes::<_, _, STOPS>(physics, sea, t, y, actuators, |kin, v, l, _| {
@@ -139,6 +157,20 @@ pub(crate) fn derivative<const STOPS: bool>(
             })
         }
     }
+}
+
+/// ẏ at (t, y) for one env on the fast path with the incremental sea.
+#[inline(never)]
+fn derivative_incremental<const STOPS: bool>(
+    physics: &Physics,
+    sea: &Tracked<'_>,
+    t: f64,
+    y: &Coordinates,
+    actuators: &Actuators,
+) -> (Coordinates, bool) {
+    derivative_lanes::<_, _, STOPS>(physics, sea, t, y, actuators, |kin, v, l, _| {
+        forward::accelerations_lanes(physics, kin, v, l)
+    })
 }
 
 /// ẏ at (t, y), with the stops and the rudder held and the thrust lagging its command, for
@@ -296,7 +328,8 @@ mod tests {
             rudder_rate: 0.0,
             stop_substeps: 1.0,
         };
-        let (dy, ok) = derivative::<true>(&model, &sea, DynamicsPath::Fast, 0.0, &y, &actuators);
+        let (dy, ok) =
+            derivative::<true>(&model, &sea, None, DynamicsPath::Fast, 0.0, &y, &actuators);
         assert!(ok);
         let rotation = s.unit_attitude().to_rotation_matrix().into_inner();
         let moved = rotation * Vector3::new(0.3, -0.1, 0.05);
