@@ -7,7 +7,7 @@ use waveglider_env::EnvConfig;
 use waveglider_env::batch::{AutoresetMode, Batch, Kernel};
 use waveglider_env::env::ResetOptions;
 use waveglider_env::tasks::ENV_IDS;
-use waveglider_sim::Config;
+use waveglider_sim::Preset;
 
 /// A short-episode config of the id (so that episodes end at different steps).
 fn config(id: usize, max_steps: u32) -> EnvConfig {
@@ -16,11 +16,10 @@ fn config(id: usize, max_steps: u32) -> EnvConfig {
         "max_episode_steps".into(),
         toml::Value::Integer(i64::from(max_steps)),
     );
-    let vehicle = if ENV_IDS[id].task.name() == "UpwaveV0" {
-        Config::calibrated()
-    } else {
-        Config::stabilised()
-    };
+    // The id's own vehicle (the fast ids': the fast numerics).
+    let vehicle = Preset::from_name(ENV_IDS[id].default_vehicle())
+        .unwrap()
+        .config();
     ENV_IDS[id].config(table, vehicle).expect("a valid config")
 }
 

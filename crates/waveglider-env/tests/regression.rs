@@ -100,7 +100,7 @@ fn id_hash(index: usize, seed: u64) -> u64 {
     } else {
         table.insert("max_episode_steps".into(), toml::Value::Integer(90));
     }
-    let vehicle = waveglider_sim::Preset::from_name(id.task.default_vehicle())
+    let vehicle = waveglider_sim::Preset::from_name(id.default_vehicle())
         .unwrap()
         .config();
     let config = id.config(table, vehicle).unwrap();
@@ -189,5 +189,75 @@ fn every_ids_rollouts_are_bitwise_unchanged() {
         assert_eq!(ENV_IDS[index].id, id);
         assert_eq!(id_hash(index, 3), seed3, "{id}, seed 3");
         assert_eq!(id_hash(index, 11), seed11, "{id}, seed 11");
+    }
+}
+
+/// The fast ids' rollouts, pinned when they were added (any change to their physics, task or
+/// numerics shows here and needs a new id).
+#[test]
+fn the_fast_ids_rollouts_are_pinned() {
+    let expected: [(&str, u64, u64); 4] = [
+        (
+            "WaveGlider-v2",
+            0x67e6_a0aa_18e2_fc94,
+            0x7a79_757b_75a5_ea65,
+        ),
+        (
+            "WaveGliderWings-v2",
+            0xe648_a453_ced3_beb9,
+            0xbfc2_2664_3854_f4a5,
+        ),
+        (
+            "WaveGliderWaypoint-v1",
+            0x1fa5_34a1_c2f0_4448,
+            0x8d0e_8a5b_c54c_a274,
+        ),
+        (
+            "WaveGliderStation-v1",
+            0x00b0_e6e4_6d77_b7b7,
+            0xa4e5_9ef6_6732_8834,
+        ),
+    ];
+    let mut got = Vec::new();
+    for (id, _, _) in expected {
+        let index = ENV_IDS.iter().position(|e| e.id == id).expect("registered");
+        got.push((id, id_hash(index, 3), id_hash(index, 11)));
+    }
+    for (e, g) in expected.iter().zip(&got) {
+        assert_eq!(e, g, "{got:#x?}");
+    }
+}
+
+/// The fast ids step bitwise the same on the scalar and the lane kernel and on any thread
+/// count (the split integrator's substeps and the incremental sea's probes run per lane).
+#[test]
+fn the_fast_ids_are_bitwise_the_same_across_kernels_and_threads() {
+    use waveglider_env::batch::{AutoresetMode, Batch, Kernel};
+    for id in ENV_IDS.iter().filter(|e| e.vehicle.is_some()) {
+        let mut config = id.defaults();
+        config.sensor_noise = 1.0;
+        config.max_episode_steps = 25;
+        let run = |kernel: Kernel, threads: usize| {
+            let mut batch =
+                Batch::new(config.clone(), 7, threads, AutoresetMode::NextStep).unwrap();
+            batch.set_kernel(kernel);
+            batch
+                .reset(Some(4), &ResetOptions::default(), None)
+                .unwrap();
+            let a = batch.action_dim();
+            let mut trace = Vec::new();
+            for t in 0..40usize {
+                let actions: Vec<f32> = (0..7 * a)
+                    .map(|i| (((i * 13 + t * 7) % 29) as f32 / 14.0) - 1.0)
+                    .collect();
+                batch.step(&actions).unwrap();
+                trace.extend(batch.observations().iter().map(|v| v.to_bits()));
+            }
+            trace
+        };
+        let reference = run(Kernel::Scalar, 1);
+        assert_eq!(run(Kernel::Auto, 1), reference, "{}", id.id);
+        assert_eq!(run(Kernel::Auto, 2), reference, "{}", id.id);
+        assert_eq!(run(Kernel::Scalar, 2), reference, "{}", id.id);
     }
 }

@@ -68,8 +68,10 @@ fn the_split_bound_accepts_just_below_and_refuses_just_above() {
 
 #[test]
 fn rk4_keeps_its_bound() {
+    // Every preset on RK4 (the fast one's own integrator is the split).
     for preset in Preset::ALL {
-        let config = preset.config();
+        let mut config = preset.config();
+        config.integrator.method = IntegratorMethod::Rk4;
         let model = waveglider_sim::model::Model::new(config.clone()).unwrap();
         let largest = Simulator::largest_dt(&config).unwrap();
         let stiffest = waveglider_sim::sim::stiffest_mode(&model);

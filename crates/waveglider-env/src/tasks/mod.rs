@@ -238,11 +238,12 @@ const fn fast(id: &'static str, task: &'static dyn Task, propeller: bool) -> Env
     }
 }
 
-/// The fast ids' vehicle preset.
-pub const FAST_VEHICLE: &str = "stabilised";
+/// The fast ids' vehicle preset: `stabilised` on the `rk4-split` integrator with the
+/// incremental sea sum.
+pub const FAST_VEHICLE: &str = "stabilised-fast";
 
-/// The fast ids' physics step (s).
-pub const FAST_PHYSICS_DT: f64 = PHYSICS_DT;
+/// The fast ids' physics step (s): 25 per env step of 0.25 s.
+pub const FAST_PHYSICS_DT: f64 = 0.01;
 
 /// Every registered id.
 pub const ENV_IDS: [EnvId; 10] = [

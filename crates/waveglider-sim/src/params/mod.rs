@@ -333,20 +333,30 @@ pub enum Preset {
     PaperLiteral,
     /// The calibrated default with a rudder (the vehicle of the course-keeping tasks).
     Stabilised,
+    /// `stabilised` on the fast numerics: the `rk4-split` integrator and the incremental
+    /// sea sum (the vehicle of the fast ids).
+    StabilisedFast,
 }
 
 impl Preset {
     /// Every preset, in the order of [`Preset::NAMES`].
-    pub const ALL: [Preset; 3] = [Preset::Default, Preset::PaperLiteral, Preset::Stabilised];
+    pub const ALL: [Preset; 4] = [
+        Preset::Default,
+        Preset::PaperLiteral,
+        Preset::Stabilised,
+        Preset::StabilisedFast,
+    ];
 
     /// All preset names, as accepted by [`Preset::from_name`].
-    pub const NAMES: [&'static str; 3] = ["default", "paper-literal", "stabilised"];
+    pub const NAMES: [&'static str; 4] =
+        ["default", "paper-literal", "stabilised", "stabilised-fast"];
 
     /// The preset files, in the order of [`Preset::NAMES`].
-    const FILES: [&'static str; 3] = [
+    const FILES: [&'static str; 4] = [
         include_str!("presets/default.toml"),
         include_str!("presets/paper-literal.toml"),
         include_str!("presets/stabilised.toml"),
+        include_str!("presets/stabilised-fast.toml"),
     ];
 
     /// Looks a preset up by name.
@@ -374,7 +384,8 @@ impl Preset {
     /// copied out. `default` is overrides onto the table's defaults, every other preset
     /// overrides onto `default`.
     pub fn config(self) -> Config {
-        static LOADED: [OnceLock<Config>; 3] = [const { OnceLock::new() }; 3];
+        static LOADED: [OnceLock<Config>; Preset::ALL.len()] =
+            [const { OnceLock::new() }; Preset::ALL.len()];
         LOADED[self as usize]
             .get_or_init(|| {
                 let base = match self {
