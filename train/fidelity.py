@@ -104,15 +104,31 @@ def _interior(v: list[float]) -> bool:
     return v[0] > best_middle and v[3] > best_middle
 
 
-def paper_cases(config: dict[str, Any], dt: float, duration: float = 30.0) -> dict[str, Any]:
-    """mean v_x of the nominal run and every sweep value on ``config`` at ``dt``."""
+FALLBACK_DT = 0.005
+"""The step of a case whose own stability bound refuses the fast ids' step (s)."""
+
+
+def paper_cases(
+    config: dict[str, Any], dt: float, duration: float = 30.0, steps: dict | None = None
+) -> dict[str, Any]:
+    """mean v_x of the nominal run and every sweep value on ``config`` at ``dt`` (a run whose
+    configuration refuses ``dt`` takes :data:`FALLBACK_DT`; ``steps`` records each run's)."""
     out: dict[str, Any] = {}
     for name in (cases.NOMINAL, *cases.SWEEPS):
-        logs = cases.run_case(name, duration=duration, base_config=config, dt=dt)
-        if name == cases.NOMINAL:
-            out[name] = {"mean_vx": cases.mean_vx(logs[cases.NOMINAL])}
-        else:
-            out[name] = {key: cases.mean_vx(log) for key, log in logs.items()}
+        values = {}
+        for key, run_config in cases.case_configs(name, config).items():
+            try:
+                sim = waveglider.Simulator(run_config, dt=dt)
+                used = dt
+            except waveglider.ConfigError:
+                sim = waveglider.Simulator(run_config, dt=FALLBACK_DT)
+                used = FALLBACK_DT
+            if name == cases.NOMINAL:
+                key = "mean_vx"
+            if steps is not None:
+                steps[f"{name}/{key}"] = used
+            values[key] = cases.mean_vx(sim.run(duration, sample_every=0.01))
+        out[name] = values
     return out
 
 
@@ -226,13 +242,15 @@ def markdown(result: dict[str, Any]) -> str:
     )
     lines.append("")
     lines.append(
-        "| case | value | RK4 1 ms (m/s) | fast (m/s) | difference | within 2 % or 0.003 |"
+        "| case | value | RK4 1 ms (m/s) | fast (m/s) | fast step (ms) | difference "
+        "| within 2 % or 0.003 |"
     )
-    lines.append("|---|---|---|---|---|---|")
+    lines.append("|---|---|---|---|---|---|---|")
     for r in c["rows"]:
+        step = 1e3 * r.get("fast_dt_s", meta["fast_dt_s"])
         lines.append(
             f"| {r['case']} | {r['value']} | {r['reference_mean_vx']:+.4f} | "
-            f"{r['fast_mean_vx']:+.4f} | {r['difference']:+.4f} | "
+            f"{r['fast_mean_vx']:+.4f} | {step:g} | {r['difference']:+.4f} | "
             f"{'yes' if r['within'] else 'no'} |"
         )
     kept = sum(t["fast"] == t["reference"] for t in c["trends"].values())
@@ -295,8 +313,11 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     }
     if not args.no_cases:
         reference = paper_cases({}, REFERENCE_DT, duration)
-        fast = paper_cases(numerics, fast_dt, duration)
+        used: dict[str, float] = {}
+        fast = paper_cases(numerics, fast_dt, duration, used)
         result["cases"] = compare_cases(reference, fast)
+        for row in result["cases"]["rows"]:
+            row["fast_dt_s"] = used[f"{row['case']}/{row['value']}"]
     else:
         result["cases"] = {"rows": [], "trends": {}}
     result["tasks"] = {}
