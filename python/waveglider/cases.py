@@ -1,5 +1,6 @@
 """The paper's case studies: the nominal run (Fig. 6) and four parameter sweeps (Figs. 7-10),
-and a study beyond the paper: speed against sea state in irregular JONSWAP head seas.
+and two studies beyond the paper: speed against sea state in irregular JONSWAP head seas, and
+the physics options beyond the paper (docs/model.md §7.1) on the paper's cases.
 
 A case maps *value keys* (the strings used in ``summary.json``: ``"20"``, ``"2.0"``, ``"0.20"``)
 to config overrides. Each override is deep-merged onto a base config (``None``, a preset name,
@@ -17,10 +18,12 @@ wing area ×1, ω = 2.5 rad/s, k = 0.6 rad/m, A = 0.25 m). Every run starts from
 from __future__ import annotations
 
 import copy
+import csv
 import itertools
 import json
 import sys
-from collections.abc import Iterable, Mapping
+import textwrap
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -133,7 +136,74 @@ class SeaStateStudy:
 SEA_STATE_STUDY = SeaStateStudy()
 T_975 = {2: 12.706, 3: 4.303, 4: 3.182, 5: 2.776, 6: 2.571, 8: 2.365, 10: 2.262}
 
+OPTIONS = "options"
+
+OPTION_SETS: dict[str, Overrides] = {
+    "none": {},
+    "froude_krylov": {"hull": {"froude_krylov": True}},
+    "wing_added_mass": {"wing": {"added_mass_factor": 1.0}},
+    "wheeler": {"sea": {"stretching": "wheeler"}},
+    "all": {
+        "hull": {"froude_krylov": True},
+        "wing": {"added_mass_factor": 1.0},
+        "sea": {"stretching": "wheeler"},
+    },
+}
+"""The physics options beyond the paper (docs/model.md §2.3, §3.4, §4.3), each alone and all
+together; ``none`` is the base config unchanged (the old physics, bit for bit)."""
+
+
+@dataclass(frozen=True)
+class OptionsStudy:
+    """Every option set of :data:`OPTION_SETS` on the paper's cases (the nominal run and the
+    four sweeps) and on one JONSWAP head sea over seeds: mean v_x of every run, and for the
+    nominal run wing 1's mean |lift| and the wing's and the hull's pitch amplitudes."""
+
+    sea_height_m: float = 0.6
+    sea_period_s: float = 3.0
+    seeds: tuple[int, ...] = (0, 1, 2, 3)
+
+    @staticmethod
+    def runs_of_a_set() -> dict[str, Overrides]:
+        """Run name (``nominal``, ``joint_limit_deg_45``, ``jonswap_seed0``) → override."""
+        out: dict[str, Overrides] = {NOMINAL: {}}
+        for case, sweep in SWEEPS.items():
+            for value in sweep.values:
+                out[f"{case}_{sweep.key(value)}"] = sweep.override(value)
+        return out
+
+    def sea_runs(self) -> dict[str, Overrides]:
+        """Run name (``jonswap_seed0``) → override of the JONSWAP sea's runs."""
+        return {
+            f"jonswap_seed{seed}": SeaStateStudy.override(
+                self.sea_height_m, self.sea_period_s, seed
+            )
+            for seed in self.seeds
+        }
+
+    def runs(self) -> dict[str, Overrides]:
+        """Value key (``<option set>:<run name>``, e.g. ``wheeler:joint_limit_deg_45``) →
+        config override: the option set's override with the run's merged over it."""
+        per_set = {**self.runs_of_a_set(), **self.sea_runs()}
+        return {
+            options_key(name, run): deep_merge(options, override)
+            for name, options in OPTION_SETS.items()
+            for run, override in per_set.items()
+        }
+
+
+OPTIONS_STUDY = OptionsStudy()
+
 CASE_NAMES: tuple[str, ...] = (NOMINAL, *SWEEPS, SEA_STATE)
+"""The cases ``all`` stands for: the paper's and the sea-state study."""
+EXTRA_CASE_NAMES: tuple[str, ...] = (OPTIONS,)
+"""Cases run only when named (``all`` keeps the paper's outputs): the options study."""
+KNOWN_CASE_NAMES: tuple[str, ...] = (*CASE_NAMES, *EXTRA_CASE_NAMES)
+
+
+def options_key(option_set: str, run: str) -> str:
+    """The value key of one run of the options study."""
+    return f"{option_set}:{run}"
 
 
 # --- configuration ------------------------------------------------------------------------------
@@ -193,25 +263,32 @@ def describe_config(config: BaseConfig) -> str:
 
 
 def select_cases(names: Iterable[str]) -> list[str]:
-    """The requested case names in registry order; ``"all"`` stands for every case."""
+    """The requested case names in registry order; ``"all"`` stands for every case of
+    :data:`CASE_NAMES` (not the extra cases, which run only when named)."""
     requested = set(names)
-    unknown = requested - {*CASE_NAMES, "all"}
+    unknown = requested - {*KNOWN_CASE_NAMES, "all"}
     if unknown:
         raise ValueError(
             f"unknown case(s) {', '.join(sorted(unknown))}; choose from "
-            f"{', '.join(CASE_NAMES)} or all"
+            f"{', '.join(KNOWN_CASE_NAMES)} or all"
         )
-    return [name for name in CASE_NAMES if "all" in requested or name in requested]
+    return [
+        name
+        for name in KNOWN_CASE_NAMES
+        if name in requested or ("all" in requested and name in CASE_NAMES)
+    ]
 
 
 def case_overrides(name: str) -> dict[str, Overrides]:
     """Value key → config override for each run of case ``name``."""
-    if name not in CASE_NAMES:
-        raise ValueError(f"unknown case {name!r}; choose from {', '.join(CASE_NAMES)}")
+    if name not in KNOWN_CASE_NAMES:
+        raise ValueError(f"unknown case {name!r}; choose from {', '.join(KNOWN_CASE_NAMES)}")
     if name == NOMINAL:
         return {NOMINAL: {}}
     if name == SEA_STATE:
         return SEA_STATE_STUDY.runs()
+    if name == OPTIONS:
+        return OPTIONS_STUDY.runs()
     sweep = SWEEPS[name]
     return {sweep.key(value): sweep.override(value) for value in sweep.values}
 
@@ -273,22 +350,31 @@ def run_cases(
     results: dict[str, dict[str, Log]] = {case: {} for case in cases}
     for case, key, sim in tqdm(runs, desc="case studies", unit="run", disable=not progress):
         log = sim.run(duration, sample_every=sample_every)
+        if case == OPTIONS:
+            # One table for the study, no log per run; keep only what its metrics read.
+            results[case][key] = {name: log[name] for name in OPTIONS_LOG_COLUMNS}
+            continue
         write_csv(log, out / "csv" / f"{run_name(case, key)}.csv")
         results[case][key] = log
     write_figures(results, out)
     summary = summarize(results, run_metadata(duration, dt, sample_every, base_config))
+    if OPTIONS in summary:
+        write_options_table(summary[OPTIONS], table_path(out, OPTIONS))
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     return summary
 
 
 def clear_outputs(out_dir: str | Path) -> None:
-    """Removes what an earlier run wrote into ``out_dir`` (the CSV logs, figures and summary
-    of every case), so that a new run never mixes with an old one; other files stay."""
+    """Removes what an earlier run wrote into ``out_dir`` (the CSV logs, tables, figures and
+    summary of every case), so that a new run never mixes with an old one; other files stay."""
     out = Path(out_dir)
     for case in CASE_NAMES:
         figure_path(out, case).unlink(missing_ok=True)
         for key in case_overrides(case):
             (out / "csv" / f"{run_name(case, key)}.csv").unlink(missing_ok=True)
+    for case in EXTRA_CASE_NAMES:
+        figure_path(out, case).unlink(missing_ok=True)
+        table_path(out, case).unlink(missing_ok=True)
     (out / "summary.json").unlink(missing_ok=True)
 
 
@@ -336,6 +422,35 @@ def mean_abs_lift(log: Log, window: float = MEAN_VX_WINDOW_S) -> tuple[float, fl
     return wing1, wing2
 
 
+def amplitude_deg(log: Log, name: str, window: float = WING_ANGLE_WINDOW_S) -> float:
+    """Half the peak-to-peak of angle ``name`` (rad in the log) over the last ``window`` s, in
+    degrees (the wing's amplitude for ``q1``, the hull's pitch amplitude for ``pitch``)."""
+    values = log[name][log["t"] >= _window_start(log, window)]
+    return float(np.degrees(0.5 * (np.max(values) - np.min(values))))
+
+
+def paper_findings(nominal_vx: float, sweeps: Mapping[str, Sequence[float]]) -> int:
+    """How many of the paper's 11 findings (docs/model.md §7) the mean v_x of the nominal run
+    and of the sweeps (case → mean v_x in the order of the sweep's values) meet; the test of
+    finding 4 is the paper's (L = 45° drifts downwave, v > 0)."""
+    lim, area, freq, amp = (list(sweeps[case]) for case in SWEEPS)
+    return sum(
+        [
+            -0.20 <= nominal_vx <= -0.05,
+            lim[0] < 0.0,
+            lim[1] < 0.0,
+            lim[2] > 0.0,
+            lim[3] > 0.0,
+            area[1] < area[0],
+            area[1] - area[2] < area[0] - area[1],
+            freq[0] > min(freq[1:3]),
+            freq[3] > min(freq[1:3]),
+            amp[0] > min(amp[1:3]),
+            amp[3] > min(amp[1:3]),
+        ]
+    )
+
+
 def distance_m(log: Log) -> float:
     """Net x displacement over the run (m): x_end − x_start."""
     return float(log["x"][-1] - log["x"][0])
@@ -350,6 +465,8 @@ def summarize(results: Mapping[str, Mapping[str, Log]], meta: Mapping[str, Any])
             summary[case] = {"mean_vx": mean_vx(log), "distance_m": distance_m(log)}
         elif case == SEA_STATE:
             summary[case] = sea_state_summary(logs)
+        elif case == OPTIONS:
+            summary[case] = options_summary(logs)
         else:
             summary[case] = {key: mean_vx(log) for key, log in logs.items()}
     summary["meta"] = dict(meta)
@@ -429,6 +546,192 @@ def sea_state_figure(logs: Mapping[str, Log], study: SeaStateStudy = SEA_STATE_S
     return figure
 
 
+OPTIONS_LOG_COLUMNS = ("t", "x", "pitch", "q1", "lift1", "lift2")
+"""The log columns the options study's metrics read."""
+
+
+def options_summary(logs: Mapping[str, Log], study: OptionsStudy = OPTIONS_STUDY) -> dict:
+    """Per option set: its override, the nominal run's mean v_x, wing 1's mean |lift| (N) and
+    the wing's and the hull's pitch amplitudes (°, last 6 s), each sweep's mean v_x, the
+    JONSWAP sea's mean v_x over the seeds (95 % interval, each seed's) and the findings met."""
+    sets = {}
+    for name, options in OPTION_SETS.items():
+
+        def vx(run: str, name: str = name) -> float:
+            return mean_vx(logs[options_key(name, run)])
+
+        nominal = logs[options_key(name, NOMINAL)]
+        sweeps = {
+            case: {sweep.key(v): vx(f"{case}_{sweep.key(v)}") for v in sweep.values}
+            for case, sweep in SWEEPS.items()
+        }
+        seeds = {seed: vx(f"jonswap_seed{seed}") for seed in study.seeds}
+        sets[name] = {
+            "overrides": options,
+            "nominal": {
+                "mean_vx": mean_vx(nominal),
+                "mean_abs_lift1_n": mean_abs_lift(nominal)[0],
+                "wing_amplitude_deg": amplitude_deg(nominal, "q1"),
+                "pitch_amplitude_deg": amplitude_deg(nominal, "pitch"),
+            },
+            **sweeps,
+            "jonswap": {**mean_with_interval(seeds.values()), "seeds": seeds},
+            "findings": paper_findings(
+                mean_vx(nominal), {case: list(v.values()) for case, v in sweeps.items()}
+            ),
+        }
+    return {
+        "jonswap_sea": {
+            "significant_height_m": study.sea_height_m,
+            "peak_period_s": study.sea_period_s,
+            "seeds": list(study.seeds),
+        },
+        "angle_window_s": WING_ANGLE_WINDOW_S,
+        "findings_of": 11,
+        "sets": sets,
+    }
+
+
+def options_table(entry: Mapping[str, Any]) -> tuple[list[str], list[list[Any]]]:
+    """The options study's table: a header and one row per option set (numbers unrounded)."""
+    header = ["options", "nominal_mean_vx"]
+    first = next(iter(entry["sets"].values()))
+    for case in SWEEPS:
+        header += [f"{case}_{key}_mean_vx" for key in first[case]]
+    header += ["jonswap_mean_vx", *(f"jonswap_seed{s}_mean_vx" for s in first["jonswap"]["seeds"])]
+    header += [
+        "nominal_mean_abs_lift1_n",
+        "nominal_wing_amplitude_deg",
+        "nominal_pitch_amplitude_deg",
+        "findings",
+    ]
+    rows = []
+    for name, row in entry["sets"].items():
+        nominal = row["nominal"]
+        values: list[Any] = [name, nominal["mean_vx"]]
+        for case in SWEEPS:
+            values += list(row[case].values())
+        values += [row["jonswap"]["mean_vx"], *row["jonswap"]["seeds"].values()]
+        values += [
+            nominal["mean_abs_lift1_n"],
+            nominal["wing_amplitude_deg"],
+            nominal["pitch_amplitude_deg"],
+            row["findings"],
+        ]
+        rows.append(values)
+    return header, rows
+
+
+def write_options_table(entry: Mapping[str, Any], path: Path) -> None:
+    """Writes the options study's table as CSV (floats to 9 significant digits)."""
+    header, rows = options_table(entry)
+    with path.open("w", newline="", encoding="utf-8") as file:
+        writer = csv.writer(file)
+        writer.writerow(header)
+        for row in rows:
+            writer.writerow([CSV_FORMAT % v if isinstance(v, float) else v for v in row])
+
+
+def options_markdown(entry: Mapping[str, Any]) -> str:
+    """The options study's table in Markdown, rounded as docs/model.md §7.1 shows it."""
+    sea = entry["jonswap_sea"]
+    seeds = sea["seeds"]
+    header = (
+        "| options | nominal v_x | L = 20/30/45/60° v_x | S ×1/2/4 v_x | ω = 1.5/2/2.5/3 v_x "
+        "| A = 0.15/0.20/0.25/0.30 v_x "
+        f"| JONSWAP H_s {sea['significant_height_m']:g} m T_p {sea['peak_period_s']:g} s v_x "
+        f"(seeds {seeds[0]}–{seeds[-1]}) | nominal mean \\|lift\\| (N) "
+        "| nominal wing amplitude (°) | nominal pitch amplitude (°) | findings |"
+    )
+    lines = [header, "|" + "---|" * 11]
+
+    def joined(values: Iterable[float]) -> str:
+        return " / ".join(f"{v:+.3f}" for v in values)
+
+    for name, row in entry["sets"].items():
+        nominal = row["nominal"]
+        sweeps = " | ".join(joined(row[case].values()) for case in SWEEPS)
+        sea_vx = row["jonswap"]
+        lines.append(
+            f"| {name} | {nominal['mean_vx']:+.3f} | {sweeps} "
+            f"| {sea_vx['mean_vx']:+.3f} ({joined(sea_vx['seeds'].values())}) "
+            f"| {nominal['mean_abs_lift1_n']:.1f} | {nominal['wing_amplitude_deg']:.1f} "
+            f"| {nominal['pitch_amplitude_deg']:.1f} | {row['findings']}/{entry['findings_of']} |"
+        )
+    return "\n".join(lines)
+
+
+def options_figure(logs: Mapping[str, Log], study: OptionsStudy = OPTIONS_STUDY) -> Figure:
+    """Per option set: mean v_x (nominal and the JONSWAP sea with its seeds and 95 % interval),
+    mean v_x against the joint limit, wing 1's mean |lift| and the wing's amplitude."""
+    entry = options_summary(logs, study)
+    sets = entry["sets"]
+    names = list(sets)
+    at = np.arange(len(names))
+    figure = Figure(figsize=(11, 7), layout="constrained")
+    (ax_vx, ax_lim), (ax_lift, ax_amp) = figure.subplots(2, 2)
+    width = 0.38
+    nominal_vx = [sets[n]["nominal"]["mean_vx"] for n in names]
+    ax_vx.bar(at - width / 2, nominal_vx, width, label="nominal (regular sea)")
+    sea_means = np.array([sets[n]["jonswap"]["mean_vx"] for n in names])
+    low = sea_means - np.array([sets[n]["jonswap"]["ci95"][0] for n in names])
+    high = np.array([sets[n]["jonswap"]["ci95"][1] for n in names]) - sea_means
+    sea = entry["jonswap_sea"]
+    ax_vx.bar(
+        at + width / 2,
+        sea_means,
+        width,
+        yerr=[low, high],
+        capsize=3,
+        label=f"JONSWAP $H_s$ {sea['significant_height_m']:g} m, "
+        f"$T_p$ {sea['peak_period_s']:g} s (95 % CI)",
+    )
+    for i, n in enumerate(names):
+        seeds = list(sets[n]["jonswap"]["seeds"].values())
+        ax_vx.plot([i + width / 2] * len(seeds), seeds, ".", color="0.3")
+    ax_vx.set(
+        ylabel="mean $v_x$ (m/s)",
+        title=f"(a) Mean $v_x$, last {MEAN_VX_WINDOW_S:g} s (negative = countercurrent)",
+    )
+    low_end, high_end = ax_vx.get_ylim()
+    ax_vx.set_ylim(low_end, high_end + 0.35 * (high_end - low_end))  # room for the legend
+    ax_vx.legend(fontsize="small", loc="upper center", ncols=2)
+    sweep = SWEEPS["joint_limit_deg"]
+    for (n, row), style in zip(sets.items(), itertools.cycle(("o-", "s--", "^:")), strict=False):
+        ax_lim.plot(sweep.values, list(row["joint_limit_deg"].values()), style, label=n)
+    ax_lim.set(xlabel=sweep.axis_label, ylabel="mean $v_x$ (m/s)", title="(b) Mean $v_x$ against L")
+    ax_lim.set_xticks(sweep.values)
+    ax_lim.legend(fontsize="small")
+    lift = [sets[n]["nominal"]["mean_abs_lift1_n"] for n in names]
+    ax_lift.bar(at, lift, color="tab:green")
+    ax_lift.set(
+        ylabel="mean |lift| (N)",
+        title=f"(c) Nominal: wing 1 mean |lift|, last {MEAN_VX_WINDOW_S:g} s",
+    )
+    amplitude = [sets[n]["nominal"]["wing_amplitude_deg"] for n in names]
+    ax_amp.bar(at, amplitude, color="tab:purple")
+    ax_amp.set(
+        ylabel="amplitude (deg)",
+        title=f"(d) Nominal: wing 1 amplitude, last {WING_ANGLE_WINDOW_S:g} s",
+    )
+    for ax in (ax_vx, ax_lift, ax_amp):
+        labels = [
+            f"{textwrap.fill(n.replace('_', ' '), 10)}\n{sets[n]['findings']}/{entry['findings_of']}"
+            for n in names
+        ]
+        ax.set_xticks(at, labels, fontsize="small")
+    for ax in (ax_vx, ax_lim, ax_lift, ax_amp):
+        ax.axhline(0.0, color="k", linewidth=0.8)
+        ax.grid(True, alpha=0.4)
+    figure.suptitle("Physics options beyond the paper (labels: option set, paper findings met)")
+    return figure
+
+
+def table_path(out_dir: str | Path, case: str) -> Path:
+    """Where the table of an extra case is written."""
+    return Path(out_dir) / f"{case}.csv"
+
+
 def write_csv(log: Log, path: Path) -> None:
     """Writes a log as CSV: a header of the log keys, one row per sample."""
     columns = np.column_stack([np.asarray(column, dtype=float) for column in log.values()])
@@ -441,12 +744,15 @@ def figure_path(out_dir: str | Path, case: str) -> Path:
 
 
 def write_figures(results: Mapping[str, Mapping[str, Log]], out_dir: str | Path) -> None:
-    """One PNG per case: the Fig. 6-style panels for nominal, a Figs. 7-10-style page per sweep."""
+    """One PNG per case: the Fig. 6-style panels for nominal, a Figs. 7-10-style page per sweep,
+    the sea-state and the options studies' panels."""
     for case, logs in results.items():
         if case == NOMINAL:
             figure = nominal_figure(logs[NOMINAL])
         elif case == SEA_STATE:
             figure = sea_state_figure(logs)
+        elif case == OPTIONS:
+            figure = options_figure(logs)
         else:
             figure = sweep_figure(case, logs)
         figure.savefig(figure_path(out_dir, case), dpi=FIGURE_DPI)

@@ -24,7 +24,18 @@ from pathlib import Path
 from typing import Any
 
 import waveglider
-from waveglider.cases import CASE_NAMES, NOMINAL, SEA_STATE, figure_path, run_cases
+from waveglider.cases import (
+    CASE_NAMES,
+    EXTRA_CASE_NAMES,
+    KNOWN_CASE_NAMES,
+    NOMINAL,
+    OPTIONS,
+    SEA_STATE,
+    figure_path,
+    options_markdown,
+    run_cases,
+    table_path,
+)
 
 EXIT_OK = 0
 EXIT_FAILURE = 1
@@ -237,14 +248,19 @@ def _add_cases_command(commands: argparse._SubParsersAction) -> None:
     cases = commands.add_parser(
         "cases",
         help="run the paper's case studies (nominal run and parameter sweeps)",
-        description="Run the paper's case studies; write CSV logs, PNG figures and summary.json.",
+        description="Run the paper's case studies; write CSV logs, PNG figures and summary.json. "
+        f"The {OPTIONS} case (the physics options beyond the paper, each alone and all "
+        "together, on the paper's cases and a JONSWAP sea: 100 runs) writes one table, "
+        f"{OPTIONS}.csv, and {OPTIONS}.png instead of a CSV log per run, and prints the table.",
     )
     cases.add_argument(
         "--case",
         action="append",
-        choices=[*CASE_NAMES, "all"],
+        choices=[*KNOWN_CASE_NAMES, "all"],
         metavar="NAME",
-        help=f"case to run, repeatable: {', '.join(CASE_NAMES)} or all (default: all)",
+        help=f"case to run, repeatable: {', '.join(KNOWN_CASE_NAMES)} or all (default: all; "
+        f"all is {', '.join(CASE_NAMES)}; {', '.join(EXTRA_CASE_NAMES)} runs only when named: "
+        "its 100 runs take about as long as all the others)",
     )
     cases.add_argument(
         "--duration", type=positive_float, default=30.0, help="seconds per run (default: 30)"
@@ -282,6 +298,16 @@ def format_summary(summary: Mapping[str, Any]) -> str:
                     low, high = r["ci95"]
                     ci = f"95 % CI [{low:+.4f}, {high:+.4f}], {r['n']} seeds"
                     rows.append((case, f"{unit} {key}", f"{r['mean_vx']:+.4f}", ci))
+        elif case == OPTIONS:
+            for name, r in results["sets"].items():
+                nominal = r["nominal"]
+                note = (
+                    f"nominal; JONSWAP {r['jonswap']['mean_vx']:+.4f}, "
+                    f"|lift| {nominal['mean_abs_lift1_n']:.2f} N, "
+                    f"wing {nominal['wing_amplitude_deg']:.1f}°, "
+                    f"{r['findings']}/{results['findings_of']} findings"
+                )
+                rows.append((case, name, f"{nominal['mean_vx']:+.4f}", note))
         else:
             rows.extend((case, key, f"{vx:+.4f}", "") for key, vx in results.items())
     widths = [max(len(row[i]) for row in rows) for i in range(3)]
@@ -293,10 +319,13 @@ def format_summary(summary: Mapping[str, Any]) -> str:
 
 def _written_files(out_dir: Path, summary: Mapping[str, Any]) -> str:
     figures = ", ".join(figure_path(out_dir, case).name for case in summary if case != "meta")
-    return (
-        f"wrote {out_dir / 'summary.json'}, CSV logs in {out_dir / 'csv'}, "
-        f"figures in {out_dir}: {figures}"
-    )
+    logs = any(case in CASE_NAMES for case in summary)
+    written = [str(out_dir / "summary.json")]
+    written += [f"CSV logs in {out_dir / 'csv'}"] if logs else []
+    written += [
+        f"table {table_path(out_dir, case)}" for case in summary if case in EXTRA_CASE_NAMES
+    ]
+    return f"wrote {', '.join(written)}, figures in {out_dir}: {figures}"
 
 
 def _run_cases_command(args: argparse.Namespace) -> int:
@@ -324,6 +353,10 @@ def _run_cases_command(args: argparse.Namespace) -> int:
         print(f"waveglider: simulation failed: {err}", file=sys.stderr)
         return EXIT_FAILURE
     print(format_summary(summary))
+    if OPTIONS in summary:
+        print()
+        print(options_markdown(summary[OPTIONS]))
+        print()
     print(_written_files(args.out, summary))
     return EXIT_OK
 
