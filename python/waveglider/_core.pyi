@@ -48,17 +48,22 @@ ConfigLike: TypeAlias = dict[str, Any] | str | os.PathLike[str] | None
 class Simulator:
     """The WAVE glider: an ellipsoidal hull (6 DoF) with two hinged wings (2 DoF) in a sea
     (the paper's regular Airy wave by default, or an irregular, directional JONSWAP or
-    Pierson–Moskowitz sea; ``[sea]`` and ``[current]`` tables), integrated by RK4 with
-    quaternion attitude.
+    Pierson–Moskowitz sea; ``[sea]`` and ``[current]`` tables), integrated by RK4 (or, with
+    ``{"integrator": {"method": "rk4-split"}}``, by RK4 with the wings' stop contacts split
+    off and substepped, which allows steps of 10 ms and more) with quaternion attitude.
 
     Args:
         config: ``None`` for the calibrated ``"default"`` preset; a preset name
-            (``"default"``, ``"paper-literal"``, ``"stabilised"``); a path to a TOML file (an optional top-level
+            (``"default"``, ``"paper-literal"``, ``"stabilised"``, ``"stabilised-fast"``); a path
+            to a TOML file (an optional top-level
             ``preset = "..."`` key picks the base, every other key overrides it); or a dict of
             overrides in the same nested shape, e.g. ``{"joint": {"limit_deg": 30}}``.
-        dt: physics step (s), in (0, 0.05] and within RK4's stability bound for the
-            configuration: dt·λ ≤ 2.5 for the stiffest rate λ its parameters imply (3.5 ms
-            for the default preset, 2.0 ms for ``paper-literal``). Default 0.001.
+        dt: physics step (s), in (0, 0.05] and within the integrator's stability bound for
+            the configuration: for RK4 dt·λ ≤ 2.5 for the stiffest rate λ its parameters imply
+            (3.5 ms for the default preset, 2.0 ms for ``paper-literal``); for ``rk4-split``
+            the same for every mode but the stops' (25 ms for ``default``, 14 ms for
+            ``stabilised-fast``), with the stop substeps at most
+            ``integrator.max_stop_substeps``. Default 0.001.
 
     Raises:
         waveglider.ConfigError: unknown key, wrong type, NaN or out-of-range value, a dt

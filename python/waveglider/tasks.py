@@ -1,5 +1,7 @@
 """The irregular-sea tasks: ``WaveGlider-v1`` / ``WaveGliderWings-v1`` (upwave transit),
-``WaveGliderWaypoint-v0`` and ``WaveGliderStation-v0``.
+``WaveGliderWaypoint-v0`` and ``WaveGliderStation-v0``, and the same tasks on the fast
+physics, ``WaveGlider-v2`` / ``WaveGliderWings-v2``, ``WaveGliderWaypoint-v1`` and
+``WaveGliderStation-v1``.
 
 Their docstrings' tables (actions, observation, arguments) are written from the Rust core's
 spec of each id when this module is imported, so they cannot drift from it."""
@@ -158,6 +160,9 @@ _TRANSIT = (
     - v1: irregular, directional seas with a current; the ``stabilised`` vehicle with a rudder
       autopilot; observations a real glider measures (no wave phase); sensor noise; domain
       randomisation. ``WaveGlider-v0`` (one regular wave from dead ahead) is unchanged.
+    - v2: the same task on the fast physics (the ``stabilised-fast`` vehicle: the
+      ``rk4-split`` integrator and the incremental sea sum, at a 10 ms physics step); its
+      main metric is the episode return. v1 is unchanged.
 """
 )
 
@@ -197,6 +202,8 @@ _WAYPOINT = (
     ## Version History
 
     - v0: initial version.
+    - v1: the fast physics (as transit v2); eight legs of 40–100 m in 4800 steps (1200 s),
+      currents up to 0.3 m/s; the main metric is the episode return. v0 is unchanged.
 """
 )
 
@@ -231,6 +238,8 @@ _STATION = (
     ## Version History
 
     - v0: initial version.
+    - v1: the fast physics (as transit v2); currents up to 0.25 m/s; the main metric is the
+      episode return. v0 is unchanged.
 """
 )
 
