@@ -1,12 +1,12 @@
 """Throughput of the simulator and the environments, as a table and JSON.
 
     waveglider bench [--quick] [--json out.json] [--ppo]
-    waveglider bench --env ID|all [--num-envs N ...] [--threads T ...]
+    waveglider bench --env ID [ID ...]|all [--num-envs N ...] [--threads T ...]
                      [--kernel scalar|auto ...] [--steps S] [--json out.json] [--ppo]
     python bench/throughput.py ...   (the same)
 
-With ``--env``, one id (or every registered id) is measured through its vector env: for each
-batch size, thread count and kernel, env steps/s, env steps/s per core, physics steps/s per
+With ``--env``, the given ids (or every registered id) are measured in one run, each through
+its vector env: for each batch size, thread count and kernel, env steps/s, env steps/s per core, physics steps/s per
 core, the real-time factor per core (simulated seconds per wall second per core) and the
 lane kernel's gain over the scalar one; with ``--ppo``, the env's share of an SB3 PPO run's
 wall time on that id (N = 16, torch on one thread).
@@ -345,7 +345,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser.add_argument("--json", help="write the results to this file")
     parser.add_argument("--ppo", action="store_true", help="also time an SB3 PPO run")
     parser.add_argument(
-        "--env", help="measure this registered id (or 'all') through its vector env"
+        "--env", nargs="+", help="measure these registered ids (or 'all'), in one run"
     )
     parser.add_argument("--num-envs", type=int, nargs="+", default=[64], metavar="N")
     parser.add_argument("--threads", type=int, nargs="+", default=[1, 2], metavar="T")
@@ -353,7 +353,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser.add_argument("--steps", type=int, default=None, help="env steps per batch of 16")
     args = parser.parse_args(argv)
     if args.env is not None:
-        ids = _core.env_ids() if args.env == "all" else [args.env]
+        ids = list(_core.env_ids()) if args.env == ["all"] else list(args.env)
         unknown = [i for i in ids if i not in _core.env_ids()]
         if unknown:
             parser.error(

@@ -5,7 +5,8 @@
     waveglider replay [--env ID] [--policy scripted|DIR] [--out VIDEO.mp4|.gif] [--seed N]
                       [--steps N] [--no-video] [--no-progress]
     waveglider bench [--quick] [--json PATH] [--ppo]
-                     [--env ID|all [--num-envs N...] [--threads T...] [--kernel K...] [--steps S]]
+                     [--env ID...|all [--num-envs N...] [--threads T...] [--kernel K...]
+                     [--steps S]]
     waveglider --version
 
 Exit codes (``EXIT_*``): 0 success, 1 simulation failure, 2 bad arguments or configuration
@@ -157,7 +158,8 @@ def _add_bench_command(commands: argparse._SubParsersAction) -> None:
     bench.add_argument(
         "--env",
         metavar="ID",
-        help="measure one registered id (or 'all') through its vector env instead",
+        nargs="+",
+        help="measure these registered ids (or 'all') through their vector envs, in one run",
     )
     bench.add_argument(
         "--num-envs", type=int, nargs="+", metavar="N", help="batch sizes for --env (64)"
@@ -222,9 +224,10 @@ def _run_bench_command(args: argparse.Namespace) -> int:
     per_env = [args.num_envs, args.threads, args.kernel, args.steps]
     if args.env is None and any(v is not None for v in per_env):
         return _usage_error("--num-envs, --threads, --kernel and --steps need --env ID")
-    if args.env is not None and args.env != "all" and args.env not in _core.env_ids():
+    unknown = [e for e in args.env or [] if e != "all" and e not in _core.env_ids()]
+    if unknown:
         known = ", ".join(_core.env_ids())
-        return _usage_error(f"--env: expected one of {known} or all, got {args.env!r}")
+        return _usage_error(f"--env: expected one of {known} or all, got {unknown[0]!r}")
     for name, values in (("--num-envs", args.num_envs), ("--threads", args.threads)):
         if values is not None and any(v < 1 for v in values):
             return _usage_error(f"{name}: expected positive integers, got {values}")
@@ -235,7 +238,7 @@ def _run_bench_command(args: argparse.Namespace) -> int:
     argv += ["--json", args.json] if args.json else []
     argv += ["--ppo"] if args.ppo else []
     if args.env is not None:
-        argv += ["--env", args.env]
+        argv += ["--env", *args.env]
         argv += ["--num-envs", *map(str, args.num_envs)] if args.num_envs else []
         argv += ["--threads", *map(str, args.threads)] if args.threads else []
         argv += ["--kernel", *args.kernel] if args.kernel else []
