@@ -354,3 +354,26 @@ def test_motion_history_and_privileged_info_through_gymnasium():
         PrivilegedDict(plain)
     with pytest.raises(waveglider.ConfigError, match="motion_history"):
         gym.make("WaveGliderWings-v2", motion_history=9)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"motion_history": 1.5}, "motion_history must be a non-negative integer, got 1.5"),
+        ({"motion_history": -1}, "motion_history must be a non-negative integer, got -1"),
+        ({"privileged_info": 1}, "privileged_info must be True or False, got 1"),
+    ],
+)
+def test_bad_history_and_privileged_arguments_name_the_argument(kwargs, message):
+    with pytest.raises(InvalidInputError, match=re.escape(message)):
+        gym.make("WaveGliderWings-v2", **kwargs)
+
+
+def test_a_saved_state_with_a_bad_history_is_refused_by_name():
+
+    env = gym.make("WaveGliderWings-v2", motion_history=2)
+    env.reset(seed=1)
+    state = env.unwrapped.get_state()
+    assert len(state["history"]) == 11 * 9 and state["history_filled"] is True
+    with pytest.raises(InvalidInputError, match=r"state\[`history`\] must hold 99 floats, got 3"):
+        env.unwrapped.set_state(dict(state, history=[0.0, 1.0, 2.0]))
