@@ -57,6 +57,21 @@ pub enum Release {
     Fast,
 }
 
+impl Release {
+    /// `first` for the first ids, `fast` for the fast ones.
+    pub fn pick<T>(self, first: T, fast: T) -> T {
+        match self {
+            Release::First => first,
+            Release::Fast => fast,
+        }
+    }
+
+    /// The main metric: the first ids' own, or [`RETURN`] on the fast ids.
+    pub fn metric(self, first: Metric) -> Metric {
+        self.pick(first, RETURN)
+    }
+}
+
 /// A task's main metric for comparing policies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Metric {

@@ -13,7 +13,7 @@ use crate::draw::Episode;
 use crate::episode::Termination;
 use crate::info::{DISTANCE, ELAPSED, ENERGY, InfoField, PROGRESS};
 use crate::tasks::sea::{self, SeaTask};
-use crate::tasks::{Metric, Outcome, RETURN, Release};
+use crate::tasks::{Metric, Outcome, Release};
 
 /// The station-keeping task.
 #[derive(Debug, Clone, Copy)]
@@ -35,10 +35,7 @@ const INFO: [InfoField; 4] = [PROGRESS, ENERGY, ELAPSED, DISTANCE];
 
 impl SeaTask for Station {
     fn name(&self) -> &'static str {
-        match self.release {
-            Release::First => "StationV0",
-            Release::Fast => "StationV1",
-        }
+        self.release.pick("StationV0", "StationV1")
     }
 
     fn own_arguments(&self) -> &'static [&'static str] {
@@ -49,10 +46,7 @@ impl SeaTask for Station {
         EnvConfig {
             rudder: RudderMode::Action,
             max_episode_steps: 960,
-            current_speed_range_m_s: match self.release {
-                Release::First => [0.0, 0.1],
-                Release::Fast => [0.0, 0.25],
-            },
+            current_speed_range_m_s: self.release.pick([0.0, 0.1], [0.0, 0.25]),
             ..base
         }
     }
@@ -74,13 +68,10 @@ impl SeaTask for Station {
     }
 
     fn metric(&self) -> Metric {
-        match self.release {
-            Release::First => Metric {
-                name: "mean distance from the station (m)",
-                lower_is_better: true,
-            },
-            Release::Fast => RETURN,
-        }
+        self.release.metric(Metric {
+            name: "mean distance from the station (m)",
+            lower_is_better: true,
+        })
     }
 
     /// The station at the start point (no draws); the start heading is upwave.

@@ -13,7 +13,7 @@ use crate::draw::Episode;
 use crate::episode::Termination;
 use crate::info::{ELAPSED, ENERGY, InfoField, PROGRESS};
 use crate::tasks::sea::{self, SeaTask};
-use crate::tasks::{Metric, Outcome, RETURN, Release};
+use crate::tasks::{Metric, Outcome, Release};
 
 /// The transit task.
 #[derive(Debug, Clone, Copy)]
@@ -35,10 +35,7 @@ const INFO: [InfoField; 3] = [PROGRESS, ENERGY, ELAPSED];
 
 impl SeaTask for Transit {
     fn name(&self) -> &'static str {
-        match self.release {
-            Release::First => "TransitV1",
-            Release::Fast => "TransitV2",
-        }
+        self.release.pick("TransitV1", "TransitV2")
     }
 
     fn own_arguments(&self) -> &'static [&'static str] {
@@ -69,13 +66,10 @@ impl SeaTask for Transit {
     }
 
     fn metric(&self) -> Metric {
-        match self.release {
-            Release::First => Metric {
-                name: "mean speed made good (m/s)",
-                lower_is_better: false,
-            },
-            Release::Fast => RETURN,
-        }
+        self.release.metric(Metric {
+            name: "mean speed made good (m/s)",
+            lower_is_better: false,
+        })
     }
 
     /// No goals; the start heading is −x, against the mean waves of the task's frame.

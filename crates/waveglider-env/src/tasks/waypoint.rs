@@ -16,7 +16,7 @@ use crate::draw::Episode;
 use crate::episode::Termination;
 use crate::info::{DISTANCE, ELAPSED, ENERGY, InfoField, PROGRESS, WAYPOINT};
 use crate::tasks::sea::{self, SeaTask};
-use crate::tasks::{Metric, Outcome, RETURN, Release};
+use crate::tasks::{Metric, Outcome, Release};
 
 /// The waypoint task.
 #[derive(Debug, Clone, Copy)]
@@ -38,10 +38,7 @@ const INFO: [InfoField; 5] = [PROGRESS, ENERGY, ELAPSED, DISTANCE, WAYPOINT];
 
 impl SeaTask for Waypoint {
     fn name(&self) -> &'static str {
-        match self.release {
-            Release::First => "WaypointV0",
-            Release::Fast => "WaypointV1",
-        }
+        self.release.pick("WaypointV0", "WaypointV1")
     }
 
     fn own_arguments(&self) -> &'static [&'static str] {
@@ -104,13 +101,10 @@ impl SeaTask for Waypoint {
     }
 
     fn metric(&self) -> Metric {
-        match self.release {
-            Release::First => Metric {
-                name: "waypoints reached (fraction)",
-                lower_is_better: false,
-            },
-            Release::Fast => RETURN,
-        }
+        self.release.metric(Metric {
+            name: "waypoints reached (fraction)",
+            lower_is_better: false,
+        })
     }
 
     /// The course: three draws shuffling the four quadrants around the upwave direction,

@@ -25,7 +25,7 @@ pub fn solve_spd5(a: &Matrix5, b: &Vector5) -> Option<Vector5> {
 
 /// x with A x = b, or None if a pivot is not positive (A not positive definite, or not finite).
 ///
-/// The textbook loops (kept in the tests as `solve_spd_loops`, which this matches bit for
+/// The textbook loops ([`solve_spd_lanes`], which this matches bit for
 /// bit) written out with every index constant: the optimiser does not unroll the triangular
 /// loops itself, and the rolled form cost about three times the instructions.
 /// l_ij (i > j) are the multipliers, d_j the pivots, w_jk = l_jk d_k. The pivots are tested
@@ -159,53 +159,13 @@ mod tests {
     use super::*;
     use nalgebra::Cholesky;
 
-    /// The LDLᵀ loops that [`solve_spd5`] writes out, for any size.
+    /// The LDLᵀ loops that [`solve_spd5`] writes out: [`solve_spd_lanes`] on one lane.
     fn solve_spd_loops<const N: usize>(
         a: &SMatrix<f64, N, N>,
         b: &SVector<f64, N>,
     ) -> Option<SVector<f64, N>> {
-        let mut l = [[0.0f64; N]; N];
-        let mut d = [0.0f64; N];
-        let mut inv_d = [0.0f64; N];
-        for j in 0..N {
-            let mut w = [0.0f64; N];
-            let mut pivot = a[(j, j)];
-            for k in 0..j {
-                w[k] = l[j][k] * d[k];
-                pivot -= w[k] * l[j][k];
-            }
-            if !(pivot > 0.0 && pivot.is_finite()) {
-                return None;
-            }
-            d[j] = pivot;
-            inv_d[j] = 1.0 / pivot;
-            for i in j + 1..N {
-                let mut s = a[(i, j)];
-                for k in 0..j {
-                    s -= l[i][k] * w[k];
-                }
-                l[i][j] = s * inv_d[j];
-            }
-        }
-        let mut x = [0.0f64; N];
-        for i in 0..N {
-            let mut s = b[i];
-            for k in 0..i {
-                s -= l[i][k] * x[k];
-            }
-            x[i] = s;
-        }
-        for i in 0..N {
-            x[i] *= inv_d[i];
-        }
-        for i in (0..N).rev() {
-            let mut s = x[i];
-            for k in i + 1..N {
-                s -= l[k][i] * x[k];
-            }
-            x[i] = s;
-        }
-        x.iter().all(|v| v.is_finite()).then(|| SVector::from(x))
+        let (x, ok) = solve_spd_lanes(a, b);
+        ok.then_some(x)
     }
 
     fn spd(seed: u64) -> Matrix5 {
