@@ -20,8 +20,8 @@ from waveglider import controllers
 RESULTS = Path(__file__).parents[1] / "train" / "results"
 
 
-def obs_of(env_id: str, **values: float) -> np.ndarray:
-    ix = controllers.layout(env_id)
+def obs_of(env_id: str, history: int = 0, **values: float) -> np.ndarray:
+    ix = controllers.layout(env_id, history)
     obs = np.zeros((1, len(ix)), np.float32)
     for name, value in values.items():
         obs[0, ix[name]] = value
@@ -101,6 +101,56 @@ def test_transit_schedules_the_stops_on_the_sensed_heave_rate():
     assert commands("WaveGliderWings-v1", wings)["limit1"] == pytest.approx(40.0, abs=1e-3)
 
 
+def test_the_wave_aware_law_adds_the_rates_change_over_the_last_step():
+    # 0.5 m/s of heave rate after 0.3 one control step (0.25 s) earlier: 0.8 m/s² upward;
+    # q from 0.1 to −0.1 rad/s: −0.8 rad/s².
+    env_id = "WaveGlider-v2"
+    g = controllers.GuidanceGains(
+        base_deg=30.0,
+        heave_deg_per_m_s=20.0,
+        heave_accel_deg_per_m_s2=5.0,
+        pitch_accel_deg_per_rad_s2=2.5,
+    )
+    assert controllers.control_dt(env_id) == 0.25 and g.needs_history
+    values = {"heave_rate": 0.5, "heave_rate_prev1": 0.3, "q": -0.1, "q_prev1": 0.1}
+    for history in (1, 3):
+        obs = obs_of(env_id, history, **values)
+        limit = commands(env_id, controllers.transit(obs, g, env_id))["limit1"]
+        assert limit == pytest.approx(30.0 + 10.0 + 5.0 * 0.8 - 2.5 * 0.8, abs=1e-3)
+    # Without a history the law refuses to guess, naming the gains and the option.
+    with pytest.raises(ValueError, match="motion_history"):
+        controllers.transit(obs_of(env_id, heave_rate=0.5), g, env_id)
+    # An observation of no known width is refused by its width.
+    with pytest.raises(ValueError, match="got 30"):
+        controllers.transit(np.zeros((1, 30), np.float32), g, env_id)
+    # Zero acceleration gains: the plain law, bitwise, whatever the history says.
+    plain = controllers.GuidanceGains(base_deg=30.0, heave_deg_per_m_s=20.0)
+    with_history = obs_of(env_id, 2, **values)
+    np.testing.assert_array_equal(
+        controllers.transit(with_history, plain, env_id),
+        controllers.transit(with_history[:, : len(controllers.layout(env_id))], plain, env_id),
+    )
+
+
+def test_the_wave_aware_law_plays_through_the_harness_on_an_env_with_history():
+    g = controllers.GuidanceGains(base_deg=28.0, heave_deg_per_m_s=16.0)
+    wave = controllers.GuidanceGains(
+        base_deg=28.0, heave_deg_per_m_s=16.0, heave_accel_deg_per_m_s2=3.0
+    )
+    env_id = "WaveGliderWings-v2"
+    run = lambda gains: harness.run(
+        controllers.controller_policy(env_id, gains),
+        env_id,
+        2,
+        seed=7,
+        max_episode_steps=40,
+        motion_history=1,
+    )
+    plain, aware = run(g), run(wave)
+    assert [e.sea for e in plain] == [e.sea for e in aware]
+    assert all(a.progress_m != b.progress_m for a, b in zip(plain, aware, strict=True))
+
+
 @pytest.mark.parametrize(
     "env_id",
     [
@@ -161,7 +211,8 @@ def test_a_residual_runs_controller_is_the_tuned_controller_of_its_id():
 
 
 def test_the_tuning_seeds_are_not_the_held_out_seeds():
-    for env_id, (_, tuning_episodes) in guidance.TUNING.items():
+    budgets = {**guidance.TUNING, **{k: (a, c) for k, (a, _, c) in guidance.FAST.items()}}
+    for env_id, (_, tuning_episodes) in budgets.items():
         tuning = set(range(harness.TUNING_SEED, harness.TUNING_SEED + tuning_episodes))
         h = harness.held_out(env_id)
         held_out = set(range(h.seed, h.seed + h.episodes))
@@ -182,8 +233,24 @@ def test_committed_guidance_gains_are_in_their_search_space():
     tuned = json.loads(path.read_text())
     assert set(tuned) == set(evaluate.TASK_IDS)
     for env_id, entry in tuned.items():
-        assert entry["evaluations"] == guidance.TUNING[env_id][0]
-        for name, low, high in guidance.search_space(env_id):
+        if env_id in guidance.FAST:
+            plain, wave, episodes = guidance.FAST[env_id]
+            assert (
+                entry["evaluations"] == plain + wave
+                and entry["episodes_per_evaluation"] == episodes
+            )
+            space = guidance.search_space(env_id) + guidance.WAVE
+            for name, low, high in guidance.search_space(env_id):
+                assert low <= entry["plain_gains"][name] <= high, (env_id, name)
+            # The wave-aware law never scores below the plain one on the tuning seeds: its
+            # search starts from the plain law's best, which it keeps unless it finds better.
+            assert entry["tuning_reward"] >= entry["plain_tuning_reward"]
+            history = controllers.guidance_gains(entry["gains"]).needs_history
+            assert entry["env_kwargs"] == (guidance.WAVE_KWARGS if history else {})
+        else:
+            assert entry["evaluations"] == guidance.TUNING[env_id][0]
+            space = guidance.search_space(env_id)
+        for name, low, high in space:
             assert low <= entry["gains"][name] <= high, (env_id, name)
 
 
@@ -191,10 +258,8 @@ def test_committed_summary_covers_every_id_in_the_documented_shape():
     summary = json.loads((RESULTS / "summary.json").read_text())
     from waveglider import _core
 
-    # Every id is evaluated, except the fast ids until their models are committed.
-    fast = {"WaveGlider-v2", "WaveGliderWings-v2", "WaveGliderWaypoint-v1", "WaveGliderStation-v1"}
-    assert set(summary["envs"]) <= set(_core.env_ids())
-    assert set(_core.env_ids()) - set(summary["envs"]) <= fast
+    # Every id is evaluated, on its whole held-out set.
+    assert set(summary["envs"]) == set(_core.env_ids())
     for env_id, env in summary["envs"].items():
         spec = waveglider.spec(env_id)
         assert env["lower_is_better"] is spec["lower_is_better"], env_id
@@ -206,6 +271,10 @@ def test_committed_summary_covers_every_id_in_the_documented_shape():
             assert {"metric", "ci95", "energy_j", "reward"} <= set(p)
             assert p["ci95"][0] <= p["metric"] + 1e-12 and p["metric"] <= p["ci95"][1] + 1e-12
         assert env["best_learned"] in learned and env["best_classical"] in classical
+        assert env["held_out"] == harness.held_out(env_id).describe(), env_id
+        if env_id in harness.HELD_OUT and harness.held_out(env_id).episodes >= 64:
+            # The fast ids: the paired comparison on the whole set.
+            assert env["paired"]["n"] == harness.held_out(env_id).episodes, env_id
         # Every learned model has its run.json naming this id.
         for run in learned:
             run_json = json.loads((RESULTS / run / "run.json").read_text())
@@ -213,12 +282,13 @@ def test_committed_summary_covers_every_id_in_the_documented_shape():
             assert {"env_kwargs", "algorithm", "timesteps", "seed", "commit"} <= set(run_json)
 
 
-def test_the_committed_summary_is_reproduced_by_train_evaluate(tmp_path):
+@pytest.mark.parametrize("env_id", ["WaveGliderStation-v0", "WaveGliderStation-v1"])
+def test_the_committed_summary_is_reproduced_by_train_evaluate(tmp_path, env_id):
     # `python -m train.evaluate --out DIR` from the committed models and gains gives the
-    # committed numbers (the station id: the cheapest to play in full).
+    # committed numbers (the station ids, first and fast: the cheapest to play in full; the
+    # fast one with its paired comparison over 64 episodes).
     pytest.importorskip("stable_baselines3")
 
-    env_id = "WaveGliderStation-v0"
     fresh = evaluate.main(["--out", str(tmp_path), "--env", env_id])["envs"][env_id]
     committed = json.loads((RESULTS / "summary.json").read_text())["envs"][env_id]
     assert set(fresh["policies"]) == set(committed["policies"])
@@ -228,6 +298,11 @@ def test_the_committed_summary_is_reproduced_by_train_evaluate(tmp_path):
             assert p[key] == pytest.approx(c[key], rel=1e-6, abs=1e-9), (name, key)
     assert fresh["best_learned"] == committed["best_learned"]
     assert fresh["best_classical"] == committed["best_classical"]
+    pair, committed_pair = fresh["paired"], committed["paired"]
+    for key in ("learned", "classical", "n", "significant"):
+        assert pair[key] == committed_pair[key], key
+    for key in ("mean_difference", "ci95", "relative_ci95"):
+        assert pair[key] == pytest.approx(committed_pair[key], rel=1e-6, abs=1e-9), key
     assert (tmp_path / "summary.json").exists() and (tmp_path / "metric_per_episode.png").exists()
 
 

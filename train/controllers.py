@@ -68,17 +68,25 @@ def score(g: Gains, propeller: bool, seas, episodes: int) -> tuple[float, dict]:
     return (s["reward"] if propeller else s["mean_speed_m_s"]), s
 
 
-def search(objective, start, space, budget: int, seed: int = 0, score_start: bool = False):
+def search(
+    objective,
+    start,
+    space,
+    budget: int,
+    seed: int = 0,
+    score_start: bool = False,
+    random_fraction: float = 0.6,
+):
     """Maximises ``objective(gains)`` over the dataclass ``start``'s fields named in
-    ``space`` ((field, low, high) triples): a seeded random search (60 % of the budget; the
-    start point itself is its first candidate when ``score_start``), then a coordinate
+    ``space`` ((field, low, high) triples): a seeded random search (``random_fraction`` of the
+    budget; the start point itself is its first candidate when ``score_start``), then a coordinate
     refinement from the best point found, halving the step whenever a sweep finds nothing
     better. Returns (best gains, its score, evaluations used)."""
     rng = np.random.default_rng(seed)
     best, best_score, used = start, -math.inf, 0
     if score_start:
         best_score, used = objective(start), 1
-    for _ in range(int(budget * 0.6) - used):
+    for _ in range(int(budget * random_fraction) - used):
         g = replace(start, **{f: float(rng.uniform(lo, hi)) for f, lo, hi in space})
         s = objective(g)
         used += 1

@@ -30,7 +30,11 @@ through the id's action table):
 - :func:`transit` (``WaveGlider-v1``, ``WaveGliderWings-v1``; the Rust autopilot holds the
   course with the rudder): a base stop limit scheduled on the sensed heave rate and pitch
   rate (the wave motion a glider can measure, no wave phase), and a thrust that is constant
-  or falls with the speed over ground;
+  or falls with the speed over ground. With an env built with ``motion_history`` ≥ 1 the
+  schedule can also use the heave and pitch *accelerations* (the last control step's change
+  of the sensed rates): a rate and its derivative together place the schedule anywhere in the
+  wave's cycle, an estimate of the wave phase from the sensed motion rather than its
+  instantaneous rate alone (the ``*_wave`` controllers of the fast ids);
 - :func:`waypoint` (``WaveGliderWaypoint-v0``): line-of-sight guidance — the rudder steers the
   *course over ground* (heading plus the crab angle the current causes) onto the bearing of
   the active waypoint, PD on the course error and the yaw rate; the stops and the thrust as in
@@ -138,9 +142,38 @@ def heading_hold_policy(g: HeadingHoldGains, propeller: bool) -> BatchPolicy:
 
 
 @cache
-def layout(env_id: str) -> dict[str, int]:
-    """Observation name → column of ``env_id``'s observation, from the core's spec."""
-    return {o["name"]: i for i, o in enumerate(waveglider.spec(env_id)["observation"])}
+def layout(env_id: str, motion_history: int = 0) -> dict[str, int]:
+    """Observation name → column of ``env_id``'s observation, from the core's spec (with
+    ``motion_history``: of the env built with that option, whose history entries
+    ``<channel>_prev<k>`` follow the id's own)."""
+    if motion_history == 0:
+        observation = waveglider.spec(env_id)["observation"]
+    else:
+        from waveglider.vector import WaveGliderVectorEnv
+
+        venv = WaveGliderVectorEnv(1, env_id=env_id, motion_history=motion_history)
+        observation = venv.task_spec["observation"]
+        venv.close()
+    return {o["name"]: i for i, o in enumerate(observation)}
+
+
+@cache
+def _history_width(env_id: str) -> int:
+    """Observation entries one step of motion history adds."""
+    return len(layout(env_id, 1)) - len(layout(env_id))
+
+
+def layout_of(env_id: str, width: int) -> dict[str, int]:
+    """The layout of an observation of ``width`` entries of ``env_id``: the id's own, or that
+    of the env with as many steps of motion history as the extra entries make."""
+    base = len(layout(env_id))
+    extra, rest = divmod(width - base, _history_width(env_id)) if width > base else (0, 0)
+    if width < base or rest:
+        raise ValueError(
+            f"observation: {env_id} observations have {base} entries plus a multiple of "
+            f"{_history_width(env_id)} (motion_history), got {width}"
+        )
+    return layout(env_id, extra)
 
 
 @cache
@@ -184,6 +217,16 @@ class GuidanceGains:
     """Station: distance inside which the glider idles."""
     ramp_m: float = 5.0
     """Station: distance over which the speed command ramps from idle to full."""
+    heave_accel_deg_per_m_s2: float = 0.0
+    """Stop change per m/s² of heave acceleration (the change of the sensed heave rate over
+    the last control step; needs an env with ``motion_history`` ≥ 1)."""
+    pitch_accel_deg_per_rad_s2: float = 0.0
+    """Stop change per rad/s² of pitch acceleration (likewise, of the pitch rate q)."""
+
+    @property
+    def needs_history(self) -> bool:
+        """Whether these gains read the motion history (an acceleration gain is set)."""
+        return self.heave_accel_deg_per_m_s2 != 0.0 or self.pitch_accel_deg_per_rad_s2 != 0.0
 
 
 def guidance_gains(entry: Mapping[str, Any]) -> GuidanceGains:
@@ -194,16 +237,37 @@ def guidance_gains(entry: Mapping[str, Any]) -> GuidanceGains:
 
 
 def stops_and_thrust(
-    o: np.ndarray, ix: Mapping[str, int], g: GuidanceGains, drive: Any = 1.0
+    o: np.ndarray, ix: Mapping[str, int], g: GuidanceGains, drive: Any = 1.0, dt: float = 0.0
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The scheduled stop limit (deg) and thrust (N), scaled by ``drive`` ∈ [0, 1]."""
+    """The scheduled stop limit (deg) and thrust (N), scaled by ``drive`` ∈ [0, 1]; with
+    acceleration gains, the rates' changes over the last control step of ``dt`` seconds
+    (``*_prev1`` of the motion history) enter the schedule too."""
     limit = (
         g.base_deg
         + g.heave_deg_per_m_s * o[:, ix["heave_rate"]]
         + g.pitch_rate_deg_per_rad_s * o[:, ix["q"]]
     )
+    if g.needs_history:
+        if "heave_rate_prev1" not in ix:
+            raise ValueError(
+                "gains: heave_accel_deg_per_m_s2 / pitch_accel_deg_per_rad_s2 need an env "
+                "built with motion_history >= 1, got observations without a motion history"
+            )
+        heave_accel = (o[:, ix["heave_rate"]] - o[:, ix["heave_rate_prev1"]]) / dt
+        pitch_accel = (o[:, ix["q"]] - o[:, ix["q_prev1"]]) / dt
+        limit = (
+            limit
+            + g.heave_accel_deg_per_m_s2 * heave_accel
+            + g.pitch_accel_deg_per_rad_s2 * pitch_accel
+        )
     thrust = g.thrust_n - g.thrust_per_speed_n_s_m * o[:, ix["ground_forward"]]
     return limit * drive, np.maximum(thrust, 0.0) * drive
+
+
+@cache
+def control_dt(env_id: str) -> float:
+    """``env_id``'s control period (s), from the core's spec."""
+    return float(waveglider.spec(env_id)["config"]["control_dt"])
 
 
 def course_error(o: np.ndarray, ix: Mapping[str, int], g: GuidanceGains) -> np.ndarray:
@@ -224,8 +288,8 @@ def rudder_deg(o: np.ndarray, ix: Mapping[str, int], g: GuidanceGains) -> np.nda
 
 def transit(obs: np.ndarray, g: GuidanceGains, env_id: str = "WaveGlider-v1") -> np.ndarray:
     """Scheduled stops and thrust; the course is the Rust autopilot's."""
-    ix = layout(env_id)
-    limit, thrust = stops_and_thrust(obs, ix, g)
+    ix = layout_of(env_id, obs.shape[1])
+    limit, thrust = stops_and_thrust(obs, ix, g, dt=control_dt(env_id))
     commands = {"limit1": limit, "limit2": limit, "thrust": thrust}
     return to_actions(env_id, commands, obs.shape[0])
 
@@ -240,7 +304,7 @@ def waypoint(
 def station(obs: np.ndarray, g: GuidanceGains, env_id: str = "WaveGliderStation-v0") -> np.ndarray:
     """Line-of-sight onto the station, the speed command ramping with the distance outside
     the dead band."""
-    ix = layout(env_id)
+    ix = layout_of(env_id, obs.shape[1])
     distance = np.hypot(obs[:, ix["goal_forward"]], obs[:, ix["goal_starboard"]])
     drive = np.clip((distance - g.dead_band_m) / max(g.ramp_m, 1e-6), 0.0, 1.0)
     return steered(obs, g, env_id, drive)
@@ -248,8 +312,8 @@ def station(obs: np.ndarray, g: GuidanceGains, env_id: str = "WaveGliderStation-
 
 def steered(obs: np.ndarray, g: GuidanceGains, env_id: str, drive: Any) -> np.ndarray:
     """The rudder on the line of sight, the scheduled stops and thrust scaled by ``drive``."""
-    ix = layout(env_id)
-    limit, thrust = stops_and_thrust(obs, ix, g, drive)
+    ix = layout_of(env_id, obs.shape[1])
+    limit, thrust = stops_and_thrust(obs, ix, g, drive, control_dt(env_id))
     rudder = rudder_deg(obs, ix, g)
     commands = {"limit1": limit, "limit2": limit, "thrust": thrust, "rudder": rudder}
     return to_actions(env_id, commands, obs.shape[0])
