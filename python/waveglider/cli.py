@@ -83,7 +83,8 @@ def _add_replay_command(commands: argparse._SubParsersAction) -> None:
         "a PNG map of the track with the waypoints, the station circle, the mean waves and "
         "the current (the video's full name with .map.png: rollout.mp4 gives "
         "rollout.mp4.map.png). A saved run plays as its run.json says (env id and kwargs, "
-        "frame stack, residual controller), the policy the evaluation scored.",
+        "frame stack, residual controller, LSTM state from the reset on), the policy the "
+        "evaluation scored.",
     )
     replay.add_argument(
         "--env",

@@ -1,12 +1,14 @@
 """The loader of a saved run, and the main metric of an episode.
 
 A saved run is a directory with an SB3 ``model.zip``, its ``vecnormalize.pkl`` (if the run
-normalised observations) and its ``run.json`` (env id and kwargs, algorithm, frame stack,
-residual and the gains of the residual's controller). :func:`load_policy` is the one loader
+normalised observations) and its ``run.json`` (env id and kwargs, algorithm — ``ppo``,
+``sac`` or ``ppo_lstm`` — frame stack, residual and the gains of the residual's controller,
+and whether the critic read the privileged channel). :func:`load_policy` is the one loader
 of a saved run: the project's evaluation harness, the RLlib evaluation and ``waveglider
 replay`` all play a run through it, so a replay plays the policy the evaluation scored. It
-needs only this package and stable-baselines3 (a residual run's controller is
-:func:`waveglider.controllers.classical_policy` with the gains recorded in ``run.json``).
+needs only this package and stable-baselines3 (and sb3-contrib for a ``ppo_lstm`` run; a
+residual run's controller is :func:`waveglider.controllers.classical_policy` with the gains
+recorded in ``run.json``).
 
 :func:`episode_metric` is the main metric of an episode as the core's spec names it
 (``waveglider.spec(env_id)["metric"]``), shared by the harness and the replay.
@@ -85,6 +87,8 @@ class RunInfo:
     frame_stack: int = 1
     residual: float = 0.0
     residual_base_gains: dict[str, Any] | None = None
+    privileged: bool = False
+    """An asymmetric actor-critic (its critic read the privileged channel in training)."""
 
 
 def read_run(directory: str | Path) -> RunInfo:
@@ -103,6 +107,7 @@ def read_run(directory: str | Path) -> RunInfo:
         frame_stack=int(run.get("frame_stack", 1)),
         residual=float(run.get("residual", 0.0)),
         residual_base_gains=run.get("residual_base_gains"),
+        privileged=bool(run.get("privileged", False)),
     )
 
 
@@ -125,21 +130,74 @@ def base_controller(run: RunInfo) -> Policy:
     return classical_policy(run.env_id, run.residual_base_gains)
 
 
+ALGORITHMS = ("ppo", "sac", "ppo_lstm")
+"""The algorithms of a saved run (``run.json``'s ``algorithm``): SB3's PPO and SAC, and
+sb3-contrib's RecurrentPPO under the RL Zoo's name for it."""
+
+
+def load_model(run: RunInfo) -> Any:
+    """The SB3 model of ``run`` (on the CPU): PPO, SAC or RecurrentPPO (``ppo_lstm``, from
+    sb3-contrib); a privileged run's policy class is
+    :class:`waveglider.asymmetric.AsymmetricActorCriticPolicy`, which the saved model names."""
+    if run.algorithm not in ALGORITHMS:
+        raise InvalidInputError(
+            f"policy {str(run.directory)!r}: algorithm {run.algorithm!r} is not an SB3 run "
+            f"(expected one of {', '.join(ALGORITHMS)})"
+        )
+    if run.algorithm == "ppo_lstm":
+        try:
+            from sb3_contrib import RecurrentPPO
+        except ImportError:
+            raise InvalidInputError(
+                f"policy {str(run.directory)!r}: a ppo_lstm run needs sb3-contrib: "
+                'pip install "waveglider[train]"'
+            ) from None
+        algorithm: Any = RecurrentPPO
+    else:
+        from stable_baselines3 import PPO, SAC
+
+        algorithm = {"ppo": PPO, "sac": SAC}[run.algorithm]
+    if run.privileged:
+        import waveglider.asymmetric  # noqa: F401  (the policy class the model names)
+    return algorithm.load(run.directory / "model.zip", device="cpu")
+
+
+def normalize_observation(normalizer: Any, obs: Any) -> Any:
+    """``obs`` (an array, or a dict of arrays) as the run's VecNormalize ``normalizer`` feeds
+    it to the model: each normalised entry centred and scaled by the saved running
+    statistics and clipped, in float32 (the observation as it is when the run did not
+    normalise observations)."""
+    if normalizer is None or not normalizer.norm_obs:
+        return obs
+    clip, eps = normalizer.clip_obs, normalizer.epsilon
+
+    def scaled(x: np.ndarray, rms: Any) -> np.ndarray:
+        return np.clip((x - rms.mean) / np.sqrt(rms.var + eps), -clip, clip).astype(np.float32)
+
+    if isinstance(obs, dict):
+        keys = normalizer.norm_obs_keys
+        return {k: scaled(v, normalizer.obs_rms[k]) if k in keys else v for k, v in obs.items()}
+    return scaled(obs, normalizer.obs_rms)
+
+
 def load_policy(directory: str | Path) -> Policy:
     """The deterministic batch policy of a saved run, as its ``run.json`` describes it: the
-    SB3 model (PPO or SAC) behind the run's observation normalisation; with a frame stack of
-    its own when the run stacked frames (VecFrameStack's layout, oldest first, zeros before
-    the first observation: the policy then expects to be called from each env's reset on,
-    once per step, and a new set of episodes takes a new policy); for residual runs, on top
-    of the controller with the gains recorded in ``run.json`` (:func:`base_controller`)."""
-    from stable_baselines3 import PPO, SAC
+    SB3 model (PPO, SAC or RecurrentPPO, ``ppo_lstm``) behind the run's observation
+    normalisation; with a frame stack of its own when the run stacked frames (VecFrameStack's
+    layout, oldest first, zeros before the first observation); for residual runs, on top of
+    the controller with the gains recorded in ``run.json`` (:func:`base_controller`).
 
+    A ``ppo_lstm`` run keeps the LSTM state of each env from call to call, starting from
+    zeros with ``episode_start`` true on the first call. A stacked or recurrent policy thus
+    expects to be called from each env's reset on, once per step, on the same batch of envs
+    (the harness's ``run``: one episode per env), and a new set of episodes takes a new policy
+    (calling it on a batch of another size is an error).
+
+    A privileged run (an asymmetric actor-critic, :mod:`waveglider.asymmetric`) plays on the
+    sensed observation alone, as every other run: the model's privileged key is fed zeros,
+    which its actor never reads."""
     run = read_run(directory)
-    if run.algorithm not in ("ppo", "sac"):
-        raise InvalidInputError(
-            f"policy {str(run.directory)!r}: algorithm {run.algorithm!r} is not an SB3 run"
-        )
-    model = {"ppo": PPO, "sac": SAC}[run.algorithm].load(run.directory / "model.zip", device="cpu")
+    model = load_model(run)
     normalizer = None
     norm = run.directory / "vecnormalize.pkl"
     if norm.exists():
@@ -150,22 +208,47 @@ def load_policy(directory: str | Path) -> Policy:
     stack = run.frame_stack
     residual = run.residual
     base = base_controller(run) if residual > 0 else None
+    recurrent = run.algorithm == "ppo_lstm"
+    privileged_shape = None
+    if run.privileged:
+        from waveglider.asymmetric import PRIVILEGED
+
+        privileged_shape = model.observation_space[PRIVILEGED].shape
     frames: list[np.ndarray] = []
+    batch: list[int] = []  # the number of envs, fixed by the first call
+    lstm_state: list[Any] = [None]
 
     def policy(obs: np.ndarray) -> np.ndarray:
         raw = obs
+        obs = np.array(obs, dtype=np.float32)  # a copy: the frames outlive the caller's array
+        if not batch:
+            batch.append(obs.shape[0])
+        elif obs.shape[0] != batch[0] and (stack > 1 or recurrent):
+            raise InvalidInputError(
+                f"policy {str(run.directory)!r}: called on {obs.shape[0]} envs after "
+                f"{batch[0]}; a frame-stacked or recurrent policy plays one set of episodes "
+                "from their resets on: load a new policy for a new set"
+            )
         if stack > 1:
             if not frames:
                 frames.extend(np.zeros_like(obs) for _ in range(stack - 1))
             else:
                 frames.pop(0)
-            frames.append(np.asarray(obs, dtype=np.float32))
+            frames.append(obs)
             obs = np.concatenate(frames, axis=1)
-        if normalizer is not None:
-            mean, var = normalizer.obs_rms.mean, normalizer.obs_rms.var
-            clip, eps = normalizer.clip_obs, normalizer.epsilon
-            obs = np.clip((obs - mean) / np.sqrt(var + eps), -clip, clip)
-        actions, _ = model.predict(np.asarray(obs).astype(np.float32), deterministic=True)
+        model_obs: Any = obs
+        if privileged_shape is not None:
+            zeros = np.zeros((obs.shape[0], *privileged_shape), dtype=np.float32)
+            model_obs = {"observation": obs, "privileged": zeros}
+        model_obs = normalize_observation(normalizer, model_obs)
+        if recurrent:
+            first = lstm_state[0] is None
+            starts = np.full(obs.shape[0], first, dtype=bool)
+            actions, lstm_state[0] = model.predict(
+                model_obs, state=lstm_state[0], episode_start=starts, deterministic=True
+            )
+        else:
+            actions, _ = model.predict(model_obs, deterministic=True)
         if base is not None:
             return residual_actions(base, residual, raw, actions)
         return actions

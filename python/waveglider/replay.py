@@ -3,10 +3,11 @@
 
 A policy is ``"scripted"`` (a plain controller of the observation, by name) or a saved run:
 a directory with an SB3 ``model.zip``, its ``vecnormalize.pkl`` (if the run normalised
-observations) and its ``run.json`` (env id and kwargs, algorithm, frame stack, residual),
-played through :func:`waveglider.policy.load_policy`, the one loader of a saved run that the
-project's evaluation harness and the RLlib evaluation use too, so a replay plays the policy
-the evaluation scored; its metric is :func:`waveglider.policy.episode_metric`, the harness's.
+observations) and its ``run.json`` (env id and kwargs, algorithm — PPO, SAC or the
+recurrent ``ppo_lstm`` — frame stack, residual, privileged critic), played through
+:func:`waveglider.policy.load_policy`, the one loader of a saved run that the project's
+evaluation harness and the RLlib evaluation use too, so a replay plays the policy the
+evaluation scored; its metric is :func:`waveglider.policy.episode_metric`, the harness's.
 """
 
 from __future__ import annotations
@@ -116,12 +117,12 @@ def rollout(
 ) -> dict[str, Any]:
     """One episode of ``policy`` (``"scripted"`` or a saved run, see :func:`load_policy`) on
     ``env_id`` (default: the run's id) with the run's env kwargs updated by ``kwargs``:
-    positions, the return, the main metric (:func:`episode_metric`, over ``steps`` × the
-    control step when ``steps`` is given), the reset info, the id's task and configuration
-    and, with ``frames``, RGB frames (titled by the episode's sea) — handed to ``on_frame``
-    one at a time as they are drawn (``result["frames"]`` then stays empty), or else
-    collected in ``result["frames"]``. ``progress`` shows a progress bar of the steps on
-    stderr."""
+    positions, the actions played (float32, one row per step), the return, the main metric
+    (:func:`episode_metric`, over ``steps`` × the control step when ``steps`` is given), the
+    reset info, the id's task and configuration and, with ``frames``, RGB frames (titled by
+    the episode's sea) — handed to ``on_frame`` one at a time as they are drawn
+    (``result["frames"]`` then stays empty), or else collected in ``result["frames"]``.
+    ``progress`` shows a progress bar of the steps on stderr."""
     import gymnasium as gym
     from tqdm import tqdm
 
@@ -135,6 +136,8 @@ def rollout(
     if str(policy) == "scripted":
         act = scripted_policy(env)
     else:
+        # A new policy for this one episode: a frame stack or an LSTM state starts at its
+        # reset, as in the harness (the loop below stops at the episode's end).
         batch = load_policy(policy)
 
         def act(o: np.ndarray) -> np.ndarray:
@@ -150,6 +153,7 @@ def rollout(
             emit(renderer.frame({**snapshot(core), "sea": info}))
 
         positions = [core.snapshot()["position"]]
+        played_actions: list[np.ndarray] = []
         if renderer is not None:
             draw()
         total = progress_m = distance = 0.0
@@ -160,7 +164,9 @@ def rollout(
         bar = tqdm(total=limit, desc=env_id, unit="step", file=sys.stderr, disable=not progress)
         with bar:
             for _ in range(limit):
-                obs, reward, terminated, truncated, last = env.step(act(obs))
+                action = np.array(act(obs), dtype=np.float32)
+                played_actions.append(action)
+                obs, reward, terminated, truncated, last = env.step(action)
                 total += reward
                 progress_m += last["progress_m"]
                 distance += last.get("distance_m", 0.0)
@@ -196,6 +202,7 @@ def rollout(
         "task": spec["task"],
         "config": config,
         "positions": np.array(positions),
+        "actions": np.array(played_actions).reshape(played, -1),
         "reward": total,
         "progress_m": progress_m,
         "metric": metric,

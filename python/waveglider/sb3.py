@@ -141,6 +141,20 @@ class WaveGliderVecEnv(VecEnv):
         self._reset_options()
         return obs
 
+    def episode_infos(self) -> list[dict[str, Any]]:
+        """Each env's reset info as of now, without resetting any env: its episode's sea
+        draws and goals and, with ``privileged_info=True``, the ``privileged_*`` entries of
+        its present state. A step reports neither for an env it autoreset (its step info,
+        the privileged entries of :attr:`last_step_arrays` included, is the ended
+        episode's last), so this is where the new episode's first privileged values are
+        read (``waveglider.asymmetric.PrivilegedVecEnv`` does). Right after :meth:`reset`
+        it equals :attr:`reset_infos`."""
+        self._check_open()
+        names = self.task_spec["reset_options"]
+        # A reset that selects no env resets nothing and reports every env's current info.
+        _, info = self._batch.reset(None, reset_options({}, names), mask=[False] * self.num_envs)
+        return [{key: _item(value[i]) for key, value in info.items()} for i in range(self.num_envs)]
+
     def _option_groups(self) -> list[tuple[dict[str, Any], list[bool] | None]]:
         """(options, mask) pairs covering every env; one pair when all options agree."""
         distinct: list[dict[str, Any]] = []
