@@ -43,13 +43,24 @@ def entries() -> list[tuple[str, str]]:
 
 
 def committed_run(algo: str, env_id: str) -> dict | None:
-    """The run.json of the committed plain (not residual, not stacked) run of the entry."""
-    for path in sorted(RESULTS.glob("*/run.json")):
-        run = json.loads(path.read_text())
+    """The run.json of the committed run the entry describes: the plain one (not residual,
+    not stacked, no privileged critic), or on an id whose runs are all residual (the fast
+    ids) the residual run trained with the entry's own budget."""
+    runs = [json.loads(p.read_text()) for p in sorted(RESULTS.glob("*/run.json"))]
+    runs = [r for r in runs if r["algorithm"] == algo and r["env_id"] == env_id]
+    for run in runs:
         plain = run.get("residual", 0.0) == 0.0 and run.get("frame_stack", 1) == 1
-        if plain and run["algorithm"] == algo and run["env_id"] == env_id:
+        if plain and not run.get("privileged", False):
+            return run
+    entry = zoo_entry(algo, env_id)
+    for run in runs:
+        if (run["timesteps"], run["num_envs"]) == (entry["n_timesteps"], entry["n_envs"]):
             return run
     return None
+
+
+POLICIES = {"ppo": "MlpPolicy", "sac": "MlpPolicy", "ppo_lstm": "MlpLstmPolicy"}
+"""The policy every entry of each file names."""
 
 
 def test_every_algorithm_the_project_trains_has_a_file_and_every_plain_run_its_entry():
@@ -57,7 +68,7 @@ def test_every_algorithm_the_project_trains_has_a_file_and_every_plain_run_its_e
     assert {p.stem for p in HYPERPARAMETERS.glob("*.yml")} == algorithms
     for algo, env_id in entries():
         entry = zoo_entry(algo, env_id)
-        assert entry["policy"] == "MlpPolicy", (algo, env_id)
+        assert entry["policy"] == POLICIES[algo], (algo, env_id)
         assert zoo_normalize(entry) == {"norm_obs": True, "norm_reward": True}
         run = committed_run(algo, env_id)
         assert run is not None, (algo, env_id)
@@ -96,7 +107,8 @@ def test_rl_zoo_reads_every_entry_as_it_is(algo, env_id, tmp_path):
     assert not set(kwargs) & (set(ZOO_RUN_KEYS) - {"policy"})
     venv = make_vec_env(lambda: gym.make(env_id), n_envs=1)
     model = ALGOS[algo](env=venv, device="cpu", **kwargs)
-    assert type(model.policy).__name__ in ("ActorCriticPolicy", "SACPolicy")
+    policies = ("ActorCriticPolicy", "SACPolicy", "RecurrentActorCriticPolicy")
+    assert type(model.policy).__name__ in policies
     venv.close()
 
 

@@ -16,14 +16,16 @@ class TrainConfig:
     """Everything one training run depends on."""
 
     algo: str = "ppo"
-    """``ppo`` (default) or ``sac``."""
+    """``ppo`` (default), ``sac`` or ``ppo_lstm`` (sb3-contrib's RecurrentPPO, by the RL Zoo's
+    name for it: an LSTM policy, the memory of a recurrent network in irregular seas)."""
     propeller: bool = False
     """Without ``env_id``: train on ``WaveGlider-v0`` (True) or ``WaveGliderWings-v0`` (False)."""
     env_id: str = ""
     """The env id to train on (any of ``waveglider.env_ids()``); empty: the v0 id that
     ``propeller`` names (the committed v0 runs were trained that way)."""
     env_kwargs: dict[str, Any] = field(default_factory=dict)
-    """Arguments of the env (``gymnasium.make(env_id, **env_kwargs)``)."""
+    """Arguments of the env (``gymnasium.make(env_id, **env_kwargs)``), over those of the id's
+    hyperparameter entry (its ``env_kwargs``, as RL Zoo reads them)."""
     residual: float = 0.0
     """When > 0: residual learning on the id's tuned classical controller (``train.guidance``,
     gains of ``train/results/guidance.json``) — the env plays controller + ``residual`` ×
@@ -31,10 +33,17 @@ class TrainConfig:
     frame_stack: int = 1
     """Observations stacked into each policy input (SB3 ``VecFrameStack``; 1: none), the
     memory a feed-forward policy gets in irregular seas."""
+    privileged: bool = False
+    """PPO with an asymmetric actor-critic (``waveglider.asymmetric``): the env is built with
+    ``privileged_info=True`` (the irregular-sea ids) and the critic reads the privileged
+    channel beside the sensed observation, the actor the sensed observation alone, so the
+    saved policy plays on what a glider measures."""
     timesteps: int = 400_000
     """Environment steps of training."""
     num_envs: int = 16
-    """Environments in the batch (PPO; SAC uses 4)."""
+    """Environments in the batch (PPO and ppo_lstm; SAC uses at most 4). From the command
+    line, the id's entry's ``n_envs`` in ``train/hyperparams/<algo>.yml`` when neither a flag
+    nor the ``--config`` file gives it."""
     seed: int = 0
     """Seed of the model and of the training environments."""
     env_threads: int = 2
@@ -45,6 +54,9 @@ class TrainConfig:
     """Evaluate every this many environment steps (0: never)."""
     checkpoint_freq: int = 100_000
     """Save a checkpoint every this many environment steps (0: never)."""
+    curve_freq: int = 0
+    """Every this many environment steps, score the policy as it stands on the id's tuning
+    episodes into ``<run>/curve.json`` (the learning curve, ``train.curves``; 0: never)."""
     out: str = "train-out"
     """Folder for the model, checkpoints, TensorBoard logs and evaluations."""
     name: str = ""
@@ -67,7 +79,8 @@ class TrainConfig:
             return f"{self.algo}_{'propeller' if self.propeller else 'wings'}"
         stack = f"_stack{self.frame_stack}" if self.frame_stack > 1 else ""
         residual = "_residual" if self.residual > 0 else ""
-        return f"{self.algo}_{run_suffix(self.env_id)}{residual}{stack}"
+        privileged = "_privileged" if self.privileged else ""
+        return f"{self.algo}_{run_suffix(self.env_id)}{residual}{privileged}{stack}"
 
     @property
     def run_dir(self) -> Path:
@@ -86,6 +99,21 @@ PPO_DEFAULTS: dict[str, Any] = {
     "policy_kwargs": {"net_arch": [64, 64]},
 }
 
+PPO_LSTM_DEFAULTS: dict[str, Any] = {
+    "n_steps": 128,
+    "batch_size": 2048,
+    "n_epochs": 5,
+    "learning_rate": 3e-4,
+    "gamma": 0.99,
+    "gae_lambda": 0.95,
+    "clip_range": 0.2,
+    "ent_coef": 0.0,
+    "policy_kwargs": {"net_arch": [64, 64], "lstm_hidden_size": 64, "enable_critic_lstm": True},
+}
+"""RecurrentPPO (``ppo_lstm``): 64-unit LSTMs for the actor and, of its own, the critic (in
+a sea whose wave phase is not observed the value depends on the history as the action does),
+before 64×64 layers; rollouts of 128 steps, cut into minibatches of 2048."""
+
 SAC_DEFAULTS: dict[str, Any] = {
     "learning_rate": 3e-4,
     "buffer_size": 200_000,
@@ -98,6 +126,19 @@ SAC_DEFAULTS: dict[str, Any] = {
 }
 
 
+ALGORITHM_DEFAULTS: dict[str, dict[str, Any]] = {
+    "ppo": PPO_DEFAULTS,
+    "sac": SAC_DEFAULTS,
+    "ppo_lstm": PPO_LSTM_DEFAULTS,
+}
+"""The algorithms the training knows, with their default keyword arguments."""
+
+ALGORITHMS = tuple(ALGORITHM_DEFAULTS)
+
+DEFAULT_POLICIES = {"ppo": "MlpPolicy", "sac": "MlpPolicy", "ppo_lstm": "MlpLstmPolicy"}
+"""The policy class of an algorithm's entry that names none."""
+
+
 def run_suffix(env_id: str) -> str:
     """``WaveGliderWaypoint-v0`` → ``waypoint_v0``, ``WaveGlider-v1`` → ``propeller_v1``,
     ``WaveGliderWings-v1`` → ``wings_v1``: the run-name part of an id."""
@@ -106,13 +147,13 @@ def run_suffix(env_id: str) -> str:
 
 
 HYPERPARAMETERS = Path(__file__).parent / "hyperparams"
-"""RL Zoo files, one per algorithm (``ppo.yml``, ``sac.yml``), that ``rl_zoo3.train -conf``
-reads as they are: per env id, the policy, the normalisation, the budget (``n_timesteps``,
-``n_envs``) and the algorithm's keyword arguments."""
+"""RL Zoo files, one per algorithm (``ppo.yml``, ``sac.yml``, ``ppo_lstm.yml``), that
+``rl_zoo3.train -conf`` reads as they are: per env id, the policy, the normalisation, the
+budget (``n_timesteps``, ``n_envs``) and the algorithm's keyword arguments."""
 
-ZOO_RUN_KEYS = ("n_timesteps", "n_envs", "policy", "normalize")
-"""Keys of an entry that describe the run (budget, policy class, normalisation), not the
-algorithm's keyword arguments."""
+ZOO_RUN_KEYS = ("n_timesteps", "n_envs", "policy", "normalize", "env_kwargs")
+"""Keys of an entry that describe the run (budget, policy class, normalisation, the env's
+arguments), not the algorithm's keyword arguments."""
 
 NORMALIZE_DEFAULT = {"norm_obs": True, "norm_reward": True}
 """The project's normalisation (VecNormalize of observations and rewards), used when an entry
@@ -132,9 +173,10 @@ def algorithm_kwargs(entry: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in entry.items() if k not in ZOO_RUN_KEYS}
 
 
-def zoo_policy(entry: dict[str, Any]) -> str:
-    """An entry's policy class (``MlpPolicy`` when it names none)."""
-    return str(entry.get("policy", "MlpPolicy"))
+def zoo_policy(entry: dict[str, Any], algo: str = "ppo") -> str:
+    """An entry's policy class (the algorithm's :data:`DEFAULT_POLICIES` one when it names
+    none: ``MlpPolicy``, or ``MlpLstmPolicy`` for ``ppo_lstm``)."""
+    return str(entry.get("policy", DEFAULT_POLICIES.get(algo, "MlpPolicy")))
 
 
 def zoo_normalize(entry: dict[str, Any]) -> dict[str, bool]:
@@ -162,18 +204,26 @@ def zoo_normalize(entry: dict[str, Any]) -> dict[str, bool]:
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description="Train an SB3 agent on WaveGlider.")
     p.add_argument("--config", help="YAML file with TrainConfig fields")
-    p.add_argument("--algo", choices=["ppo", "sac"])
+    p.add_argument("--algo", choices=list(ALGORITHMS))
     p.add_argument("--propeller", action=argparse.BooleanOptionalAction, default=None)
     p.add_argument("--env", dest="env_id", help="env id (default: the v0 id of --propeller)")
     p.add_argument("--timesteps", type=int)
     p.add_argument("--frame-stack", type=int)
     p.add_argument("--residual", type=float, help="residual scale on the tuned controller")
+    p.add_argument(
+        "--privileged",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="PPO with an asymmetric actor-critic: the critic also reads the env's privileged "
+        "channel (irregular-sea ids), the actor only the sensed observation",
+    )
     p.add_argument("--num-envs", type=int)
     p.add_argument("--seed", type=int)
     p.add_argument("--env-threads", type=int)
     p.add_argument("--torch-threads", type=int)
     p.add_argument("--eval-freq", type=int)
     p.add_argument("--checkpoint-freq", type=int)
+    p.add_argument("--curve-freq", type=int, help="score on the tuning seeds every N steps")
     p.add_argument("--out")
     p.add_argument("--name")
     p.add_argument("--no-progress", dest="progress", action="store_false", default=None)
@@ -196,7 +246,49 @@ def load(argv: list[str] | None = None) -> TrainConfig:
     for key, value in vars(args).items():
         if key != "config" and value is not None:
             values[key] = value
+    if "num_envs" not in values and values.get("env_id"):
+        budget = zoo_entry(values.get("algo", "ppo"), values["env_id"]).get("n_envs")
+        if budget is not None:
+            values["num_envs"] = int(budget)
     config = TrainConfig(**values)
     if config.timesteps <= 0 or config.num_envs <= 0 or config.frame_stack <= 0:
         raise SystemExit("--timesteps, --num-envs and --frame-stack must be positive")
+    try:
+        check(config)
+    except ValueError as err:
+        raise SystemExit(str(err)) from None
     return config
+
+
+def check(config: TrainConfig) -> None:
+    """Refuses a configuration that cannot train, with a ``ValueError`` naming the argument:
+    an unknown ``--algo``, or ``--privileged`` with another algorithm than PPO, without an
+    env id, on an id without the privileged channel, or with ``privileged_info`` turned off
+    in the env kwargs."""
+    if config.algo not in ALGORITHMS:
+        raise ValueError(f"--algo must be one of {', '.join(ALGORITHMS)}, got {config.algo!r}")
+    if not config.privileged:
+        return
+    if config.algo != "ppo":
+        raise ValueError(
+            f"--privileged trains PPO's asymmetric actor-critic; --algo {config.algo} has "
+            "none (use --algo ppo)"
+        )
+    if not config.env_id:
+        raise ValueError("--privileged needs --env: an irregular-sea id with privileged info")
+    import waveglider
+    from waveglider.registration import ENV_IDS
+
+    if config.env_id not in ENV_IDS:
+        raise ValueError(f"--env {config.env_id!r} is not an id; the ids: {', '.join(ENV_IDS)}")
+    with_channel = [i for i in ENV_IDS if "privileged_info" in waveglider.spec(i)["arguments"]]
+    if config.env_id not in with_channel:
+        raise ValueError(
+            f"--privileged: {config.env_id!r} has no privileged channel (it takes no "
+            f"privileged_info); the ids that have one: {', '.join(with_channel)}"
+        )
+    if config.env_kwargs.get("privileged_info", True) is not True:
+        raise ValueError(
+            "--privileged builds the env with privileged_info=True; env_kwargs sets "
+            f"privileged_info={config.env_kwargs['privileged_info']!r}"
+        )

@@ -75,16 +75,40 @@ def tuned_controllers(models: Path) -> dict[str, dict]:
 V0_IDS = ("WaveGliderWings-v0", "WaveGlider-v0")
 """The ids whose sea is a reset option, evaluated together (``summary["policies"]``)."""
 
+FAST_IDS = (
+    "WaveGliderWings-v2",
+    "WaveGlider-v2",
+    "WaveGliderWaypoint-v1",
+    "WaveGliderStation-v1",
+)
+"""The fast ids (main metric: the episode return)."""
+
 TASK_IDS = (
     "WaveGliderWings-v1",
     "WaveGlider-v1",
     "WaveGliderWaypoint-v0",
     "WaveGliderStation-v0",
+    *FAST_IDS,
 )
 """The ids evaluated one by one against the tuned controllers of :mod:`train.guidance`."""
 
+SUBSET = {
+    "WaveGliderWings-v2": 64,
+    "WaveGlider-v2": 64,
+    "WaveGliderWaypoint-v1": 16,
+    "WaveGliderStation-v1": 16,
+}
+"""The held-out episodes the main job plays on the fast ids (``--subset``: the first of each
+set; the full sets are ``train.harness.HELD_OUT``'s, the committed summary's)."""
+
 FIXED_LIMITS_DEG = tuple(range(0, 71, 10))
 """The grid of the transit ids' fixed-limit baseline (deg, no thrust)."""
+
+
+def run_env_kwargs(run_dir: Path) -> dict[str, Any]:
+    """The env arguments a saved run trained with (its ``run.json``), which its policy must
+    be played with (e.g. ``motion_history``)."""
+    return dict(json.loads((run_dir / "run.json").read_text()).get("env_kwargs") or {})
 
 
 def learned_runs(models: Path) -> dict[str, str]:
@@ -160,9 +184,19 @@ def evaluate_task(
     recorded: dict[str, list[Episode]] = {}
     seas: list[dict[str, float]] = []
 
-    def play(name: str, policy: Policy, learned: bool, record: bool = False, **extra: Any):
+    def play(
+        name: str,
+        policy: Policy,
+        learned: bool,
+        record: bool = False,
+        env_kwargs: dict[str, Any] | None = None,
+        **extra: Any,
+    ):
         started = time.perf_counter()
-        stats = held_out_run(f"{env_id} {name}", policy, env_id, n, record=record)
+        kwargs = env_kwargs or {}
+        stats = held_out_run(f"{env_id} {name}", policy, env_id, n, record=record, **kwargs)
+        if kwargs:
+            extra = {"env_kwargs": kwargs, **extra}
         if not seas:
             seas.extend(e.sea for e in stats)
         policies[name] = {"learned": learned, **harness.summarize(stats), **extra}
@@ -178,7 +212,8 @@ def evaluate_task(
     say(f"evaluating {env_id}: {n} held-out episodes per policy")
     for run, run_env in learned_runs(models).items():
         if run_env == env_id:
-            play(run, load_policy(models / run), True, record=True)
+            kwargs = run_env_kwargs(models / run)
+            play(run, load_policy(models / run), True, record=True, env_kwargs=kwargs)
     tuned = tuned_guidance(models).get(env_id)
     if tuned:
         gains = controllers.guidance_gains(tuned["gains"])
@@ -187,8 +222,18 @@ def evaluate_task(
             controllers.controller_policy(env_id, gains),
             False,
             record=True,
+            env_kwargs=tuned.get("env_kwargs"),
             gains=tuned["gains"],
             evaluations=tuned["evaluations"],
+        )
+    if tuned and "plain_gains" in tuned:
+        # The fast ids' first stage: the same law without the wave-motion terms.
+        plain = controllers.guidance_gains(tuned["plain_gains"])
+        play(
+            tuned["plain_controller"],
+            controllers.controller_policy(env_id, plain),
+            False,
+            gains=tuned["plain_gains"],
         )
     # The engineer's first guess, where the search starts: a tuned controller that does
     # worse on the held-out set than its starting point overfitted its tuning episodes, and
@@ -498,7 +543,9 @@ def plot_tasks(
             values = np.asarray(p["metric_per_episode"])[order]
             style = "-o" if p["learned"] else "--."
             ax.plot(np.arange(len(values)), values, style, ms=3, lw=1, label=name)
-        ax.set_xticks(np.arange(len(order)), [f"{heights[k]:.2f}" for k in order], fontsize=6)
+        every = max(1, len(order) // 32)  # at most 32 labels
+        ticks = np.arange(0, len(order), every)
+        ax.set_xticks(ticks, [f"{heights[order[k]]:.2f}" for k in ticks], fontsize=6)
         ax.set_xlabel("held-out episode, by its significant wave height Hs (m)")
         ax.set_ylabel(entry["metric"], fontsize=8)
         ax.set_title(env_id, fontsize=9)
@@ -562,6 +609,12 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     p.add_argument(
         "--task-episodes", type=int, help="other ids: held-out episodes (default: per id)"
     )
+    p.add_argument(
+        "--subset",
+        action="store_true",
+        help="the fast ids on the first episodes of their held-out sets only (SUBSET; the "
+        "main job's, to keep it short)",
+    )
     p.add_argument("--no-progress", dest="progress", action="store_false", help="no bars")
     args = p.parse_args(argv)
     global SHOW_PROGRESS
@@ -583,7 +636,8 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     recorded = {}
     for env_id in TASK_IDS:
         if env_id in wanted:
-            entry, recorded[env_id] = evaluate_task(env_id, models, args.task_episodes)
+            n = args.task_episodes or (SUBSET.get(env_id) if args.subset else None)
+            entry, recorded[env_id] = evaluate_task(env_id, models, n)
             summary["envs"][env_id] = entry
     with open(out / "summary.json", "w") as f:
         json.dump(summary, f, indent=2)

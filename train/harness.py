@@ -13,7 +13,8 @@ The main metric of an episode is the one the core's spec names
   the whole episode time;
 - ``waypoints reached (fraction)``: ties are broken by ``time_s``, the time to the last
   waypoint (the episode's length when not completed);
-- ``mean distance from the station (m)``: lower is better.
+- ``mean distance from the station (m)``: lower is better;
+- ``episode return`` (the fast ids): the sum of the rewards, what the learners optimise.
 
 Held-out sets are data (:data:`HELD_OUT`, one :class:`HeldOut` per id). Every set's episodes
 have the seeds ``EPISODE_SEED`` + 0 … n − 1 (900 000 …):
@@ -22,7 +23,8 @@ have the seeds ``EPISODE_SEED`` + 0 … n − 1 (900 000 …):
   from the training ranges with a seed of their own (``SEA_STATE_SEED``, 20 261 212),
   4 episodes each: env ``s * 4 + e`` plays episode e of sea s;
 - the other ids draw their sea (JONSWAP Hs, Tp, direction, spreading, current) and their
-  goals per episode from its seed: 32 transit, 16 waypoint and 16 station episodes.
+  goals per episode from its seed: 32 transit, 16 waypoint and 16 station episodes on the
+  first ids, 256 transit, 64 waypoint and 64 station episodes on the fast ids.
 
 Tuning of the classical controllers uses episode seeds ``TUNING_SEED`` + 0 … (400 000 …);
 training uses the SB3 VecEnv seeded with the run's seed (0 …), whose later episodes continue
@@ -116,6 +118,11 @@ HELD_OUT: dict[str, HeldOut] = {
     "WaveGlider-v1": HeldOut(32),
     "WaveGliderWaypoint-v0": HeldOut(16),
     "WaveGliderStation-v0": HeldOut(16),
+    # The fast ids: sets large enough for a paired interval to resolve a 10 % difference.
+    "WaveGliderWings-v2": HeldOut(256),
+    "WaveGlider-v2": HeldOut(256),
+    "WaveGliderWaypoint-v1": HeldOut(64),
+    "WaveGliderStation-v1": HeldOut(64),
 }
 """The held-out set of each id."""
 

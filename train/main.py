@@ -30,8 +30,8 @@ from train.config import TrainConfig
 from train.evaluate import COMMITTED
 from train.train import train
 
-SHORT_ENV = "WaveGliderWings-v1"
-SHORT_TIMESTEPS = 100_000
+SHORT_ENV = "WaveGliderWings-v2"
+SHORT_TIMESTEPS = 200_000
 
 
 def long_configs(out: str, progress: bool, results: Path = COMMITTED) -> list[TrainConfig]:
@@ -51,6 +51,8 @@ def long_configs(out: str, progress: bool, results: Path = COMMITTED) -> list[Tr
                 seed=int(run["seed"]),
                 frame_stack=int(run.get("frame_stack", 1)),
                 residual=float(run.get("residual", 0.0)),
+                privileged=bool(run.get("privileged", False)),
+                curve_freq=int(run.get("curve_freq", 0)),
                 hyperparameters=run["hyperparameters"],
                 env_threads=1 if not legacy else 2,
                 out=out,
@@ -63,8 +65,11 @@ def long_configs(out: str, progress: bool, results: Path = COMMITTED) -> list[Tr
 
 def short_run(args: argparse.Namespace) -> dict:
     """Trains the short budget and scores it beside the committed model of its id."""
+    from train.config import zoo_entry
+
     config = TrainConfig(
         env_id=args.train_env,
+        num_envs=int(zoo_entry("ppo", args.train_env).get("n_envs", 16)),
         timesteps=args.timesteps,
         eval_freq=0,
         checkpoint_freq=0,
@@ -76,7 +81,13 @@ def short_run(args: argparse.Namespace) -> dict:
     started = time.perf_counter()
     run_dir = train(config)
     took = time.perf_counter() - started
-    stats = harness.run_held_out(harness.load_policy(run_dir), args.train_env)
+    # The episodes the main job's evaluation played (the subset of a fast id's set).
+    stats = harness.run_held_out(
+        harness.load_policy(run_dir),
+        args.train_env,
+        evaluate.SUBSET.get(args.train_env),
+        **evaluate.run_env_kwargs(run_dir),
+    )
     short = harness.summarize(stats)
     result = {
         "env_id": args.train_env,
@@ -117,7 +128,7 @@ def main(argv: list[str] | None = None) -> None:
             train(config)
         evaluate.main(["--out", args.out, "--models", args.out, *progress])
         return
-    summary = evaluate.main(["--out", args.out, *progress])
+    summary = evaluate.main(["--out", args.out, "--subset", *progress])
     report_short_run(args.out, summary, short_run(args))
 
 

@@ -27,6 +27,10 @@ ORDER = (
     "WaveGlider-v1",
     "WaveGliderWaypoint-v0",
     "WaveGliderStation-v0",
+    "WaveGliderWings-v2",
+    "WaveGlider-v2",
+    "WaveGliderWaypoint-v1",
+    "WaveGliderStation-v1",
 )
 
 

@@ -1,6 +1,9 @@
-"""Trains one agent (PPO by default, or SAC) on the native SB3 VecEnv.
+"""Trains one agent (PPO by default, SAC, or RecurrentPPO as ``ppo_lstm``) on the native
+SB3 VecEnv; ``--privileged`` trains PPO with an asymmetric actor-critic whose critic reads
+the env's privileged channel (``waveglider.asymmetric``).
 
-    python -m train.train [--algo ppo|sac] [--propeller] [--timesteps N] [--config run.yaml]
+    python -m train.train [--algo ppo|sac|ppo_lstm] [--env ID] [--privileged] [--residual R]
+                          [--propeller] [--timesteps N] [--config run.yaml]
 
 Writes ``<out>/<run>/``: ``model.zip``, ``vecnormalize.pkl`` (observation and reward
 normalisation), ``config.yaml``, ``checkpoints/``, ``tensorboard/`` and the evaluation
@@ -17,10 +20,10 @@ from pathlib import Path
 import yaml
 
 from train.config import (
-    PPO_DEFAULTS,
-    SAC_DEFAULTS,
+    ALGORITHM_DEFAULTS,
     TrainConfig,
     algorithm_kwargs,
+    check,
     load,
     zoo_entry,
     zoo_normalize,
@@ -49,7 +52,9 @@ def make_venv(config: TrainConfig, seed: int, num_envs: int):
             env_id=config.env_id,
             num_threads=config.env_threads,
             seed=seed,
-            **config.env_kwargs,
+            # A privileged run's training env reports the channel its critic reads; the
+            # policy plays (and run.json records) the env without it.
+            **{**env_kwargs(config), **({"privileged_info": True} if config.privileged else {})},
         )
     else:
         venv = WaveGliderVecEnv(
@@ -58,10 +63,16 @@ def make_venv(config: TrainConfig, seed: int, num_envs: int):
     if config.residual > 0:
         base = base_controller(config.env_id, base_gains(config.env_id))
         venv = ResidualVecEnv(venv, base, config.residual)
+    if config.privileged:
+        # Above the residual wrapper, which plays the controller on the array observation.
+        from waveglider.asymmetric import PrivilegedVecEnv
+
+        venv = PrivilegedVecEnv(venv)
     gamma = hyperparameters(config).get("gamma", 0.99)
     venv = VecMonitor(venv)
     if config.frame_stack > 1:
         venv = VecFrameStack(venv, config.frame_stack)
+    # A Dict observation (--privileged) is normalised key by key, both keys.
     return VecNormalize(venv, gamma=gamma, **zoo_normalize(entry(config)))
 
 
@@ -120,23 +131,48 @@ def entry(config: TrainConfig) -> dict:
     return zoo_entry(config.algo, config.env_id) if config.env_id else {}
 
 
+def env_kwargs(config: TrainConfig) -> dict:
+    """The env's arguments: the id's entry's ``env_kwargs``, then the run's."""
+    return {**entry(config).get("env_kwargs", {}), **config.env_kwargs}
+
+
 def hyperparameters(config: TrainConfig) -> dict:
     """The algorithm's keyword arguments: the defaults, then the id's entry in
     ``train/hyperparams/<algo>.yml`` (without its run keys: budget, policy, normalisation),
     then the run's overrides."""
-    defaults = {"ppo": PPO_DEFAULTS, "sac": SAC_DEFAULTS}[config.algo]
+    defaults = ALGORITHM_DEFAULTS[config.algo]
     return {**defaults, **algorithm_kwargs(entry(config)), **config.hyperparameters}
 
 
-def build_model(config: TrainConfig, venv):
+def algorithm_class(algo: str):
+    """The SB3 class of ``algo``: PPO, SAC, or sb3-contrib's RecurrentPPO (``ppo_lstm``)."""
+    if algo == "ppo_lstm":
+        from sb3_contrib import RecurrentPPO
+
+        return RecurrentPPO
     from stable_baselines3 import PPO, SAC
 
+    return {"ppo": PPO, "sac": SAC}[algo]
+
+
+def policy_class(config: TrainConfig):
+    """The policy: the entry's (``MlpPolicy``, ``MlpLstmPolicy`` for ppo_lstm), or with
+    ``privileged`` the asymmetric actor-critic for the Dict observation of
+    ``waveglider.asymmetric.PrivilegedVecEnv``."""
+    if config.privileged:
+        from waveglider.asymmetric import AsymmetricActorCriticPolicy
+
+        return AsymmetricActorCriticPolicy
+    return zoo_policy(entry(config), config.algo)
+
+
+def build_model(config: TrainConfig, venv):
     # TensorBoard logs when the package is installed (the `train` extra has it).
     has_tensorboard = importlib.util.find_spec("tensorboard") is not None
     tensorboard = str(config.run_dir / "tensorboard") if has_tensorboard else None
-    algo = {"ppo": PPO, "sac": SAC}[config.algo]
+    algo = algorithm_class(config.algo)
     return algo(
-        zoo_policy(entry(config)),
+        policy_class(config),
         venv,
         seed=config.seed,
         device="cpu",
@@ -152,6 +188,18 @@ def callbacks(config: TrainConfig, venv):
 
     result = []
     per_call = venv.num_envs
+    if config.curve_freq > 0:
+        from train.curves import tuning_curve_callback
+
+        def save(directory: Path) -> None:
+            curve.model.save(directory / "model.zip")  # the model this callback trains
+            venv.save(str(directory / "vecnormalize.pkl"))
+            write_run_json(config, venv.num_envs, "in training", directory)
+
+        curve = tuning_curve_callback(
+            save, config.env_id, env_kwargs(config), config.curve_freq, config.run_dir
+        )
+        result.append(curve)
     if config.checkpoint_freq > 0:
         result.append(
             CheckpointCallback(
@@ -191,9 +239,10 @@ def sync_eval_normalization(callbacks_list, venv) -> None:
 
 def train(config: TrainConfig) -> Path:
     """Trains, saves and returns the run folder."""
+    check(config)
     configure_threads(config.torch_threads)
     source = commit()  # the code as training starts
-    num_envs = config.num_envs if config.algo == "ppo" else min(config.num_envs, 4)
+    num_envs = config.num_envs if config.algo != "sac" else min(config.num_envs, 4)
     venv = make_venv(config, seed=config.seed, num_envs=num_envs)
     model = build_model(config, venv)
     cbs = callbacks(config, venv)
@@ -234,27 +283,33 @@ def commit() -> str:
     return head + ("-dirty" if dirty else "")
 
 
-def write_run_json(config: TrainConfig, num_envs: int, source: str) -> None:
-    """``run.json``: what the model is and how to make it again."""
+def write_run_json(
+    config: TrainConfig, num_envs: int, source: str, directory: Path | None = None
+) -> None:
+    """``run.json`` (in ``directory``, default the run's folder): what the model is and how to
+    make it again."""
     import json
 
     import waveglider
 
     run = {
         "env_id": config.resolved_env_id,
-        "env_kwargs": config.env_kwargs if config.env_id else {"propeller": config.propeller},
+        "env_kwargs": env_kwargs(config) if config.env_id else {"propeller": config.propeller},
         "algorithm": config.algo,
         "timesteps": config.timesteps,
         "num_envs": num_envs,
         "frame_stack": config.frame_stack,
         "residual": config.residual,
         "residual_base_gains": base_gains(config.env_id) if config.residual > 0 else None,
+        "privileged": config.privileged,
+        "curve_freq": config.curve_freq,
         "seed": config.seed,
         "hyperparameters": hyperparameters(config),
         "commit": source,
         "waveglider": waveglider.__version__,
     }
-    (config.run_dir / "run.json").write_text(json.dumps(run, indent=1, default=str) + "\n")
+    path = (directory or config.run_dir) / "run.json"
+    path.write_text(json.dumps(run, indent=1, default=str) + "\n")
 
 
 def main(argv: list[str] | None = None) -> None:
