@@ -4,11 +4,15 @@ runs' curve files with the tuned controller as a line."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
 
 pytest.importorskip("stable_baselines3")
+
+import torch
+from stable_baselines3 import PPO
 
 from train import curves, harness
 from train.config import TrainConfig
@@ -43,6 +47,16 @@ def test_the_curves_last_point_is_what_the_saved_model_scores_on_the_tuning_seed
     assert curve["points"][-1]["metric"] == harness.summarize(stats)["metric"]
     # The first point is an earlier model: an update happened in between.
     assert curve["points"][0]["metric"] != curve["points"][-1]["metric"]
+
+    # Watching does not change the experiment: the same run without a curve trains the same
+    # weights, bitwise (loading a model for a point re-seeds the global generators, which
+    # the callback puts back).
+    plain = train(dataclasses.replace(config, curve_freq=0, out=str(tmp_path / "plain")))
+    watched = PPO.load(run_dir / "model.zip", device="cpu").policy.state_dict()
+    unwatched = PPO.load(plain / "model.zip", device="cpu").policy.state_dict()
+    assert watched.keys() == unwatched.keys()
+    for key, value in watched.items():
+        assert torch.equal(value, unwatched[key]), key
 
     guidance = {env_id: {"controller": "transit_wave", "tuning_reward": 9.0}}
     figure = curves.plot(tmp_path, tmp_path / "figures", guidance)

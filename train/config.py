@@ -30,6 +30,10 @@ class TrainConfig:
     """When > 0: residual learning on the id's tuned classical controller (``train.guidance``,
     gains of ``train/results/guidance.json``) — the env plays controller + ``residual`` ×
     policy output (clipped to [−1, 1]), so learning starts from the controller's behaviour."""
+    residual_base_gains: dict[str, Any] | None = None
+    """The gains of a residual run's base controller; None: the id's committed tuned gains
+    (``train/results/guidance.json``). ``--long`` passes those a run's ``run.json`` recorded,
+    so a later tuning does not change what it retrains."""
     frame_stack: int = 1
     """Observations stacked into each policy input (SB3 ``VecFrameStack``; 1: none), the
     memory a feed-forward policy gets in irregular seas."""
@@ -262,11 +266,16 @@ def load(argv: list[str] | None = None) -> TrainConfig:
 
 def check(config: TrainConfig) -> None:
     """Refuses a configuration that cannot train, with a ``ValueError`` naming the argument:
-    an unknown ``--algo``, or ``--privileged`` with another algorithm than PPO, without an
+    an unknown ``--algo``, a learning curve without an id, or ``--privileged`` with another algorithm than PPO, without an
     env id, on an id without the privileged channel, or with ``privileged_info`` turned off
     in the env kwargs."""
     if config.algo not in ALGORITHMS:
         raise ValueError(f"--algo must be one of {', '.join(ALGORITHMS)}, got {config.algo!r}")
+    if config.curve_freq < 0 or (config.curve_freq > 0 and not config.env_id):
+        raise ValueError(
+            "--curve-freq must be 0 or positive, and a learning curve needs --env (the tuning "
+            f"episodes of an id), got {config.curve_freq} with env {config.env_id!r}"
+        )
     if not config.privileged:
         return
     if config.algo != "ppo":

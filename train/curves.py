@@ -33,9 +33,11 @@ CURVE_FILE = "curve.json"
 
 def curve_episodes(env_id: str) -> int:
     """Tuning episodes per curve point: those the id's controller was tuned on."""
-    from train.guidance import FAST
+    from train.guidance import FAST, TUNING
 
-    return FAST[env_id][2] if env_id in FAST else 16
+    if env_id in FAST:
+        return FAST[env_id][2]
+    return TUNING[env_id][1] if env_id in TUNING else 16
 
 
 def tuning_curve_callback(
@@ -45,6 +47,9 @@ def tuning_curve_callback(
 
     ``save(directory)`` writes the model as it stands there (``model.zip``,
     ``vecnormalize.pkl`` and ``run.json``, as a finished run has them)."""
+    import random
+
+    import torch as th
     from stable_baselines3.common.callbacks import BaseCallback
 
     from train import harness
@@ -59,29 +64,40 @@ def tuning_curve_callback(
             self.next = every
 
         def _on_step(self) -> bool:
-            if self.num_timesteps >= self.next:
-                self.next += every
-                self.record()
             return True
 
+        def _on_rollout_start(self) -> None:
+            # Called right after each update: the model as it stands has trained on
+            # num_timesteps steps.
+            if self.num_timesteps >= self.next:
+                self.next = (self.num_timesteps // every + 1) * every
+                self.record()
+
         def _on_training_end(self) -> None:
-            # The final model (after the last update), in place of a point taken at the same
-            # step count during the last rollout.
-            if self.points and self.points[-1]["timesteps"] == self.num_timesteps:
-                self.points.pop()
-            self.record()
+            # The final model, after the last update.
+            if not self.points or self.points[-1]["timesteps"] < self.num_timesteps:
+                self.record()
 
         def record(self) -> None:
-            with tempfile.TemporaryDirectory() as scratch:
-                save(Path(scratch))
-                stats = harness.run(
-                    load_policy(scratch),
-                    env_id,
-                    episodes,
-                    seed=harness.TUNING_SEED,
-                    num_threads=1,
-                    **env_kwargs,
-                )
+            # Loading a saved model re-seeds the global generators (SB3's set_random_seed
+            # with the saved seed); the training's own streams are put back afterwards, so a
+            # run with a curve trains exactly as the same run without one.
+            states = random.getstate(), np.random.get_state(), th.get_rng_state()
+            try:
+                with tempfile.TemporaryDirectory() as scratch:
+                    save(Path(scratch))
+                    stats = harness.run(
+                        load_policy(scratch),
+                        env_id,
+                        episodes,
+                        seed=harness.TUNING_SEED,
+                        num_threads=1,
+                        **env_kwargs,
+                    )
+            finally:
+                random.setstate(states[0])
+                np.random.set_state(states[1])
+                th.set_rng_state(states[2])
             summary = harness.summarize(stats)
             self.points.append(
                 {
@@ -100,6 +116,13 @@ def tuning_curve_callback(
             (out / CURVE_FILE).write_text(json.dumps(curve, indent=1) + "\n")
 
     return TuningCurve()
+
+
+def curve_metric(env_id: str) -> str:
+    """The metric a curve's points are (the id's main metric)."""
+    import waveglider
+
+    return str(waveglider.spec(env_id)["metric"])
 
 
 def read_curves(models: Path) -> dict[str, dict[str, dict[str, Any]]]:
@@ -134,7 +157,7 @@ def plot(models: Path, out: Path, guidance: dict[str, Any] | None = None) -> Pat
             steps = [p["timesteps"] / 1e6 for p in curve["points"]]
             ax.plot(steps, [p["metric"] for p in curve["points"]], "-o", ms=2, lw=1, label=run)
         tuned = guidance.get(env_id)
-        if tuned:
+        if tuned and curve_metric(env_id) == "episode return":  # its tuning score is a return
             ax.axhline(tuned["tuning_reward"], color="k", ls="--", lw=1, label=tuned["controller"])
             if "plain_tuning_reward" in tuned:
                 ax.axhline(
@@ -147,7 +170,7 @@ def plot(models: Path, out: Path, guidance: dict[str, Any] | None = None) -> Pat
         episodes = next(iter(curves[env_id].values()))["episodes"]
         ax.set_title(f"{env_id} ({episodes} tuning episodes per point)", fontsize=9)
         ax.set_xlabel("env steps (millions)")
-        ax.set_ylabel("mean episode return")
+        ax.set_ylabel(f"tuning-seed {curve_metric(env_id)}", fontsize=8)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6)
     for ax in list(axes.flat)[len(ids) :]:

@@ -3,19 +3,24 @@ every id's held-out set, train a short budget on one id, print the tables.
 
     python -m train.main [--out DIR] [--train-env ID] [--timesteps N] [--long]
 
-Default (about 10 minutes on a 2-core machine): ``train.evaluate`` of the committed
-``train/results`` on all six ids into ``DIR`` (default ``train-out``: ``summary.json``, the
-plots, and the tables as ``summary.md``), then PPO on ``WaveGliderWings-v1`` for 100 000
-steps into ``DIR/<run>``, scored on the same held-out episodes beside the committed model of
-that id (``DIR/short_run.json``, and a line of ``DIR/summary.md``). It prints what it is
-doing as it goes, a progress bar of each held-out run on a terminal (``--no-progress``: none)
-and the tables, aligned, with the README's comparison lines.
+Default (about 10 minutes on a 2-core machine): ``train.evaluate --subset`` of the committed
+``train/results`` on all ten ids into ``DIR`` (default ``train-out``: ``summary.json``, the
+plots, and the tables as ``summary.md``) — the first ids on their whole held-out sets, the
+fast ids on the first episodes of theirs (``train.evaluate.SUBSET``: 64 transit, 16 waypoint
+and 16 station episodes; ``python -m train.evaluate --out DIR`` plays the whole sets, as the
+committed summary has them) — then PPO on ``WaveGliderWings-v2`` for 200 000 steps (its
+hyperparameter entry, 64 envs) into ``DIR/<run>``, scored on the same held-out episodes beside
+the committed models of that id (``DIR/short_run.json``, and a line of ``DIR/summary.md``).
+It prints what it is doing as it goes, a progress bar of each held-out run on a terminal
+(``--no-progress``: none) and the tables, aligned, with the README's comparison lines.
 
-``--long`` instead trains every committed model again from its ``run.json`` (id, algorithm,
-budget, seed, hyperparameters, frame stack; the residual runs on the committed controller
-gains; about two hours on 2 cores) into ``DIR`` and evaluates those.
-Training is deterministic for a given seed, so ``--long`` reproduces the committed models.
-The committed ``train/results`` are never written unless ``--out train/results`` is given.
+``--long`` instead trains every committed model again from its ``run.json`` (id, env
+arguments, algorithm, budget, seed, hyperparameters, frame stack, residual scale on the
+committed controller gains, privileged critic, learning-curve period) into ``DIR`` and
+evaluates those on the whole held-out sets (about three hours on 2 cores). Training is
+deterministic for a given seed and torch version (the ``train`` extra pins it), so ``--long``
+reproduces the committed models. The committed ``train/results`` are never written unless
+``--out train/results`` is given.
 """
 
 from __future__ import annotations
@@ -51,6 +56,7 @@ def long_configs(out: str, progress: bool, results: Path = COMMITTED) -> list[Tr
                 seed=int(run["seed"]),
                 frame_stack=int(run.get("frame_stack", 1)),
                 residual=float(run.get("residual", 0.0)),
+                residual_base_gains=run.get("residual_base_gains"),
                 privileged=bool(run.get("privileged", False)),
                 curve_freq=int(run.get("curve_freq", 0)),
                 hyperparameters=run["hyperparameters"],

@@ -61,7 +61,7 @@ def make_venv(config: TrainConfig, seed: int, num_envs: int):
             num_envs, num_threads=config.env_threads, seed=seed, propeller=config.propeller
         )
     if config.residual > 0:
-        base = base_controller(config.env_id, base_gains(config.env_id))
+        base = base_controller(config.env_id, residual_gains(config))
         venv = ResidualVecEnv(venv, base, config.residual)
     if config.privileged:
         # Above the residual wrapper, which plays the controller on the array observation.
@@ -87,6 +87,11 @@ def base_gains(env_id: str) -> dict:
         tuned = json.loads((results / "controllers.json").read_text())[env_id]
         return max(tuned.values(), key=lambda e: e["training_score"])["gains"]
     return json.loads((results / "guidance.json").read_text())[env_id]["gains"]
+
+
+def residual_gains(config: TrainConfig) -> dict:
+    """The gains of a residual run's base: the run's own, or the id's committed ones."""
+    return config.residual_base_gains or base_gains(config.env_id)
 
 
 def base_controller(env_id: str, gains: dict):
@@ -300,7 +305,7 @@ def write_run_json(
         "num_envs": num_envs,
         "frame_stack": config.frame_stack,
         "residual": config.residual,
-        "residual_base_gains": base_gains(config.env_id) if config.residual > 0 else None,
+        "residual_base_gains": residual_gains(config) if config.residual > 0 else None,
         "privileged": config.privileged,
         "curve_freq": config.curve_freq,
         "seed": config.seed,
