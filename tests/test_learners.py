@@ -177,12 +177,7 @@ def test_rl_zoo_reads_the_ppo_lstm_file_as_it_is(tmp_path):
 
     path = HYPERPARAMETERS / "ppo_lstm.yml"
     ids = [k for k in yaml.safe_load(path.read_text()) if not k.startswith(".")]
-    assert ids == [
-        "WaveGliderWings-v2",
-        "WaveGlider-v2",
-        "WaveGliderWaypoint-v1",
-        "WaveGliderStation-v1",
-    ]
+    assert ids == ["WaveGliderWings-v2"]  # the id with a committed RecurrentPPO run
     assert ALGOS["ppo_lstm"] is RecurrentPPO
     for env_id in ids:
         manager = ExperimentManager(
@@ -193,7 +188,8 @@ def test_rl_zoo_reads_the_ppo_lstm_file_as_it_is(tmp_path):
         assert (
             manager.normalize is True and manager.normalize_kwargs["gamma"] == hyperparams["gamma"]
         )
-        assert (manager.n_envs, manager.n_timesteps) == (64, 5_000_000)
+        assert (manager.n_envs, manager.n_timesteps) == (64, 1_000_000)
+        assert manager.env_kwargs == {"motion_history": 1}
         assert kwargs["policy"] == "MlpLstmPolicy"
         venv = make_vec_env(lambda: gym.make(env_id), n_envs=1)  # noqa: B023
         model = ALGOS["ppo_lstm"](env=venv, device="cpu", **kwargs)
@@ -379,3 +375,17 @@ def test_an_unknown_algorithm_is_a_named_error(tmp_path, lstm_run):
     (run / "run.json").write_text(json.dumps({"env_id": FAST, "algorithm": "a2c"}))
     with pytest.raises(waveglider.InvalidInputError, match="algorithm 'a2c' is not an SB3 run"):
         load_policy(run)
+
+
+def test_a_residual_run_on_the_wave_aware_law_needs_a_motion_history():
+    from train.config import TrainConfig, check
+
+    with pytest.raises(ValueError, match="motion_history >= 1, got 0"):
+        check(
+            TrainConfig(
+                env_id="WaveGliderWings-v2", residual=0.25, env_kwargs={"motion_history": 0}
+            )
+        )
+    check(TrainConfig(env_id="WaveGliderWings-v2", residual=0.25))  # the entry's history
+    with pytest.raises(ValueError, match="--curve-freq"):
+        check(TrainConfig(curve_freq=1000))  # a v0 run named by --propeller: no tuning set

@@ -264,6 +264,25 @@ def load(argv: list[str] | None = None) -> TrainConfig:
     return config
 
 
+def check_residual_history(config: TrainConfig) -> None:
+    """A residual run on a base law that reads the motion history (the fast ids' wave-aware
+    law) needs an env with one."""
+    from train.train import base_gains, env_kwargs
+    from waveglider.controllers import guidance_gains
+
+    try:
+        gains = base_gains(config.env_id)
+    except (KeyError, FileNotFoundError):
+        return  # no committed gains: the run fails where it asks for them, by the id
+    history = int(env_kwargs(config).get("motion_history", 0))
+    if guidance_gains(gains).needs_history and history < 1:  # v0 gains: never
+        raise ValueError(
+            f"--residual: the base controller of {config.env_id} (train/results/"
+            "guidance.json) reads the motion history; env_kwargs needs motion_history >= "
+            f"1, got {history}"
+        )
+
+
 def check(config: TrainConfig) -> None:
     """Refuses a configuration that cannot train, with a ``ValueError`` naming the argument:
     an unknown ``--algo``, a learning curve without an id, or ``--privileged`` with another algorithm than PPO, without an
@@ -276,6 +295,8 @@ def check(config: TrainConfig) -> None:
             "--curve-freq must be 0 or positive, and a learning curve needs --env (the tuning "
             f"episodes of an id), got {config.curve_freq} with env {config.env_id!r}"
         )
+    if config.residual > 0 and config.env_id and not config.residual_base_gains:
+        check_residual_history(config)
     if not config.privileged:
         return
     if config.algo != "ppo":

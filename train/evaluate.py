@@ -6,7 +6,8 @@
 Writes ``DIR/summary.json``, with per env id the main metric, its 95 % interval, the energy
 and the reward of every policy, learned and classical (``summary["envs"][id]``), the plots
 (``speed_per_sea.png``, ``learned_limits.png`` for the v0 ids, ``metric_per_episode.png``
-and ``learned_vs_controller.png`` for the others) and ``DIR/summary.md`` (the tables of
+and ``learned_vs_controller.png`` for the others, ``learning_curves.png`` from the runs'
+``curve.json``, :mod:`train.curves`) and ``DIR/summary.md`` (the tables of
 README.md and docs/training.md, :func:`train.report.markdown`), and prints one aligned table
 per id with its comparison line and then the README's table. Each held-out run shows a
 progress bar of its steps on a terminal (``--no-progress``: none).
@@ -22,12 +23,15 @@ progress bar of its steps on a terminal (``--no-progress``: none).
   the fixed settings (:mod:`train.baselines`) and the heading holds of
   :mod:`waveglider.controllers` (gains from ``<models>/controllers.json`` or the committed
   one, tuned by :mod:`train.controllers`).
-- The other ids (held-out seeds 900 000 …: 32 transit, 16 waypoint and 16 station episodes)
-  compare them with the controllers of :mod:`waveglider.controllers` tuned by
-  :mod:`train.guidance` (gains from
-  ``<models>/guidance.json`` or the committed one), the same controllers at the search's
-  starting point (``*_first_guess``) and, for transit, the best fixed stop limit and its
-  per-episode oracle.
+- The other ids (held-out seeds 900 000 …: 32 transit, 16 waypoint and 16 station episodes
+  on the first ids, 256, 64 and 64 on the fast ids) compare them with the controllers of
+  :mod:`waveglider.controllers` tuned by :mod:`train.guidance` (gains from
+  ``<models>/guidance.json`` or the committed one; on the fast ids both stages of their
+  tuning, ``*_plain`` and the second stage, each played on the env it was tuned on), the same
+  controllers at the search's starting point (``*_first_guess``) and, for transit, the best
+  fixed stop limit and its per-episode oracle. Every policy plays the env its run or tuning
+  used (``env_kwargs``: e.g. its motion history). ``--subset``: the fast ids on the first
+  episodes of their sets only (:data:`SUBSET`, the main job's).
 
 ``--env`` limits the evaluation to some ids (the v0 ids are evaluated together).
 """
@@ -648,6 +652,10 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         if env_id in summary["envs"]:
             print(task_table(env_id, summary["envs"][env_id]))
     written = plot_tasks(summary, recorded, out)
+    from train import curves
+
+    if figure := curves.plot(models, out):  # the runs' learning curves (train/curves.py)
+        written.append(figure)
     if summary.get("envs"):
         print()
         print(report.block(summary), end="")

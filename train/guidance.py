@@ -19,9 +19,11 @@ The fast ids (``WaveGlider-v2``, ``WaveGliderWings-v2``, ``WaveGliderWaypoint-v1
 the plain law first (in wider steering and thrust ranges than the first ids', so that the best
 gains are not on the bounds), then, from its best gains, the wave-aware law — the same law
 with the heave and pitch accelerations in the stop schedule, played on the env built with
-``motion_history=1`` (:data:`WAVE_KWARGS`). The entry keeps both: ``gains`` (the wave-aware
-law, whose space holds the plain law at zero acceleration gains, so it never scores below it on
-the tuning seeds) and ``plain_gains``.
+``motion_history=1`` (:data:`WAVE_KWARGS`). The entry keeps both: ``gains`` (the second
+stage's best, whose space holds the plain law at zero acceleration gains, so it never scores
+below the first on the tuning seeds; named ``<law>_wave`` where it kept an acceleration gain,
+``<law>`` where it found no use for them and only retuned the rate gains) and ``plain_gains``
+(``<law>_plain``, the first stage's best).
 """
 
 from __future__ import annotations
@@ -172,6 +174,7 @@ def tune_fast(env_id: str, budget_scale: float = 1.0) -> dict:
     from its best gains. Returns the ``guidance.json`` entry."""
     plain_budget, wave_budget, episodes = FAST[env_id]
     kind = task_kind(env_id)
+    law = CONTROLLERS[kind].__name__
     started = time.perf_counter()
     plain, plain_score, plain_used = tune(
         env_id, max(2, int(plain_budget * budget_scale)), episodes, start=START[kind]
@@ -182,14 +185,16 @@ def tune_fast(env_id: str, budget_scale: float = 1.0) -> dict:
     wave, wave_score, wave_used = tune(env_id, budget, episodes, 1, plain, space, 0.2)
     print(f"{env_id} wave: reward {wave_score:.3f} after {wave_used}; {asdict(wave)}", flush=True)
     return {
-        "controller": f"{CONTROLLERS[kind].__name__}_wave",
+        # `*_wave` only where the second stage kept an acceleration gain; otherwise it is the
+        # plain law with its schedule tuned further.
+        "controller": law + ("_wave" if wave.needs_history else ""),
         "gains": asdict(wave),
         "env_kwargs": WAVE_KWARGS if wave.needs_history else {},
         "tuning_reward": wave_score,
         "evaluations": plain_used + wave_used,
         "episodes_per_evaluation": episodes,
         "tuning_seeds": [harness.TUNING_SEED, harness.TUNING_SEED + episodes - 1],
-        "plain_controller": CONTROLLERS[kind].__name__,
+        "plain_controller": f"{law}_plain",
         "plain_gains": asdict(plain),
         "plain_tuning_reward": plain_score,
         "tuning_s": round(time.perf_counter() - started, 1),

@@ -10,7 +10,10 @@ its deterministic policy on the id's tuning episodes (``train.harness.TUNING_SEE
 as the tuning of its classical controller uses, :data:`SCORE_EPISODES`) and is scored by the
 mean episode return, the fast ids' main metric. ``--jobs`` trials run at once in worker
 processes (Optuna's ask-and-tell interface: the sampler proposes a trial whenever a worker is
-free, with what the finished ones scored).
+free, with what the finished ones scored, the running ones counted as bad by TPE's constant
+liar). Each trial is reproducible from its recorded values (its training is seeded); with
+``--jobs`` > 1 the sequence of proposals is not, since it depends on which trial finishes
+first. The report is written after every trial; a failed trial is kept with its error.
 
 On the fast ids (:data:`RUN_SPACE`) a trial also draws the run's own settings: the residual
 scale on the id's tuned wave-aware controller (``train/results/guidance.json``) and the
@@ -23,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
@@ -146,6 +150,8 @@ def trial(args: tuple[str, str, int, int, dict[str, Any], dict[str, Any], str, i
     from train.train import train
 
     env_id, algo, timesteps, seed, hyper, run, out, index = args
+    from train.evaluate import run_env_kwargs
+
     env_kwargs = {"motion_history": run["motion_history"]} if run.get("motion_history") else {}
     config = TrainConfig(
         env_id=env_id,
@@ -172,7 +178,7 @@ def trial(args: tuple[str, str, int, int, dict[str, Any], dict[str, Any], str, i
         episodes,
         seed=harness.TUNING_SEED,
         num_threads=1,
-        **env_kwargs,
+        **run_env_kwargs(run_dir),  # the env the trial trained on
     )
     return {
         "trial": index,
@@ -190,7 +196,11 @@ def sampler(kind: str, seed: int) -> Any:
 
     if kind == "random":
         return optuna.samplers.RandomSampler(seed=seed)
-    return optuna.samplers.TPESampler(n_startup_trials=5, seed=seed, multivariate=True)
+    # constant_liar: a trial asked while others run counts them as bad, so parallel asks
+    # do not propose the same point.
+    return optuna.samplers.TPESampler(
+        n_startup_trials=5, seed=seed, multivariate=True, constant_liar=True
+    )
 
 
 def search(
@@ -228,20 +238,47 @@ def search(
             done, _ = wait(pending, return_when=FIRST_COMPLETED)
             for future in done:
                 t = pending.pop(future)
-                r = future.result()
-                study.tell(t, r["tuning_reward"])
+                try:
+                    r = future.result()
+                except Exception as error:  # noqa: BLE001 (a failed trial is told, kept, reported)
+                    study.tell(t, state=optuna.trial.TrialState.FAIL)
+                    hyper, run = split(t.params)
+                    r = {"trial": t.number, "hyperparameters": hyper, "run": run}
+                    r.update({"failed": repr(error), "tuning_reward": None})
+                    print(f"trial {t.number} failed: {error!r}", flush=True)
+                else:
+                    study.tell(t, r["tuning_reward"])
+                    print(
+                        f"trial {r['trial']}: return {r['tuning_reward']:.3f} "
+                        f"({r['seconds']:.0f} s) {r['run']} {r['hyperparameters']}",
+                        flush=True,
+                    )
                 r["params"] = t.params
                 results.append(r)
-                print(
-                    f"trial {r['trial']}: return {r['tuning_reward']:.3f} ({r['seconds']:.0f} s)"
-                    f" {r['run']} {r['hyperparameters']}",
-                    flush=True,
-                )
-    results.sort(key=lambda r: -r["tuning_reward"])
+                write_report(env_id, algo, timesteps, seed, sampler_kind, started, results, out)
+    return write_report(env_id, algo, timesteps, seed, sampler_kind, started, results, out)
+
+
+def write_report(
+    env_id: str,
+    algo: str,
+    timesteps: int,
+    seed: int,
+    sampler_kind: str,
+    started: float,
+    results: list[dict[str, Any]],
+    out: Path,
+) -> dict[str, Any]:
+    """The search's report, best first, written after every trial (a search cut short keeps
+    what it found)."""
+    score = lambda r: -math.inf if r["tuning_reward"] is None else r["tuning_reward"]
+    results = sorted(results, key=score, reverse=True)
     report = {
         "env_id": env_id,
         "algorithm": algo,
-        "sampler": f"optuna {sampler_kind} (seed {seed}); trial 0 is the id's entry",
+        "sampler": (
+            f"optuna {sampler_kind} (seed {seed}, constant liar); trial 0 is the id's entry"
+        ),
         "timesteps_per_trial": timesteps,
         "num_envs": NUM_ENVS if env_id in FAST_IDS else 16,
         "seed": seed,

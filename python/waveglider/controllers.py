@@ -253,6 +253,8 @@ def stops_and_thrust(
                 "gains: heave_accel_deg_per_m_s2 / pitch_accel_deg_per_rad_s2 need an env "
                 "built with motion_history >= 1, got observations without a motion history"
             )
+        if dt <= 0.0:
+            raise ValueError(f"dt: the control period must be positive, got {dt}")
         heave_accel = (o[:, ix["heave_rate"]] - o[:, ix["heave_rate_prev1"]]) / dt
         pitch_accel = (o[:, ix["q"]] - o[:, ix["q_prev1"]]) / dt
         limit = (
