@@ -55,3 +55,74 @@ WaveGliderWings-v0:
 WaveGlider-v0:
   <<: *transit
   n_timesteps: 600000
+
+# The fast ids: 64 envs per batch (the Rust batch's cost per env step falls with its size, and
+# PPO's per-step overhead with it). The anchor is where the Optuna searches started (their
+# trial 0); each entry is its search's winner (train/results/search/ppo_<id>.json,
+# docs/training.md), its motion history included. Their committed runs
+# (train/results/*_residual/run.json) also record the residual scale on the tuned controller,
+# a run setting rather than an algorithm argument.
+.fast: &fast
+  <<: *transit
+  env_kwargs: {motion_history: 4}
+  n_timesteps: 5000000
+  n_envs: 64
+  n_steps: 128
+  batch_size: 2048
+  n_epochs: 5
+
+# Optuna trial 7 of 16 (train/results/search/ppo_WaveGliderWings-v2.json), residual 0.25.
+WaveGliderWings-v2:
+  <<: *fast
+  env_kwargs: {motion_history: 1}
+  n_steps: 256
+  batch_size: 4096
+  n_epochs: 10
+  learning_rate: 0.0005007639773312248
+  gamma: 0.999
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.001
+  policy_kwargs: {net_arch: [256, 256], log_std_init: 0.0}
+
+# Optuna trial 11 of 16 (train/results/search/ppo_WaveGlider-v2.json), residual 0.1.
+WaveGlider-v2:
+  <<: *fast
+  env_kwargs: {motion_history: 1}
+  n_steps: 256
+  batch_size: 4096
+  n_epochs: 5
+  learning_rate: 0.0015569469780931286
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.1
+  ent_coef: 0.01
+  policy_kwargs: {net_arch: [128, 128], log_std_init: -1.0}
+
+# Optuna trial 2 of 16 (train/results/search/ppo_WaveGliderWaypoint-v1.json), residual 0.25.
+WaveGliderWaypoint-v1:
+  <<: *fast
+  env_kwargs: {motion_history: 1}
+  n_steps: 256
+  batch_size: 4096
+  n_epochs: 10
+  learning_rate: 0.0006184249844308965
+  gamma: 0.999
+  gae_lambda: 0.95
+  clip_range: 0.1
+  ent_coef: 0.01
+  policy_kwargs: {net_arch: [128, 128], log_std_init: 0.0}
+
+# Optuna trial 13 of 16 (train/results/search/ppo_WaveGliderStation-v1.json), residual 0.25.
+WaveGliderStation-v1:
+  <<: *fast
+  env_kwargs: {motion_history: 1}
+  n_steps: 256
+  batch_size: 4096
+  n_epochs: 10
+  learning_rate: 0.0009123632624304086
+  gamma: 0.99
+  gae_lambda: 0.9
+  clip_range: 0.1
+  ent_coef: 0.01
+  policy_kwargs: {net_arch: [256, 256], log_std_init: 0.0}

@@ -14,11 +14,16 @@
 # actor's. Budgets, batches, gamma and lambda are those of PPO's entries for the same ids
 # (ppo.yml), not the result of a search of their own.
 
-# The defaults of the fast transit ids (and the base of the others).
-.fast: &fast
+# The committed RecurrentPPO run: residual on the tuned wave-aware controller of
+# train/results/guidance.json (which reads the last step's rates, hence one step of motion
+# history), 1 M env steps, against PPO's residual run of the same id at the same budget
+# (its learning curve) and its 5 M steps (docs/training.md). Other ids: `python -m
+# train.train --algo ppo_lstm --env ID --config run.yaml` with these values.
+WaveGliderWings-v2:
   policy: MlpLstmPolicy
   normalize: {norm_obs: true, norm_reward: true}
-  n_timesteps: 5000000
+  env_kwargs: {motion_history: 1}
+  n_timesteps: 1000000
   n_envs: 64
   n_steps: 128
   batch_size: 2048
@@ -29,19 +34,3 @@
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs: {net_arch: [64, 64], lstm_hidden_size: 64, enable_critic_lstm: true}
-
-WaveGliderWings-v2:
-  <<: *fast
-
-WaveGlider-v2:
-  <<: *fast
-
-WaveGliderWaypoint-v1:
-  <<: *fast
-  n_steps: 256
-  gamma: 0.995
-  gae_lambda: 0.98
-
-WaveGliderStation-v1:
-  <<: *fast
-  n_steps: 256
