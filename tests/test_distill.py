@@ -103,3 +103,35 @@ def test_a_student_with_the_wave_probe_sees_it_and_is_no_row_of_the_summary(tmp_
     assert evaluate.learned_runs(tmp_path) == {}
     (run / "student.json").write_text(json.dumps({**record, "sensor": None}))
     assert evaluate.learned_runs(tmp_path) == {run.name: ENV}
+
+
+def test_a_residual_student_learns_the_teacher_minus_the_law_and_plays_on_top_of_it(tmp_path):
+    import json
+
+    from waveglider.policy import load_policy, read_run
+
+    env_id = "WaveGlider-v2"
+    law, gains = distill.residual_base(env_id)
+    x, y, _ = distill.collect(env_id, None, 1, distill.DISTILL_SEED, 1, False, base=law)
+    # The labels are the teacher's actions less the law's, on the same states.
+    x0, y0, _ = distill.collect(env_id, None, 1, distill.DISTILL_SEED, 1, False)
+    np.testing.assert_array_equal(x, x0)
+    np.testing.assert_allclose(y, np.clip(y0 - law(x0), -1, 1), atol=1e-6)
+    # The thrust is the law's (the teacher takes it from the law): no correction to learn.
+    assert np.all(y[:, 2] == 0.0)
+    student, _ = distill.fit(x, y, epochs=2, seed=0)
+    run = tmp_path / "dagger_v2_h1_residual"
+    run.mkdir()
+    student.save(run / "network.npz")
+    record = {
+        "env_id": env_id,
+        "env_kwargs": {"motion_history": 1},
+        "residual": 1.0,
+        "residual_base_gains": gains,
+    }
+    (run / "student.json").write_text(json.dumps(record))
+    assert read_run(run).residual == 1.0
+    played = load_policy(run)(x[:50])
+    expected = np.clip(law(x[:50]) + student.policy()(x[:50]), -1, 1)
+    np.testing.assert_array_equal(played, expected.astype(np.float32))
+    np.testing.assert_array_equal(distill.student_policy(student, law)(x[:50]), played)

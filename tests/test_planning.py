@@ -169,7 +169,8 @@ def test_entries_taken_from_the_base_are_the_base_policys_action():
 def test_the_main_jobs_ceiling_subset_reproduces_the_committed_ceiling(tmp_path):
     from train import main
 
-    result = main.planner_subset(tmp_path, episodes=1)
+    # The transit ids (the station and waypoint ceilings take a minute an episode).
+    result = main.planner_subset(tmp_path, episodes=1, ids=("WaveGliderWings-v2", "WaveGlider-v2"))
     for env_id, entry in result.items():
         assert entry["reproduces_committed"], env_id
         assert entry["metric_per_episode"] == entry["committed_metric_per_episode"]
@@ -188,3 +189,83 @@ def test_the_spectrum_planner_of_an_env_does_not_depend_on_the_batch():
         return [e.reward for e in harness.run(planner, ENV, n, max_episode_steps=6)]
 
     assert play(1)[0] == play(3)[0]
+
+
+STATION = "WaveGliderStation-v1"
+
+
+def _station_law():
+    from pathlib import Path
+
+    from train.committed import tuned_guidance
+    from waveglider import controllers
+
+    tuned = tuned_guidance(Path(harness.__file__).parent / "results")[STATION]
+    return controllers.classical_policy(STATION, tuned["gains"])
+
+
+@pytest.mark.parametrize(
+    "row, options",
+    [
+        ([np.nan] * 4, {}),
+        ([0.0] * 4, {"residual": True}),
+        ([0.0] * 4, {"residual": True, "hold": 1}),
+    ],
+)
+def test_in_closed_loop_the_base_policys_own_row_plays_exactly_the_base(row, options):
+    law = _station_law()
+    planner = Planner(
+        STATION,
+        parameterisation="grid",
+        grid=[row],
+        horizon=3,
+        base=law,
+        from_base=[2, 3],
+        closed_loop=True,
+        **options,
+    )
+    planned = harness.run(planner, STATION, 2, max_episode_steps=16)
+    alone = harness.run(law, STATION, 2, max_episode_steps=16)
+    assert [e.reward for e in planned] == [e.reward for e in alone]
+
+
+def test_a_closed_loop_rollout_is_the_base_policy_stepped_by_hand():
+    # Each candidate's return is its stops with the law's thrust and rudder of every step
+    # (the law reading that lane's observation), not of the first step held.
+    law = _station_law()
+    grid = np.array([[0.3, 0.3, np.nan, np.nan], [-0.5, -0.5, np.nan, np.nan]], np.float32)
+    planner = Planner(
+        STATION, parameterisation="grid", grid=grid, horizon=5, base=law, closed_loop=True
+    )
+    source = stepped(1, 3, env_id=STATION)
+    planner.bind(source)
+    planner._source = source._batch
+    returns = planner._evaluate(grid[None, :, None, :])[0]
+    for c, row in enumerate(grid):
+        manual = WaveGliderVectorEnv(1, env_id=STATION, num_threads=1)
+        manual.reset(seed=0)
+        manual._batch.copy_state(source._batch, 0)
+        total = 0.0
+        for _ in range(5):
+            action = law(manual._batch.observations()).astype(np.float32)
+            action[:, :2] = row[:2]
+            _, reward, *_ = manual.step(action)
+            total += float(reward[0])
+        assert returns[c] == total, c
+    planner.close()
+
+
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        ({"closed_loop": True}, "closed_loop: the base policy acting inside the rollout needs"),
+        ({"residual": True}, "residual: offsets to the base policy's action"),
+        ({"hold": 2}, "hold: the base policy acting after the plan needs closed_loop=True"),
+        ({"closed_loop": True, "hold": 9, "horizon": 4}, r"hold must be an integer in \[1, "),
+        ({"parameterisation": "grid", "grid": [[np.nan] * 4]}, "grid: NaN entries"),
+    ],
+)
+def test_closed_loop_options_that_do_not_fit_are_refused_by_name(options, message):
+    base = None if options == {"closed_loop": True} else _station_law()
+    with pytest.raises(InvalidInputError, match=message):
+        Planner(STATION, base=base, **options)

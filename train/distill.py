@@ -10,7 +10,11 @@ action it would take there, and the student is trained again on everything gathe
 The teacher is :func:`train.planner.planner_for` (it reads the true state and the future
 sea); the student an MLP (2 × 256, tanh) on the sensed observation with ``history`` steps of
 motion history (its memory), or with the privileged channel appended (``--privileged``: how
-much of the teacher's gain is what the glider cannot sense). Training is supervised (mean
+much of the teacher's gain is what the glider cannot sense). With ``--residual`` the student
+learns the teacher's action *minus the tuned law's* (the law reads the same sensed
+observation, and plays under the student as under a residual PPO run): the course keeping
+and thrust the law already does well stay exact, and the network learns the stops' timing.
+Training is supervised (mean
 squared error to the teacher's actions, Adam), on episodes seeded from
 :data:`DISTILL_SEED` on, apart from the tuning and held-out seeds.
 
@@ -32,7 +36,7 @@ import numpy as np
 
 from train import harness
 from train.planner import planner_for
-from waveglider.policy import Network
+from waveglider.policy import Network, residual_actions
 from waveglider.privileged import privileged_keys
 from waveglider.vector import WaveGliderVectorEnv
 
@@ -48,6 +52,24 @@ def sensors(history: int, probe: float = 0.0) -> dict[str, Any]:
     return {"motion_history": history, **({"wave_probe_m": probe} if probe > 0 else {})}
 
 
+def residual_base(env_id: str) -> tuple[Any, dict[str, Any]]:
+    """(the tuned law a residual student learns a correction of, its gains)."""
+    from train.committed import tuned_guidance
+    from waveglider import controllers
+
+    gains = tuned_guidance(RESULTS)[env_id]["gains"]
+    return controllers.classical_policy(env_id, gains), dict(gains)
+
+
+def student_policy(student: Network, base: Any = None) -> Any:
+    """The student's batch policy: its network, on top of ``base`` when it is a residual
+    (as :func:`waveglider.policy.load_policy` plays it)."""
+    act = student.policy()
+    if base is None:
+        return act
+    return lambda obs: residual_actions(base, 1.0, obs, act(obs))
+
+
 def collect(
     env_id: str,
     student: Network | None,
@@ -56,9 +78,12 @@ def collect(
     history: int,
     privileged: bool,
     probe: float = 0.0,
+    base: Any = None,
 ) -> tuple[np.ndarray, np.ndarray, float]:
     """One round: (inputs, the teacher's actions, the mean return of the acting policy) over
-    ``episodes`` episodes from ``seed``; the teacher acts when ``student`` is None."""
+    ``episodes`` episodes from ``seed``; the teacher acts when ``student`` is None. With a
+    ``base`` (a residual student) the labels are the teacher's actions minus the base's,
+    clipped to [−1, 1]."""
     venv = WaveGliderVectorEnv(
         episodes,
         env_id=env_id,
@@ -70,7 +95,7 @@ def collect(
     teacher, _, _ = planner_for(env_id, seed=seed)
     obs, info = venv.reset(seed=seed)
     teacher.bind(venv)
-    act = None if student is None else student.policy()
+    act = None if student is None else student_policy(student, base)
     steps = int(venv.task_spec["config"]["max_episode_steps"])
     inputs, labels = [], []
     extra = np.stack([info[k] for k in keys], axis=1) if keys else None
@@ -79,7 +104,10 @@ def collect(
         x = obs if extra is None else np.concatenate([obs, extra], axis=1)
         label = teacher(obs)
         inputs.append(np.asarray(x, np.float32).copy())
-        labels.append(label)
+        if base is None:
+            labels.append(label)
+        else:
+            labels.append(np.clip(label - base(obs), -1.0, 1.0).astype(np.float32))
         action = label if act is None else act(np.asarray(x, np.float32))
         obs, rewards, _, _, infos = venv.step(action)
         total += rewards
@@ -142,8 +170,10 @@ def distill(
     epochs: int,
     seed: int = 0,
     probe: float = 0.0,
+    base: Any = None,
 ) -> tuple[Network, list[dict[str, Any]]]:
-    """DAgger: ``rounds`` rounds of ``episodes`` episodes; (the student, per-round records)."""
+    """DAgger: ``rounds`` rounds of ``episodes`` episodes; (the student, per-round records).
+    With ``base``, a residual student of it."""
     data_x: list[np.ndarray] = []
     data_y: list[np.ndarray] = []
     student: Network | None = None
@@ -158,6 +188,7 @@ def distill(
             history,
             privileged,
             probe,
+            base,
         )
         data_x.append(x)
         data_y.append(y)
@@ -221,14 +252,16 @@ def held_out_score(
     privileged: bool,
     summary: dict[str, Any],
     probe: float = 0.0,
+    base: Any = None,
 ) -> dict[str, Any]:
     """The student on the id's held-out set (the harness's episodes), paired against the
     committed best classical law."""
     h = harness.held_out(env_id)
+    act = student_policy(student, base)
     if privileged:
-        metric = rollout_returns(env_id, student.policy(), h.episodes, h.seed, history, True, probe)
+        metric = rollout_returns(env_id, act, h.episodes, h.seed, history, True, probe)
     else:
-        eps = harness.run_held_out(student.policy(), env_id, **sensors(history, probe))
+        eps = harness.run_held_out(act, env_id, **sensors(history, probe))
         metric = [e.metric for e in eps]
     entry = summary["envs"][env_id]
     best = entry["best_classical"]
@@ -256,6 +289,11 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         default=0.0,
         help="a towed wave probe this far ahead in the student's observation (wave_probe_m, m)",
     )
+    p.add_argument(
+        "--residual",
+        action="store_true",
+        help="learn the teacher's action minus the tuned law's (played on top of the law)",
+    )
     p.add_argument("--epochs", type=int, default=40)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--no-eval", dest="evaluate", action="store_false")
@@ -263,6 +301,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     import torch
 
     torch.set_num_threads(1)
+    base, gains = residual_base(args.env) if args.residual else (None, None)
     student, log = distill(
         args.env,
         args.rounds,
@@ -272,10 +311,12 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         args.epochs,
         args.seed,
         args.probe,
+        base,
     )
     name = "dagger_" + (args.env.replace("WaveGlider", "").lower().replace("-", "_").strip("_"))
     name += "_privileged" if args.privileged else f"_h{args.history}"
     name += f"_probe{args.probe:g}" if args.probe > 0 else ""
+    name += "_residual" if args.residual else ""
     out = Path(args.out) / name
     out.mkdir(parents=True, exist_ok=True)
     student.save(out / "network.npz")
@@ -285,13 +326,14 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         "privileged": args.privileged,
         "sensor": f"wave_probe_m={args.probe:g}" if args.probe > 0 else None,
         "teacher": "train.planner.planner_for",
+        **({"residual": 1.0, "residual_base_gains": gains} if args.residual else {}),
         "rounds": log,
         "options": {k: v for k, v in vars(args).items() if k != "out"},
     }
     if args.evaluate:
         summary = json.loads((RESULTS / "summary.json").read_text())
         record["held_out"] = held_out_score(
-            args.env, student, args.history, args.privileged, summary, args.probe
+            args.env, student, args.history, args.privileged, summary, args.probe, base
         )
         r = record["held_out"]
         lo, hi = r["paired"]["relative_ci95"]

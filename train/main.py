@@ -38,8 +38,9 @@ from train.config import TrainConfig
 from train.evaluate import COMMITTED
 from train.train import train
 
-PLANNER_EPISODES = 8
-"""Held-out episodes the main job plays the ceiling's planner on (per id)."""
+PLANNER_EPISODES = {"default": 8, "WaveGliderWaypoint-v1": 1, "WaveGliderStation-v1": 2}
+"""Held-out episodes the main job plays the ceiling's planner on, per id (a waypoint episode
+is 4800 steps, a station planner's candidate 80 steps: about 20 s and 30 s an episode)."""
 
 SHORT_ENV = "WaveGliderWings-v2"
 SHORT_TIMESTEPS = 200_000
@@ -123,23 +124,27 @@ def report_short_run(out: str | Path, summary: dict, short: dict) -> Path:
     return path
 
 
-def planner_subset(out: str | Path, episodes: int = PLANNER_EPISODES) -> dict:
-    """The ceiling's planner on the first ``episodes`` held-out episodes of each id it has,
-    into ``out/planner.json``, each beside the committed ceiling's values of the same
-    episodes (equal on any machine: the planner's arithmetic is the core's)."""
+def planner_subset(
+    out: str | Path, episodes: int | None = None, ids: tuple[str, ...] | None = None
+) -> dict:
+    """The ceiling's planner on the first held-out episodes of each id it has (``ids``:
+    only these), ``episodes`` of each (default :data:`PLANNER_EPISODES`), into
+    ``out/planner.json``, each beside the committed ceiling's values of the same episodes
+    (equal on any machine: the planner's arithmetic is the core's)."""
     from train import planner
 
     committed = json.loads((COMMITTED / "planner.json").read_text())
     result = {}
-    for env_id in planner.PLANS:
-        entry = planner.measure(env_id, episodes)
-        same = committed[env_id]["metric_per_episode"][:episodes]
+    for env_id in ids or planner.PLANS:
+        n = episodes or PLANNER_EPISODES.get(env_id, PLANNER_EPISODES["default"])
+        entry = planner.measure(env_id, n)
+        same = committed[env_id]["metric_per_episode"][:n]
         entry["committed_metric_per_episode"] = same
         entry["reproduces_committed"] = entry["metric_per_episode"] == same
         result[env_id] = entry
         verdict = "equal to" if entry["reproduces_committed"] else "DIFFERENT from"
         print(
-            f"{env_id} {entry['name']} on {episodes} episodes: {entry['metric']:.4f} "
+            f"{env_id} {entry['name']} on {n} episodes: {entry['metric']:.4f} "
             f"({entry['control_steps_per_s']:.0f} control steps/s), {verdict} the committed "
             "ceiling's",
             flush=True,

@@ -49,11 +49,18 @@ SPECTRUM_EPISODES = 32
 
 
 def plans(env_id: str) -> dict[str, Any]:
-    """The planner of each fast id: on transit, predictive sampling over both stops at 10°,
-    15°, …, 60° held for 1 s (with the propeller, the thrust the tuned law commands); on
-    waypoints and station,
-    predictive sampling of 12 constant 1 s plans around the tuned law's action (which holds
-    the course with the rudder), σ = 0.3."""
+    """The planner of each fast id.
+
+    - Transit (``WaveGliderWings-v2``, ``WaveGlider-v2``): predictive sampling over both stops
+      at 10°, 15°, …, 60° held for 1 s (with the propeller, the thrust the tuned law commands).
+    - Waypoints: the same stop grid and the tuned law itself as candidates, planned 1 s ahead
+      in closed loop (the law steering and setting the thrust at every step of every
+      candidate, as it would).
+    - Station: both stops offset from the tuned law's by −0.8, −0.6, …, +0.8 (action units)
+      for 1 s, then the law alone for the rest of a 20 s horizon (the rollout algorithm: a
+      shorter look sees the approach and not the overshoot, and at 1 s the plans score 2–5×
+      worse than the law on the first 4 episodes).
+    """
     limits = range(10, 61, 5)
     if env_id == "WaveGliderWings-v2":
         return {"parameterisation": "grid", "grid": stop_grid(env_id, limits), "horizon": 4}
@@ -68,17 +75,38 @@ def plans(env_id: str) -> dict[str, Any]:
             "base": True,
             "from_base": [2],
         }
-    return {"method": "sampling", "candidates": 12, "horizon": 4, "noise": 0.3, "base": True}
+    if env_id == "WaveGliderWaypoint-v1":
+        grid = stop_grid(env_id, limits)
+        law = np.full((1, grid.shape[1]), np.nan, np.float32)
+        return {
+            "parameterisation": "grid",
+            "grid": np.concatenate([grid, law]),
+            "horizon": 4,
+            "base": True,
+            "from_base": [2, 3],
+            "closed_loop": True,
+        }
+    offsets = np.linspace(-0.8, 0.8, 9, dtype=np.float32)
+    grid = np.zeros((len(offsets), 4), np.float32)
+    grid[:, 0] = grid[:, 1] = offsets
+    return {
+        "parameterisation": "grid",
+        "grid": grid,
+        "horizon": 80,
+        "hold": 4,
+        "base": True,
+        "from_base": [2, 3],
+        "closed_loop": True,
+        "residual": True,
+    }
 
 
-PLANS = ("WaveGliderWings-v2", "WaveGlider-v2")
-"""The ids with a planner ceiling. On waypoints and station the planner of :func:`plans`
-(open-loop plans around the law's current action) scores *below* the tuned law (station,
-4 episodes: −8 % to −25 % for horizons of 1–4 s), so it is no ceiling there: it would need
-the law itself inside the rollout (closed loop), which the core cannot run yet."""
+PLANS = ("WaveGliderWings-v2", "WaveGlider-v2", "WaveGliderWaypoint-v1", "WaveGliderStation-v1")
+"""The ids with a planner ceiling."""
 
-EPISODES = {"WaveGliderWaypoint-v1": 16}
-"""Ids played on fewer than their full held-out set (the waypoint episodes are 4800 steps)."""
+EPISODES = {"WaveGliderWaypoint-v1": 16, "WaveGliderStation-v1": 32}
+"""Ids played on fewer than their full held-out set (the waypoint episodes are 4800 steps; the
+station planner rolls each candidate 80 steps ahead)."""
 
 
 def planner_for(

@@ -22,6 +22,20 @@ nominal plan; with ``from_base`` (action indices) those entries are not planned 
 from the base policy's current action (e.g. the tuned law's thrust while the stops are
 planned).
 
+With ``closed_loop=True`` the base policy also acts *inside* the rollout: at every step of
+every candidate it reads that lane's observation, and its action fills the ``from_base``
+entries and every entry of the plan that is NaN (a grid row of NaN only is the base policy
+itself, closed loop). This is the planner of a task whose law steers (waypoints, station):
+the stops planned, the course held by the law as it would be, step by step, rather than by
+its action of the first step held open loop. With ``residual=True`` as well, a plan's entries
+are offsets added to the base policy's action at each step (the sum clipped to [−1, 1]): a grid
+row of zeros is the base policy itself, and the candidates stay near what it would do. With
+``hold=h`` as well, a candidate's plan acts for its first ``h`` steps and the base policy alone
+for the rest of the horizon: each candidate is scored by what it sets going and the base policy
+then makes of it (the rollout algorithm of approximate dynamic programming, which improves on
+the base policy when the candidates include it and the horizon is long enough to see where a
+choice leads — a station's overshoot, a waypoint's turn).
+
 Because it reads the true state and the future sea, its score is a *ceiling* — reported as
 ``planner (knows the sea)`` — not a baseline a deployable policy is expected to match.
 
@@ -81,6 +95,12 @@ class PlannerConfig:
     """``"sea"``: the true future sea; ``"spectrum"``: its spectrum only, the phases imagined."""
     imagined: int = 4
     """Seas each candidate is scored in with ``knows="spectrum"``."""
+    closed_loop: bool = False
+    """The base policy acts inside the rollout, step by step (see the module docstring)."""
+    residual: bool = False
+    """With ``closed_loop``: the plan's entries are offsets to the base policy's action."""
+    hold: int | None = None
+    """With ``closed_loop``: steps the plan acts for, the base policy alone after them."""
 
     def check(self) -> None:
         """Raises ``InvalidInputError`` naming the first bad option."""
@@ -107,6 +127,25 @@ class PlannerConfig:
             raise InvalidInputError(
                 f"elites must be in [1, candidates = {self.candidates}], got {self.elites}"
             )
+        if not isinstance(self.closed_loop, bool):
+            raise InvalidInputError(f"closed_loop must be True or False, got {self.closed_loop!r}")
+        if not isinstance(self.residual, bool):
+            raise InvalidInputError(f"residual must be True or False, got {self.residual!r}")
+        if self.residual and not self.closed_loop:
+            raise InvalidInputError(
+                "residual: offsets to the base policy's action at each step need "
+                "closed_loop=True, got closed_loop=False"
+            )
+        if self.hold is not None:
+            if not self.closed_loop:
+                raise InvalidInputError(
+                    "hold: the base policy acting after the plan needs closed_loop=True, got "
+                    "closed_loop=False"
+                )
+            if not isinstance(self.hold, int) or not (1 <= self.hold <= self.horizon):
+                raise InvalidInputError(
+                    f"hold must be an integer in [1, horizon = {self.horizon}], got {self.hold!r}"
+                )
         if not (np.isfinite(self.noise) and self.noise >= 0.0):
             raise InvalidInputError(f"noise must be finite and ≥ 0, got {self.noise}")
 
@@ -137,6 +176,11 @@ class Planner:
                 f"from_base: action entries {list(self.from_base)} taken from the base policy "
                 "need a base policy, got base=None"
             )
+        if self.config.closed_loop and base is None:
+            raise InvalidInputError(
+                "closed_loop: the base policy acting inside the rollout needs a base policy, "
+                "got base=None"
+            )
         self._held: np.ndarray | None = None
         self.num_threads = num_threads
         self.grid = None if grid is None else np.asarray(grid, dtype=np.float32)
@@ -148,6 +192,10 @@ class Planner:
                 )
             if self.config.method != "sampling":
                 raise InvalidInputError("grid: a grid of candidates is predictive sampling only")
+            if np.isnan(self.grid).any() and not self.config.closed_loop:
+                raise InvalidInputError(
+                    "grid: NaN entries (the base policy's action) need closed_loop=True"
+                )
         self._source: Any = None
         self._lanes: Any = None
         self._nominal: np.ndarray | None = None
@@ -239,20 +287,60 @@ class Planner:
         self._load()
         plans = self._with_base(np.clip(self._plans(params), -1.0, 1.0).astype(np.float32))
         plans = np.broadcast_to(plans[:, None], (n, m, *plans.shape[1:]))
-        returns, _, _ = self._lanes.rollout(
-            np.ascontiguousarray(plans.reshape(n * m * k, self.config.horizon, -1))
-        )
+        plans = np.ascontiguousarray(plans.reshape(n * m * k, self.config.horizon, -1))
+        if self.config.hold is not None:
+            plans = plans.copy()
+            plans[:, self.config.hold :] = np.nan
+        if self.config.closed_loop:
+            returns = self._closed_loop(plans)
+        else:
+            returns, _, _ = self._lanes.rollout(plans)
         self.rollouts += n * m * k
         return returns.reshape(n, m, k).mean(axis=1)
 
+    def _closed_loop(self, plans: np.ndarray) -> np.ndarray:
+        """Each lane's return over its plan (lanes, horizon, action_dim), its NaN entries the
+        base policy's action on the lane's observation at that step (one core call a step)."""
+        assert self.base is not None
+        lanes = plans.shape[0]
+        total = np.zeros(lanes)
+        alive = np.ones(lanes, dtype=bool)
+        for t in range(plans.shape[1]):
+            action = self._fill(plans[:, t], lambda: self._lanes.observations())
+            reward, _, ended = self._lanes.rollout(action[:, None, :])
+            # A lane past its episode's end goes on with the autoreset, uncounted.
+            total += np.where(alive, reward, 0.0)
+            alive &= ~ended
+        return total
+
+    def _fill(self, step: np.ndarray, observe: Callable[[], np.ndarray]) -> np.ndarray:
+        """One closed-loop step's actions from the plans' step (lanes, action_dim): NaN
+        entries the base policy's action on ``observe()``, and with ``residual`` the others
+        offsets to it."""
+        assert self.base is not None
+        action = np.array(step, dtype=np.float32, copy=True)
+        blank = np.isnan(action)
+        if not (blank.any() or self.config.residual):
+            return action
+        base = np.asarray(self.base(observe()), np.float32)
+        if self.config.residual:
+            action = np.clip(np.where(blank, 0.0, action) + base, -1.0, 1.0).astype(np.float32)
+        else:
+            action[blank] = base[blank]
+        return action
+
     def _with_base(self, plans: np.ndarray) -> np.ndarray:
         """Plans (n, …, horizon, action_dim) with the ``from_base`` entries set to the base
-        policy's current action, held over the horizon."""
+        policy's current action, held over the horizon (closed loop: NaN, the base's action
+        at each step)."""
         if not self.from_base:
             return plans
-        assert self._held is not None
         plans = np.array(plans, copy=True)
         idx = list(self.from_base)
+        if self.config.closed_loop:
+            plans[..., idx] = np.nan
+            return plans
+        assert self._held is not None
         shape = (plans.shape[0],) + (1,) * (plans.ndim - 2) + (len(idx),)
         plans[..., idx] = self._held.reshape(shape)
         return plans
@@ -281,7 +369,7 @@ class Planner:
             )
         cfg = self.config
         n = self._source.num_envs
-        if self.from_base:
+        if self.from_base and not cfg.closed_loop:
             assert self.base is not None
             self._held = np.asarray(self.base(obs), np.float32)[:, list(self.from_base)]
         if cfg.parameterisation == "grid":
@@ -313,6 +401,14 @@ class Planner:
                 mean = elites.mean(axis=1)
                 std = elites.std(axis=1) + 1e-3
         plan = self._with_base(np.clip(self._plans(best), -1.0, 1.0).astype(np.float32))
+        if cfg.closed_loop:
+            # The committed step's NaN entries: the base's action now; the nominal's stay NaN
+            # (filled at each step of the next rollouts).
+            first = self._fill(plan[:, 0], lambda: obs)
+            assert self._nominal is not None
+            self._nominal[:, :-1] = plan[:, 1:]
+            self._nominal[:, -1] = plan[:, -1]
+            return first
         # The next nominal: this plan shifted one step, its last action held.
         assert self._nominal is not None
         self._nominal[:, :-1] = plan[:, 1:]

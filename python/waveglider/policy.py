@@ -100,7 +100,8 @@ STUDENT_FILE = "student.json"
 def read_run(directory: str | Path) -> RunInfo:
     """The run of ``directory``: an SB3 run (``model.zip`` required, ``run.json`` read when
     present), or a distilled student (``network.npz`` and ``student.json``, algorithm
-    ``"dagger"``, played by the fixed-order network alone)."""
+    ``"dagger"``, played by the fixed-order network, on top of the controller its
+    ``student.json`` names when it learned a residual)."""
     directory = Path(directory)
     if not (directory / "model.zip").exists():
         student = directory / STUDENT_FILE
@@ -116,6 +117,8 @@ def read_run(directory: str | Path) -> RunInfo:
                 env_id=record["env_id"],
                 env_kwargs=dict(record.get("env_kwargs") or {}),
                 algorithm="dagger",
+                residual=float(record.get("residual", 0.0)),
+                residual_base_gains=record.get("residual_base_gains"),
             )
         raise InvalidInputError(f"policy: no model.zip in {str(directory)!r}")
     path = directory / "run.json"
