@@ -38,9 +38,9 @@ from train.config import TrainConfig
 from train.evaluate import COMMITTED
 from train.train import train
 
-PLANNER_EPISODES = {"default": 8, "WaveGliderWaypoint-v1": 1, "WaveGliderStation-v1": 2}
+PLANNER_EPISODES = {"default": 8, "WaveGliderWaypoint-v1": 1, "WaveGliderStation-v1": 1}
 """Held-out episodes the main job plays the ceiling's planner on, per id (a waypoint episode
-is 4800 steps, a station planner's candidate 80 steps: about 20 s and 30 s an episode)."""
+is 4800 steps, a station planner's candidate 80 steps: about 30 s an episode each on 2 cores)."""
 
 SHORT_ENV = "WaveGliderWings-v2"
 SHORT_TIMESTEPS = 200_000
