@@ -38,9 +38,10 @@ from train.config import TrainConfig
 from train.evaluate import COMMITTED
 from train.train import train
 
-PLANNER_EPISODES = {"default": 8, "WaveGliderWaypoint-v1": 1, "WaveGliderStation-v1": 1}
-"""Held-out episodes the main job plays the ceiling's planner on, per id (a waypoint episode
-is 4800 steps, a station planner's candidate 80 steps: about 30 s an episode each on 2 cores)."""
+PLANNER_EPISODES = {"default": 8, "WaveGliderWaypoint-v1": 1, "WaveGliderStation-v1": 0}
+"""Held-out episodes the main job plays the ceiling's planner on, per id; 0: none (a waypoint
+episode is 4800 steps, about 30 s on 2 cores; a station planner's candidates are 80 steps
+long, about 80 s an episode, more than the main job's budget has left)."""
 
 SHORT_ENV = "WaveGliderWings-v2"
 SHORT_TIMESTEPS = 200_000
@@ -137,6 +138,8 @@ def planner_subset(
     result = {}
     for env_id in ids or planner.PLANS:
         n = episodes or PLANNER_EPISODES.get(env_id, PLANNER_EPISODES["default"])
+        if n == 0:
+            continue
         entry = planner.measure(env_id, n)
         same = committed[env_id]["metric_per_episode"][:n]
         entry["committed_metric_per_episode"] = same
