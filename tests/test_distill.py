@@ -56,11 +56,8 @@ def test_a_saved_student_is_a_run_the_loader_plays(tmp_path):
 
     x, y, _ = distill.collect(ENV, None, 1, distill.DISTILL_SEED, 1, False)
     student, _ = distill.fit(x, y, epochs=2, seed=0)
-    run = tmp_path / "dagger_wings_v2_h1"
-    run.mkdir()
-    student.save(run / "network.npz")
     record = {"env_id": ENV, "env_kwargs": {"motion_history": 1}, "privileged": False}
-    (run / "student.json").write_text(json.dumps(record))
+    run = distill.save_run(tmp_path / "dagger_wings_v2_h1", student, record)
     info = read_run(run)
     assert (info.algorithm, info.env_id, info.env_kwargs) == ("dagger", ENV, {"motion_history": 1})
     played = harness.run(load_policy(run), ENV, 2, max_episode_steps=5, motion_history=1)
@@ -89,16 +86,13 @@ def test_a_student_with_the_wave_probe_sees_it_and_is_no_row_of_the_summary(tmp_
     assert distill.sensors(1, 8.0) == {"motion_history": 1, "wave_probe_m": 8.0}
     assert distill.sensors(4) == {"motion_history": 4}
     student, _ = distill.fit(x, y, epochs=1, seed=0)
-    run = tmp_path / "dagger_wings_v2_h1_probe8"
-    run.mkdir()
-    student.save(run / "network.npz")
     record = {
         "env_id": ENV,
         "env_kwargs": distill.sensors(1, 8.0),
         "privileged": False,
         "sensor": "wave_probe_m=8",
     }
-    (run / "student.json").write_text(json.dumps(record))
+    run = distill.save_run(tmp_path / "dagger_wings_v2_h1_probe8", student, record)
     assert read_run(run).env_kwargs == {"motion_history": 1, "wave_probe_m": 8.0}
     assert evaluate.learned_runs(tmp_path) == {}
     (run / "student.json").write_text(json.dumps({**record, "sensor": None}))
@@ -106,7 +100,6 @@ def test_a_student_with_the_wave_probe_sees_it_and_is_no_row_of_the_summary(tmp_
 
 
 def test_a_residual_student_learns_the_teacher_minus_the_law_and_plays_on_top_of_it(tmp_path):
-    import json
 
     from waveglider.policy import load_policy, read_run
 
@@ -120,16 +113,13 @@ def test_a_residual_student_learns_the_teacher_minus_the_law_and_plays_on_top_of
     # The thrust is the law's (the teacher takes it from the law): no correction to learn.
     assert np.all(y[:, 2] == 0.0)
     student, _ = distill.fit(x, y, epochs=2, seed=0)
-    run = tmp_path / "dagger_v2_h1_residual"
-    run.mkdir()
-    student.save(run / "network.npz")
     record = {
         "env_id": env_id,
         "env_kwargs": {"motion_history": 1},
         "residual": 1.0,
         "residual_base_gains": gains,
     }
-    (run / "student.json").write_text(json.dumps(record))
+    run = distill.save_run(tmp_path / "dagger_v2_h1_residual", student, record)
     assert read_run(run).residual == 1.0
     played = load_policy(run)(x[:50])
     expected = np.clip(law(x[:50]) + student.policy()(x[:50]), -1, 1)

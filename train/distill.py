@@ -275,6 +275,15 @@ def held_out_score(
     }
 
 
+def save_run(folder: Path, student: Network, record: dict[str, Any]) -> Path:
+    """``folder`` as a distilled run: the student's ``network.npz`` and ``record`` as its
+    ``student.json`` (what :func:`waveglider.policy.read_run` and the evaluation read)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    student.save(folder / "network.npz")
+    (folder / "student.json").write_text(json.dumps(record, indent=1, default=str) + "\n")
+    return folder
+
+
 def main(argv: list[str] | None = None) -> dict[str, Any]:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--env", default="WaveGliderWings-v2")
@@ -318,8 +327,6 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     name += f"_probe{args.probe:g}" if args.probe > 0 else ""
     name += "_residual" if args.residual else ""
     out = Path(args.out) / name
-    out.mkdir(parents=True, exist_ok=True)
-    student.save(out / "network.npz")
     record: dict[str, Any] = {
         "env_id": args.env,
         "env_kwargs": sensors(args.history, args.probe),
@@ -342,7 +349,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
             f"[{100 * lo:+.1f}, {100 * hi:+.1f}] against {r['against']}",
             flush=True,
         )
-    (out / "student.json").write_text(json.dumps(record, indent=1, default=str) + "\n")
+    save_run(out, student, record)
     print(f"wrote {out}")
     return record
 

@@ -401,18 +401,14 @@ class Planner:
                 mean = elites.mean(axis=1)
                 std = elites.std(axis=1) + 1e-3
         plan = self._with_base(np.clip(self._plans(best), -1.0, 1.0).astype(np.float32))
-        if cfg.closed_loop:
-            # The committed step's NaN entries: the base's action now; the nominal's stay NaN
-            # (filled at each step of the next rollouts).
-            first = self._fill(plan[:, 0], lambda: obs)
-            assert self._nominal is not None
-            self._nominal[:, :-1] = plan[:, 1:]
-            self._nominal[:, -1] = plan[:, -1]
-            return first
-        # The next nominal: this plan shifted one step, its last action held.
+        # The next nominal: this plan shifted one step, its last action held (closed loop:
+        # its NaN entries stay NaN, filled at each step of the next rollouts).
         assert self._nominal is not None
         self._nominal[:, :-1] = plan[:, 1:]
         self._nominal[:, -1] = plan[:, -1]
+        if cfg.closed_loop:
+            # The committed step's NaN entries: the base's action now.
+            return self._fill(plan[:, 0], lambda: obs)
         return plan[:, 0].copy()
 
 
