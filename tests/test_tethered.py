@@ -74,6 +74,39 @@ def test_bad_commands_raise_an_invalid_input_error_naming_them(kwargs, words):
     assert sim.time == 0.0
 
 
+def test_a_bad_water_reading_raises_naming_the_argument_and_the_choices():
+    with pytest.raises(waveglider.InvalidInputError) as info:
+        waveglider.TetheredSimulator(water="grid")
+    assert all(w in str(info.value) for w in ("water", "points", "local", "grid")), info.value
+    stretched = jonswap(1.0)
+    stretched["sea"]["stretching"] = "wheeler"
+    with pytest.raises(waveglider.ConfigError, match="water"):
+        waveglider.TetheredSimulator(sea=stretched, water="local")
+    assert waveglider.TetheredSimulator(sea=stretched).water == "points"
+
+
+def test_the_local_water_reads_the_same_sea_as_every_point():
+    # Over 60 s of a 1.5 m sea both readings make way at about the same speed and the same
+    # tension range; one run's speed moves by a few per cent either way (Rust tests the mean
+    # over seeds to 2.5 %).
+    out = {}
+    for water in ("points", "local"):
+        sim = waveglider.TetheredSimulator(sea=jonswap(1.5), water=water)
+        assert sim.water == water
+        sim.step(2000)
+        start = sim.float_position()
+        tensions = []
+        for _ in range(400):
+            sim.step(10)
+            tensions.append(sim.tension())
+        moved = sim.float_position() - start
+        out[water] = (math.hypot(moved[0], moved[1]) / 40.0, min(tensions), max(tensions))
+    (vp, lo_p, hi_p), (vl, lo_l, hi_l) = out["points"], out["local"]
+    assert lo_p >= 0.0 and lo_l >= 0.0
+    assert abs(vl - vp) < 0.15 * vp, out
+    assert 0.5 < hi_l / hi_p < 2.0, out
+
+
 def test_in_calm_water_at_rest_it_stays_where_it_is():
     calm = {"sea": {"amplitude_m": 0.0, "frequency_rad_s": 0.0}}
     sim = waveglider.TetheredSimulator(sea=calm)

@@ -270,6 +270,13 @@ class TetheredSimulator:
         sea: the sea and current, as the ``config`` of :class:`Simulator` (its ``sea`` and
             ``current`` sections are used; default: the paper's regular wave).
         dt: the physics step (s), in (0, 0.05].
+        water: where the physics reads the water: ``"points"`` at every point that needs
+            it (18 samples a stage) or ``"local"`` once near each body, the float's columns
+            from the surface's height, slope and curvature above its centre and the sub's
+            wings and rudder from the velocity and its gradient at its centre (3 samples a
+            stage, about 4× faster; the mean speed over seeds within a per cent of
+            ``"points"``: docs/model.md §9, "Reading the water"). ``"local"`` refuses a
+            Wheeler-stretched sea.
     """
 
     def __init__(
@@ -278,6 +285,7 @@ class TetheredSimulator:
         preset: str = "sv2",
         sea: ConfigLike = None,
         dt: float = 0.01,
+        water: str = "points",
     ) -> None: ...
     @staticmethod
     def table() -> list[dict[str, Any]]:
@@ -300,6 +308,9 @@ class TetheredSimulator:
     def time(self) -> float: ...
     @property
     def dt(self) -> float: ...
+    @property
+    def water(self) -> str:
+        """Where the physics reads the water: ``"points"`` or ``"local"``."""
     def float_position(self) -> npt.NDArray[np.float64]:
         """The float's position (NED, m)."""
     def float_velocity(self) -> npt.NDArray[np.float64]:

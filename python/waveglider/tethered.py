@@ -53,6 +53,9 @@ class TetheredStudy:
     preset: str = "sv2"
     direction_deg: float = 0.0
     params: Mapping[str, float] = field(default_factory=dict)
+    #: Where the physics reads the water (:class:`waveglider.TetheredSimulator`'s ``water``):
+    #: ``"points"`` (every point, the committed table) or ``"local"`` (about 4× faster).
+    water: str = "points"
 
 
 TETHERED_STUDY = TetheredStudy()
@@ -111,6 +114,7 @@ def simulate(run: Run, study: TetheredStudy = TETHERED_STUDY) -> dict[str, float
         preset=study.preset,
         sea=sea_config(run.hs_m, run.tp_s, run.seed, study.direction_deg),
         dt=study.dt,
+        water=study.water,
     )
     per = max(1, round(0.1 / study.dt))
     settle = round(study.settle_s / study.dt / per)
@@ -196,6 +200,7 @@ def summarize(rows: Sequence[Mapping[str, Any]], study: TetheredStudy = TETHERED
         "duration_s": study.duration_s,
         "settle_s": study.settle_s,
         "dt": study.dt,
+        "water": study.water,
         "nominal": {"hs_m": study.nominal_hs_m, "tp_s": study.nominal_tp_s},
     }
     return out

@@ -5,7 +5,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use waveglider_sim::vehicle::tethered::{
-    Command, DEFAULT_TETHERED_DT, ROWS, TetheredParams, TetheredSimulator,
+    Command, DEFAULT_TETHERED_DT, ROWS, TetheredParams, TetheredSimulator, WaterSampling,
 };
 
 use crate::args::{busy, interruptible, optional_integer, real, reals};
@@ -60,21 +60,32 @@ fn table_row<'py>(
 #[pymethods]
 impl PyTethered {
     #[new]
-    #[pyo3(signature = (params=None, preset="sv2", sea=None, dt=None))]
+    #[pyo3(signature = (params=None, preset="sv2", sea=None, dt=None, water="points"))]
     fn new(
         params: Option<&Bound<'_, PyAny>>,
         preset: &str,
         sea: Option<&Bound<'_, PyAny>>,
         dt: Option<&Bound<'_, PyAny>>,
+        water: &str,
     ) -> PyResult<Self> {
+        let water = WaterSampling::from_name(water).ok_or_else(|| {
+            invalid_input(format!(
+                "water: expected one of {}, got {water:?}",
+                WaterSampling::NAMES.map(|n| format!("{n:?}")).join(", ")
+            ))
+        })?;
         let params = params_from_py(preset, params)?;
         let config = config_from_py(sea)?;
         let dt = match dt.filter(|o| !o.is_none()) {
             Some(d) => real("dt", d)?,
             None => DEFAULT_TETHERED_DT,
         };
-        let inner = catch(|| TetheredSimulator::new(params, config.sea, config.current, dt))?
-            .map_err(config_error)?;
+        let inner = catch(|| {
+            let mut sim = TetheredSimulator::new(params, config.sea, config.current, dt)?;
+            sim.set_water(water)?;
+            Ok(sim)
+        })?
+        .map_err(config_error)?;
         Ok(PyTethered { inner })
     }
 
@@ -86,6 +97,12 @@ impl PyTethered {
             .map(|r| table_row(py, r))
             .collect::<PyResult<Vec<_>>>()?;
         PyList::new(py, rows)
+    }
+
+    /// Where the derivative reads the water: `"points"` or `"local"`.
+    #[getter]
+    fn water(&self) -> &'static str {
+        self.inner.water().name()
     }
 
     /// The parameters in use, by key.

@@ -383,3 +383,85 @@ fn spectral_seas_in_the_validated_range_sail_and_out_of_it_are_refused() {
     .unwrap_err();
     assert!(err.to_string().contains("current.speed_m_s"), "{err}");
 }
+
+/// The flow near a point ([`Sea::local_flow`]) is the flow at the point, and its slope and
+/// velocity gradient are the central differences of the sampled height and velocity, for a
+/// directional spectral sea with a current and a regular wave off the x axis, below the mean
+/// level and inside a crest (where the attenuation is clamped: no z derivative).
+#[test]
+fn the_local_flow_is_the_flow_at_the_point_and_its_derivatives_the_differences() {
+    let mut spread = spectral(SeaKind::Jonswap, 7);
+    spread.significant_height_m = 2.0;
+    spread.peak_period_s = 6.0;
+    spread.spreading_s = Spreading::CosTwoS(4.0);
+    spread.direction_deg = 30.0;
+    let mut regular = Config::default().sea;
+    regular.direction_deg = 50.0;
+    let current = CurrentParams {
+        speed_m_s: 0.4,
+        direction_deg: 120.0,
+    };
+    for params in [spread, regular] {
+        let sea = Sea::new(&params, &current).unwrap();
+        for (p, t) in [
+            (Vector3::new(3.0, -2.0, 4.0), 17.3),
+            (Vector3::new(-1.5, 0.7, -0.3), 5.1),
+        ] {
+            let local = sea.local_flow(&p, t);
+            let at = sea.sample_flow(&p, t);
+            let scale = at.velocity.norm().max(1e-3);
+            assert!(
+                (local.flow.height - at.height).abs()
+                    < 1e-12 * params.significant_height_m.max(1.0)
+            );
+            assert!((local.flow.velocity - at.velocity).norm() < 1e-12 * scale);
+            assert!((local.flow.acceleration - at.acceleration).norm() < 1e-11 * scale.max(1.0));
+            let d = 1e-4;
+            for (j, e) in [Vector3::x(), Vector3::y(), Vector3::z()]
+                .iter()
+                .enumerate()
+            {
+                if j == 2 && p.z < d {
+                    // Inside a crest the attenuation is clamped: u does not vary with z.
+                    assert_eq!(local.gradient.column(2).norm(), 0.0);
+                    continue;
+                }
+                let (a, b) = (
+                    sea.sample_flow(&(p + e * d), t),
+                    sea.sample_flow(&(p - e * d), t),
+                );
+                let du = (a.velocity - b.velocity) / (2.0 * d);
+                let err = (local.gradient.column(j) - du).norm();
+                assert!(err < 1e-6 * du.norm().max(1e-2), "∂u/∂x_{j}: {err} of {du}");
+                if j < 2 {
+                    let dh = (a.height - b.height) / (2.0 * d);
+                    assert!(
+                        (local.slope[j] - dh).abs() < 1e-7,
+                        "slope {j}: {} vs {dh}",
+                        local.slope[j]
+                    );
+                    // The slope's own differences: the curvature (xx, xy; yy).
+                    let (la, lb) = (
+                        sea.local_flow(&(p + e * d), t),
+                        sea.local_flow(&(p - e * d), t),
+                    );
+                    let ds = [0, 1].map(|i| (la.slope[i] - lb.slope[i]) / (2.0 * d));
+                    let c = local.curvature;
+                    let want = if j == 0 { [c[0], c[1]] } else { [c[1], c[2]] };
+                    for (w, g) in want.iter().zip(ds) {
+                        assert!(
+                            (w - g).abs() < 1e-6 * g.abs().max(1e-2),
+                            "curvature {j}: {w} vs {g}"
+                        );
+                    }
+                }
+            }
+            if p.z > 0.0 {
+                // Irrotational and incompressible below the mean level.
+                let g = local.gradient;
+                assert!((g - g.transpose()).norm() < 1e-12 * g.norm());
+                assert!(g.trace().abs() < 1e-12 * g.norm());
+            }
+        }
+    }
+}

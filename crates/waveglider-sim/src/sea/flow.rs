@@ -14,7 +14,7 @@
 //! own time rate (k D ∂h/∂t) is second order and left out of ∂u/∂t. A steady current adds to
 //! the velocity and nothing to the acceleration.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::{Sea, SeaPack, lane3, spectral_sum};
 use crate::params::Stretching;
@@ -234,5 +234,213 @@ impl<L: Lane4> Flow<L> for SeaPack<'_, L> {
     }
     fn stretched(&self) -> bool {
         self.seas.iter().any(|s| s.wheeler())
+    }
+}
+
+/// The water near a point: its flow there and the flow's first derivatives in space, for a
+/// vehicle that reads the water at several points close together (the tethered glider's
+/// `water = "local"`, docs/model.md §9): near `p`, h(p + d) ≈ h + s · (d_x, d_y) and
+/// u(p + d) ≈ u + G d. The attenuation is the clamp's (e^{−k max(z, 0)}; the vehicles that
+/// read this refuse Wheeler stretching); the current adds to the velocity, not to G.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalFlow<T: Lane = f64> {
+    /// Height, velocity and acceleration at the point.
+    pub flow: FlowSample<T>,
+    /// s = (∂h/∂x, ∂h/∂y), the surface's slope above the point.
+    pub slope: [T; 2],
+    /// C = (∂²h/∂x², ∂²h/∂x∂y, ∂²h/∂y²), its curvature.
+    pub curvature: [T; 3],
+    /// G, the velocity's gradient: G_ij = ∂u_i/∂x_j (symmetric and trace-free below the mean
+    /// level, the flow being irrotational and incompressible; its z column is 0 above it).
+    pub gradient: Matrix3<T>,
+}
+
+impl LocalFlow<f64> {
+    /// The surface height above `p + d` to second order (m): a float's columns a metre
+    /// apart see waves a few metres long, which the slope alone would not average out.
+    #[inline(always)]
+    pub fn height_at(&self, d: &Vector3<f64>) -> f64 {
+        let [cxx, cxy, cyy] = self.curvature;
+        self.flow.height
+            + self.slope[0] * d.x
+            + self.slope[1] * d.y
+            + 0.5 * (cxx * d.x * d.x + cyy * d.y * d.y)
+            + cxy * d.x * d.y
+    }
+
+    /// The water's velocity at `p + d` to first order (m/s, current included).
+    #[inline(always)]
+    pub fn velocity_at(&self, d: &Vector3<f64>) -> Vector3<f64> {
+        self.flow.velocity + self.gradient * d
+    }
+}
+
+/// The sums over the components that make a [`LocalFlow`], four components at a time in
+/// lanes (the lanes added in a fixed order at the end).
+#[derive(Debug, Clone, Copy)]
+struct LocalSums {
+    elevation: F64x4,
+    velocity: [F64x4; 3],
+    acceleration: [F64x4; 3],
+    slope: [F64x4; 2],
+    curvature: [F64x4; 3],
+    /// ∂u_x/∂x, ∂u_x/∂y, ∂u_y/∂y, ∂u_z/∂x, ∂u_z/∂y.
+    gradient: [F64x4; 5],
+}
+
+impl Default for LocalSums {
+    fn default() -> Self {
+        let z = F64x4::zero();
+        LocalSums {
+            elevation: z,
+            velocity: [z; 3],
+            acceleration: [z; 3],
+            slope: [z; 2],
+            curvature: [z; 3],
+            gradient: [z; 5],
+        }
+    }
+}
+
+/// Four components (or one, the others zero): amplitude a, `speed` = a ω, ω, the wavenumber
+/// vector (k_x, k_y), the direction (cos β, sin β).
+#[derive(Debug, Clone, Copy)]
+struct Components4 {
+    amplitude: F64x4,
+    speed: F64x4,
+    omega: F64x4,
+    kx: F64x4,
+    ky: F64x4,
+    cos_dir: F64x4,
+    sin_dir: F64x4,
+}
+
+impl LocalSums {
+    /// Four components' parts, with (sin θ, cos θ) of their phases and their attenuation at
+    /// the point.
+    #[inline(always)]
+    fn add(&mut self, c: &Components4, s: F64x4, cs: F64x4, decay: F64x4) {
+        let fall = c.amplitude * cs;
+        self.elevation += fall;
+        let rise = c.amplitude * s;
+        self.slope[0] += rise * c.kx;
+        self.slope[1] += rise * c.ky;
+        let (fx, fy) = (fall * c.kx, fall * c.ky);
+        self.curvature[0] += fx * c.kx;
+        self.curvature[1] += fx * c.ky;
+        self.curvature[2] += fy * c.ky;
+        let orbital = c.speed * decay;
+        let (oc, os) = (orbital * cs, orbital * s);
+        self.velocity[0] += oc * c.cos_dir;
+        self.velocity[1] += oc * c.sin_dir;
+        self.velocity[2] -= os;
+        let rate = orbital * c.omega;
+        let horizontal_rate = rate * s;
+        self.acceleration[0] += horizontal_rate * c.cos_dir;
+        self.acceleration[1] += horizontal_rate * c.sin_dir;
+        self.acceleration[2] += rate * cs;
+        let (osx, osy) = (os * c.cos_dir, os * c.sin_dir);
+        self.gradient[0] -= osx * c.kx;
+        self.gradient[1] -= osx * c.ky;
+        self.gradient[2] -= osy * c.ky;
+        self.gradient[3] -= oc * c.kx;
+        self.gradient[4] -= oc * c.ky;
+    }
+
+    /// The local flow these sums make; `below`: the point is below the mean level (there
+    /// ∂u/∂z = −k u per component, which closes G by symmetry and ∇·u = 0).
+    fn finish(&self, below: bool) -> LocalFlow {
+        let sum = |v: F64x4| (v.0[0] + v.0[1]) + (v.0[2] + v.0[3]);
+        let g = self.gradient.map(sum);
+        let [vx, vy, vz] = self.velocity.map(sum);
+        let [ax, ay, az] = self.acceleration.map(sum);
+        let gradient = if below {
+            Matrix3::new(
+                g[0],
+                g[1],
+                g[3],
+                g[1],
+                g[2],
+                g[4],
+                g[3],
+                g[4],
+                -(g[0] + g[2]),
+            )
+        } else {
+            Matrix3::new(g[0], g[1], 0.0, g[1], g[2], 0.0, g[3], g[4], 0.0)
+        };
+        LocalFlow {
+            flow: FlowSample {
+                height: -sum(self.elevation),
+                velocity: Vector3::new(vx, vy, vz),
+                acceleration: Vector3::new(ax, ay, az),
+            },
+            slope: self.slope.map(sum),
+            curvature: self.curvature.map(sum),
+            gradient,
+        }
+    }
+}
+
+impl Sea {
+    /// The water near `p` at `t` ([`LocalFlow`]): one pass over the components, each one's
+    /// sin/cos and attenuation computed once (as [`Sea::sample_flow`] costs), so that a
+    /// vehicle reading the water at n nearby points pays for one sample, not n.
+    pub fn local_flow(&self, p: &Vector3<f64>, t: f64) -> LocalFlow {
+        let depth = F64x4::splat(p.z.max(0.0));
+        let mut sums = LocalSums::default();
+        if self.params.kind.is_spectral() {
+            let c = &self.components;
+            let bound = c.max_wavenumber * (p.x.abs() + p.y.abs())
+                + c.max_frequency * t.abs()
+                + 2.0 * std::f64::consts::PI;
+            let exact = bound >= BRANCHLESS_LIMIT;
+            let (x, y, time) = (F64x4::splat(p.x), F64x4::splat(p.y), F64x4::splat(t));
+            for pack in &c.packs {
+                let theta = F64x4(pack.kx) * x + F64x4(pack.ky) * y - F64x4(pack.omega) * time
+                    + F64x4(pack.phase);
+                let (s, cs) = if exact {
+                    F64x4::from_lane_pairs(|l| sin_cos(theta.0[l]))
+                } else {
+                    sin_cos_lanes(theta)
+                };
+                let four = Components4 {
+                    amplitude: F64x4(pack.amplitude),
+                    speed: F64x4(pack.speed),
+                    omega: F64x4(pack.omega),
+                    kx: F64x4(pack.kx),
+                    ky: F64x4(pack.ky),
+                    cos_dir: F64x4(pack.cos_dir),
+                    sin_dir: F64x4(pack.sin_dir),
+                };
+                sums.add(&four, s, cs, exp_neg(-F64x4(pack.k) * depth));
+            }
+        } else {
+            let w = &self.regular;
+            let (sin_dir, cos_dir) = self.direction;
+            let along = if self.along_x {
+                p.x
+            } else {
+                p.x * cos_dir + p.y * sin_dir
+            };
+            let (s, c) = w.phase_at(along, t).sin_cos();
+            let k = w.wavenumber;
+            let one = |v: f64| F64x4([v, 0.0, 0.0, 0.0]);
+            let four = Components4 {
+                amplitude: one(w.amplitude),
+                speed: one(w.amplitude * w.frequency),
+                omega: one(w.frequency),
+                kx: one(k * cos_dir),
+                ky: one(k * sin_dir),
+                cos_dir: one(cos_dir),
+                sin_dir: one(sin_dir),
+            };
+            sums.add(&four, one(s), one(c), one((-k * p.z.max(0.0)).exp()));
+        }
+        let mut out = sums.finish(p.z > 0.0);
+        if self.current.is_flowing() {
+            out.flow.velocity += self.current.velocity;
+        }
+        out
     }
 }

@@ -30,7 +30,7 @@ use crate::params::{CurrentParams, SeaKind, SeaParams};
 use crate::simd::{F64x4, Lane, Lane4, Pack, exp_neg, if_else, sin_cos_lanes};
 use crate::trig::{BRANCHLESS_LIMIT, sin_cos};
 pub use current::Current;
-pub use flow::{Flow, FlowSample};
+pub use flow::{Flow, FlowSample, LocalFlow};
 use incremental::{LaneCells, TrackerCells};
 pub use incremental::{Probe, Tracker};
 pub use lanes::LaneTable;
@@ -268,6 +268,8 @@ pub trait Water<T: Lane>: Flow<T> {
     fn current_velocity(&self) -> Vector3<T>;
     /// Where the current flows.
     fn current_flowing(&self) -> T::Mask;
+    /// The water near `p` ([`Sea::local_flow`]).
+    fn local_flow(&self, p: &Vector3<T>, t: T) -> LocalFlow<T>;
 }
 
 impl Water<f64> for Sea {
@@ -299,6 +301,10 @@ impl Water<f64> for Sea {
     #[inline(always)]
     fn current_flowing(&self) -> bool {
         self.current.is_flowing()
+    }
+    #[inline]
+    fn local_flow(&self, p: &Vector3<f64>, t: f64) -> LocalFlow {
+        Sea::local_flow(self, p, t)
     }
 }
 
@@ -354,6 +360,10 @@ impl Water<f64> for Tracked<'_> {
     #[inline(always)]
     fn current_flowing(&self) -> bool {
         self.sea.current.is_flowing()
+    }
+    #[inline]
+    fn local_flow(&self, p: &Vector3<f64>, t: f64) -> LocalFlow {
+        self.sea.local_flow(p, t)
     }
 }
 
@@ -473,6 +483,29 @@ impl<L: Lane4> Water<L> for SeaPack<'_, L> {
     #[inline(always)]
     fn current_flowing(&self) -> L::Mask {
         self.flowing
+    }
+    /// Lane by lane (no vehicle on the lane kernel reads it yet).
+    fn local_flow(&self, p: &Vector3<L>, t: L) -> LocalFlow<L> {
+        let t = t.to_array();
+        let w: [LocalFlow; 4] =
+            std::array::from_fn(|l| self.seas[l].local_flow(&lane3(p, l), t[l]));
+        let v3 = |f: fn(&LocalFlow) -> Vector3<f64>| {
+            Vector3::new(
+                L::from_array(w.each_ref().map(|s| f(s).x)),
+                L::from_array(w.each_ref().map(|s| f(s).y)),
+                L::from_array(w.each_ref().map(|s| f(s).z)),
+            )
+        };
+        LocalFlow {
+            flow: FlowSample {
+                height: L::from_array(w.map(|s| s.flow.height)),
+                velocity: v3(|s| s.flow.velocity),
+                acceleration: v3(|s| s.flow.acceleration),
+            },
+            slope: [0, 1].map(|i| L::from_array(w.map(|s| s.slope[i]))),
+            curvature: [0, 1, 2].map(|i| L::from_array(w.map(|s| s.curvature[i]))),
+            gradient: Matrix3::from_fn(|i, j| L::from_array(w.map(|s| s.gradient[(i, j)]))),
+        }
     }
 }
 

@@ -24,7 +24,7 @@ pub mod physics;
 use nalgebra::Vector3;
 
 pub use params::{ROWS, Row, TetheredParams};
-pub use physics::{Actuators, Coordinates, MAX_PAIRS, Outputs, Physics};
+pub use physics::{Actuators, Coordinates, MAX_PAIRS, Outputs, Physics, WaterSampling};
 use physics::{
     FLOAT_ATTITUDE, FLOAT_POSITION, FLOAT_RATE, FLOAT_VELOCITY, SUB_ATTITUDE, SUB_POSITION,
     SUB_RATE, SUB_VELOCITY, THRUST, THRUSTER_ENERGY, WING_ANGLES, WING_RATES,
@@ -336,6 +336,27 @@ impl TetheredSimulator {
         let fa = y[FLOAT_POSITION + 2] + ph.float_attachment.z;
         y[SUB_POSITION + 2] = fa + length - ph.sub_attachment.z;
         y
+    }
+
+    /// Reads the water as `water` says from now on ([`WaterSampling`]); `Local` needs the
+    /// sea's clamp attenuation (a Wheeler-stretched sea is refused, naming the field).
+    pub fn set_water(&mut self, water: WaterSampling) -> Result<(), ConfigError> {
+        if water == WaterSampling::Local
+            && self.sea.params().stretching == crate::params::Stretching::Wheeler
+        {
+            return Err(ConfigError::Parse {
+                message: "field `water`: expected \"points\" with `sea.stretching = \"wheeler\"` \
+                          (\"local\" expands the clamp's attenuation), got \"local\""
+                    .to_string(),
+            });
+        }
+        self.physics.water = water;
+        Ok(())
+    }
+
+    /// Where the derivative reads the water.
+    pub fn water(&self) -> WaterSampling {
+        self.physics.water
     }
 
     /// The physics.

@@ -47,6 +47,42 @@ pub const THRUST: usize = 26 + 2 * MAX_PAIRS;
 /// The thruster's ideal electrical energy (J).
 pub const THRUSTER_ENERGY: usize = THRUST + 1;
 
+/// Where the derivative reads the water (docs/model.md §9, "Reading the water").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum WaterSampling {
+    /// At every point that needs it: the float's eight columns and its centre, the sub's
+    /// centre, each wing pair, the rudder and the umbilical's middle (18 samples a stage).
+    #[default]
+    Points,
+    /// Once near each body ([`crate::sea::LocalFlow`]): the columns' heights from the surface's
+    /// height and slope above the float's centre, the wings' and the rudder's water from the
+    /// velocity and its gradient at the sub's centre; the umbilical's middle sampled (3 samples
+    /// a stage).
+    Local,
+}
+
+impl WaterSampling {
+    /// Every sampling's name.
+    pub const NAMES: [&'static str; 2] = ["points", "local"];
+
+    /// The sampling called `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "points" => Some(WaterSampling::Points),
+            "local" => Some(WaterSampling::Local),
+            _ => None,
+        }
+    }
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        match self {
+            WaterSampling::Points => "points",
+            WaterSampling::Local => "local",
+        }
+    }
+}
+
 /// The actuators through one physics step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Actuators {
@@ -99,6 +135,8 @@ pub struct Physics {
     pub pairs: usize,
     /// The hinge law: friction and the stops (the paper's joint law).
     pub joint: JointModel,
+    /// Where the derivative reads the water.
+    pub water: WaterSampling,
 }
 
 impl Physics {
@@ -168,6 +206,7 @@ impl Physics {
                 stop_damping: p.wing_stop_damping,
                 stop_transition: p.wing_stop_transition,
             },
+            water: WaterSampling::Points,
         }
     }
 
@@ -273,17 +312,23 @@ pub fn derivative<W: Water<f64>>(
     let (ps, vs, ws) = (v3(y, SUB_POSITION), v3(y, SUB_VELOCITY), v3(y, SUB_RATE));
 
     // The float: gravity, its columns' buoyancy over the local surface, the water's flow.
+    let local = ph.water == WaterSampling::Local;
+    let near_float = local.then(|| sea.local_flow(&pf, t));
     let mut ff = rf.transpose() * Vector3::new(0.0, 0.0, p.float_mass * g);
     let mut mf = Vector3::zeros();
     for c in &ph.columns {
         let at = pf + rf * c;
-        let depth = at.z - sea.sample_flow(&at, t).height;
+        let surface = match &near_float {
+            Some(w) => w.height_at(&(at - pf)),
+            None => sea.sample_flow(&at, t).height,
+        };
+        let depth = at.z - surface;
         let wet = depth.clamp(0.0, ph.column_height);
         let up = rf.transpose() * Vector3::new(0.0, 0.0, -rho * g * ph.column_area * wet);
         ff += up;
         mf += c.cross(&up);
     }
-    let flow = sea.sample_flow(&pf, t);
+    let flow = near_float.map_or_else(|| sea.sample_flow(&pf, t), |w| w.flow);
     let relative = vf - rf.transpose() * flow.velocity;
     let accel = rf.transpose() * flow.acceleration;
     ff += Vector3::new(
@@ -307,7 +352,16 @@ pub fn derivative<W: Water<f64>>(
     let buoyancy = rs.transpose() * Vector3::new(0.0, 0.0, -rho * g * ph.sub_volume);
     fs += buoyancy;
     let mut ms = Vector3::new(0.0, 0.0, -p.sub_buoyancy_height).cross(&buoyancy);
-    let flow = sea.sample_flow(&ps, t);
+    let near_sub = local.then(|| sea.local_flow(&ps, t));
+    // The water's velocity at a point of the sub (sub body, m from its centre), inertial.
+    let water_on_sub = |d: &Vector3<f64>| {
+        let offset = rs * d;
+        match &near_sub {
+            Some(w) => w.velocity_at(&offset),
+            None => sea.sample_flow(&(ps + offset), t).velocity,
+        }
+    };
+    let flow = near_sub.map_or_else(|| sea.sample_flow(&ps, t), |w| w.flow);
     let relative = vs - rs.transpose() * flow.velocity;
     let accel = rs.transpose() * flow.acceleration;
     fs += Vector3::new(
@@ -332,7 +386,7 @@ pub fn derivative<W: Water<f64>>(
         let centre = ph.hinges[i] + arm;
         let omega = ws + Vector3::new(0.0, rate, 0.0);
         let moving = vs + ws.cross(&ph.hinges[i]) + omega.cross(&arm);
-        let water = rs.transpose() * sea.sample_flow(&(ps + rs * centre), t).velocity;
+        let water = rs.transpose() * water_on_sub(&centre);
         let onto = to_sub.transpose() * (water - moving);
         let force = to_sub * plate_force(p, &onto, p.wing_area);
         fs += force;
@@ -346,7 +400,7 @@ pub fn derivative<W: Water<f64>>(
     // The rudder: a vertical plate behind the sub, deflected by δ about z.
     if p.rudder_area > 0.0 {
         let at = Vector3::new(-p.rudder_arm, 0.0, 0.0);
-        let water = rs.transpose() * sea.sample_flow(&(ps + rs * at), t).velocity;
+        let water = rs.transpose() * water_on_sub(&at);
         let onto_body = water - (vs + ws.cross(&at));
         let (s, c) = a.rudder.sin_cos();
         // Body to rudder axes (about z by δ), then the plate's chord plane x–y as the
@@ -388,7 +442,12 @@ pub fn derivative<W: Water<f64>>(
         0.0
     };
     let mid = (fa + sa) * 0.5;
-    let water = sea.sample_flow(&mid, t).velocity - (fa_velocity + sa_velocity) * 0.5;
+    let at_mid = if local {
+        sea.sample(&mid, t).velocity
+    } else {
+        sea.sample_flow(&mid, t).velocity
+    };
+    let water = at_mid - (fa_velocity + sa_velocity) * 0.5;
     let normal = water - along * along.dot(&water);
     let cable_drag =
         normal * (0.5 * rho * p.tether_drag * p.tether_diameter * length * normal.norm());

@@ -179,3 +179,77 @@ fn in_a_two_metre_sea_the_umbilical_never_pushes_and_the_glider_makes_way() {
     let speed = (sim.float_position() - start).xy().norm() / 30.0;
     assert!((0.15..0.8).contains(&speed), "{speed} m/s");
 }
+
+/// The float's mean horizontal speed (m/s) over 240 s after 60 s in JONSWAP seas of H_s 1 m
+/// and T_p 5 s (the study's shortest waves) with the sea seeds 0–3, reading the water as
+/// `water` says.
+fn mean_speed(water: WaterSampling) -> f64 {
+    let runs = (0..4).map(|seed| {
+        let sea = SeaParams {
+            seed,
+            ..jonswap(1.0, 5.0)
+        };
+        let mut sim =
+            TetheredSimulator::new(TetheredParams::sv2(), sea, CurrentParams::default(), 0.01)
+                .unwrap();
+        sim.set_water(water).unwrap();
+        sim.step(6000).unwrap();
+        let start = sim.float_position();
+        sim.step(24000).unwrap();
+        (sim.float_position() - start).xy().norm() / 240.0
+    });
+    runs.sum::<f64>() / 4.0
+}
+
+#[test]
+fn reading_the_water_once_near_each_body_keeps_the_mean_speed() {
+    // The sub's wing pairs and rudder lie within 1 m of its centre and the float's columns
+    // within 1.1 m of its. One run's speed moves by a few per cent with either reading, as it
+    // does when the step is halved (the stroke is sensitive to small changes); the mean
+    // over seeds stays: measured −0.02 % (the columns' heights to first order only: −7.9 %;
+    // docs/model.md §9, "Reading the water").
+    let points = mean_speed(WaterSampling::Points);
+    let local = mean_speed(WaterSampling::Local);
+    assert!(
+        (local - points).abs() < 0.025 * points,
+        "{local} against {points} m/s"
+    );
+    // In calm water both read the same (flat, still) water: the same bits.
+    let mut a = TetheredSimulator::new(
+        TetheredParams::sv2(),
+        calm(),
+        CurrentParams::default(),
+        0.01,
+    )
+    .unwrap();
+    let mut b = a.clone();
+    b.set_water(WaterSampling::Local).unwrap();
+    let mut y = *a.coordinates();
+    y[FLOAT_POSITION + 2] += 0.02;
+    y[SUB_VELOCITY] = 0.2;
+    a.set_coordinates(y).unwrap();
+    b.set_coordinates(y).unwrap();
+    a.step(500).unwrap();
+    b.step(500).unwrap();
+    assert_eq!(a.coordinates(), b.coordinates());
+}
+
+#[test]
+fn the_local_water_refuses_a_stretched_sea_naming_the_field() {
+    let mut sea = jonswap(1.0, 7.0);
+    sea.stretching = crate::params::Stretching::Wheeler;
+    let mut sim =
+        TetheredSimulator::new(TetheredParams::sv2(), sea, CurrentParams::default(), 0.01).unwrap();
+    let err = sim.set_water(WaterSampling::Local).unwrap_err().to_string();
+    assert!(err.contains("water") && err.contains("wheeler"), "{err}");
+    assert_eq!(sim.water(), WaterSampling::Points);
+    assert_eq!(
+        WaterSampling::from_name("local"),
+        Some(WaterSampling::Local)
+    );
+    assert!(
+        WaterSampling::NAMES
+            .iter()
+            .all(|n| WaterSampling::from_name(n).unwrap().name() == *n)
+    );
+}
