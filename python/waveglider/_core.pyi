@@ -271,12 +271,11 @@ class TetheredSimulator:
             ``current`` sections are used; default: the paper's regular wave).
         dt: the physics step (s), in (0, 0.05].
         water: where the physics reads the water: ``"points"`` at every point that needs
-            it (18 samples a stage) or ``"local"`` once near each body, the float's columns
-            from the surface's height, slope and curvature above its centre and the sub's
-            wings and rudder from the velocity and its gradient at its centre (3 samples a
-            stage, about 4× faster; the mean speed over seeds within a per cent of
-            ``"points"``: docs/model.md §9, "Reading the water"). ``"local"`` refuses a
-            Wheeler-stretched sea.
+            it, every RK4 stage (72 sums over the components a physics step), or ``"local"``
+            summed once a step near the float, the umbilical's middle and the sub and
+            expanded in space and time (3 sums a step, about 6.5× faster; every mean speed of
+            the case study within 0.013 m/s of ``"points"``: docs/model.md §9, "Reading the
+            water"). ``"local"`` refuses a Wheeler-stretched sea.
     """
 
     def __init__(

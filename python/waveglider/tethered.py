@@ -54,7 +54,7 @@ class TetheredStudy:
     direction_deg: float = 0.0
     params: Mapping[str, float] = field(default_factory=dict)
     #: Where the physics reads the water (:class:`waveglider.TetheredSimulator`'s ``water``):
-    #: ``"points"`` (every point, the committed table) or ``"local"`` (about 4× faster).
+    #: ``"points"`` (every point, the committed table) or ``"local"`` (about 6.5× faster).
     water: str = "points"
 
 

@@ -456,6 +456,48 @@ fn the_local_flow_is_the_flow_at_the_point_and_its_derivatives_the_differences()
                     }
                 }
             }
+            let dt = 1e-4;
+            let dh = (sea.sample_flow(&p, t + dt).height - sea.sample_flow(&p, t - dt).height)
+                / (2.0 * dt);
+            assert!(
+                (local.rate - dh).abs() < 1e-7,
+                "rate {} vs {dh}",
+                local.rate
+            );
+            // The time derivatives of the rate, the slope and the acceleration likewise.
+            let (la, lb) = (sea.local_flow(&p, t + dt), sea.local_flow(&p, t - dt));
+            let rate2 = (la.rate - lb.rate) / (2.0 * dt);
+            assert!(
+                (local.rate2 - rate2).abs() < 1e-6 * rate2.abs().max(1.0),
+                "{rate2}"
+            );
+            for i in 0..2 {
+                let ds = (la.slope[i] - lb.slope[i]) / (2.0 * dt);
+                assert!(
+                    (local.slope_rate[i] - ds).abs() < 1e-6 * ds.abs().max(1e-2),
+                    "{ds}"
+                );
+            }
+            let jerk = (la.flow.acceleration - lb.flow.acceleration) / (2.0 * dt);
+            assert!(
+                (local.jerk - jerk).norm() < 1e-6 * jerk.norm().max(1e-2),
+                "{jerk}"
+            );
+            // Shifted 0.3 m and 0.01 s: the sampled flow there to the expansion's order.
+            let (d, tau) = (Vector3::new(0.2, -0.1, 0.2), 0.01);
+            let there = local.shifted(&d, tau);
+            let want = sea.sample_flow(&(p + d), t + tau);
+            assert!(
+                (there.flow.height - want.height).abs()
+                    < 2e-3 * params.significant_height_m.max(1.0)
+            );
+            assert!((there.flow.velocity - want.velocity).norm() < 0.05 * scale);
+            // Only in time (the "local" reading's stages): far closer.
+            let later = local.shifted(&Vector3::zeros(), tau);
+            let want = sea.sample_flow(&p, t + tau);
+            assert!((later.flow.height - want.height).abs() < 1e-5);
+            assert!((later.flow.velocity - want.velocity).norm() < 1e-5 * scale.max(1.0));
+            assert!((later.flow.acceleration - want.acceleration).norm() < 1e-3 * scale.max(1.0));
             if p.z > 0.0 {
                 // Irrotational and incompressible below the mean level.
                 let g = local.gradient;

@@ -250,6 +250,14 @@ pub struct LocalFlow<T: Lane = f64> {
     pub slope: [T; 2],
     /// C = (∂²h/∂x², ∂²h/∂x∂y, ∂²h/∂y²), its curvature.
     pub curvature: [T; 3],
+    /// ∂h/∂t, the surface's rate above the point (m/s).
+    pub rate: T,
+    /// ∂²h/∂t² (m/s²).
+    pub rate2: T,
+    /// ∂s/∂t, the slope's rate (1/s).
+    pub slope_rate: [T; 2],
+    /// ∂a/∂t, the acceleration's rate (m/s³).
+    pub jerk: Vector3<T>,
     /// G, the velocity's gradient: G_ij = ∂u_i/∂x_j (symmetric and trace-free below the mean
     /// level, the flow being irrotational and incompressible; its z column is 0 above it).
     pub gradient: Matrix3<T>,
@@ -273,6 +281,28 @@ impl LocalFlow<f64> {
     pub fn velocity_at(&self, d: &Vector3<f64>) -> Vector3<f64> {
         self.flow.velocity + self.gradient * d
     }
+
+    /// The local flow at `p + d` and `τ` seconds later, from this one: the height to second
+    /// order in d and τ, the velocity to first order in d and second in τ, the acceleration
+    /// and the slope to first order in both; the curvature, the gradient and the rates held.
+    #[inline(always)]
+    pub fn shifted(&self, d: &Vector3<f64>, tau: f64) -> LocalFlow {
+        let [cxx, cxy, cyy] = self.curvature;
+        let a = &self.flow.acceleration;
+        let half = 0.5 * tau * tau;
+        LocalFlow {
+            flow: FlowSample {
+                height: self.height_at(d) + self.rate * tau + self.rate2 * half,
+                velocity: self.velocity_at(d) + a * tau + self.jerk * half,
+                acceleration: a + self.jerk * tau,
+            },
+            slope: [
+                self.slope[0] + cxx * d.x + cxy * d.y + self.slope_rate[0] * tau,
+                self.slope[1] + cxy * d.x + cyy * d.y + self.slope_rate[1] * tau,
+            ],
+            ..*self
+        }
+    }
 }
 
 /// The sums over the components that make a [`LocalFlow`], four components at a time in
@@ -284,6 +314,10 @@ struct LocalSums {
     acceleration: [F64x4; 3],
     slope: [F64x4; 2],
     curvature: [F64x4; 3],
+    rate: F64x4,
+    rate2: F64x4,
+    slope_rate: [F64x4; 2],
+    jerk: [F64x4; 3],
     /// ∂u_x/∂x, ∂u_x/∂y, ∂u_y/∂y, ∂u_z/∂x, ∂u_z/∂y.
     gradient: [F64x4; 5],
 }
@@ -297,6 +331,10 @@ impl Default for LocalSums {
             acceleration: [z; 3],
             slope: [z; 2],
             curvature: [z; 3],
+            rate: z,
+            rate2: z,
+            slope_rate: [z; 2],
+            jerk: [z; 3],
             gradient: [z; 5],
         }
     }
@@ -323,12 +361,16 @@ impl LocalSums {
         let fall = c.amplitude * cs;
         self.elevation += fall;
         let rise = c.amplitude * s;
+        self.rate -= c.speed * s;
         self.slope[0] += rise * c.kx;
         self.slope[1] += rise * c.ky;
         let (fx, fy) = (fall * c.kx, fall * c.ky);
         self.curvature[0] += fx * c.kx;
         self.curvature[1] += fx * c.ky;
         self.curvature[2] += fy * c.ky;
+        self.rate2 += fall * c.omega * c.omega;
+        self.slope_rate[0] -= fx * c.omega;
+        self.slope_rate[1] -= fy * c.omega;
         let orbital = c.speed * decay;
         let (oc, os) = (orbital * cs, orbital * s);
         self.velocity[0] += oc * c.cos_dir;
@@ -339,6 +381,12 @@ impl LocalSums {
         self.acceleration[0] += horizontal_rate * c.cos_dir;
         self.acceleration[1] += horizontal_rate * c.sin_dir;
         self.acceleration[2] += rate * cs;
+        // ∂a/∂t = −ω² u per component.
+        let w2 = c.omega * c.omega;
+        let (jc, js) = (oc * w2, os * w2);
+        self.jerk[0] -= jc * c.cos_dir;
+        self.jerk[1] -= jc * c.sin_dir;
+        self.jerk[2] += js;
         let (osx, osy) = (os * c.cos_dir, os * c.sin_dir);
         self.gradient[0] -= osx * c.kx;
         self.gradient[1] -= osx * c.ky;
@@ -377,6 +425,10 @@ impl LocalSums {
             },
             slope: self.slope.map(sum),
             curvature: self.curvature.map(sum),
+            rate: sum(self.rate),
+            rate2: sum(self.rate2),
+            slope_rate: self.slope_rate.map(sum),
+            jerk: Vector3::from(self.jerk.map(sum)),
             gradient,
         }
     }

@@ -504,6 +504,10 @@ impl<L: Lane4> Water<L> for SeaPack<'_, L> {
             },
             slope: [0, 1].map(|i| L::from_array(w.map(|s| s.slope[i]))),
             curvature: [0, 1, 2].map(|i| L::from_array(w.map(|s| s.curvature[i]))),
+            rate: L::from_array(w.map(|s| s.rate)),
+            rate2: L::from_array(w.map(|s| s.rate2)),
+            slope_rate: [0, 1].map(|i| L::from_array(w.map(|s| s.slope_rate[i]))),
+            jerk: v3(|s| s.jerk),
             gradient: Matrix3::from_fn(|i, j| L::from_array(w.map(|s| s.gradient[(i, j)]))),
         }
     }

@@ -20,6 +20,7 @@
 
 pub mod params;
 pub mod physics;
+mod water;
 
 use nalgebra::Vector3;
 
@@ -510,12 +511,21 @@ impl TetheredSimulator {
         let controls = self.controls();
         let (physics, sea) = (&self.physics, &self.sea);
         let mut outcome = Ok(());
+        let local = physics.water == WaterSampling::Local;
         step::run::<Tethered, f64>(
             &mut self.state,
             true,
             &controls,
             n,
-            |t, y, h, a| crate::vehicle::rk4::<f64, Tethered, Sea>(physics, sea, t, y, h, a),
+            |t, y, h, a| {
+                if local {
+                    // The sea summed once this step near each body, each stage shifted from it.
+                    let near = water::NearWater::new(sea, physics, t, y);
+                    crate::vehicle::rk4::<f64, Tethered, _>(physics, &near, t, y, h, a)
+                } else {
+                    crate::vehicle::rk4::<f64, Tethered, Sea>(physics, sea, t, y, h, a)
+                }
+            },
             |_, time, why: Stop| outcome = Err(why.error(time)),
         );
         outcome

@@ -54,10 +54,11 @@ pub enum WaterSampling {
     /// centre, each wing pair, the rudder and the umbilical's middle (18 samples a stage).
     #[default]
     Points,
-    /// Once near each body ([`crate::sea::LocalFlow`]): the columns' heights from the surface's
-    /// height and slope above the float's centre, the wings' and the rudder's water from the
-    /// velocity and its gradient at the sub's centre; the umbilical's middle sampled (3 samples
-    /// a stage).
+    /// Summed once a physics step near the float, the umbilical's middle and the sub
+    /// ([`crate::sea::LocalFlow`]) and expanded: the columns' heights from the surface's
+    /// height, slope and curvature above the float's centre, the wings' and the rudder's water
+    /// from the velocity and its gradient at the sub's centre, each RK4 stage's time from
+    /// the sums' rates (3 sums a step instead of 72).
     Local,
 }
 
@@ -281,6 +282,17 @@ pub fn plate_force(p: &TetheredParams, flow: &Vector3<f64>, area: f64) -> Vector
     Vector3::new(q * (cd * vx + cl * vz), 0.0, q * (cd * vz - cl * vx))
 }
 
+/// The umbilical's ends (inertial NED, m): its attachments under the float and on the sub.
+#[inline]
+pub(crate) fn tether_ends(ph: &Physics, y: &Coordinates) -> (Vector3<f64>, Vector3<f64>) {
+    let (_, rf) = rotation(y, FLOAT_ATTITUDE);
+    let (_, rs) = rotation(y, SUB_ATTITUDE);
+    (
+        v3(y, FLOAT_POSITION) + rf * ph.float_attachment,
+        v3(y, SUB_POSITION) + rs * ph.sub_attachment,
+    )
+}
+
 /// Quadratic drag ½ρ (C_D A) |u| u on one axis's relative velocity `u`.
 #[inline(always)]
 fn drag(rho: f64, area: f64, u: f64) -> f64 {
@@ -423,8 +435,7 @@ pub fn derivative<W: Water<f64>>(
 
     // The umbilical: elastic, tension only, damped while taut; its weight and its drag
     // shared by its ends.
-    let fa = pf + rf * ph.float_attachment;
-    let sa = ps + rs * ph.sub_attachment;
+    let (fa, sa) = (pf + rf * ph.float_attachment, ps + rs * ph.sub_attachment);
     let fa_velocity = rf * (vf + wf.cross(&ph.float_attachment));
     let sa_velocity = rs * (vs + ws.cross(&ph.sub_attachment));
     let span = sa - fa;

@@ -206,8 +206,8 @@ fn reading_the_water_once_near_each_body_keeps_the_mean_speed() {
     // The sub's wing pairs and rudder lie within 1 m of its centre and the float's columns
     // within 1.1 m of its. One run's speed moves by a few per cent with either reading, as it
     // does when the step is halved (the stroke is sensitive to small changes); the mean
-    // over seeds stays: measured −0.02 % (the columns' heights to first order only: −7.9 %;
-    // docs/model.md §9, "Reading the water").
+    // over seeds stays: measured −0.9 % (with the columns' heights to first order only, a
+    // reading summed every stage was 7.9 % low; docs/model.md §9, "Reading the water").
     let points = mean_speed(WaterSampling::Points);
     let local = mean_speed(WaterSampling::Local);
     assert!(
