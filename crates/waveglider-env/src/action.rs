@@ -5,7 +5,8 @@
 //! outside [−1, 1] are clipped; NaN and ±inf are errors.
 
 use waveglider_sim::Command;
-use waveglider_sim::model::Model;
+
+use crate::body::Actuation;
 
 use crate::config::{EnvConfig, RudderMode};
 use crate::error::EnvError;
@@ -112,10 +113,10 @@ fn unit(a: f32) -> f64 {
 /// from entry 2 when the agent commands the `propeller` (otherwise none). Later entries (the
 /// rudder's) are the task's.
 #[inline]
-pub fn to_command(model: &Model, action: &[f32], propeller: bool) -> Command {
-    let limit_max = model.physics.joint.limit_max;
+pub fn to_command(actuation: &Actuation, action: &[f32], propeller: bool) -> Command {
+    let limit_max = actuation.stop_max;
     let thrust = match action.get(2) {
-        Some(a) if propeller => unit(*a) * model.physics.propeller.max_thrust,
+        Some(a) if propeller => unit(*a) * actuation.thrust_max,
         _ => 0.0,
     };
     Command {
@@ -126,7 +127,7 @@ pub fn to_command(model: &Model, action: &[f32], propeller: bool) -> Command {
 }
 
 /// The action that would command `command` (inverse of [`to_command`], for baselines).
-pub fn from_command(model: &Model, command: &Command, with_propeller: bool) -> Vec<f32> {
+pub fn from_command(actuation: &Actuation, command: &Command, with_propeller: bool) -> Vec<f32> {
     let to_action = |x: f64, max: f64| {
         if max > 0.0 {
             (2.0 * x / max - 1.0) as f32
@@ -135,14 +136,11 @@ pub fn from_command(model: &Model, command: &Command, with_propeller: bool) -> V
         }
     };
     let mut a = vec![
-        to_action(command.limits[0], model.physics.joint.limit_max),
-        to_action(command.limits[1], model.physics.joint.limit_max),
+        to_action(command.limits[0], actuation.stop_max),
+        to_action(command.limits[1], actuation.stop_max),
     ];
     if with_propeller {
-        a.push(to_action(
-            command.thrust,
-            model.physics.propeller.max_thrust,
-        ));
+        a.push(to_action(command.thrust, actuation.thrust_max));
     }
     a
 }
@@ -150,11 +148,14 @@ pub fn from_command(model: &Model, command: &Command, with_propeller: bool) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use waveglider_sim::Config;
+    use crate::body::Body;
+    use waveglider_sim::{Config, Simulator};
 
     #[test]
     fn map_is_linear_clipped_and_invertible() {
-        let model = Model::new(Config::default()).unwrap();
+        let model = Simulator::new(Config::default(), 0.002)
+            .unwrap()
+            .actuation();
         let c = to_command(&model, &[-1.0, 1.0, 0.0], true);
         assert_eq!(c.limits[0], 0.0);
         assert!((c.limits[1] - 70f64.to_radians()).abs() < 1e-12);

@@ -23,6 +23,8 @@ use waveglider_sim::simd::kernel;
 use crate::env::{Env, EnvState, Pending, ResetOptions, StepInfo};
 use crate::error::EnvError;
 use crate::sensed::MAX_OBS_DIM;
+use crate::tasks::Registered;
+use waveglider_sim::Simulator;
 
 /// Most environments in one batch. Each env takes about [`Batch::bytes_per_env`] bytes; a
 /// batch whose memory cannot be reserved is an [`EnvError::OutOfMemory`], never an abort.
@@ -100,9 +102,9 @@ impl Kernel {
     }
 }
 
-/// A batch of environments.
-pub struct Batch {
-    envs: Vec<Env>,
+/// A batch of environments of the vehicle `B`.
+pub struct Batch<B: Registered = Simulator> {
+    envs: Vec<Env<B>>,
     kernel: Kernel,
     pool: rayon::ThreadPool,
     observations: Vec<f32>,
@@ -114,7 +116,7 @@ pub struct Batch {
     min_chunk: usize,
     /// What an interrupted step restores: each env's state, observation rows and slot from
     /// before the step (reserved once, refilled chunk by chunk).
-    saved_states: Vec<EnvState>,
+    saved_states: Vec<EnvState<B::State>>,
     saved_observations: Vec<f32>,
     saved_final: Vec<f32>,
     saved_slots: Vec<Slot>,
@@ -126,13 +128,14 @@ fn try_filled<T: Clone>(
     n: usize,
     envs: usize,
     what: &'static str,
+    per_env: usize,
 ) -> Result<Vec<T>, EnvError> {
     let mut v = Vec::new();
     v.try_reserve_exact(n).map_err(|_| EnvError::OutOfMemory {
         what,
         count: envs,
         bytes: n.saturating_mul(std::mem::size_of::<T>()),
-        per_env: Batch::bytes_per_env(),
+        per_env,
         max_envs: MAX_ENVS,
     })?;
     v.resize(n, value);
@@ -140,9 +143,23 @@ fn try_filled<T: Clone>(
 }
 
 impl Batch {
-    /// `num_envs` environments of `config`, stepped on `num_threads` threads (0: rayon's
-    /// default, one per core). Until seeded, env i draws from the stream of seed i.
+    /// `num_envs` environments of the paper vehicle's `config`: [`Batch::build`] for
+    /// [`Simulator`].
     pub fn new(
+        config: EnvConfig,
+        num_envs: usize,
+        num_threads: usize,
+        mode: AutoresetMode,
+    ) -> Result<Self, EnvError> {
+        Self::build(config, num_envs, num_threads, mode)
+    }
+}
+
+impl<B: Registered> Batch<B> {
+    /// `num_envs` environments of vehicle `B`'s `config`, stepped on `num_threads` threads
+    /// (0: rayon's default, one per core). Until seeded, env i draws from the stream of
+    /// seed i.
+    pub fn build(
         config: EnvConfig,
         num_envs: usize,
         num_threads: usize,
@@ -156,32 +173,51 @@ impl Batch {
         let config = Arc::new(config);
         // One env built and validated, the others copies of it reseeded: the same envs as
         // building each, without parsing the foil tables N times.
-        let mut first = Env::new(Arc::clone(&config))?;
+        let per_env = Self::bytes_per_env();
+        let mut first = Env::<B>::build(Arc::clone(&config))?;
         first.seed(0);
-        let mut envs = try_filled(first, num_envs, num_envs, "environments")?;
+        let mut envs = try_filled(first, num_envs, num_envs, "environments", per_env)?;
         for (i, env) in envs.iter_mut().enumerate() {
             env.seed(i as u64);
         }
         let obs_dim = envs[0].obs_dim();
-        let saved_states =
-            try_filled(envs[0].state(), num_envs, num_envs, "environment snapshots")?;
-        let observations = try_filled(0.0f32, num_envs * obs_dim, num_envs, "observations")?;
-        let final_observations =
-            try_filled(0.0f32, num_envs * obs_dim, num_envs, "final observations")?;
+        let saved_states = try_filled(
+            envs[0].state(),
+            num_envs,
+            num_envs,
+            "environment snapshots",
+            per_env,
+        )?;
+        let observations = try_filled(
+            0.0f32,
+            num_envs * obs_dim,
+            num_envs,
+            "observations",
+            per_env,
+        )?;
+        let final_observations = try_filled(
+            0.0f32,
+            num_envs * obs_dim,
+            num_envs,
+            "final observations",
+            per_env,
+        )?;
         let saved_observations = try_filled(
             0.0f32,
             num_envs * obs_dim,
             num_envs,
             "observation snapshots",
+            per_env,
         )?;
         let saved_final = try_filled(
             0.0f32,
             num_envs * obs_dim,
             num_envs,
             "observation snapshots",
+            per_env,
         )?;
-        let slots = try_filled(Slot::default(), num_envs, num_envs, "step results")?;
-        let saved_slots = try_filled(Slot::default(), num_envs, num_envs, "step results")?;
+        let slots = try_filled(Slot::default(), num_envs, num_envs, "step results", per_env)?;
+        let saved_slots = try_filled(Slot::default(), num_envs, num_envs, "step results", per_env)?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(num_threads)
             .build()
@@ -218,8 +254,8 @@ impl Batch {
     /// Bytes a batch reserves per env (the env, its observation rows, results and the
     /// snapshots an interrupted step restores), for the documented memory use.
     pub fn bytes_per_env() -> usize {
-        std::mem::size_of::<Env>()
-            + std::mem::size_of::<EnvState>()
+        std::mem::size_of::<Env<B>>()
+            + std::mem::size_of::<EnvState<B::State>>()
             + 2 * std::mem::size_of::<Slot>()
             + 4 * MAX_OBS_DIM * std::mem::size_of::<f32>()
     }
@@ -255,14 +291,18 @@ impl Batch {
     }
 
     /// The envs.
-    pub fn envs(&self) -> &[Env] {
+    pub fn envs(&self) -> &[Env<B>] {
         &self.envs
     }
 
     /// Restores env `index` from a state it (or an env of the same configuration) had, and
     /// writes its observation row. An env between episodes comes back waiting for its
     /// autoreset (`NextStep`: its next step resets it).
-    pub fn set_env_state(&mut self, index: usize, state: &EnvState) -> Result<(), EnvError> {
+    pub fn set_env_state(
+        &mut self,
+        index: usize,
+        state: &EnvState<B::State>,
+    ) -> Result<(), EnvError> {
         let n = self.envs.len();
         if index >= n {
             return Err(EnvError::InvalidState(format!(
@@ -292,7 +332,11 @@ impl Batch {
     /// checked once, as [`Batch::set_env_state`] checks it; the other lanes take it as it is.
     /// Bitwise the same as [`Batch::set_env_state`] on each lane. A bad lane index or state
     /// is an error and nothing changes.
-    pub fn load_state(&mut self, state: &EnvState, lanes: &[usize]) -> Result<(), EnvError> {
+    pub fn load_state(
+        &mut self,
+        state: &EnvState<B::State>,
+        lanes: &[usize],
+    ) -> Result<(), EnvError> {
         let n = self.envs.len();
         if let Some(bad) = lanes.iter().find(|&&l| l >= n) {
             return Err(EnvError::InvalidState(format!(
@@ -680,8 +724,8 @@ fn ended_slot(slot: &Slot, mode: AutoresetMode) -> bool {
 /// [`step_one`] for each env.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn step_pack(
-    envs: &mut [Env],
+fn step_pack<B: Registered>(
+    envs: &mut [Env<B>],
     mode: AutoresetMode,
     actions: &[f32],
     obs: &mut [f32],
@@ -724,12 +768,12 @@ fn step_pack(
     let mut results: kernel::PackResults = [const { None }; W];
     {
         let mut it = envs.iter_mut();
-        let mut sims: [Option<&mut waveglider_sim::Simulator>; W] = std::array::from_fn(|i| {
+        let mut sims: [Option<&mut B>; W] = std::array::from_fn(|i| {
             let env = it.next()?;
             let stepping = pending[i].as_ref().is_some_and(|p| p.commanded.is_ok());
             stepping.then(|| env.simulator_mut())
         });
-        let stepped = kernel::step_pack(&mut sims, substeps);
+        let stepped = B::step_pack(&mut sims, substeps);
         for (i, r) in stepped.into_iter().enumerate() {
             results[i] = r.or_else(|| pending[i].as_ref().map(|p| p.commanded.clone()));
         }
@@ -765,15 +809,15 @@ fn step_pack(
 
 /// One env's step with autoreset.
 #[inline]
-fn step_one(
-    env: &mut Env,
+fn step_one<B: Registered>(
+    env: &mut Env<B>,
     mode: AutoresetMode,
     action: &[f32],
     obs: &mut [f32],
     final_obs: &mut [f32],
     slot: &mut Slot,
 ) {
-    let reset = |env: &mut Env, obs: &mut [f32]| {
+    let reset = |env: &mut Env<B>, obs: &mut [f32]| {
         // Options are validated and the sea is within the config's ranges: cannot fail.
         let _ = env.reset(None, &ResetOptions::default(), obs);
     };

@@ -4,21 +4,23 @@
 
 use std::sync::Arc;
 
+use waveglider_sim::Simulator;
 use waveglider_sim::autopilot::HeadingHold;
-use waveglider_sim::{Simulator, State};
+
+use crate::body::Body;
 
 use crate::config::EnvConfig;
 use crate::draw::{Episode, SeaState};
 use crate::rng::{Stream, StreamPosition};
 use crate::sensed::{MotionHistory, SensedEntry};
 
-/// One environment's data.
+/// One environment's data, its vehicle `B`.
 #[derive(Debug, Clone)]
-pub struct EnvCore {
+pub struct EnvCore<B: Body = Simulator> {
     /// The arguments.
     pub config: Arc<EnvConfig>,
-    /// The simulator.
-    pub sim: Simulator,
+    /// The vehicle's simulator.
+    pub sim: B,
     /// The episode stream (resets draw from it).
     pub rng: Stream,
     /// The regular sea the latest reset drew (the upwave task).
@@ -45,17 +47,21 @@ pub struct EnvCore {
 /// What a step's reward needs from before its physics.
 #[derive(Debug, Clone, Copy)]
 pub struct StepStart {
-    /// The simulator's state before the physics.
-    pub before: State,
+    /// The surface body's position before the physics (m).
+    pub position: nalgebra::Vector3<f64>,
+    /// The propeller's energy before the physics (J).
+    pub propeller_energy: f64,
+    /// The rudder's energy before the physics (J).
+    pub rudder_energy: f64,
     /// The distance to the goal before the physics (0 without a goal).
     pub distance_before: f64,
 }
 
-impl EnvCore {
+impl<B: Body> EnvCore<B> {
     /// Distance from the hull to the goal it is measured against (m), 0 without one.
     #[inline]
     pub fn goal_distance(&self) -> f64 {
-        let p = self.sim.state().position;
+        let p = self.sim.position();
         self.episode
             .target()
             .map_or(0.0, |g| (g[0] - p.x).hypot(g[1] - p.y))

@@ -17,16 +17,17 @@ use crate::info::{InfoField, PRIVILEGED_LEN};
 use crate::observation::{Entry, OBS_DIM};
 use crate::rng::{Stream, StreamPosition};
 use crate::sensed::{self, MotionHistory, SensedEntry};
-use crate::tasks::{self, EnvId, OptionRange, Task};
+use crate::tasks::{self, EnvId, OptionRange, Registered, Task};
 
 pub use crate::draw::ResetOptions;
 pub use crate::info::StepInfo;
 
-/// A saved environment: restore it with [`Env::set_state`] for a bitwise-identical future.
+/// A saved environment: restore it with [`Env::set_state`] for a bitwise-identical future
+/// (`S`: its vehicle's [`Body::State`]).
 #[derive(Debug, Clone, PartialEq)]
-pub struct EnvState {
+pub struct EnvState<S = State> {
     /// The simulator's state.
-    pub sim: State,
+    pub sim: S,
     /// The simulator's command.
     pub command: Command,
     /// The random stream's position.
@@ -45,11 +46,11 @@ pub struct EnvState {
     pub history: MotionHistory,
 }
 
-/// One environment.
+/// One environment of the vehicle `B`.
 #[derive(Clone)]
-pub struct Env {
-    id: EnvId,
-    core: EnvCore,
+pub struct Env<B: Registered = Simulator> {
+    id: EnvId<B>,
+    core: EnvCore<B>,
     obs_dim: usize,
     action_dim: usize,
     elapsed_steps: u32,
@@ -60,7 +61,7 @@ pub struct Env {
     installed: Option<(SeaState, Episode)>,
 }
 
-impl std::fmt::Debug for Env {
+impl<B: Registered> std::fmt::Debug for Env<B> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Env")
             .field("id", &self.id)
@@ -119,26 +120,21 @@ fn checked_options(
 }
 
 impl Env {
-    /// A new environment of the id `config.id` (seeded with 0 until the first seeded reset).
+    /// A new environment of the paper vehicle's id `config.id` (seeded with 0 until the
+    /// first seeded reset): [`Env::build`] for [`Simulator`].
     pub fn new(config: Arc<EnvConfig>) -> Result<Self, EnvError> {
-        let id = tasks::env_id_of(&config)?;
+        Self::build(config)
+    }
+}
+
+impl<B: Registered> Env<B> {
+    /// A new environment of vehicle `B`'s id `config.id` (seeded with 0 until the first
+    /// seeded reset).
+    pub fn build(config: Arc<EnvConfig>) -> Result<Self, EnvError> {
+        let id = tasks::registered_id::<B>(&config)?;
         id.validate(&config)?;
         let task = id.task;
-        // The simulator checks the physics step against the vehicle's stiffest mode; here the
-        // step is the task's `physics_dt`.
-        let mut sim =
-            Simulator::new(config.vehicle.clone(), config.physics_dt).map_err(|e| match e {
-                ConfigError::OutOfRange {
-                    field,
-                    value,
-                    range,
-                } if field == "dt" => ConfigError::OutOfRange {
-                    field: "physics_dt".into(),
-                    value,
-                    range,
-                },
-                other => other,
-            })?;
+        let mut sim = B::build(&config)?;
         task.check_model(&config, &mut sim)?;
         let core = EnvCore {
             substeps: config.substeps(),
@@ -171,13 +167,13 @@ impl Env {
     }
 
     /// The registered id.
-    pub fn id(&self) -> EnvId {
+    pub fn id(&self) -> EnvId<B> {
         self.id
     }
 
     /// The step info's entries: the task's ([`Task::info`]), then the privileged ones the
     /// env's arguments ask for ([`Task::privileged_fields`]).
-    pub fn info_fields(&self) -> impl Iterator<Item = &'static InfoField> + use<> {
+    pub fn info_fields(&self) -> impl Iterator<Item = &'static InfoField> + use<B> {
         let task = self.task();
         task.info()
             .iter()
@@ -186,7 +182,7 @@ impl Env {
 
     /// The task.
     #[inline]
-    pub fn task(&self) -> &'static dyn Task {
+    pub fn task(&self) -> &'static dyn Task<B> {
         self.id.task
     }
 
@@ -254,7 +250,7 @@ impl Env {
     }
 
     /// The simulator.
-    pub fn simulator(&self) -> &Simulator {
+    pub fn simulator(&self) -> &B {
         &self.core.sim
     }
 
@@ -325,8 +321,11 @@ impl Env {
     #[inline]
     pub(crate) fn begin_step(&mut self, action: &[f32]) -> Pending {
         let command = self.task().command(&self.core, action);
+        let sim = &self.core.sim;
         let start = StepStart {
-            before: *self.core.sim.state(),
+            position: sim.position(),
+            propeller_energy: sim.propeller_energy(),
+            rudder_energy: sim.rudder_energy(),
             distance_before: self.core.goal_distance(),
         };
         let commanded = self.core.sim.set_command(command);
@@ -387,7 +386,7 @@ impl Env {
     /// The simulator, for a batch's pack step between [`Env::begin_step`] and
     /// [`Env::finish_step`].
     #[inline]
-    pub(crate) fn simulator_mut(&mut self) -> &mut Simulator {
+    pub(crate) fn simulator_mut(&mut self) -> &mut B {
         &mut self.core.sim
     }
 
@@ -396,12 +395,11 @@ impl Env {
     /// the hull at most `MAX_STEP_FACTOR` × the envelope speed × dt and uses at most
     /// `MAX_STEP_FACTOR` × the propeller's power bound × dt).
     pub fn step_bounds(&self) -> (f64, f64) {
-        use waveglider_sim::sim::MAX_STEP_FACTOR;
-        use waveglider_sim::state::envelope::MAX_SPEED_M_S;
+        let sim = &self.core.sim;
         let period = self.core.period();
         (
-            MAX_STEP_FACTOR * MAX_SPEED_M_S * period,
-            MAX_STEP_FACTOR * self.core.sim.max_propeller_power() * period,
+            sim.step_factor() * sim.max_speed() * period,
+            sim.step_factor() * sim.max_propeller_power() * period,
         )
     }
 
@@ -425,10 +423,10 @@ impl Env {
     }
 
     /// Everything needed to continue bitwise identically.
-    pub fn state(&self) -> EnvState {
+    pub fn state(&self) -> EnvState<B::State> {
         let core = &self.core;
         EnvState {
-            sim: *core.sim.state(),
+            sim: core.sim.state(),
             command: core.sim.command(),
             rng: core.rng.position(),
             sea: core.sea,
@@ -442,7 +440,7 @@ impl Env {
 
     /// Puts back a state this env had (taken with [`Env::state`]), without the checks of
     /// [`Env::set_state`]: it was valid when taken.
-    pub(crate) fn restore(&mut self, state: &EnvState) {
+    pub(crate) fn restore(&mut self, state: &EnvState<B::State>) {
         // Not `set_state`: a fresh env's placeholder sea (all zeros) is no episode's sea, but
         // it is a valid simulator sea, and it must come back too. A sea this env's last
         // install already put there is not built again (the simulator's state, set below,
@@ -463,13 +461,13 @@ impl Env {
     }
 
     /// Restores a saved state.
-    pub fn set_state(&mut self, state: &EnvState) -> Result<(), EnvError> {
+    pub fn set_state(&mut self, state: &EnvState<B::State>) -> Result<(), EnvError> {
         // Checked before anything changes: a bad state leaves the env as it was.
         let sim = &self.core.sim;
         sim.check_state(&state.sim)
             .map_err(|e| EnvError::InvalidState(e.to_string()))?;
-        let max = sim.model().physics.joint.limit_max;
-        let t_max = sim.model().physics.propeller.max_thrust;
+        let actuation = sim.actuation();
+        let (max, t_max) = (actuation.stop_max, actuation.thrust_max);
         for (name, value, hi) in [
             ("command_limits[0]", state.command.limits[0], max),
             ("command_limits[1]", state.command.limits[1], max),
@@ -481,7 +479,7 @@ impl Env {
                 )));
             }
         }
-        let max_rudder = sim.model().physics.rudder.max_deflection;
+        let max_rudder = actuation.rudder_max;
         if !(state.command.rudder.is_finite() && state.command.rudder.abs() <= max_rudder) {
             return Err(EnvError::InvalidState(format!(
                 "`state.command_rudder` must be in [-{max_rudder}, {max_rudder}], got {}",
@@ -520,7 +518,7 @@ impl Env {
     }
 
     /// The streams, the draw and the step count of `state` (the simulator already put back).
-    fn put_back(&mut self, state: &EnvState) {
+    fn put_back(&mut self, state: &EnvState<B::State>) {
         self.core.rng = Stream::at(state.rng);
         self.core.sea = state.sea;
         self.core.episode = state.episode;

@@ -5,8 +5,7 @@
 //! (`capsized`), the hull centre deeper than the maximum depth below the local surface
 //! (`sank`), the course done (`completed`). Truncation: the episode length.
 
-use waveglider_sim::Simulator;
-
+use crate::body::Body;
 use crate::config::EnvConfig;
 
 /// Why an episode terminated.
@@ -42,15 +41,15 @@ impl Termination {
 }
 
 /// The termination condition of the current state (after a finite step).
-pub fn check(config: &EnvConfig, sim: &Simulator) -> Termination {
-    let s = sim.state();
-    let [roll, pitch, _] = s.rpy();
+pub fn check<B: Body>(config: &EnvConfig, sim: &B) -> Termination {
+    let [roll, pitch, _] = sim.rpy();
     let capsize = config.capsize_angle_deg.to_radians();
     if roll.abs() > capsize || pitch.abs() > capsize {
         return Termination::Capsized;
     }
-    let surface = sim.sea().height(s.position.x, s.position.y, s.time);
-    if s.position.z - surface > config.max_depth_m {
+    let p = sim.position();
+    let surface = sim.sea().height(p.x, p.y, sim.time());
+    if p.z - surface > config.max_depth_m {
         return Termination::Sank;
     }
     Termination::None

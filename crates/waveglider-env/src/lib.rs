@@ -1,7 +1,8 @@
 //! # waveglider-env
 //!
 //! The WaveGlider reinforcement-learning tasks on top of `waveglider-sim`: the tasks, one
-//! file each behind the [`tasks::Task`] trait ([`tasks`]), and what they share: the action
+//! file each behind the [`tasks::Task`] trait ([`tasks`]), over any vehicle behind the
+//! [`body::Body`] trait ([`body`]), and what they share: the action
 //! map ([`action`]), the observations ([`observation`], [`sensed`]), the episode end
 //! ([`episode`]), the draws ([`draw`]) and the step info ([`info`]); one seeded environment
 //! running any task ([`env::Env`]) and a rayon batch with autoreset ([`batch::Batch`]); a
@@ -19,6 +20,7 @@
 
 pub mod action;
 pub mod batch;
+pub mod body;
 pub mod config;
 pub mod core;
 pub mod draw;

@@ -10,7 +10,6 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use waveglider_sim::Simulator;
 use waveglider_sim::state::envelope::{MAX_BODY_RATE_RAD_S as RATE, MAX_SPEED_M_S as SPEED};
 
 use crate::config::{
@@ -402,17 +401,17 @@ pub struct Context {
 
 /// Writes the observation of `sim` for `layout` into `out`, clipped to the bounds, with
 /// `scale` × each channel's noise drawn from `noise` (no draws when `scale` is 0).
-pub fn write(
+pub fn write<B: crate::body::Body>(
     layout: &[SensedEntry],
-    sim: &Simulator,
+    sim: &B,
     context: &Context,
     scale: f64,
     noise: &mut Stream,
     out: &mut [f32],
 ) {
-    let s = sim.state();
-    let [roll, pitch, yaw] = s.rpy();
-    let velocity = s.inertial_velocity();
+    let s = sim.reading();
+    let [roll, pitch, yaw] = s.rpy;
+    let velocity = s.velocity;
     let (sin_yaw, cos_yaw) = yaw.sin_cos();
     let surface = sim.sea().height(s.position.x, s.position.y, s.time);
     let goal = context.goal.map(|g| {

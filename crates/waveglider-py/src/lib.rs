@@ -45,7 +45,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MAX_STEPS_PER_CALL", simulator::MAX_STEPS_PER_CALL)?;
     m.add(
         "BYTES_PER_ENV",
-        waveglider_env::batch::Batch::bytes_per_env(),
+        <waveglider_env::batch::Batch>::bytes_per_env(),
     )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -25,6 +25,7 @@ pub mod waypoint;
 use waveglider_sim::{Command, Config, ConfigError, Preset, Simulator};
 
 use crate::action::ActionEntry;
+use crate::body::Body;
 use crate::config::{EnvConfig, PHYSICS_DT};
 use crate::core::{EnvCore, StepStart};
 use crate::draw::{Episode, SeaState};
@@ -96,12 +97,13 @@ pub struct Outcome {
     pub distance_m: f64,
 }
 
-/// A mission: everything that differs between tasks, and nothing the loop shares.
+/// A mission: everything that differs between tasks, and nothing the loop shares, for the
+/// vehicle `B` (a task written over [`Body`] serves every vehicle).
 ///
 /// The env calls, per episode: [`Task::reset`] then [`Task::observe`]; per step:
 /// [`Task::command`], the physics, the shared termination check, [`Task::outcome`] (which may
 /// end the episode, e.g. on completing a course) and [`Task::observe`].
-pub trait Task: Send + Sync + 'static {
+pub trait Task<B: Body = Simulator>: Send + Sync + 'static {
     /// The task's name (`spec["task"]`).
     fn name(&self) -> &'static str;
 
@@ -121,7 +123,7 @@ pub trait Task: Send + Sync + 'static {
 
     /// Checks that every model the task's episodes can draw is stable (called once, when the
     /// env is built; `sim` is left unperturbed).
-    fn check_model(&self, _config: &EnvConfig, _sim: &mut Simulator) -> Result<(), ConfigError> {
+    fn check_model(&self, _config: &EnvConfig, _sim: &mut B) -> Result<(), ConfigError> {
         Ok(())
     }
 
@@ -133,7 +135,7 @@ pub trait Task: Send + Sync + 'static {
 
     /// The observation's entries in order (name, unit, bounds as clipped) with each one's
     /// noise σ at `sensor_noise = 1`.
-    fn observation(&self, core: &EnvCore) -> Vec<(Entry, f64)>;
+    fn observation(&self, core: &EnvCore<B>) -> Vec<(Entry, f64)>;
 
     /// Names of the reward terms, in the order they are summed.
     fn reward_terms(&self) -> &'static [&'static str];
@@ -149,7 +151,7 @@ pub trait Task: Send + Sync + 'static {
 
     /// The privileged values of the current state, in [`Task::privileged_fields`] order
     /// (only called when there are fields).
-    fn privileged(&self, _core: &EnvCore) -> [f64; PRIVILEGED_LEN] {
+    fn privileged(&self, _core: &EnvCore<B>) -> [f64; PRIVILEGED_LEN] {
         [0.0; PRIVILEGED_LEN]
     }
 
@@ -160,12 +162,12 @@ pub trait Task: Send + Sync + 'static {
     fn metric(&self) -> Metric;
 
     /// What the latest reset drew, for the reset info, in order.
-    fn reset_info(&self, core: &EnvCore) -> Vec<(&'static str, ResetValue)>;
+    fn reset_info(&self, core: &EnvCore<B>) -> Vec<(&'static str, ResetValue)>;
 
     /// Starts an episode: draws from `core.rng` (or takes from `options`, one value or None
     /// per [`Task::reset_options`] entry, already range-checked) the sea, the goals and the
     /// start, and installs them on the simulator. The observation follows.
-    fn reset(&self, core: &mut EnvCore, options: &[Option<f64>]) -> Result<(), EnvError>;
+    fn reset(&self, core: &mut EnvCore<B>, options: &[Option<f64>]) -> Result<(), EnvError>;
 
     /// Checks a saved draw before [`Task::install`] puts it back.
     fn check_saved(&self, _sea: &SeaState, _episode: &Episode) -> Result<(), EnvError> {
@@ -176,34 +178,33 @@ pub trait Task: Send + Sync + 'static {
     fn install(
         &self,
         config: &EnvConfig,
-        sim: &mut Simulator,
+        sim: &mut B,
         sea: &SeaState,
         episode: &Episode,
     ) -> Result<(), ConfigError>;
 
     /// The simulator command for a validated action.
-    fn command(&self, core: &EnvCore, action: &[f32]) -> Command;
+    fn command(&self, core: &EnvCore<B>, action: &[f32]) -> Command;
 
     /// The reward of a step whose physics ran (`start`: before it). `termination` holds the
     /// shared check's verdict and may be set (e.g. to completed).
     fn outcome(
         &self,
-        core: &mut EnvCore,
+        core: &mut EnvCore<B>,
         start: &StepStart,
         termination: &mut Termination,
     ) -> Outcome;
 
     /// Writes the observation of the current state into `obs`.
-    fn observe(&self, core: &mut EnvCore, obs: &mut [f32]);
+    fn observe(&self, core: &mut EnvCore<B>, obs: &mut [f32]);
 }
 
 /// A registered id: its task and the defaults that differ between ids of one task.
-#[derive(Clone, Copy)]
-pub struct EnvId {
+pub struct EnvId<B: Body = Simulator> {
     /// The Gymnasium id.
     pub id: &'static str,
     /// The task.
-    pub task: &'static dyn Task,
+    pub task: &'static dyn Task<B>,
     /// Whether the agent commands the propeller by default.
     pub propeller: bool,
     /// The vehicle preset of this id when the task's own ([`Task::default_vehicle`]) is not
@@ -213,7 +214,15 @@ pub struct EnvId {
     pub physics_dt: f64,
 }
 
-impl std::fmt::Debug for EnvId {
+impl<B: Body> Clone for EnvId<B> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<B: Body> Copy for EnvId<B> {}
+
+impl<B: Body> std::fmt::Debug for EnvId<B> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("EnvId")
             .field("id", &self.id)
@@ -225,7 +234,7 @@ impl std::fmt::Debug for EnvId {
     }
 }
 
-impl PartialEq for EnvId {
+impl<B: Body> PartialEq for EnvId<B> {
     fn eq(&self, other: &Self) -> bool {
         self.id == other.id
     }
@@ -288,6 +297,34 @@ pub const COMMON_KEYS: [&str; 10] = [
     "max_depth_m",
 ];
 
+/// A vehicle with registered ids: the lookup [`crate::env::Env::new`] makes.
+pub trait Registered: Body {
+    /// Its ids.
+    fn ids() -> &'static [EnvId<Self>];
+}
+
+/// The paper's vehicle's ids: [`ENV_IDS`].
+impl Registered for Simulator {
+    fn ids() -> &'static [EnvId<Self>] {
+        &ENV_IDS
+    }
+}
+
+/// The id of vehicle `B` a config is for (its `id`), or an error naming it and the ids.
+pub fn registered_id<B: Registered>(config: &EnvConfig) -> Result<EnvId<B>, ConfigError> {
+    let ids = B::ids();
+    ids.iter()
+        .copied()
+        .find(|e| e.id == config.id)
+        .ok_or_else(|| ConfigError::Parse {
+            message: format!(
+                "unknown env id {:?}; expected one of {}",
+                config.id,
+                ids.iter().map(|e| e.id).collect::<Vec<_>>().join(", ")
+            ),
+        })
+}
+
 /// The registered id with this name, or None.
 pub fn env_id(id: &str) -> Option<EnvId> {
     ENV_IDS.iter().copied().find(|e| e.id == id)
@@ -309,7 +346,7 @@ pub fn validate(config: &EnvConfig) -> Result<(), ConfigError> {
     env_id_of(config)?.validate(config)
 }
 
-impl EnvId {
+impl<B: Body> EnvId<B> {
     /// The arguments this id takes (besides `vehicle`), in order.
     pub fn keys(&self) -> Vec<&'static str> {
         let mut keys = COMMON_KEYS.to_vec();

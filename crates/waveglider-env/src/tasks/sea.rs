@@ -12,9 +12,10 @@ use waveglider_sim::model::Perturbation;
 use waveglider_sim::params::{
     CurrentParams, MAX_COMPONENTS, MAX_STEEPNESS, SeaKind, SeaParams, Spreading,
 };
-use waveglider_sim::{Command, ConfigError, Simulator, State};
+use waveglider_sim::{Command, ConfigError, Simulator};
 
 use crate::action::{self, ActionEntry};
+use crate::body::Body;
 use crate::config::{
     CURRENT_DIRECTION_VALID_DEG, CURRENT_SPEED_VALID_M_S, EnvConfig, PEAK_PERIOD_VALID_S,
     RudderMode, SIGNIFICANT_HEIGHT_VALID_M, SPREADING_VALID, WAVE_DIRECTION_VALID_DEG, check,
@@ -32,7 +33,7 @@ use crate::tasks::{Metric, OptionRange, Outcome, StartNoise, Task};
 
 /// A task in irregular seas: what differs between them. Every such type is a [`Task`]
 /// through this file's shared parts.
-pub trait SeaTask: Send + Sync + 'static {
+pub trait SeaTask<B: Body = Simulator>: Send + Sync + 'static {
     /// The task's name (`spec["task"]`).
     fn name(&self) -> &'static str;
 
@@ -64,20 +65,20 @@ pub trait SeaTask: Send + Sync + 'static {
 
     /// Draws the goals of an episode whose sea [`draw_sea`] drew (into `episode`, from
     /// `core.rng`) and returns the start heading (rad, compass).
-    fn draw_goals(&self, core: &mut EnvCore, episode: &mut Episode) -> f64;
+    fn draw_goals(&self, core: &mut EnvCore<B>, episode: &mut Episode) -> f64;
 
     /// The reward of a step (see [`Task::outcome`]).
     fn outcome(
         &self,
-        core: &mut EnvCore,
+        core: &mut EnvCore<B>,
         start: &StepStart,
         termination: &mut Termination,
     ) -> Outcome;
 }
 
-impl<T: SeaTask> Task for T {
+impl<B: Body, T: SeaTask<B>> Task<B> for T {
     fn name(&self) -> &'static str {
-        SeaTask::name(self)
+        SeaTask::<B>::name(self)
     }
 
     fn arguments(&self) -> Vec<&'static str> {
@@ -89,7 +90,7 @@ impl<T: SeaTask> Task for T {
     }
 
     fn defaults(&self, base: EnvConfig) -> EnvConfig {
-        SeaTask::defaults(self, base)
+        SeaTask::<B>::defaults(self, base)
     }
 
     fn validate(&self, config: &EnvConfig) -> Result<(), ConfigError> {
@@ -97,7 +98,7 @@ impl<T: SeaTask> Task for T {
         self.validate_own(config)
     }
 
-    fn check_model(&self, config: &EnvConfig, sim: &mut Simulator) -> Result<(), ConfigError> {
+    fn check_model(&self, config: &EnvConfig, sim: &mut B) -> Result<(), ConfigError> {
         check_model(config, sim)
     }
 
@@ -111,16 +112,16 @@ impl<T: SeaTask> Task for T {
         sensed::layout(config, self.has_goal(), self.counts_waypoints())
     }
 
-    fn observation(&self, core: &EnvCore) -> Vec<(Entry, f64)> {
+    fn observation(&self, core: &EnvCore<B>) -> Vec<(Entry, f64)> {
         core.layout.iter().map(|e| (e.entry, e.noise)).collect()
     }
 
     fn reward_terms(&self) -> &'static [&'static str] {
-        SeaTask::reward_terms(self)
+        SeaTask::<B>::reward_terms(self)
     }
 
     fn info(&self) -> &'static [InfoField] {
-        SeaTask::info(self)
+        SeaTask::<B>::info(self)
     }
 
     fn reset_options(&self) -> &'static [OptionRange] {
@@ -128,12 +129,12 @@ impl<T: SeaTask> Task for T {
     }
 
     fn metric(&self) -> Metric {
-        SeaTask::metric(self)
+        SeaTask::<B>::metric(self)
     }
 
-    fn reset_info(&self, core: &EnvCore) -> Vec<(&'static str, ResetValue)> {
+    fn reset_info(&self, core: &EnvCore<B>) -> Vec<(&'static str, ResetValue)> {
         let mut info = reset_info(core, self.has_goal());
-        let fields = Task::privileged_fields(self, &core.config);
+        let fields = Task::<B>::privileged_fields(self, &core.config);
         let values = privileged(core);
         info.extend(
             fields
@@ -153,12 +154,12 @@ impl<T: SeaTask> Task for T {
     }
 
     #[inline]
-    fn privileged(&self, core: &EnvCore) -> [f64; PRIVILEGED_LEN] {
+    fn privileged(&self, core: &EnvCore<B>) -> [f64; PRIVILEGED_LEN] {
         privileged(core)
     }
 
     /// [`draw_sea`], the task's goals ([`SeaTask::draw_goals`]), then [`start`].
-    fn reset(&self, core: &mut EnvCore, options: &[Option<f64>]) -> Result<(), EnvError> {
+    fn reset(&self, core: &mut EnvCore<B>, options: &[Option<f64>]) -> Result<(), EnvError> {
         let (mut e, noise) = draw_sea(core, options)?;
         let heading = self.draw_goals(core, &mut e);
         start(core, e, noise, heading)
@@ -167,7 +168,7 @@ impl<T: SeaTask> Task for T {
     fn install(
         &self,
         config: &EnvConfig,
-        sim: &mut Simulator,
+        sim: &mut B,
         _sea: &crate::draw::SeaState,
         episode: &Episode,
     ) -> Result<(), ConfigError> {
@@ -175,35 +176,35 @@ impl<T: SeaTask> Task for T {
     }
 
     #[inline]
-    fn command(&self, core: &EnvCore, action: &[f32]) -> Command {
+    fn command(&self, core: &EnvCore<B>, action: &[f32]) -> Command {
         command(core, action)
     }
 
     #[inline]
     fn outcome(
         &self,
-        core: &mut EnvCore,
+        core: &mut EnvCore<B>,
         start: &StepStart,
         termination: &mut Termination,
     ) -> Outcome {
-        SeaTask::outcome(self, core, start, termination)
+        SeaTask::<B>::outcome(self, core, start, termination)
     }
 
     #[inline]
-    fn observe(&self, core: &mut EnvCore, obs: &mut [f32]) {
+    fn observe(&self, core: &mut EnvCore<B>, obs: &mut [f32]) {
         observe(core, obs);
     }
 }
 
 /// What the simulator knows and a glider does not ([`crate::info::PRIVILEGED`]'s order).
-pub fn privileged(core: &EnvCore) -> [f64; PRIVILEGED_LEN] {
-    let s = core.sim.state();
+pub fn privileged<B: Body>(core: &EnvCore<B>) -> [f64; PRIVILEGED_LEN] {
+    let (position, time) = (core.sim.position(), core.sim.time());
     let sea = core.sim.sea();
-    let [_, _, yaw] = s.rpy();
+    let [_, _, yaw] = core.sim.rpy();
     let (sin_yaw, cos_yaw) = yaw.sin_cos();
-    let at_surface = Vector3::new(s.position.x, s.position.y, 0.0);
-    let w = sea.sample(&at_surface, s.time);
-    let at_hull = sea.sample(&s.position, s.time).velocity;
+    let at_surface = Vector3::new(position.x, position.y, 0.0);
+    let w = sea.sample(&at_surface, time);
+    let at_hull = sea.sample(&position, time).velocity;
     let current = sea.current().velocity;
     let ahead = |v: &Vector3<f64>| v.x * cos_yaw + v.y * sin_yaw;
     let starboard = |v: &Vector3<f64>| -v.x * sin_yaw + v.y * cos_yaw;
@@ -343,7 +344,7 @@ pub fn validate(c: &EnvConfig) -> Result<(), ConfigError> {
 
 /// Every draw of the randomisation must give a stable model: its extremes are checked (each
 /// factor's effect on the stiffest mode is monotonic); the model is left unperturbed.
-pub fn check_model(config: &EnvConfig, sim: &mut Simulator) -> Result<(), ConfigError> {
+pub fn check_model<B: Body>(config: &EnvConfig, sim: &mut B) -> Result<(), ConfigError> {
     for high in [false, true] {
         sim.perturb(&config.perturbation_extreme(high))
             .map_err(|e| ConfigError::Parse {
@@ -360,8 +361,8 @@ pub fn check_model(config: &EnvConfig, sim: &mut Simulator) -> Result<(), Config
 /// T_p, mean wave direction, ln s, current speed, current direction, the sea's seed, start z,
 /// start yaw, joint 1, joint 2 (options replace draws, never skip them). Returns the episode
 /// (no goals yet) and the start noise; the steepness of the sea is checked.
-pub fn draw_sea(
-    core: &mut EnvCore,
+pub fn draw_sea<B: Body>(
+    core: &mut EnvCore<B>,
     options: &[Option<f64>],
 ) -> Result<(Episode, StartNoise), EnvError> {
     let &[
@@ -425,8 +426,8 @@ pub fn upwave(e: &Episode) -> f64 {
 /// The rest of an episode's draw once the task drew its goals: one draw per randomised
 /// factor (in [`Perturbation::NAMES`] order) and the noise stream's seed; then the sea, the
 /// factors and the start (heading `heading` plus the start noise) are installed.
-pub fn start(
-    core: &mut EnvCore,
+pub fn start<B: Body>(
+    core: &mut EnvCore<B>,
     mut e: Episode,
     (dz, dyaw, [q1, q2]): StartNoise,
     heading: f64,
@@ -444,15 +445,12 @@ pub fn start(
     let noise_seed = rng.next_u64();
     core.sim.set_sea(sea_of(c, &e), current_of(&e))?;
     core.sim.perturb(&e.perturbation)?;
-    let limit = core.sim.model().physics.joint.limit;
-    let start = State::at_rest(
-        Vector3::new(0.0, 0.0, 0.05 + dz),
-        [0.0, 0.0, heading + dyaw],
-        [q1, q2],
-        limit,
-    );
     core.sim
-        .reset(start)
+        .start(
+            Vector3::new(0.0, 0.0, 0.05 + dz),
+            [0.0, 0.0, heading + dyaw],
+            [q1, q2],
+        )
         .map_err(|e| EnvError::InvalidState(e.to_string()))?;
     core.episode = e;
     core.noise = Stream::new(noise_seed);
@@ -460,9 +458,9 @@ pub fn start(
 }
 
 /// Installs an episode's sea, current and model factors.
-pub fn install(
+pub fn install<B: Body>(
     config: &EnvConfig,
-    sim: &mut Simulator,
+    sim: &mut B,
     episode: &Episode,
 ) -> Result<(), ConfigError> {
     sim.set_sea(sea_of(config, episode), current_of(episode))?;
@@ -497,26 +495,26 @@ fn current_of(e: &Episode) -> CurrentParams {
 /// sets it or as the autopilot steers (toward the goal's bearing plus the action's offset,
 /// or on a transit the course against the mean waves of the task's frame, −x).
 #[inline]
-pub fn command(core: &EnvCore, action: &[f32]) -> Command {
+pub fn command<B: Body>(core: &EnvCore<B>, action: &[f32]) -> Command {
     let c = &core.config;
-    let model = core.sim.model();
-    let mut command = action::to_command(model, action, c.propeller);
+    let actuation = core.sim.actuation();
+    let mut command = action::to_command(&actuation, action, c.propeller);
     let steer = action.get(2 + usize::from(c.propeller)).copied();
-    let state = core.sim.state();
-    let yaw = state.rpy()[2];
-    let max_rudder = model.physics.rudder.max_deflection;
+    let position = core.sim.position();
+    let yaw = core.sim.rpy()[2];
+    let max_rudder = actuation.rudder_max;
     command.rudder = match c.rudder {
         RudderMode::Action => f64::from(steer.unwrap_or(0.0)).clamp(-1.0, 1.0) * max_rudder,
         RudderMode::Autopilot => {
             let target = match core.episode.target() {
                 Some(g) => {
-                    let bearing = (g[1] - state.position.y).atan2(g[0] - state.position.x);
+                    let bearing = (g[1] - position.y).atan2(g[0] - position.x);
                     bearing + f64::from(steer.unwrap_or(0.0)).clamp(-1.0, 1.0) * PI
                 }
                 None => PI,
             };
             core.autopilot
-                .rudder(yaw, state.twist[5], target, max_rudder)
+                .rudder(yaw, core.sim.yaw_rate(), target, max_rudder)
         }
         RudderMode::None => 0.0,
     };
@@ -525,16 +523,15 @@ pub fn command(core: &EnvCore, action: &[f32]) -> Command {
 
 /// Electrical energy of a step (J): the propeller's and the rudder's.
 #[inline]
-pub fn energy(core: &EnvCore, start: &StepStart) -> f64 {
-    let after = core.sim.state();
-    (after.propeller_energy - start.before.propeller_energy)
-        + (after.rudder_energy - start.before.rudder_energy)
+pub fn energy<B: Body>(core: &EnvCore<B>, start: &StepStart) -> f64 {
+    (core.sim.propeller_energy() - start.propeller_energy)
+        + (core.sim.rudder_energy() - start.rudder_energy)
 }
 
 /// Writes the sensed observation (marking the noise stream first, so the same observation
 /// can be written again bitwise).
 #[inline]
-pub fn observe(core: &mut EnvCore, obs: &mut [f32]) {
+pub fn observe<B: Body>(core: &mut EnvCore<B>, obs: &mut [f32]) {
     core.noise_mark = core.noise.position();
     let e = &core.episode;
     let context = Context {
@@ -561,7 +558,7 @@ pub fn observe(core: &mut EnvCore, obs: &mut [f32]) {
 
 /// The reset info: the sea, the current, the goals (`goal`: the task has them) and the
 /// randomised model factors.
-pub fn reset_info(core: &EnvCore, goal: bool) -> Vec<(&'static str, ResetValue)> {
+pub fn reset_info<B: Body>(core: &EnvCore<B>, goal: bool) -> Vec<(&'static str, ResetValue)> {
     let e = &core.episode;
     let mut info = vec![
         (

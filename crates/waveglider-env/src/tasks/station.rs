@@ -7,6 +7,7 @@
 
 use waveglider_sim::ConfigError;
 
+use crate::body::Body;
 use crate::config::{EnvConfig, RudderMode, check};
 use crate::core::{EnvCore, StepStart};
 use crate::draw::Episode;
@@ -33,7 +34,7 @@ pub const V1: Station = Station {
 
 const INFO: [InfoField; 4] = [PROGRESS, ENERGY, ELAPSED, DISTANCE];
 
-impl SeaTask for Station {
+impl<B: Body> SeaTask<B> for Station {
     fn name(&self) -> &'static str {
         self.release.pick("StationV0", "StationV1")
     }
@@ -75,7 +76,7 @@ impl SeaTask for Station {
     }
 
     /// The station at the start point (no draws); the start heading is upwave.
-    fn draw_goals(&self, _core: &mut EnvCore, e: &mut Episode) -> f64 {
+    fn draw_goals(&self, _core: &mut EnvCore<B>, e: &mut Episode) -> f64 {
         e.waypoint_count = 1;
         sea::upwave(e)
     }
@@ -83,7 +84,7 @@ impl SeaTask for Station {
     #[inline]
     fn outcome(
         &self,
-        core: &mut EnvCore,
+        core: &mut EnvCore<B>,
         start: &StepStart,
         _termination: &mut Termination,
     ) -> Outcome {

@@ -7,6 +7,7 @@
 
 use waveglider_sim::ConfigError;
 
+use crate::body::Body;
 use crate::config::{EnvConfig, RudderMode};
 use crate::core::{EnvCore, StepStart};
 use crate::draw::Episode;
@@ -33,7 +34,7 @@ pub const V2: Transit = Transit {
 
 const INFO: [InfoField; 3] = [PROGRESS, ENERGY, ELAPSED];
 
-impl SeaTask for Transit {
+impl<B: Body> SeaTask<B> for Transit {
     fn name(&self) -> &'static str {
         self.release.pick("TransitV1", "TransitV2")
     }
@@ -73,21 +74,21 @@ impl SeaTask for Transit {
     }
 
     /// No goals; the start heading is −x, against the mean waves of the task's frame.
-    fn draw_goals(&self, _core: &mut EnvCore, _episode: &mut Episode) -> f64 {
+    fn draw_goals(&self, _core: &mut EnvCore<B>, _episode: &mut Episode) -> f64 {
         std::f64::consts::PI
     }
 
     #[inline]
     fn outcome(
         &self,
-        core: &mut EnvCore,
+        core: &mut EnvCore<B>,
         start: &StepStart,
         _termination: &mut Termination,
     ) -> Outcome {
         let energy_j = sea::energy(core, start);
         let energy_term = -(core.config.energy_weight * energy_j);
         // Made good along the course (−x, against the mean waves' frame).
-        let progress = -(core.sim.state().position.x - start.before.position.x);
+        let progress = -(core.sim.position().x - start.position.x);
         let terms = [progress, energy_term, 0.0];
         Outcome {
             reward: terms[..2].iter().sum(),

@@ -10,6 +10,7 @@ use waveglider_sim::params::{SeaKind, SeaParams, Wavenumber};
 use waveglider_sim::{Command, ConfigError, Simulator, State};
 
 use crate::action::{self, ActionEntry};
+use crate::body::Body;
 use crate::config::{
     AMPLITUDE_VALID_M, EnvConfig, FREQUENCY_VALID_RAD_S, PHASE_VALID_RAD, check, check_interval,
 };
@@ -42,7 +43,7 @@ const OPTIONS: [OptionRange; 3] = [
 
 const INFO: [InfoField; 3] = [PROGRESS, ENERGY, ELAPSED];
 
-impl Task for Upwave {
+impl Task<Simulator> for Upwave {
     fn name(&self) -> &'static str {
         "UpwaveV0"
     }
@@ -189,7 +190,7 @@ impl Task for Upwave {
 
     #[inline]
     fn command(&self, core: &EnvCore, action: &[f32]) -> Command {
-        action::to_command(core.sim.model(), action, core.config.propeller)
+        action::to_command(&core.sim.actuation(), action, core.config.propeller)
     }
 
     #[inline]
@@ -203,8 +204,8 @@ impl Task for Upwave {
         // terms are those of the physics steps that completed: bounded by
         // [`crate::env::Env::step_bounds`], never the blow-up's.
         let after = core.sim.state();
-        let progress_m = -(after.position.x - start.before.position.x);
-        let energy_j = after.propeller_energy - start.before.propeller_energy;
+        let progress_m = -(after.position.x - start.position.x);
+        let energy_j = after.propeller_energy - start.propeller_energy;
         let w = core.config.energy_weight;
         Outcome {
             reward: progress_m - w * energy_j,

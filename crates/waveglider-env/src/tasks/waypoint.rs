@@ -10,6 +10,7 @@ use std::f64::consts::PI;
 
 use waveglider_sim::ConfigError;
 
+use crate::body::Body;
 use crate::config::{EnvConfig, MAX_WAYPOINTS, RudderMode, check, check_interval};
 use crate::core::{EnvCore, StepStart};
 use crate::draw::Episode;
@@ -36,7 +37,7 @@ pub const V1: Waypoint = Waypoint {
 
 const INFO: [InfoField; 5] = [PROGRESS, ENERGY, ELAPSED, DISTANCE, WAYPOINT];
 
-impl SeaTask for Waypoint {
+impl<B: Body> SeaTask<B> for Waypoint {
     fn name(&self) -> &'static str {
         self.release.pick("WaypointV0", "WaypointV1")
     }
@@ -110,7 +111,7 @@ impl SeaTask for Waypoint {
     /// The course: three draws shuffling the four quadrants around the upwave direction,
     /// then per leg a bearing jitter and a length; the start heading is toward the first
     /// waypoint.
-    fn draw_goals(&self, core: &mut EnvCore, e: &mut Episode) -> f64 {
+    fn draw_goals(&self, core: &mut EnvCore<B>, e: &mut Episode) -> f64 {
         let c = &*core.config;
         let rng = &mut core.rng;
         let upwave = sea::upwave(e);
@@ -138,7 +139,7 @@ impl SeaTask for Waypoint {
     #[inline]
     fn outcome(
         &self,
-        core: &mut EnvCore,
+        core: &mut EnvCore<B>,
         start: &StepStart,
         termination: &mut Termination,
     ) -> Outcome {
