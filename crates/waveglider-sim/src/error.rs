@@ -79,16 +79,18 @@ pub enum SimError {
         /// The accepted range.
         range: String,
     },
-    /// The integration produced a non-finite state or one outside the physical envelope
-    /// ([`crate::state::envelope`]); the state was left as before the step.
+    /// The integration produced a non-finite state or one outside the vehicle's physical
+    /// envelope (the paper's: [`crate::state::envelope`]); the state was left as before the
+    /// step.
     #[error(
         "the state diverged at t = {time} s: a step turned non-finite or left the physical \
-         envelope (hull speed and rates, joint rates and angles, depth, propeller power; \
-         `waveglider.ENVELOPE` lists the bounds); the simulator keeps the last physical state"
+         envelope ({envelope}); the simulator keeps the last physical state"
     )]
     Diverged {
         /// Simulation time of the last physical state (s).
         time: f64,
+        /// What the vehicle's envelope bounds, and where its bounds are listed.
+        envelope: &'static str,
     },
     /// The caller's interrupt check asked to stop; the state is the last completed step.
     #[error("interrupted at t = {time} s (the state is the last completed physics step)")]

@@ -273,7 +273,7 @@ impl Simulator {
         let tracker = self.tracker.cells();
         let mut x = Carried::of(&self.state);
         let mut outcome = Ok(());
-        let stopped = |_, time, why: step::Stop| outcome = Err(why.error(time));
+        let stopped = |_, time, why: step::Stop| outcome = Err(why.error(time, ENVELOPE));
         // The integrator is chosen once per call, never per stage.
         match integrator {
             IntegratorMethod::Rk4 => step::run::<Paper, f64>(
@@ -476,7 +476,7 @@ pub(crate) fn step_pack_with<L: Lane4>(
                 let (stopped, time) = (L::mask_to_array(stopped), time.to_array());
                 for l in 0..WIDTH {
                     if stopped[l] {
-                        results[l] = Some(Err(why.error(time[l])));
+                        results[l] = Some(Err(why.error(time[l], ENVELOPE)));
                     }
                 }
             },
@@ -502,6 +502,10 @@ thread_local! {
     /// The lane kernel's interleaved sea components ([`LaneTable`]), one per thread.
     static LANE_TABLE: std::cell::RefCell<LaneTable> = std::cell::RefCell::new(LaneTable::default());
 }
+
+/// What the paper vehicle's physical envelope bounds, as a divergence names it.
+pub const ENVELOPE: &str = "hull speed and rates, joint rates and angles, depth, propeller \
+     power; `waveglider.ENVELOPE` lists the bounds";
 
 /// Bound of one accepted physics step relative to the envelope: the hull moves at most this
 /// times the envelope speed × dt, the propeller uses at most this times its power bound × dt.

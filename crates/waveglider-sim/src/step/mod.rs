@@ -37,10 +37,11 @@ pub(crate) enum Stop {
 }
 
 impl Stop {
-    /// The error for a lane that stopped at `time`.
-    pub(crate) fn error(self, time: f64) -> SimError {
+    /// The error for a lane of a vehicle with the physical `envelope` (what it bounds) that
+    /// stopped at `time`.
+    pub(crate) fn error(self, time: f64, envelope: &'static str) -> SimError {
         match self {
-            Stop::Diverged => SimError::Diverged { time },
+            Stop::Diverged => SimError::Diverged { time, envelope },
             Stop::Interrupted => SimError::Interrupted { time },
         }
     }

@@ -123,6 +123,10 @@ impl Bounds {
 
 /// The bounds of a physically possible state: beyond them a step is refused.
 pub mod envelope {
+    /// What they bound, as a divergence names it.
+    pub const WHAT: &str = "the float's and the sub's speeds and rates, the wing pairs' \
+         angles and rates, the umbilical's stretch, the sub's depth and the float's heave; \
+         docs/model.md §9 lists the bounds";
     /// Either body's speed (m/s).
     pub const MAX_SPEED_M_S: f64 = 15.0;
     /// Either body's angular rate (rad/s).
@@ -454,6 +458,7 @@ impl TetheredSimulator {
         if !physical(&next.y, &next, &bounds) {
             return Err(SimError::Diverged {
                 time: self.state.time,
+                envelope: envelope::WHAT,
             });
         }
         self.state = next;
@@ -526,7 +531,7 @@ impl TetheredSimulator {
                     crate::vehicle::rk4::<f64, Tethered, Sea>(physics, sea, t, y, h, a)
                 }
             },
-            |_, time, why: Stop| outcome = Err(why.error(time)),
+            |_, time, why: Stop| outcome = Err(why.error(time, envelope::WHAT)),
         );
         outcome
     }

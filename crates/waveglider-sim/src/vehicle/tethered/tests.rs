@@ -253,3 +253,21 @@ fn the_local_water_refuses_a_stretched_sea_naming_the_field() {
             .all(|n| WaterSampling::from_name(n).unwrap().name() == *n)
     );
 }
+
+#[test]
+fn an_impossible_state_is_refused_naming_the_tethered_envelope() {
+    let mut sim = TetheredSimulator::new(
+        TetheredParams::sv2(),
+        calm(),
+        CurrentParams::default(),
+        0.01,
+    )
+    .unwrap();
+    let mut y = *sim.coordinates();
+    y[SUB_POSITION + 2] += 2.0; // the umbilical stretched 2 m
+    let err = sim.set_coordinates(y).unwrap_err().to_string();
+    assert!(
+        err.contains("umbilical") && err.contains("sub") && !err.contains("hull"),
+        "{err}"
+    );
+}
