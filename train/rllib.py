@@ -243,6 +243,9 @@ def build_config(
             num_envs_per_env_runner=num_envs_per_runner,
             num_cpus_per_env_runner=threads,
             gym_env_vectorize_mode=gym.VectorizeMode.VECTOR_ENTRY_POINT,
+            # Wait for every runner's samples: with a timeout a slow (loaded) machine would
+            # drop them, and what an iteration trains on would depend on the load.
+            sample_timeout_s=None,
         )
         .learners(num_learners=0)
         .training(**{**PPO_DEFAULTS, **(hyperparameters or {})})
