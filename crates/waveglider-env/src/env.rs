@@ -23,7 +23,7 @@ pub use crate::draw::ResetOptions;
 pub use crate::info::StepInfo;
 
 /// A saved environment: restore it with [`Env::set_state`] for a bitwise-identical future
-/// (`S`: its vehicle's [`Body::State`]).
+/// (`S`: its vehicle's [`Body::State`](crate::body::Body::State)).
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvState<S = State> {
     /// The simulator's state.
@@ -392,8 +392,12 @@ impl<B: Registered> Env<B> {
 
     /// (|progress| bound in m, energy bound in J) of one env step: what the vehicle can do
     /// in one control period inside the physical envelope (every accepted physics step moves
-    /// the hull at most `MAX_STEP_FACTOR` × the envelope speed × dt and uses at most
-    /// `MAX_STEP_FACTOR` × the propeller's power bound × dt).
+    /// the surface body at most [`step_factor`] × [`max_speed`] × dt and uses at most
+    /// [`step_factor`] × [`max_propeller_power`] × dt).
+    ///
+    /// [`step_factor`]: crate::body::Body::step_factor
+    /// [`max_speed`]: crate::body::Body::max_speed
+    /// [`max_propeller_power`]: crate::body::Body::max_propeller_power
     pub fn step_bounds(&self) -> (f64, f64) {
         let sim = &self.core.sim;
         let period = self.core.period();
