@@ -332,13 +332,7 @@ pub fn env_id(id: &str) -> Option<EnvId> {
 
 /// The registered id a config is for (its `id`), or an error naming it.
 pub fn env_id_of(config: &EnvConfig) -> Result<EnvId, ConfigError> {
-    env_id(config.id).ok_or_else(|| ConfigError::Parse {
-        message: format!(
-            "unknown env id {:?}; expected one of {}",
-            config.id,
-            ENV_IDS.map(|e| e.id).join(", ")
-        ),
-    })
+    registered_id::<Simulator>(config)
 }
 
 /// Checks every argument of `config` for its id (see [`EnvId::validate`]).

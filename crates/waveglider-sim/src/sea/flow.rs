@@ -16,7 +16,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{Sea, SeaPack, lane3, spectral_sum};
+use super::{Sea, SeaPack, lane3, packed3, spectral_sum};
 use crate::params::Stretching;
 use crate::sea::regular::Wave;
 use crate::simd::{F64x4, Lane, Lane4, Select, exp_neg, if_else, sin_cos_lanes};
@@ -219,17 +219,10 @@ impl<L: Lane4> Flow<L> for SeaPack<'_, L> {
         let t = t.to_array();
         let w: [FlowSample; 4] =
             std::array::from_fn(|l| self.seas[l].sample_flow(&lane3(p, l), t[l]));
-        let v3 = |f: fn(&FlowSample) -> Vector3<f64>| {
-            Vector3::new(
-                L::from_array(w.each_ref().map(|s| f(s).x)),
-                L::from_array(w.each_ref().map(|s| f(s).y)),
-                L::from_array(w.each_ref().map(|s| f(s).z)),
-            )
-        };
         FlowSample {
             height: L::from_array(w.map(|s| s.height)),
-            velocity: v3(|s| s.velocity),
-            acceleration: v3(|s| s.acceleration),
+            velocity: packed3(&w, |s| s.velocity),
+            acceleration: packed3(&w, |s| s.acceleration),
         }
     }
     fn stretched(&self) -> bool {

@@ -411,6 +411,17 @@ impl<'a, L: Lane4> SeaPack<'a, L> {
     }
 }
 
+/// The vectors `f` reads of four lanes' samples `w`, packed (lane l from `w[l]`).
+#[inline(always)]
+fn packed3<L: Lane4, S>(w: &[S; 4], f: impl Fn(&S) -> Vector3<f64>) -> Vector3<L> {
+    let v = w.each_ref().map(f);
+    Vector3::new(
+        L::from_array(v.map(|u| u.x)),
+        L::from_array(v.map(|u| u.y)),
+        L::from_array(v.map(|u| u.z)),
+    )
+}
+
 /// Lane `l` of a packed vector.
 #[inline(always)]
 fn lane3<L: Lane4>(v: &Vector3<L>, l: usize) -> Vector3<f64> {
@@ -489,25 +500,18 @@ impl<L: Lane4> Water<L> for SeaPack<'_, L> {
         let t = t.to_array();
         let w: [LocalFlow; 4] =
             std::array::from_fn(|l| self.seas[l].local_flow(&lane3(p, l), t[l]));
-        let v3 = |f: fn(&LocalFlow) -> Vector3<f64>| {
-            Vector3::new(
-                L::from_array(w.each_ref().map(|s| f(s).x)),
-                L::from_array(w.each_ref().map(|s| f(s).y)),
-                L::from_array(w.each_ref().map(|s| f(s).z)),
-            )
-        };
         LocalFlow {
             flow: FlowSample {
                 height: L::from_array(w.map(|s| s.flow.height)),
-                velocity: v3(|s| s.flow.velocity),
-                acceleration: v3(|s| s.flow.acceleration),
+                velocity: packed3(&w, |s| s.flow.velocity),
+                acceleration: packed3(&w, |s| s.flow.acceleration),
             },
             slope: [0, 1].map(|i| L::from_array(w.map(|s| s.slope[i]))),
             curvature: [0, 1, 2].map(|i| L::from_array(w.map(|s| s.curvature[i]))),
             rate: L::from_array(w.map(|s| s.rate)),
             rate2: L::from_array(w.map(|s| s.rate2)),
             slope_rate: [0, 1].map(|i| L::from_array(w.map(|s| s.slope_rate[i]))),
-            jerk: v3(|s| s.jerk),
+            jerk: packed3(&w, |s| s.jerk),
             gradient: Matrix3::from_fn(|i, j| L::from_array(w.map(|s| s.gradient[(i, j)]))),
         }
     }
