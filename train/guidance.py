@@ -62,6 +62,16 @@ FAST_SPACES = {
     "Waypoint": STOPS + FAST_STEERING,
     "Station": STOPS + FAST_STEERING + [("dead_band_m", 0.0, 8.0), ("ramp_m", 0.2, 25.0)],
 }
+# The tethered glider's spaces: its stops reach 40°, its thruster 20 N, its float's
+# distances to a goal are the same tasks'.
+TETHERED_STOPS = [("base_deg", 5.0, 40.0), ("heave_deg_per_m_s", -40.0, 40.0)]
+TETHERED_STOPS += [("pitch_rate_deg_per_rad_s", -40.0, 40.0)]
+TETHERED_THRUST = [("thrust_n", 0.0, 20.0), ("thrust_per_speed_n_s_m", 0.0, 40.0)]
+TETHERED_SPACES = {
+    "Transit": TETHERED_STOPS,
+    "Waypoint": TETHERED_STOPS + FAST_STEERING,
+    "Station": TETHERED_STOPS + FAST_STEERING + [("dead_band_m", 0.0, 8.0), ("ramp_m", 0.2, 25.0)],
+}
 WAVE = [("heave_accel_deg_per_m_s2", -12.0, 12.0), ("pitch_accel_deg_per_rad_s2", -25.0, 25.0)]
 """The wave-aware law's own gains. The second stage searches them with the stop schedule's
 other gains, mostly by coordinate steps from the plain law's best (20 % random draws)."""
@@ -74,6 +84,9 @@ def has_propeller(env_id: str) -> bool:
 
 
 def search_space(env_id: str) -> list[tuple[str, float, float]]:
+    if env_id in TETHERED:
+        space = list(TETHERED_SPACES[task_kind(env_id)])
+        return space + (TETHERED_THRUST if has_propeller(env_id) else [])
     fast = env_id in FAST
     space = list((FAST_SPACES if fast else SPACES)[task_kind(env_id)])
     return space + ((FAST_THRUST if fast else THRUST) if has_propeller(env_id) else [])
@@ -125,6 +138,15 @@ FAST = {
 """The two-stage search budget of each fast id (transit 60 s, waypoints 1200 s, station
 240 s)."""
 
+TETHERED = {
+    # id: (plain-law evaluations, wave-aware evaluations, tuning episodes per evaluation)
+    "WaveGliderTethered-v0": (40, 20, 32),
+    "WaveGliderTetheredWaypoint-v0": (24, 8, 8),
+    "WaveGliderTetheredStation-v0": (30, 12, 16),
+}
+"""The tethered glider's ids, tuned in the fast ids' two stages with smaller budgets (its
+physics step costs about 1.7× theirs; transit 120 s, waypoints 1200 s, station 240 s)."""
+
 START = {
     "Transit": Gains(base_deg=30.0),
     "Waypoint": Gains(base_deg=30.0, thrust_n=0.5, kp=1.0, kd_s=1.0),
@@ -144,7 +166,7 @@ def main(argv: list[str] | None = None) -> int:
     path = args.out / "guidance.json"
     result = json.loads(path.read_text()) if path.exists() else {}
     for env_id in args.env or [*TUNING, *FAST]:
-        if env_id in FAST:
+        if env_id in FAST or env_id in TETHERED:
             result[env_id] = tune_fast(env_id, args.budget_scale)
             args.out.mkdir(parents=True, exist_ok=True)
             path.write_text(json.dumps(result, indent=1) + "\n")
@@ -172,7 +194,7 @@ def main(argv: list[str] | None = None) -> int:
 def tune_fast(env_id: str, budget_scale: float = 1.0) -> dict:
     """The two-stage tuning of a fast id (:data:`FAST`): the plain law, then the wave-aware law
     from its best gains. Returns the ``guidance.json`` entry."""
-    plain_budget, wave_budget, episodes = FAST[env_id]
+    plain_budget, wave_budget, episodes = {**FAST, **TETHERED}[env_id]
     kind = task_kind(env_id)
     law = CONTROLLERS[kind].__name__
     started = time.perf_counter()
@@ -180,7 +202,7 @@ def tune_fast(env_id: str, budget_scale: float = 1.0) -> dict:
         env_id, max(2, int(plain_budget * budget_scale)), episodes, start=START[kind]
     )
     print(f"{env_id} plain: reward {plain_score:.3f} after {plain_used}; {asdict(plain)}")
-    space = [*STOPS, *WAVE]
+    space = [*(TETHERED_STOPS if env_id in TETHERED else STOPS), *WAVE]
     budget = max(2, int(wave_budget * budget_scale))
     wave, wave_score, wave_used = tune(env_id, budget, episodes, 1, plain, space, 0.2)
     print(f"{env_id} wave: reward {wave_score:.3f} after {wave_used}; {asdict(wave)}", flush=True)

@@ -15,6 +15,9 @@ ENTRY_POINTS = {
     "WaveGliderWings-v2": "waveglider.tasks:WaveGliderTransitEnv",
     "WaveGliderWaypoint-v1": "waveglider.tasks:WaveGliderWaypointEnv",
     "WaveGliderStation-v1": "waveglider.tasks:WaveGliderStationEnv",
+    "WaveGliderTethered-v0": "waveglider.tasks:WaveGliderTetheredTransitEnv",
+    "WaveGliderTetheredWaypoint-v0": "waveglider.tasks:WaveGliderTetheredWaypointEnv",
+    "WaveGliderTetheredStation-v0": "waveglider.tasks:WaveGliderTetheredStationEnv",
 }
 """The single-env class of every id."""
 

@@ -70,6 +70,8 @@ def _snapshot_sea(snap: Mapping[str, Any]) -> str:
     the snapshot; an irregular sea (no single amplitude) without ``snap["sea"]`` is named."""
     if "sea" in snap:
         return sea_caption(snap["sea"])
+    if "amplitude" not in snap:
+        return "irregular sea"
     if snap["amplitude"] == 0.0 and snap["frequency"] == 0.0:
         return "irregular sea"
     return sea_caption({"amplitude_m": snap["amplitude"], "frequency_rad_s": snap["frequency"]})
@@ -104,7 +106,11 @@ class Renderer:
         side, top = fig.subplots(2, 1, height_ratios=(3, 2))
         rotation = _rotation(*snap["rpy"])
         x0 = snap["position"][0]
-        self._draw_side(side, snap, rotation, x0)
+        tethered = snap.get("vehicle") == "tethered"
+        if tethered:
+            self._draw_side_tethered(side, snap, rotation)
+        else:
+            self._draw_side(side, snap, rotation, x0)
         self._draw_top(top, snap, rotation, x0)
         _, pitch, yaw = (math.degrees(v) for v in snap["rpy"])
         fig.suptitle(
@@ -142,13 +148,48 @@ class Renderer:
         ax.set_title("side view (waves travel →)", fontsize=8)
 
     @staticmethod
+    def _draw_side_tethered(ax, snap: dict[str, Any], rotation: np.ndarray) -> None:
+        """The tethered glider's side view: the float on the surface, the umbilical and the
+        sub below, the sub's length drawn along its heading's projection."""
+        xs = np.asarray(snap["surface_x"])
+        surface = np.asarray(snap["surface"])
+        sub = np.asarray(snap["sub_position"])
+        depth = max(float(sub[2]), 1.0) + 1.5
+        ax.fill_between(xs, surface, depth, color="#9ecae1")
+        ax.plot(xs, surface, color="#3182bd", lw=1.5)
+        hull = _hull_outline(snap, rotation)
+        ax.fill(hull[0], hull[2], color="#fdae6b", ec="#e6550d", lw=1.0)
+        float_at = np.asarray(snap["position"])
+        ax.plot([float_at[0], sub[0]], [float_at[2], sub[2]], color="0.3", lw=1)
+        half = 0.5 * snap["sub_length"] * math.cos(snap["sub_heading"] - snap["rpy"][2])
+        ax.plot([sub[0] - half, sub[0] + half], [sub[2], sub[2]], color="#31a354", lw=4)
+        ax.set_xlim(xs[0], xs[-1])
+        ax.set_ylim(depth, -2.0)  # NED: down is positive, drawn downward
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)", fontsize=7)
+        ax.set_ylabel("z (m, down)", fontsize=7)
+        ax.tick_params(labelsize=6)
+        ax.set_title(f"side view: float, umbilical ({snap['tension']:.0f} N) and sub", fontsize=8)
+
+    @staticmethod
     def _draw_top(ax, snap: dict[str, Any], rotation: np.ndarray, x0: float) -> None:
         a, b, _ = snap["semi_axes"]
         x, y, _ = snap["position"]
         yaw = math.degrees(snap["rpy"][2])
         ax.add_patch(Ellipse((x, y), 2 * a, 2 * b, angle=yaw, color="#fdae6b", ec="#e6550d"))
-        for segment in _wing_segments(snap, rotation):
-            ax.plot(segment[:, 0], segment[:, 1], color="#31a354", lw=3)
+        if snap.get("vehicle") == "tethered":
+            sx, sy, _ = snap["sub_position"]
+            half = 0.5 * snap["sub_length"]
+            heading = snap["sub_heading"]
+            ax.plot(
+                [sx - half * math.cos(heading), sx + half * math.cos(heading)],
+                [sy - half * math.sin(heading), sy + half * math.sin(heading)],
+                color="#31a354",
+                lw=3,
+            )
+        else:
+            for segment in _wing_segments(snap, rotation):
+                ax.plot(segment[:, 0], segment[:, 1], color="#31a354", lw=3)
         goals = snap.get("waypoints") or []
         if goals:
             # An arrow toward the active goal (the station on the station task), its distance.

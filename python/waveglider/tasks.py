@@ -1,7 +1,9 @@
 """The irregular-sea tasks: ``WaveGlider-v1`` / ``WaveGliderWings-v1`` (upwave transit),
 ``WaveGliderWaypoint-v0`` and ``WaveGliderStation-v0``, and the same tasks on the fast
 physics, ``WaveGlider-v2`` / ``WaveGliderWings-v2``, ``WaveGliderWaypoint-v1`` and
-``WaveGliderStation-v1``.
+``WaveGliderStation-v1``; and the tethered glider's (float, umbilical and winged sub):
+``WaveGliderTethered-v0``, ``WaveGliderTetheredWaypoint-v0`` and
+``WaveGliderTetheredStation-v0``.
 
 Their docstrings' tables (actions, observation, arguments) are written from the Rust core's
 spec of each id when this module is imported, so they cannot drift from it."""
@@ -274,3 +276,156 @@ class WaveGliderStationEnv(WaveGliderEnv):
 _document(WaveGliderTransitEnv, _TRANSIT)
 _document(WaveGliderWaypointEnv, _WAYPOINT)
 _document(WaveGliderStationEnv, _STATION)
+
+
+_TETHERED_SHARED = """
+    ## Observation Space
+
+    What the float's sensors measure, as on the paper's vehicle's ids (the float is the
+    surface body: its attitude, rates, compass heading, velocity over ground, depth below the
+    local surface and heave rate); the two wing entries are the means of the fore and the aft
+    wing pairs' angles and rates; then the stops, the thrust, the rudder and the sea-state
+    estimate. ``waveglider.spec(id)`` lists the whole layout.
+
+{observation_table}
+
+    ## Starting State
+
+    The float at (0, 0) at its calm-water draft (±0.01 m), heading upwave (±2°; on the goal
+    tasks toward the first goal), the sub hanging straight below on the taut umbilical with
+    the float's heading, the wing groups at ±2°, everything at rest. Per episode the env draws
+    H_s ~ U[0.5, 2] m and T_p ~ U[6, 10] s (JONSWAP, γ = 3.3, 32 components), the spreading,
+    the direction and the current as the paper vehicle's ids do. ``reset(options=...)`` fixes
+    any of them.
+
+    ## Episode End
+
+    As on the paper vehicle's ids, for the float: ``"diverged"``, ``"capsized"`` (the float's
+    \\|roll\\| or \\|pitch\\| beyond ``capsize_angle_deg``), ``"sank"``{completed}; truncation
+    after ``max_episode_steps``. The model takes no domain randomisation (``randomize`` must
+    stay empty).
+
+    ## Arguments
+
+{argument_table}
+
+    ``vehicle``: None (the ``sv3`` preset), ``"sv2"`` / ``"sv3"``, or a dict of the
+    tethered glider's parameter keys (``waveglider.TetheredSimulator.table()``) with
+    ``preset`` and ``water`` (``"local"``, default, or ``"points"``). Bad values raise
+    ``waveglider.ConfigError`` naming the argument.
+"""
+
+_TETHERED = (
+    """The tethered Wave Glider (a surface float towed by a winged sub on an umbilical)
+    making way against irregular seas.
+
+    ## Description
+
+    The SV3-like glider: a float at the surface, an 8 m umbilical, a sub with six wing pairs
+    on torsion springs between actuated stops (the fore three and the aft three share a
+    stop), a rudder and a thruster on the sub (docs/model.md §9). It makes way along the
+    course −x (heading 180°) with the waves from within ±30° of dead ahead and a current. As
+    on ``WaveGlider-v2``, a PD autopilot (``rudder="autopilot"``) holds the course with the
+    rudder, steering by the sub's heading (the body the rudder turns); the agent commands the
+    two stop groups and the thrust. Physics: RK4 at 10 ms, the water read once a step near
+    each body (``water="local"``).
+
+    ## Action Space
+
+    ``Box(-1, 1, (n,), float32)``, each entry mapped linearly onto its range.
+
+{action_table}
+
+    ## Rewards
+
+    As ``WaveGlider-v2``: per step the distance the float made good along −x (m) minus
+    ``energy_weight`` × the thruster's electrical energy (J). Main metric: the episode return.
+"""
+    + _TETHERED_SHARED.replace("{completed}", "")
+    + """
+    The episode is 480 steps (120 s).
+
+    ## Version History
+
+    - v0: initial version.
+"""
+)
+
+_TETHERED_WAYPOINT = (
+    """The tethered Wave Glider flying a course of waypoints all around the compass.
+
+    ## Description
+
+    ``WaveGliderWaypoint-v1``'s task (eight legs of 40–100 m, bonus on each arrival) for the
+    SV3-like tethered glider; the agent steers the sub's rudder (``rudder="action"``) or,
+    with ``rudder="autopilot"``, the heading the autopilot holds relative to the bearing of
+    the active waypoint.
+
+    ## Action Space
+
+    ``Box(-1, 1, (n,), float32)``, mapped linearly (positive rudder turns to starboard).
+
+{action_table}
+
+    ## Rewards
+
+    As ``WaveGliderWaypoint-v1``: the reduction of the distance to the active waypoint (m),
+    minus ``energy_weight`` × the thruster's energy (J), plus ``arrival_bonus`` on each
+    arrival. Main metric: the episode return.
+"""
+    + _TETHERED_SHARED.replace("{completed}", ', ``"completed"``')
+    + """
+    The episode is 4800 steps (1200 s).
+
+    ## Version History
+
+    - v0: initial version.
+"""
+)
+
+_TETHERED_STATION = (
+    """The tethered Wave Glider holding station near a point.
+
+    ## Description
+
+    ``WaveGliderStation-v1``'s task (currents up to 0.25 m/s) for the SV3-like tethered
+    glider; the agent steers the sub's rudder (``rudder="action"``).
+
+    ## Action Space
+
+    ``Box(-1, 1, (n,), float32)``, mapped linearly (positive rudder turns to starboard).
+
+{action_table}
+
+    ## Rewards
+
+    As ``WaveGliderStation-v1``: ``−control_dt × d / station_radius_m`` per step (d the
+    float's distance to the station, m) minus ``energy_weight`` × the thruster's energy (J).
+    Main metric: the episode return.
+"""
+    + _TETHERED_SHARED.replace("{completed}", "")
+    + """
+    The episode is 960 steps (240 s).
+
+    ## Version History
+
+    - v0: initial version.
+"""
+)
+
+
+class WaveGliderTetheredTransitEnv(WaveGliderEnv):
+    default_env_id: ClassVar[str] = "WaveGliderTethered-v0"
+
+
+class WaveGliderTetheredWaypointEnv(WaveGliderEnv):
+    default_env_id: ClassVar[str] = "WaveGliderTetheredWaypoint-v0"
+
+
+class WaveGliderTetheredStationEnv(WaveGliderEnv):
+    default_env_id: ClassVar[str] = "WaveGliderTetheredStation-v0"
+
+
+_document(WaveGliderTetheredTransitEnv, _TETHERED)
+_document(WaveGliderTetheredWaypointEnv, _TETHERED_WAYPOINT)
+_document(WaveGliderTetheredStationEnv, _TETHERED_STATION)

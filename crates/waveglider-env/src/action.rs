@@ -8,7 +8,7 @@ use waveglider_sim::Command;
 
 use crate::body::Actuation;
 
-use crate::config::{EnvConfig, RudderMode};
+use crate::config::{EnvConfig, RudderMode, VehicleConfig};
 use crate::error::EnvError;
 
 /// One action entry: what it commands and how [−1, 1] maps onto it.
@@ -28,19 +28,20 @@ pub struct ActionEntry {
 
 /// The entries every task has: the two stops, and the thrust where the agent commands the
 /// propeller.
-pub fn stops_and_thrust(config: &EnvConfig) -> Vec<ActionEntry> {
-    let limit_max = config.vehicle.joint.limit_max_deg;
+pub fn stops_and_thrust<V: VehicleConfig>(config: &EnvConfig<V>) -> Vec<ActionEntry> {
+    let limit_max = config.vehicle.stop_max_deg();
+    let [stop1, stop2] = config.vehicle.stop_descriptions();
     let mut a = vec![
         ActionEntry {
             name: "limit1",
-            description: "wing 1 (starboard) stop angle command",
+            description: stop1,
             low: 0.0,
             high: limit_max,
             unit: "deg",
         },
         ActionEntry {
             name: "limit2",
-            description: "wing 2 (port) stop angle command",
+            description: stop2,
             low: 0.0,
             high: limit_max,
             unit: "deg",
@@ -51,7 +52,7 @@ pub fn stops_and_thrust(config: &EnvConfig) -> Vec<ActionEntry> {
             name: "thrust",
             description: "propeller thrust command",
             low: 0.0,
-            high: config.vehicle.propeller.max_thrust_n,
+            high: config.vehicle.max_thrust_n(),
             unit: "N",
         });
     }
@@ -61,10 +62,10 @@ pub fn stops_and_thrust(config: &EnvConfig) -> Vec<ActionEntry> {
 /// The steering entry after [`stops_and_thrust`], if any: the rudder where it is an action;
 /// on a task with a goal (`goal`) under the autopilot, the heading it holds relative to the
 /// goal's bearing.
-pub fn steering(config: &EnvConfig, goal: bool) -> Option<ActionEntry> {
+pub fn steering<V: VehicleConfig>(config: &EnvConfig<V>, goal: bool) -> Option<ActionEntry> {
     match (config.rudder, goal) {
         (RudderMode::Action, _) => {
-            let max = config.vehicle.rudder.max_deg;
+            let max = config.vehicle.max_rudder_deg();
             Some(ActionEntry {
                 name: "rudder",
                 description: "rudder deflection command (positive turns to starboard)",

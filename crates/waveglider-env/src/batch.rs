@@ -17,6 +17,7 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
+use crate::body::ConfigOf;
 use crate::config::EnvConfig;
 use waveglider_sim::simd::kernel;
 
@@ -160,7 +161,7 @@ impl<B: Registered> Batch<B> {
     /// (0: rayon's default, one per core). Until seeded, env i draws from the stream of
     /// seed i.
     pub fn build(
-        config: EnvConfig,
+        config: ConfigOf<B>,
         num_envs: usize,
         num_threads: usize,
         mode: AutoresetMode,

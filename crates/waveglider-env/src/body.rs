@@ -15,7 +15,7 @@ use waveglider_sim::sea::Sea;
 use waveglider_sim::simd::kernel::{self, LANES, PackResults};
 use waveglider_sim::{Command, ConfigError, SimError, Simulator, State};
 
-use crate::config::EnvConfig;
+use crate::config::{EnvConfig, VehicleConfig};
 
 /// What a vehicle's surface body reads now: the values the observation and the rewards take.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,14 +55,19 @@ pub struct Actuation {
     pub rudder_max: f64,
 }
 
+/// The env arguments of vehicle `B`'s envs.
+pub type ConfigOf<B> = EnvConfig<<B as Body>::Config>;
+
 /// A vehicle's simulator as the env and the tasks see it.
 pub trait Body: Clone + std::fmt::Debug + Send + Sync + Sized + 'static {
     /// What a saved env keeps of the simulator (with its [`Command`]).
     type State: Copy + std::fmt::Debug + PartialEq + Send + Sync;
+    /// Its parameters as an env holds them (the `vehicle` argument).
+    type Config: VehicleConfig;
 
     /// The simulator an env of `config` steps (at `config.physics_dt`), or the error naming
     /// the argument.
-    fn build(config: &EnvConfig) -> Result<Self, ConfigError>;
+    fn build(config: &ConfigOf<Self>) -> Result<Self, ConfigError>;
     /// Its surface body now.
     fn reading(&self) -> Reading;
     /// The time (s).
@@ -71,8 +76,9 @@ pub trait Body: Clone + std::fmt::Debug + Send + Sync + Sized + 'static {
     fn position(&self) -> Vector3<f64>;
     /// Its roll, pitch and yaw (rad).
     fn rpy(&self) -> [f64; 3];
-    /// Its yaw rate (rad/s, body frame).
-    fn yaw_rate(&self) -> f64;
+    /// The heading (rad) and the yaw rate (rad/s, body frame) the autopilot steers by: the
+    /// body the rudder turns.
+    fn steering(&self) -> [f64; 2];
     /// The propeller's (thruster's) electrical energy since the start (J).
     fn propeller_energy(&self) -> f64;
     /// The rudder actuator's electrical energy since the start (J).
@@ -94,11 +100,13 @@ pub trait Body: Clone + std::fmt::Debug + Send + Sync + Sized + 'static {
     fn set_sea(&mut self, sea: SeaParams, current: CurrentParams) -> Result<(), ConfigError>;
     /// Scales the model's parameters by `p` (the domain randomisation).
     fn perturb(&mut self, p: &Perturbation) -> Result<(), ConfigError>;
-    /// Starts over at rest: the surface body at `position` with `rpy`, the stop groups' wings
-    /// at `joints`, the stops at rest, no thrust.
+    /// Starts over at rest: the surface body at `xy` (m, NED) and its own start height plus
+    /// `dz` (m, down), with `rpy`, the stop groups' wings at `joints`, the stops at rest, no
+    /// thrust, the time and the energies zero.
     fn start(
         &mut self,
-        position: Vector3<f64>,
+        xy: [f64; 2],
+        dz: f64,
         rpy: [f64; 3],
         joints: [f64; 2],
     ) -> Result<(), SimError>;
@@ -122,9 +130,14 @@ pub trait Body: Clone + std::fmt::Debug + Send + Sync + Sized + 'static {
     }
 }
 
+/// The paper's hull's start height on the irregular-sea tasks (m, down): its centre 5 cm
+/// below the mean surface.
+pub const START_Z_M: f64 = 0.05;
+
 /// The paper's vehicle.
 impl Body for Simulator {
     type State = State;
+    type Config = waveglider_sim::Config;
 
     fn build(config: &EnvConfig) -> Result<Self, ConfigError> {
         // The simulator checks the physics step against the vehicle's stiffest mode; here
@@ -171,9 +184,11 @@ impl Body for Simulator {
     fn rpy(&self) -> [f64; 3] {
         Simulator::state(self).rpy()
     }
+    /// The hull's: it carries the rudder.
     #[inline]
-    fn yaw_rate(&self) -> f64 {
-        Simulator::state(self).twist[5]
+    fn steering(&self) -> [f64; 2] {
+        let s = Simulator::state(self);
+        [s.rpy()[2], s.twist[5]]
     }
     #[inline]
     fn propeller_energy(&self) -> f64 {
@@ -216,13 +231,16 @@ impl Body for Simulator {
     fn perturb(&mut self, p: &Perturbation) -> Result<(), ConfigError> {
         Simulator::perturb(self, p)
     }
+    /// The hull's start height is [`START_Z_M`].
     fn start(
         &mut self,
-        position: Vector3<f64>,
+        xy: [f64; 2],
+        dz: f64,
         rpy: [f64; 3],
         joints: [f64; 2],
     ) -> Result<(), SimError> {
         let limit = self.model().physics.joint.limit;
+        let position = Vector3::new(xy[0], xy[1], START_Z_M + dz);
         self.reset(State::at_rest(position, rpy, joints, limit))
     }
     #[inline]

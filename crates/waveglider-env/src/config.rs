@@ -32,10 +32,67 @@ pub enum RudderMode {
     Action,
 }
 
-/// Parameters of the WaveGlider task. The vehicle itself is [`EnvConfig::vehicle`].
+/// What an env needs of a vehicle's parameters ([`EnvConfig::vehicle`]): its presets, its
+/// check, the actuator ranges its action entries map onto and the water its seas are built
+/// in. The paper's vehicle's are [`Config`]; each vehicle's file implements it for its own.
+pub trait VehicleConfig:
+    Clone + std::fmt::Debug + PartialEq + Default + Send + Sync + 'static
+{
+    /// The preset `name`, or the error listing the presets.
+    fn preset(name: &str) -> Result<Self, ConfigError>;
+    /// Every parameter in its range and the vehicle physically possible.
+    fn validate(&self) -> Result<(), ConfigError>;
+    /// The largest stop angle an action commands (deg).
+    fn stop_max_deg(&self) -> f64;
+    /// The largest thrust (N).
+    fn max_thrust_n(&self) -> f64;
+    /// The largest rudder deflection either way (deg).
+    fn max_rudder_deg(&self) -> f64;
+    /// Whether it has a rudder (the irregular-sea tasks steer with it).
+    fn has_rudder(&self) -> bool;
+    /// What the two stop actions move, as the action entries describe them.
+    fn stop_descriptions(&self) -> [&'static str; 2];
+    /// The sea it sails in when a task sets none: the water's density and gravity (and the
+    /// rest of a sea's parameters a task does not draw).
+    fn water(&self) -> SeaParams;
+}
+
+/// The paper's vehicle.
+impl VehicleConfig for Config {
+    fn preset(name: &str) -> Result<Self, ConfigError> {
+        waveglider_sim::Preset::from_name(name).map(|p| p.config())
+    }
+    fn validate(&self) -> Result<(), ConfigError> {
+        Config::validate(self)
+    }
+    fn stop_max_deg(&self) -> f64 {
+        self.joint.limit_max_deg
+    }
+    fn max_thrust_n(&self) -> f64 {
+        self.propeller.max_thrust_n
+    }
+    fn max_rudder_deg(&self) -> f64 {
+        self.rudder.max_deg
+    }
+    fn has_rudder(&self) -> bool {
+        self.rudder.enabled
+    }
+    fn stop_descriptions(&self) -> [&'static str; 2] {
+        [
+            "wing 1 (starboard) stop angle command",
+            "wing 2 (port) stop angle command",
+        ]
+    }
+    fn water(&self) -> SeaParams {
+        self.sea
+    }
+}
+
+/// Parameters of the WaveGlider task. The vehicle itself is [`EnvConfig::vehicle`] (the
+/// paper's [`Config`] unless `V` names another vehicle's).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct EnvConfig {
+pub struct EnvConfig<V: VehicleConfig = Config> {
     /// Control period: one env step (s). Default 0.25.
     pub control_dt: f64,
     /// Physics step (s). Default [`PHYSICS_DT`] (2 ms).
@@ -129,12 +186,12 @@ pub struct EnvConfig {
     /// Radius of the station (m): the distance term is d / radius per second. Default 10.
     pub station_radius_m: f64,
     /// The vehicle (simulator configuration). Default: the calibrated `default` preset
-    /// (`stabilised` on the irregular-sea tasks).
+    /// (`stabilised` on the irregular-sea tasks), or the other vehicle's default.
     #[serde(skip)]
-    pub vehicle: Config,
+    pub vehicle: V,
 }
 
-impl Default for EnvConfig {
+impl<V: VehicleConfig> Default for EnvConfig<V> {
     fn default() -> Self {
         EnvConfig {
             control_dt: 0.25,
@@ -172,7 +229,7 @@ impl Default for EnvConfig {
             arrival_radius_m: 5.0,
             arrival_bonus: 10.0,
             station_radius_m: 10.0,
-            vehicle: Config::default(),
+            vehicle: V::default(),
         }
     }
 }
@@ -230,7 +287,7 @@ pub(crate) fn check_interval(field: &str, v: [f64; 2], valid: [f64; 2]) -> Resul
     check(&format!("{field}[1]"), v[1], v[0], valid[1])
 }
 
-impl EnvConfig {
+impl<V: VehicleConfig> EnvConfig<V> {
     /// Physics steps per env step.
     pub fn substeps(&self) -> usize {
         (self.control_dt / self.physics_dt).round() as usize

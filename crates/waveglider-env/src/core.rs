@@ -7,9 +7,8 @@ use std::sync::Arc;
 use waveglider_sim::Simulator;
 use waveglider_sim::autopilot::HeadingHold;
 
-use crate::body::Body;
+use crate::body::{Body, ConfigOf};
 
-use crate::config::EnvConfig;
 use crate::draw::{Episode, SeaState};
 use crate::rng::{Stream, StreamPosition};
 use crate::sensed::{MotionHistory, SensedEntry};
@@ -18,7 +17,7 @@ use crate::sensed::{MotionHistory, SensedEntry};
 #[derive(Debug, Clone)]
 pub struct EnvCore<B: Body = Simulator> {
     /// The arguments.
-    pub config: Arc<EnvConfig>,
+    pub config: Arc<ConfigOf<B>>,
     /// The vehicle's simulator.
     pub sim: B,
     /// The episode stream (resets draw from it).

@@ -8,6 +8,7 @@ use waveglider_sim::{Command, autopilot::HeadingHold};
 use waveglider_sim::{ConfigError, SimError, Simulator, State};
 
 use crate::action;
+use crate::body::ConfigOf;
 use crate::config::EnvConfig;
 use crate::core::{EnvCore, StepStart};
 use crate::draw::{Episode, MAX_RESET_OPTIONS, SeaState};
@@ -130,7 +131,7 @@ impl Env {
 impl<B: Registered> Env<B> {
     /// A new environment of vehicle `B`'s id `config.id` (seeded with 0 until the first
     /// seeded reset).
-    pub fn build(config: Arc<EnvConfig>) -> Result<Self, EnvError> {
+    pub fn build(config: Arc<ConfigOf<B>>) -> Result<Self, EnvError> {
         let id = tasks::registered_id::<B>(&config)?;
         id.validate(&config)?;
         let task = id.task;
@@ -245,7 +246,7 @@ impl<B: Registered> Env<B> {
     }
 
     /// The task configuration.
-    pub fn config(&self) -> &EnvConfig {
+    pub fn config(&self) -> &ConfigOf<B> {
         &self.core.config
     }
 

@@ -6,7 +6,7 @@
 //! (`sank`), the course done (`completed`). Truncation: the episode length.
 
 use crate::body::Body;
-use crate::config::EnvConfig;
+use crate::config::{EnvConfig, VehicleConfig};
 
 /// Why an episode terminated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -41,7 +41,7 @@ impl Termination {
 }
 
 /// The termination condition of the current state (after a finite step).
-pub fn check<B: Body>(config: &EnvConfig, sim: &B) -> Termination {
+pub fn check<B: Body, V: VehicleConfig>(config: &EnvConfig<V>, sim: &B) -> Termination {
     let [roll, pitch, _] = sim.rpy();
     let capsize = config.capsize_angle_deg.to_radians();
     if roll.abs() > capsize || pitch.abs() > capsize {

@@ -33,6 +33,7 @@ pub mod observation;
 pub mod rng;
 pub mod sensed;
 pub mod tasks;
+pub mod tethered;
 
 pub use config::EnvConfig;
 pub use error::EnvError;

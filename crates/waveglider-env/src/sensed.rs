@@ -14,6 +14,7 @@ use waveglider_sim::state::envelope::{MAX_BODY_RATE_RAD_S as RATE, MAX_SPEED_M_S
 
 use crate::config::{
     EnvConfig, MAX_WAYPOINTS, PEAK_PERIOD_VALID_S, RudderMode, SIGNIFICANT_HEIGHT_VALID_M,
+    VehicleConfig,
 };
 use crate::observation::Entry;
 use crate::rng::Stream;
@@ -243,10 +244,14 @@ const JOINT_RATE: f64 = 100.0;
 
 /// The layout for `config` (in order): `goal` adds the goal's position relative to the hull,
 /// `waypoints` the count of waypoints left.
-pub fn layout(config: &EnvConfig, goal: bool, waypoints: bool) -> Vec<SensedEntry> {
+pub fn layout<V: VehicleConfig>(
+    config: &EnvConfig<V>,
+    goal: bool,
+    waypoints: bool,
+) -> Vec<SensedEntry> {
     use Channel::*;
-    let max_thrust = config.vehicle.propeller.max_thrust_n.max(1e-6);
-    let max_rudder = config.vehicle.rudder.max_deg.to_radians().max(1e-6);
+    let max_thrust = config.vehicle.max_thrust_n().max(1e-6);
+    let max_rudder = config.vehicle.max_rudder_deg().to_radians().max(1e-6);
     let mut l = vec![
         sensed("roll", "rad", -PI, PI, Roll, 0.5 * DEG),
         sensed("pitch", "rad", -FRAC_PI_2, FRAC_PI_2, Pitch, 0.5 * DEG),

@@ -7,32 +7,113 @@ use numpy::{
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use waveglider_env::EnvConfig;
 use waveglider_env::batch::MAX_ENVS;
 use waveglider_env::batch::{AutoresetMode, Batch, Kernel};
+use waveglider_env::body::{Body, ConfigOf};
 use waveglider_env::env::{Env, ResetOptions, StepInfo};
 use waveglider_env::episode::Termination;
 use waveglider_env::error::EnvError;
 use waveglider_env::info::{InfoGet, ResetValue};
-use waveglider_env::tasks::{ENV_IDS, EnvId, Task};
+use waveglider_env::tasks::{ENV_IDS, EnvId, Registered, Task};
+use waveglider_env::tethered::{TETHERED_IDS, TetheredVehicle};
 use waveglider_sim::sea::Wave;
-use waveglider_sim::{ConfigError, Preset};
+use waveglider_sim::vehicle::tethered::TetheredSimulator;
+use waveglider_sim::{ConfigError, Preset, Simulator};
 
 use crate::args::{busy, integer, optional_integer, signalled, take_pending, watching_signals};
 use crate::config::{config_from_py, dict_to_table};
 use crate::errors::{catch, config_error, env_error, invalid_input};
-use crate::state::{env_state_from_dict, env_state_to_dict};
+use crate::state::{SimDict, env_state_from_dict, env_state_to_dict};
+
+/// A vehicle the Python classes hold an env of: its `vehicle` argument, its state's dict
+/// and its snapshot for rendering.
+pub trait PyBody: Registered + Body<State: SimDict> {
+    /// The vehicle of an env of `id` from the `vehicle` argument.
+    fn vehicle(id: EnvId<Self>, vehicle: Option<&Bound<'_, PyAny>>) -> PyResult<Self::Config>;
+    /// The pose and sea of `env` for rendering.
+    fn snapshot<'py>(
+        py: Python<'py>,
+        env: &Env<Self>,
+        surface_x: Option<Vec<f64>>,
+    ) -> PyResult<Bound<'py, PyDict>>;
+}
+
+impl PyBody for Simulator {
+    fn vehicle(id: EnvId, vehicle: Option<&Bound<'_, PyAny>>) -> PyResult<waveglider_sim::Config> {
+        vehicle_config(id, vehicle)
+    }
+    fn snapshot<'py>(
+        py: Python<'py>,
+        env: &Env,
+        surface_x: Option<Vec<f64>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        snapshot_dict(py, env, surface_x)
+    }
+}
+
+/// The tethered glider's `vehicle`: None (the id's preset), a preset name (`"sv2"`,
+/// `"sv3"`) or a dict of the table's keys (and `preset`, `water`).
+impl PyBody for TetheredSimulator {
+    fn vehicle(id: EnvId<Self>, vehicle: Option<&Bound<'_, PyAny>>) -> PyResult<TetheredVehicle> {
+        use waveglider_env::config::VehicleConfig;
+        let preset = id.default_vehicle();
+        let Some(v) = vehicle.filter(|v| !v.is_none()) else {
+            return TetheredVehicle::preset(preset).map_err(config_error);
+        };
+        if let Ok(dict) = v.cast::<PyDict>() {
+            let mut table = dict_to_table(dict, "")?;
+            table
+                .entry("preset")
+                .or_insert_with(|| toml::Value::String(preset.into()));
+            return TetheredVehicle::from_overrides(&table).map_err(config_error);
+        }
+        if let Ok(name) = v.extract::<String>() {
+            return TetheredVehicle::preset(&name).map_err(config_error);
+        }
+        Err(invalid_input(format!(
+            "vehicle: expected None, a preset name (\"sv2\", \"sv3\") or a dict of the \
+             tethered glider's parameters, got {}",
+            crate::config::type_name(v)
+        )))
+    }
+    fn snapshot<'py>(
+        py: Python<'py>,
+        env: &Env<Self>,
+        surface_x: Option<Vec<f64>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        tethered_snapshot(py, env, surface_x)
+    }
+}
+
+/// A registered id of either vehicle.
+#[derive(Clone, Copy)]
+enum AnyId {
+    Paper(EnvId),
+    Tethered(EnvId<TetheredSimulator>),
+}
+
+/// Every registered id, in order: the paper vehicle's, then the tethered glider's.
+fn all_ids() -> impl Iterator<Item = &'static str> {
+    ENV_IDS
+        .iter()
+        .map(|e| e.id)
+        .chain(TETHERED_IDS.iter().map(|e| e.id))
+}
 
 /// The registered id `env_id`, or a `ConfigError` listing the ids.
-fn env_id(env_id: &str) -> PyResult<EnvId> {
-    waveglider_env::tasks::env_id(env_id).ok_or_else(|| {
-        config_error(ConfigError::Parse {
-            message: format!(
-                "env_id: unknown id {env_id:?}; expected one of {}",
-                ENV_IDS.iter().map(|e| e.id).collect::<Vec<_>>().join(", ")
-            ),
-        })
-    })
+fn env_id(env_id: &str) -> PyResult<AnyId> {
+    if let Some(e) = ENV_IDS.iter().find(|e| e.id == env_id) {
+        return Ok(AnyId::Paper(*e));
+    }
+    if let Some(e) = TETHERED_IDS.iter().find(|e| e.id == env_id) {
+        return Ok(AnyId::Tethered(*e));
+    }
+    Err(config_error(ConfigError::Parse {
+        message: format!(
+            "env_id: unknown id {env_id:?}; expected one of {}",
+            all_ids().collect::<Vec<_>>().join(", ")
+        ),
+    }))
 }
 
 /// The vehicle of an env of `id`: the task's default preset when `vehicle` is None, or
@@ -62,12 +143,12 @@ fn vehicle_config(
     }
 }
 
-fn task_config(
-    id: EnvId,
+fn task_config<B: PyBody>(
+    id: EnvId<B>,
     task: Option<&Bound<'_, PyDict>>,
     vehicle: Option<&Bound<'_, PyAny>>,
-) -> PyResult<EnvConfig> {
-    let vehicle = vehicle_config(id, vehicle)?;
+) -> PyResult<ConfigOf<B>> {
+    let vehicle = B::vehicle(id, vehicle)?;
     let table = match task {
         Some(d) => dict_to_table(d, "")?,
         None => toml::Table::new(),
@@ -76,7 +157,10 @@ fn task_config(
 }
 
 /// Reset options from `options` (a dict of the task's option names to floats).
-fn reset_options(task: &dyn Task, options: Option<&Bound<'_, PyDict>>) -> PyResult<ResetOptions> {
+fn reset_options<B: Body>(
+    task: &dyn Task<B>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<ResetOptions> {
     let mut o = ResetOptions::default();
     let Some(options) = options else {
         return Ok(o);
@@ -112,7 +196,11 @@ fn info_value<'py>(py: Python<'py>, get: InfoGet, info: &StepInfo) -> PyResult<B
 
 /// The step info of a single env, from the task's schema: its fields, its reward terms and
 /// the termination's name.
-fn info_dict<'py>(py: Python<'py>, env: &Env, info: &StepInfo) -> PyResult<Bound<'py, PyDict>> {
+fn info_dict<'py, B: Registered>(
+    py: Python<'py>,
+    env: &Env<B>,
+    info: &StepInfo,
+) -> PyResult<Bound<'py, PyDict>> {
     let task = env.task();
     let d = PyDict::new(py);
     for field in env.info_fields() {
@@ -126,7 +214,7 @@ fn info_dict<'py>(py: Python<'py>, env: &Env, info: &StepInfo) -> PyResult<Bound
 }
 
 /// What a reset drew, for `info` (the task's reset info).
-fn reset_info<'py>(py: Python<'py>, env: &Env) -> PyResult<Bound<'py, PyDict>> {
+fn reset_info<'py, B: Registered>(py: Python<'py>, env: &Env<B>) -> PyResult<Bound<'py, PyDict>> {
     let info = PyDict::new(py);
     for (name, value) in env.reset_info() {
         match value {
@@ -150,9 +238,9 @@ fn reset_info<'py>(py: Python<'py>, env: &Env) -> PyResult<Bound<'py, PyDict>> {
 
 /// The reset infos of `envs` stacked into arrays, key by key (the keys of the first): numbers
 /// as a numpy array, anything else in an object array.
-fn stacked_reset_info<'py, 'a>(
+fn stacked_reset_info<'py, 'a, B: Registered>(
     py: Python<'py>,
-    envs: impl ExactSizeIterator<Item = &'a Env>,
+    envs: impl ExactSizeIterator<Item = &'a Env<B>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let n = envs.len();
     let infos: Vec<Bound<'py, PyDict>> =
@@ -187,9 +275,9 @@ fn stacked_reset_info<'py, 'a>(
 }
 
 /// (low, high) observation bounds of an env.
-fn bounds<'py>(
+fn bounds<'py, B: Registered>(
     py: Python<'py>,
-    env: &Env,
+    env: &Env<B>,
 ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
     let (low, high) = env.bounds();
     (
@@ -199,7 +287,10 @@ fn bounds<'py>(
 }
 
 /// The layout of an env's observation: a list of dicts (name, unit, low, high, noise).
-fn observation_layout<'py>(py: Python<'py>, env: &Env) -> PyResult<Vec<Bound<'py, PyDict>>> {
+fn observation_layout<'py, B: Registered>(
+    py: Python<'py>,
+    env: &Env<B>,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
     env.observation_entries()
         .into_iter()
         .map(|(e, noise)| {
@@ -216,7 +307,11 @@ fn observation_layout<'py>(py: Python<'py>, env: &Env) -> PyResult<Vec<Bound<'py
 }
 
 /// Everything about an env's task, as plain data (see `waveglider.spec`).
-fn spec_dict<'py>(py: Python<'py>, id: EnvId, env: &Env) -> PyResult<Bound<'py, PyDict>> {
+fn spec_dict<'py, B: Registered>(
+    py: Python<'py>,
+    id: EnvId<B>,
+    env: &Env<B>,
+) -> PyResult<Bound<'py, PyDict>> {
     let c = env.config();
     let task = id.task;
     let d = PyDict::new(py);
@@ -262,15 +357,21 @@ fn spec_dict<'py>(py: Python<'py>, id: EnvId, env: &Env) -> PyResult<Bound<'py, 
 /// main metric and the defaults.
 #[pyfunction]
 pub fn spec<'py>(py: Python<'py>, env_id: &str) -> PyResult<Bound<'py, PyDict>> {
-    let id = self::env_id(env_id)?;
-    let env = Env::new(std::sync::Arc::new(task_config(id, None, None)?)).map_err(env_error)?;
-    spec_dict(py, id, &env)
+    fn of<'py, B: PyBody>(py: Python<'py>, id: EnvId<B>) -> PyResult<Bound<'py, PyDict>> {
+        let config = std::sync::Arc::new(task_config(id, None, None)?);
+        let env = Env::<B>::build(config).map_err(env_error)?;
+        spec_dict(py, id, &env)
+    }
+    match self::env_id(env_id)? {
+        AnyId::Paper(id) => of(py, id),
+        AnyId::Tethered(id) => of(py, id),
+    }
 }
 
 /// The ids of every registered env, in order.
 #[pyfunction]
 pub fn env_ids() -> Vec<&'static str> {
-    ENV_IDS.iter().map(|e| e.id).collect()
+    all_ids().collect()
 }
 
 fn snapshot_dict<'py>(
@@ -324,11 +425,145 @@ fn snapshot_dict<'py>(
     Ok(d)
 }
 
+/// The float's pose, the sub's and the sea, for rendering the tethered glider.
+fn tethered_snapshot<'py>(
+    py: Python<'py>,
+    env: &Env<TetheredSimulator>,
+    surface_x: Option<Vec<f64>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let sim = env.simulator();
+    let r = sim.reading();
+    let p = &sim.physics().params;
+    let d = PyDict::new(py);
+    d.set_item("vehicle", "tethered")?;
+    d.set_item("time", r.time)?;
+    d.set_item("position", (r.position.x, r.position.y, r.position.z))?;
+    d.set_item("rpy", r.rpy.to_vec())?;
+    let sub = sim.sub_position();
+    d.set_item("sub_position", (sub.x, sub.y, sub.z))?;
+    d.set_item("sub_heading", sim.sub_heading())?;
+    d.set_item("tension", sim.tension())?;
+    d.set_item("joints", r.joints.to_vec())?;
+    d.set_item("limits", r.limits.to_vec())?;
+    d.set_item("thrust", r.thrust)?;
+    d.set_item("rudder", r.rudder)?;
+    d.set_item(
+        "semi_axes",
+        vec![
+            0.5 * p.float_length,
+            0.5 * p.float_beam,
+            0.5 * p.float_height,
+        ],
+    )?;
+    d.set_item("sub_length", p.sub_length)?;
+    let sea = sim.sea();
+    let surface: Vec<f64> = surface_x
+        .unwrap_or_default()
+        .iter()
+        .map(|&x| sea.height(x, r.position.y, r.time))
+        .collect();
+    d.set_item("surface", surface)?;
+    d.set_item("elapsed_steps", env.elapsed_steps())?;
+    let e = env.episode();
+    let goals: Vec<(f64, f64)> = e.waypoints[..e.waypoint_count as usize]
+        .iter()
+        .map(|w| (w[0], w[1]))
+        .collect();
+    d.set_item("waypoints", goals)?;
+    d.set_item("active_waypoint", e.active)?;
+    let current = sea.current_params();
+    d.set_item("current", (current.speed_m_s, current.direction_deg))?;
+    Ok(d)
+}
+
+/// Either vehicle's env (held in place: a `PyEnv` holds one, so the smaller variant's
+/// unused bytes cost nothing a box would save).
+#[derive(Clone)]
+#[allow(clippy::large_enum_variant)]
+enum AnyEnv {
+    Paper(Env),
+    Tethered(Env<TetheredSimulator>),
+}
+
+/// `$body` with `$e` bound to the env (or batch) of whichever vehicle `$value` holds.
+macro_rules! each {
+    ($value:expr, $e:ident => $body:expr) => {
+        match $value {
+            AnyEnv::Paper($e) => $body,
+            AnyEnv::Tethered($e) => $body,
+        }
+    };
+}
+
+/// `$body` with `$b` bound to the batch of whichever vehicle `$value` holds.
+macro_rules! each_batch {
+    ($value:expr, $b:ident => $body:expr) => {
+        match $value {
+            AnyBatch::Paper($b) => $body,
+            AnyBatch::Tethered($b) => $body,
+        }
+    };
+}
+
+fn build_env<B: PyBody>(
+    id: EnvId<B>,
+    task: Option<&Bound<'_, PyDict>>,
+    vehicle: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Env<B>> {
+    let config = task_config(id, task, vehicle)?;
+    Env::<B>::build(std::sync::Arc::new(config)).map_err(env_error)
+}
+
+fn reset_env<'py, B: PyBody>(
+    py: Python<'py>,
+    env: &mut Env<B>,
+    obs: &mut [f32],
+    seed: Option<u64>,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let options = reset_options(env.task(), options)?;
+    env.reset(seed, &options, obs).map_err(env_error)?;
+    reset_info(py, env)
+}
+
+fn step_env<'py, B: PyBody>(
+    py: Python<'py>,
+    env: &mut Env<B>,
+    obs: &mut [f32],
+    action: &[f32],
+) -> PyResult<(f64, bool, bool, Bound<'py, PyDict>)> {
+    // Ctrl-C during a long step (a long control period) undoes the step and raises.
+    let saved = env.state();
+    let (result, interrupt) = py.detach(|| catch(|| watching_signals(|| env.step(action, obs))))?;
+    if let Some(err) = interrupt {
+        env.set_state(&saved).map_err(env_error)?;
+        env.observe(obs);
+        return Err(err);
+    }
+    let info = result.map_err(env_error)?;
+    Ok((
+        info.reward,
+        info.terminated,
+        info.truncated,
+        info_dict(py, env, &info)?,
+    ))
+}
+
+fn set_env_state<B: PyBody>(
+    env: &mut Env<B>,
+    obs: &mut [f32],
+    state: &Bound<'_, PyDict>,
+) -> PyResult<()> {
+    let s = env_state_from_dict::<B::State>(state)?;
+    env.set_state(&s).map_err(env_error)?;
+    env.observe(obs);
+    Ok(())
+}
+
 /// One WaveGlider environment (the Rust task; see `waveglider.WaveGliderEnv`).
 #[pyclass(name = "Env", module = "waveglider._core")]
 pub struct PyEnv {
-    inner: Env,
-    id: EnvId,
+    inner: AnyEnv,
     obs: Vec<f32>,
 }
 
@@ -341,11 +576,12 @@ impl PyEnv {
         vehicle: Option<&Bound<'_, PyAny>>,
         env_id: &str,
     ) -> PyResult<Self> {
-        let id = self::env_id(env_id)?;
-        let config = task_config(id, task, vehicle)?;
-        let inner = Env::new(std::sync::Arc::new(config)).map_err(env_error)?;
-        let obs = vec![0.0; inner.obs_dim()];
-        Ok(PyEnv { inner, id, obs })
+        let inner = match self::env_id(env_id)? {
+            AnyId::Paper(id) => AnyEnv::Paper(build_env(id, task, vehicle)?),
+            AnyId::Tethered(id) => AnyEnv::Tethered(build_env(id, task, vehicle)?),
+        };
+        let obs = vec![0.0; each!(&inner, e => e.obs_dim())];
+        Ok(PyEnv { inner, obs })
     }
 
     #[pyo3(signature = (seed=None, options=None))]
@@ -357,13 +593,9 @@ impl PyEnv {
     ) -> PyResult<(Bound<'py, PyArray1<f32>>, Bound<'py, PyDict>)> {
         let seed = optional_integer("seed", seed, 0, u64::MAX)?;
         let mut this = slf.try_borrow_mut().map_err(|_| busy("environment"))?;
-        let this = &mut *this;
-        let options = reset_options(this.inner.task(), options)?;
-        this.inner
-            .reset(seed, &options, &mut this.obs)
-            .map_err(env_error)?;
-        let info = reset_info(py, &this.inner)?;
-        Ok((PyArray1::from_slice(py, &this.obs), info))
+        let PyEnv { inner, obs } = &mut *this;
+        let info = each!(inner, e => reset_env(py, e, obs, seed, options))?;
+        Ok((PyArray1::from_slice(py, obs), info))
     }
 
     #[allow(clippy::type_complexity)]
@@ -383,24 +615,15 @@ impl PyEnv {
             .map_err(|_| invalid_input("action must be a contiguous array".into()))?
             .to_vec();
         let mut this = slf.try_borrow_mut().map_err(|_| busy("environment"))?;
-        let this = &mut *this;
-        let (inner, obs) = (&mut this.inner, &mut this.obs);
-        // Ctrl-C during a long step (a long control period) undoes the step and raises.
-        let saved = inner.state();
-        let (result, interrupt) =
-            py.detach(|| catch(|| watching_signals(|| inner.step(&action, obs))))?;
-        if let Some(err) = interrupt {
-            inner.set_state(&saved).map_err(env_error)?;
-            inner.observe(obs);
-            return Err(err);
-        }
-        let info = result.map_err(env_error)?;
+        let PyEnv { inner, obs } = &mut *this;
+        let (reward, terminated, truncated, info) =
+            each!(inner, e => step_env(py, e, obs, &action))?;
         Ok((
-            PyArray1::from_slice(py, &this.obs),
-            info.reward,
-            info.terminated,
-            info.truncated,
-            info_dict(py, &this.inner, &info)?,
+            PyArray1::from_slice(py, obs),
+            reward,
+            terminated,
+            truncated,
+            info,
         ))
     }
 
@@ -409,49 +632,47 @@ impl PyEnv {
         &self,
         py: Python<'py>,
     ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
-        bounds(py, &self.inner)
+        each!(&self.inner, e => bounds(py, e))
     }
 
     /// The spec of this env (its layout and arguments as configured).
     fn spec<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        spec_dict(py, self.id, &self.inner)
+        each!(&self.inner, e => spec_dict(py, e.id(), e))
     }
 
     /// The control period (s).
     #[getter]
     fn control_dt(&self) -> f64 {
-        self.inner.config().control_dt
+        each!(&self.inner, e => e.config().control_dt)
     }
 
     #[getter]
     fn action_dim(&self) -> usize {
-        self.inner.action_dim()
+        each!(&self.inner, e => e.action_dim())
     }
 
     #[getter]
     fn energy_weight(&self) -> f64 {
-        self.inner.config().energy_weight
+        each!(&self.inner, e => e.config().energy_weight)
     }
 
     /// The full state (simulator, random stream, sea, episode) as plain data.
     fn get_state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        env_state_to_dict(py, &self.inner.state())
+        each!(&self.inner, e => env_state_to_dict(py, &e.state()))
     }
 
     /// Restores a state from `get_state`; stepping on is bitwise what it would have been.
     fn set_state(slf: &Bound<'_, Self>, state: &Bound<'_, PyDict>) -> PyResult<()> {
-        let s = env_state_from_dict(state)?;
         let mut this = slf.try_borrow_mut().map_err(|_| busy("environment"))?;
-        let this = &mut *this;
-        this.inner.set_state(&s).map_err(env_error)?;
-        this.inner.observe(&mut this.obs);
-        Ok(())
+        let PyEnv { inner, obs } = &mut *this;
+        each!(inner, e => set_env_state(e, obs, state))
     }
 
     /// The current observation.
     fn observe<'py>(&mut self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
-        self.inner.observe(&mut self.obs);
-        PyArray1::from_slice(py, &self.obs)
+        let PyEnv { inner, obs } = self;
+        each!(inner, e => e.observe(obs));
+        PyArray1::from_slice(py, obs)
     }
 
     /// The pose and sea, for rendering: a dict of floats and tuples; `surface` holds the
@@ -462,15 +683,229 @@ impl PyEnv {
         py: Python<'py>,
         surface_x: Option<Vec<f64>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        snapshot_dict(py, &self.inner, surface_x)
+        match &self.inner {
+            AnyEnv::Paper(e) => Simulator::snapshot(py, e, surface_x),
+            AnyEnv::Tethered(e) => TetheredSimulator::snapshot(py, e, surface_x),
+        }
     }
+}
+
+/// Either vehicle's batch.
+enum AnyBatch {
+    Paper(Batch),
+    Tethered(Batch<TetheredSimulator>),
+}
+
+fn build_batch<B: PyBody>(
+    id: EnvId<B>,
+    task: Option<&Bound<'_, PyDict>>,
+    vehicle: Option<&Bound<'_, PyAny>>,
+    num_envs: usize,
+    num_threads: usize,
+    mode: AutoresetMode,
+    kernel: Kernel,
+) -> PyResult<(Batch<B>, f64)> {
+    let config = task_config(id, task, vehicle)?;
+    let energy_weight = config.energy_weight;
+    let mut inner = Batch::<B>::build(config, num_envs, num_threads, mode).map_err(env_error)?;
+    inner.set_kernel(kernel);
+    Ok((inner, energy_weight))
+}
+
+/// Env `index` of `batch`, or an error naming the index and the range.
+fn env_at<B: Registered>(batch: &Batch<B>, index: usize) -> PyResult<&Env<B>> {
+    let n = batch.len();
+    batch
+        .envs()
+        .get(index)
+        .ok_or_else(|| invalid_input(format!("index must be in [0, {n}), got {index}")))
+}
+
+fn copy_into<B: Registered>(
+    this: &mut Batch<B>,
+    source: &Batch<B>,
+    index: usize,
+    lanes: Option<Vec<usize>>,
+) -> PyResult<()> {
+    let state = env_at(source, index)?.state();
+    let (src_id, src_obs, src_act) = (source.envs()[0].id(), source.obs_dim(), source.action_dim());
+    let id = this.envs()[0].id();
+    if src_id.id != id.id || src_obs != this.obs_dim() || src_act != this.action_dim() {
+        return Err(invalid_input(format!(
+            "source: expected a batch of {} with {} observation and {} action entries, got \
+             {} with {src_obs} and {src_act}",
+            id.id,
+            this.obs_dim(),
+            this.action_dim(),
+            src_id.id
+        )));
+    }
+    let lanes = lanes.unwrap_or_else(|| (0..this.len()).collect());
+    this.load_state(&state, &lanes).map_err(env_error)
+}
+
+#[allow(clippy::type_complexity)]
+fn rollout_batch<'py, B: Registered>(
+    py: Python<'py>,
+    inner: &mut Batch<B>,
+    actions: numpy::PyReadonlyArray3<'py, f32>,
+) -> PyResult<(
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<bool>>,
+)> {
+    let n = inner.len();
+    let shape = actions.shape().to_vec();
+    let a = inner.action_dim();
+    if shape[0] != n || shape[2] != a || shape[1] == 0 {
+        return Err(invalid_input(format!(
+            "actions: expected shape ({n}, horizon ≥ 1, {a}), got ({}, {}, {})",
+            shape[0], shape[1], shape[2]
+        )));
+    }
+    let flat: Vec<f32> = actions.as_array().iter().copied().collect();
+    let horizon = shape[1];
+    let mut returns = vec![0.0f64; n];
+    let mut steps = vec![0u32; n];
+    let mut ended = vec![false; n];
+    let result = py.detach(|| {
+        catch(|| {
+            inner.rollout(
+                &flat,
+                horizon,
+                &mut returns,
+                &mut steps,
+                &mut ended,
+                &mut signalled,
+            )
+        })
+    })?;
+    match result {
+        Err(EnvError::Interrupted) => return Err(take_pending()),
+        other => other.map_err(env_error)?,
+    }
+    Ok((
+        PyArray1::from_vec(py, returns),
+        PyArray1::from_iter(py, steps.into_iter().map(i64::from)),
+        PyArray1::from_vec(py, ended),
+    ))
+}
+
+fn reset_batch<'py, B: Registered>(
+    py: Python<'py>,
+    inner: &mut Batch<B>,
+    seed: Option<u64>,
+    options: Option<&Bound<'py, PyDict>>,
+    mask: Option<Vec<bool>>,
+) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
+    let options = reset_options(inner.envs()[0].task(), options)?;
+    // Ctrl-C between chunks of envs undoes the reset and raises.
+    match py.detach(|| {
+        catch(|| inner.reset_interruptible(seed, &options, mask.as_deref(), &mut signalled))
+    })? {
+        Err(EnvError::Interrupted) => return Err(take_pending()),
+        other => other.map_err(env_error)?,
+    }
+    let n = inner.len();
+    let d = inner.obs_dim();
+    let info = stacked_reset_info(py, inner.envs().iter())?;
+    Ok((observations(py, inner.observations(), n, d)?, info))
+}
+
+#[allow(clippy::type_complexity)]
+fn step_batch<'py, B: Registered>(
+    py: Python<'py>,
+    inner: &mut Batch<B>,
+    actions: &[f32],
+    obs_out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(
+    Bound<'py, PyArray2<f32>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyDict>,
+)> {
+    let n = inner.len();
+    let d = inner.obs_dim();
+    // Ctrl-C between chunks of envs undoes the step and raises the interpreter's
+    // exception; a completed step is bitwise the uninterrupted one.
+    let interrupted = |r: Result<(), EnvError>| match r {
+        Err(EnvError::Interrupted) => Err(take_pending()),
+        other => other.map_err(env_error),
+    };
+    let obs = match obs_out {
+        Some(out) => {
+            let out = observation_buffer(out, n, d)?;
+            let mut view = out.try_readwrite().map_err(|e| {
+                invalid_input(format!("obs_out must be writable and unshared: {e}"))
+            })?;
+            let buffer = view
+                .as_slice_mut()
+                .map_err(|_| invalid_input("obs_out must be a C-contiguous array".into()))?;
+            interrupted(py.detach(|| {
+                catch(|| inner.step_into_interruptible(actions, buffer, &mut signalled))
+            })?)?;
+            drop(view);
+            out
+        }
+        None => {
+            interrupted(
+                py.detach(|| catch(|| inner.step_interruptible(actions, &mut signalled)))?,
+            )?;
+            observations(py, inner.observations(), n, d)?
+        }
+    };
+    let slots = inner.slots();
+    let lead = &inner.envs()[0];
+    let task = lead.task();
+    let arrays = PyDict::new(py);
+    for field in lead.info_fields() {
+        match field.get {
+            InfoGet::Float(f) => arrays.set_item(
+                field.name,
+                PyArray1::from_iter(py, slots.iter().map(|s| f(&s.info))),
+            )?,
+            InfoGet::Int(f) => arrays.set_item(
+                field.name,
+                PyArray1::from_iter(py, slots.iter().map(|s| f(&s.info))),
+            )?,
+        }
+    }
+    for (k, name) in task.reward_terms().iter().enumerate() {
+        arrays.set_item(
+            *name,
+            PyArray1::from_iter(py, slots.iter().map(|s| s.info.terms[k])),
+        )?;
+    }
+    arrays.set_item(
+        "termination_code",
+        PyArray1::from_iter(py, slots.iter().map(|s| s.info.termination.code())),
+    )?;
+    arrays.set_item(
+        "was_reset",
+        PyArray1::from_iter(py, slots.iter().map(|s| s.was_reset)),
+    )?;
+    let has_final = PyArray1::from_iter(py, slots.iter().map(|s| s.has_final));
+    arrays.set_item("has_final", has_final)?;
+    if slots.iter().any(|s| s.has_final) {
+        arrays.set_item(
+            "final_obs",
+            observations(py, inner.final_observations(), n, d)?,
+        )?;
+    }
+    Ok((
+        obs,
+        PyArray1::from_iter(py, slots.iter().map(|s| s.info.reward)),
+        PyArray1::from_iter(py, slots.iter().map(|s| s.info.terminated)),
+        PyArray1::from_iter(py, slots.iter().map(|s| s.info.truncated)),
+        arrays,
+    ))
 }
 
 /// A batch of environments stepped in parallel (see `waveglider.WaveGliderVectorEnv`).
 #[pyclass(name = "Batch", module = "waveglider._core")]
 pub struct PyBatch {
-    inner: Batch,
-    id: EnvId,
+    inner: AnyBatch,
     energy_weight: f64,
     /// The actions, copied here under the GIL before it is released (another Python thread
     /// could write the caller's array meanwhile); reused, so a step does not allocate.
@@ -495,19 +930,23 @@ impl PyBatch {
         let num_envs = integer("num_envs", num_envs, 1, MAX_ENVS as u64)? as usize;
         let num_threads =
             optional_integer("num_threads", num_threads, 0, 1024)?.unwrap_or(0) as usize;
-        let id = self::env_id(env_id)?;
-        let config = task_config(id, task, vehicle)?;
-        let energy_weight = config.energy_weight;
         let mode = if same_step {
             AutoresetMode::SameStep
         } else {
             AutoresetMode::NextStep
         };
-        let mut inner = Batch::new(config, num_envs, num_threads, mode).map_err(env_error)?;
-        inner.set_kernel(kernel);
+        let (inner, energy_weight) = match self::env_id(env_id)? {
+            AnyId::Paper(id) => {
+                let (b, w) = build_batch(id, task, vehicle, num_envs, num_threads, mode, kernel)?;
+                (AnyBatch::Paper(b), w)
+            }
+            AnyId::Tethered(id) => {
+                let (b, w) = build_batch(id, task, vehicle, num_envs, num_threads, mode, kernel)?;
+                (AnyBatch::Tethered(b), w)
+            }
+        };
         Ok(PyBatch {
             inner,
-            id,
             energy_weight,
             actions: Vec::new(),
         })
@@ -515,29 +954,33 @@ impl PyBatch {
 
     #[getter]
     fn num_envs(&self) -> usize {
-        self.inner.len()
+        each_batch!(&self.inner, b => b.len())
     }
 
     #[getter]
     fn num_threads(&self) -> usize {
-        self.inner.num_threads()
+        each_batch!(&self.inner, b => b.num_threads())
     }
 
     /// The kernel asked for (`"auto"` or `"scalar"`).
     #[getter]
     fn kernel(&self) -> &'static str {
-        self.inner.kernel().name()
+        each_batch!(&self.inner, b => b.kernel().name())
     }
 
     /// What the kernel runs on this machine (`"scalar"`, `"avx2 x4"`, `"portable x4"`).
     #[getter]
     fn kernel_resolved(&self) -> String {
-        self.inner.kernel().resolved()
+        match &self.inner {
+            AnyBatch::Paper(b) => b.kernel().resolved(),
+            // No lane kernel: every env steps one at a time, whichever kernel is asked.
+            AnyBatch::Tethered(_) => Kernel::Scalar.resolved(),
+        }
     }
 
     #[getter]
     fn action_dim(&self) -> usize {
-        self.inner.action_dim()
+        each_batch!(&self.inner, b => b.action_dim())
     }
 
     #[getter]
@@ -550,38 +993,44 @@ impl PyBatch {
         &self,
         py: Python<'py>,
     ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
-        bounds(py, &self.inner.envs()[0])
+        each_batch!(&self.inner, b => bounds(py, &b.envs()[0]))
     }
 
     /// The spec of the batch's envs (their layout and arguments as configured).
     fn spec<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        spec_dict(py, self.id, &self.inner.envs()[0])
+        each_batch!(&self.inner, b => spec_dict(py, b.envs()[0].id(), &b.envs()[0]))
     }
 
     /// Observation length per env.
     #[getter]
     fn obs_dim(&self) -> usize {
-        self.inner.obs_dim()
+        each_batch!(&self.inner, b => b.obs_dim())
     }
 
     /// The control period (s).
     #[getter]
     fn control_dt(&self) -> f64 {
-        self.inner.envs()[0].config().control_dt
+        each_batch!(&self.inner, b => b.envs()[0].config().control_dt)
     }
 
     /// The full state of env `index` (as `Env.get_state`).
     fn get_state<'py>(&self, py: Python<'py>, index: usize) -> PyResult<Bound<'py, PyDict>> {
-        env_state_to_dict(py, &self.env_at(index)?.state())
+        each_batch!(&self.inner, b => env_state_to_dict(py, &env_at(b, index)?.state()))
     }
 
     /// Restores env `index` from a state of `get_state`.
     fn set_state(slf: &Bound<'_, Self>, index: usize, state: &Bound<'_, PyDict>) -> PyResult<()> {
-        let s = env_state_from_dict(state)?;
         let mut this = slf
             .try_borrow_mut()
             .map_err(|_| busy("vector environment"))?;
-        this.inner.set_env_state(index, &s).map_err(env_error)
+        match &mut this.inner {
+            AnyBatch::Paper(b) => b
+                .set_env_state(index, &env_state_from_dict(state)?)
+                .map_err(env_error),
+            AnyBatch::Tethered(b) => b
+                .set_env_state(index, &env_state_from_dict(state)?)
+                .map_err(env_error),
+        }
     }
 
     /// Copies env `index` of `source` (this batch or another of the same id and arguments)
@@ -594,36 +1043,33 @@ impl PyBatch {
         index: usize,
         lanes: Option<Vec<usize>>,
     ) -> PyResult<()> {
-        let state = {
-            let src = source
-                .try_borrow()
+        if source.is(slf) {
+            let mut this = slf
+                .try_borrow_mut()
                 .map_err(|_| busy("vector environment"))?;
-            src.env_at(index)?.state()
-        };
-        let (src_id, src_obs, src_act) = {
-            let src = source
-                .try_borrow()
-                .map_err(|_| busy("vector environment"))?;
-            (src.id, src.inner.obs_dim(), src.inner.action_dim())
-        };
+            return each_batch!(&mut this.inner, b => {
+                let state = env_at(b, index)?.state();
+                let lanes = lanes.unwrap_or_else(|| (0..b.len()).collect());
+                b.load_state(&state, &lanes).map_err(env_error)
+            });
+        }
+        let src = source
+            .try_borrow()
+            .map_err(|_| busy("vector environment"))?;
         let mut this = slf
             .try_borrow_mut()
             .map_err(|_| busy("vector environment"))?;
-        if src_id.id != this.id.id
-            || src_obs != this.inner.obs_dim()
-            || src_act != this.inner.action_dim()
-        {
-            return Err(invalid_input(format!(
-                "source: expected a batch of {} with {} observation and {} action entries, got \
-                 {} with {src_obs} and {src_act}",
-                this.id.id,
-                this.inner.obs_dim(),
-                this.inner.action_dim(),
-                src_id.id
-            )));
+        match (&mut this.inner, &src.inner) {
+            (AnyBatch::Paper(b), AnyBatch::Paper(s)) => copy_into(b, s, index, lanes),
+            (AnyBatch::Tethered(b), AnyBatch::Tethered(s)) => copy_into(b, s, index, lanes),
+            (b, s) => {
+                let id = each_batch!(b, b => b.envs()[0].id().id);
+                let sid = each_batch!(s, s => s.envs()[0].id().id);
+                Err(invalid_input(format!(
+                    "source: expected a batch of {id}, got a batch of {sid}"
+                )))
+            }
         }
-        let lanes = lanes.unwrap_or_else(|| (0..this.inner.len()).collect());
-        this.inner.load_state(&state, &lanes).map_err(env_error)
     }
 
     /// Steps every env `horizon` times with its own actions (N, horizon, action_dim) float32
@@ -642,52 +1088,12 @@ impl PyBatch {
         let mut this = slf
             .try_borrow_mut()
             .map_err(|_| busy("vector environment"))?;
-        let n = this.inner.len();
-        let shape = actions.shape().to_vec();
-        let a = this.inner.action_dim();
-        if shape[0] != n || shape[2] != a || shape[1] == 0 {
-            return Err(invalid_input(format!(
-                "actions: expected shape ({n}, horizon ≥ 1, {a}), got ({}, {}, {})",
-                shape[0], shape[1], shape[2]
-            )));
-        }
-        let flat: Vec<f32> = actions.as_array().iter().copied().collect();
-        let horizon = shape[1];
-        let mut returns = vec![0.0f64; n];
-        let mut steps = vec![0u32; n];
-        let mut ended = vec![false; n];
-        let inner = &mut this.inner;
-        let result = py.detach(|| {
-            catch(|| {
-                inner.rollout(
-                    &flat,
-                    horizon,
-                    &mut returns,
-                    &mut steps,
-                    &mut ended,
-                    &mut signalled,
-                )
-            })
-        })?;
-        match result {
-            Err(EnvError::Interrupted) => return Err(take_pending()),
-            other => other.map_err(env_error)?,
-        }
-        Ok((
-            PyArray1::from_vec(py, returns),
-            PyArray1::from_iter(py, steps.into_iter().map(i64::from)),
-            PyArray1::from_vec(py, ended),
-        ))
+        each_batch!(&mut this.inner, b => rollout_batch(py, b, actions))
     }
 
     /// The current observations (N × obs_dim), a new array.
     fn observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        observations(
-            py,
-            self.inner.observations(),
-            self.inner.len(),
-            self.inner.obs_dim(),
-        )
+        each_batch!(&self.inner, b => observations(py, b.observations(), b.len(), b.obs_dim()))
     }
 
     /// The pose and sea of env `index`, for rendering (as `Env.snapshot`).
@@ -698,7 +1104,10 @@ impl PyBatch {
         index: usize,
         surface_x: Option<Vec<f64>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        snapshot_dict(py, self.env_at(index)?, surface_x)
+        match &self.inner {
+            AnyBatch::Paper(b) => Simulator::snapshot(py, env_at(b, index)?, surface_x),
+            AnyBatch::Tethered(b) => TetheredSimulator::snapshot(py, env_at(b, index)?, surface_x),
+        }
     }
 
     /// Resets the envs (those where `mask` is true, or all); env i gets seed + i.
@@ -714,20 +1123,7 @@ impl PyBatch {
         let mut this = slf
             .try_borrow_mut()
             .map_err(|_| busy("vector environment"))?;
-        let this = &mut *this;
-        let options = reset_options(this.inner.envs()[0].task(), options)?;
-        let inner = &mut this.inner;
-        // Ctrl-C between chunks of envs undoes the reset and raises.
-        match py.detach(|| {
-            catch(|| inner.reset_interruptible(seed, &options, mask.as_deref(), &mut signalled))
-        })? {
-            Err(EnvError::Interrupted) => return Err(take_pending()),
-            other => other.map_err(env_error)?,
-        }
-        let n = this.inner.len();
-        let d = this.inner.obs_dim();
-        let info = stacked_reset_info(py, this.inner.envs().iter())?;
-        Ok((observations(py, this.inner.observations(), n, d)?, info))
+        each_batch!(&mut this.inner, b => reset_batch(py, b, seed, options, mask))
     }
 
     /// The reset infos of the envs at `indices` (in that order), stacked as `reset` stacks
@@ -737,11 +1133,13 @@ impl PyBatch {
         py: Python<'py>,
         indices: Vec<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let envs = indices
-            .iter()
-            .map(|&i| self.env_at(i))
-            .collect::<PyResult<Vec<_>>>()?;
-        stacked_reset_info(py, envs.into_iter())
+        each_batch!(&self.inner, b => {
+            let envs = indices
+                .iter()
+                .map(|&i| env_at(b, i))
+                .collect::<PyResult<Vec<_>>>()?;
+            stacked_reset_info(py, envs.into_iter())
+        })
     }
 
     /// Steps all envs. Returns (obs, rewards, terminated, truncated, arrays) where arrays is a
@@ -768,8 +1166,6 @@ impl PyBatch {
             .try_borrow_mut()
             .map_err(|_| busy("vector environment"))?;
         let this = &mut *this;
-        let n = this.inner.len();
-        let d = this.inner.obs_dim();
         // `as_slice` also accepts Fortran order, whose memory is not row-major.
         if !actions.is_c_contiguous() {
             return Err(invalid_input("actions must be a C-contiguous array".into()));
@@ -779,91 +1175,8 @@ impl PyBatch {
             .map_err(|_| invalid_input("actions must be a C-contiguous array".into()))?;
         this.actions.clear();
         this.actions.extend_from_slice(slice);
-        let (inner, actions) = (&mut this.inner, &this.actions);
-        // Ctrl-C between chunks of envs undoes the step and raises the interpreter's
-        // exception; a completed step is bitwise the uninterrupted one.
-        let interrupted = |r: Result<(), EnvError>| match r {
-            Err(EnvError::Interrupted) => Err(take_pending()),
-            other => other.map_err(env_error),
-        };
-        let obs = match obs_out {
-            Some(out) => {
-                let out = observation_buffer(out, n, d)?;
-                let mut view = out.try_readwrite().map_err(|e| {
-                    invalid_input(format!("obs_out must be writable and unshared: {e}"))
-                })?;
-                let buffer = view
-                    .as_slice_mut()
-                    .map_err(|_| invalid_input("obs_out must be a C-contiguous array".into()))?;
-                interrupted(py.detach(|| {
-                    catch(|| inner.step_into_interruptible(actions, buffer, &mut signalled))
-                })?)?;
-                drop(view);
-                out
-            }
-            None => {
-                interrupted(
-                    py.detach(|| catch(|| inner.step_interruptible(actions, &mut signalled)))?,
-                )?;
-                observations(py, this.inner.observations(), n, d)?
-            }
-        };
-        let slots = this.inner.slots();
-        let lead = &this.inner.envs()[0];
-        let task = lead.task();
-        let arrays = PyDict::new(py);
-        for field in lead.info_fields() {
-            match field.get {
-                InfoGet::Float(f) => arrays.set_item(
-                    field.name,
-                    PyArray1::from_iter(py, slots.iter().map(|s| f(&s.info))),
-                )?,
-                InfoGet::Int(f) => arrays.set_item(
-                    field.name,
-                    PyArray1::from_iter(py, slots.iter().map(|s| f(&s.info))),
-                )?,
-            }
-        }
-        for (k, name) in task.reward_terms().iter().enumerate() {
-            arrays.set_item(
-                *name,
-                PyArray1::from_iter(py, slots.iter().map(|s| s.info.terms[k])),
-            )?;
-        }
-        arrays.set_item(
-            "termination_code",
-            PyArray1::from_iter(py, slots.iter().map(|s| s.info.termination.code())),
-        )?;
-        arrays.set_item(
-            "was_reset",
-            PyArray1::from_iter(py, slots.iter().map(|s| s.was_reset)),
-        )?;
-        let has_final = PyArray1::from_iter(py, slots.iter().map(|s| s.has_final));
-        arrays.set_item("has_final", has_final)?;
-        if slots.iter().any(|s| s.has_final) {
-            arrays.set_item(
-                "final_obs",
-                observations(py, this.inner.final_observations(), n, d)?,
-            )?;
-        }
-        Ok((
-            obs,
-            PyArray1::from_iter(py, slots.iter().map(|s| s.info.reward)),
-            PyArray1::from_iter(py, slots.iter().map(|s| s.info.terminated)),
-            PyArray1::from_iter(py, slots.iter().map(|s| s.info.truncated)),
-            arrays,
-        ))
-    }
-}
-
-impl PyBatch {
-    /// Env `index`, or an error naming the index and the range.
-    fn env_at(&self, index: usize) -> PyResult<&Env> {
-        let n = self.inner.len();
-        self.inner
-            .envs()
-            .get(index)
-            .ok_or_else(|| invalid_input(format!("index must be in [0, {n}), got {index}")))
+        let PyBatch { inner, actions, .. } = this;
+        each_batch!(inner, b => step_batch(py, b, actions, obs_out))
     }
 }
 

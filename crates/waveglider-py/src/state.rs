@@ -9,6 +9,8 @@ use waveglider_env::rng::StreamPosition;
 use waveglider_env::sensed::{MAX_HISTORY, MOTION_LEN, MotionHistory};
 use waveglider_sim::state::CommandKeys;
 use waveglider_sim::state::envelope::QUATERNION_NORM_TOLERANCE;
+use waveglider_sim::vehicle::tethered::Carried;
+use waveglider_sim::vehicle::tethered::physics::{COUNT, Coordinates};
 use waveglider_sim::{Command, State};
 
 use crate::config::type_name;
@@ -103,11 +105,71 @@ pub fn sim_state_from_dict(d: &Bound<'_, PyDict>) -> PyResult<(State, Command)> 
     Ok((s, command))
 }
 
+/// A vehicle's simulator state with its command as a dict, and back.
+pub trait SimDict: Sized {
+    /// The dict.
+    fn to_dict<'py>(&self, py: Python<'py>, command: &Command) -> PyResult<Bound<'py, PyDict>>;
+    /// From a dict made by [`SimDict::to_dict`], or an `InvalidInputError` naming the key.
+    fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<(Self, Command)>;
+}
+
+/// The paper's vehicle: [`sim_state_to_dict`].
+impl SimDict for State {
+    fn to_dict<'py>(&self, py: Python<'py>, command: &Command) -> PyResult<Bound<'py, PyDict>> {
+        sim_state_to_dict(py, self, command)
+    }
+    fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<(Self, Command)> {
+        sim_state_from_dict(d)
+    }
+}
+
+/// The tethered glider: `time`, `coordinates` (its integrated coordinates, docs/model.md
+/// §9's layout), `limits`, `rudder` and the command's keys.
+impl SimDict for Carried {
+    fn to_dict<'py>(&self, py: Python<'py>, c: &Command) -> PyResult<Bound<'py, PyDict>> {
+        let ck = CommandKeys::KEYS;
+        let d = PyDict::new(py);
+        d.set_item("time", self.time)?;
+        d.set_item("coordinates", self.y.iter().copied().collect::<Vec<_>>())?;
+        d.set_item("limits", self.limits.to_vec())?;
+        d.set_item("rudder", self.rudder)?;
+        d.set_item(ck.limits, c.limits.to_vec())?;
+        d.set_item(ck.thrust, c.thrust)?;
+        d.set_item(ck.rudder, c.rudder)?;
+        Ok(d)
+    }
+    fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<(Self, Command)> {
+        let ck = CommandKeys::KEYS;
+        let y: Vec<f64> = get(d, "coordinates")?;
+        if y.len() != COUNT {
+            return Err(invalid_input(format!(
+                "state[`coordinates`] must hold {COUNT} floats, got {}",
+                y.len()
+            )));
+        }
+        let carried = Carried {
+            y: Coordinates::from_column_slice(&y),
+            time: get(d, "time")?,
+            limits: get(d, "limits")?,
+            rudder: get(d, "rudder")?,
+        };
+        let command = Command {
+            limits: get(d, ck.limits)?,
+            thrust: get(d, ck.thrust)?,
+            rudder: get(d, ck.rudder)?,
+        };
+        Ok((carried, command))
+    }
+}
+
 /// An environment state as a dict: the simulator's, plus the random stream, the sea and the
 /// episode's bookkeeping.
-pub fn env_state_to_dict<'py>(py: Python<'py>, s: &EnvState) -> PyResult<Bound<'py, PyDict>> {
+pub fn env_state_to_dict<'py, S: SimDict>(
+    py: Python<'py>,
+    s: &EnvState<S>,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("sim", sim_state_to_dict(py, &s.sim, &s.command)?)?;
+    d.set_item("sim", s.sim.to_dict(py, &s.command)?)?;
     d.set_item("rng_seed", s.rng.seed)?;
     d.set_item("rng_draws", s.rng.draws)?;
     d.set_item("sea", (s.sea.amplitude, s.sea.frequency, s.sea.phase))?;
@@ -122,14 +184,14 @@ pub fn env_state_to_dict<'py>(py: Python<'py>, s: &EnvState) -> PyResult<Bound<'
 }
 
 /// An environment state from a dict made by [`env_state_to_dict`].
-pub fn env_state_from_dict(d: &Bound<'_, PyDict>) -> PyResult<EnvState> {
+pub fn env_state_from_dict<S: SimDict>(d: &Bound<'_, PyDict>) -> PyResult<EnvState<S>> {
     let sim = d
         .get_item("sim")?
         .ok_or_else(|| invalid_input("state: missing key `sim`".into()))?;
     let sim = sim
         .cast::<PyDict>()
         .map_err(|_| invalid_input("state[`sim`] must be a dict".into()))?;
-    let (sim, command) = sim_state_from_dict(sim)?;
+    let (sim, command) = S::from_dict(sim)?;
     let (amplitude, frequency, phase): (f64, f64, f64) = get(d, "sea")?;
     Ok(EnvState {
         sim,

@@ -22,11 +22,11 @@ pub mod transit;
 pub mod upwave;
 pub mod waypoint;
 
-use waveglider_sim::{Command, Config, ConfigError, Preset, Simulator};
+use waveglider_sim::{Command, ConfigError, Simulator};
 
 use crate::action::ActionEntry;
-use crate::body::Body;
-use crate::config::{EnvConfig, PHYSICS_DT};
+use crate::body::{Body, ConfigOf};
+use crate::config::{EnvConfig, PHYSICS_DT, VehicleConfig};
 use crate::core::{EnvCore, StepStart};
 use crate::draw::{Episode, SeaState};
 use crate::episode::Termination;
@@ -115,23 +115,23 @@ pub trait Task<B: Body = Simulator>: Send + Sync + 'static {
     fn default_vehicle(&self) -> &'static str;
 
     /// The task's defaults on top of the shared ones (`base`).
-    fn defaults(&self, base: EnvConfig) -> EnvConfig;
+    fn defaults(&self, base: ConfigOf<B>) -> ConfigOf<B>;
 
     /// Checks the task's own arguments (the shared ones are checked by
     /// [`EnvConfig::validate_common`]).
-    fn validate(&self, config: &EnvConfig) -> Result<(), ConfigError>;
+    fn validate(&self, config: &ConfigOf<B>) -> Result<(), ConfigError>;
 
     /// Checks that every model the task's episodes can draw is stable (called once, when the
     /// env is built; `sim` is left unperturbed).
-    fn check_model(&self, _config: &EnvConfig, _sim: &mut B) -> Result<(), ConfigError> {
+    fn check_model(&self, _config: &ConfigOf<B>, _sim: &mut B) -> Result<(), ConfigError> {
         Ok(())
     }
 
     /// The action entries for `config` (a ∈ [−1, 1] each, mapped linearly onto [low, high]).
-    fn actions(&self, config: &EnvConfig) -> Vec<ActionEntry>;
+    fn actions(&self, config: &ConfigOf<B>) -> Vec<ActionEntry>;
 
     /// The sensed observation's layout (empty when the task writes its own observation).
-    fn sensed_layout(&self, config: &EnvConfig) -> Vec<SensedEntry>;
+    fn sensed_layout(&self, config: &ConfigOf<B>) -> Vec<SensedEntry>;
 
     /// The observation's entries in order (name, unit, bounds as clipped) with each one's
     /// noise σ at `sensor_noise = 1`.
@@ -145,7 +145,7 @@ pub trait Task<B: Body = Simulator>: Send + Sync + 'static {
 
     /// The privileged info's entries `config` asks for ([`crate::info::PRIVILEGED`] when
     /// its `privileged_info` is set and the task has them), after [`Task::info`]'s.
-    fn privileged_fields(&self, _config: &EnvConfig) -> &'static [InfoField] {
+    fn privileged_fields(&self, _config: &ConfigOf<B>) -> &'static [InfoField] {
         &[]
     }
 
@@ -177,7 +177,7 @@ pub trait Task<B: Body = Simulator>: Send + Sync + 'static {
     /// Installs a drawn sea (and model factors) on the simulator.
     fn install(
         &self,
-        config: &EnvConfig,
+        config: &ConfigOf<B>,
         sim: &mut B,
         sea: &SeaState,
         episode: &Episode,
@@ -212,6 +212,8 @@ pub struct EnvId<B: Body = Simulator> {
     pub vehicle: Option<&'static str>,
     /// The physics step (s) by default.
     pub physics_dt: f64,
+    /// The id's own defaults on top of its task's (another vehicle's seas), if any.
+    pub tune: Option<fn(ConfigOf<B>) -> ConfigOf<B>>,
 }
 
 impl<B: Body> Clone for EnvId<B> {
@@ -248,6 +250,7 @@ const fn first(id: &'static str, task: &'static dyn Task, propeller: bool) -> En
         propeller,
         vehicle: None,
         physics_dt: PHYSICS_DT,
+        tune: None,
     }
 }
 
@@ -259,6 +262,7 @@ const fn fast(id: &'static str, task: &'static dyn Task, propeller: bool) -> Env
         propeller,
         vehicle: Some(FAST_VEHICLE),
         physics_dt: FAST_PHYSICS_DT,
+        tune: None,
     }
 }
 
@@ -311,7 +315,7 @@ impl Registered for Simulator {
 }
 
 /// The id of vehicle `B` a config is for (its `id`), or an error naming it and the ids.
-pub fn registered_id<B: Registered>(config: &EnvConfig) -> Result<EnvId<B>, ConfigError> {
+pub fn registered_id<B: Registered>(config: &ConfigOf<B>) -> Result<EnvId<B>, ConfigError> {
     let ids = B::ids();
     ids.iter()
         .copied()
@@ -355,21 +359,23 @@ impl<B: Body> EnvId<B> {
     }
 
     /// The default arguments (with the id's default vehicle).
-    pub fn defaults(&self) -> EnvConfig {
+    pub fn defaults(&self) -> ConfigOf<B> {
         let base = EnvConfig {
             id: self.id,
             propeller: self.propeller,
             physics_dt: self.physics_dt,
-            vehicle: Preset::from_name(self.default_vehicle())
-                .map(|p| p.config())
-                .unwrap_or_default(),
+            vehicle: B::Config::preset(self.default_vehicle()).unwrap_or_default(),
             ..EnvConfig::default()
         };
-        self.task.defaults(base)
+        let defaults = self.task.defaults(base);
+        match self.tune {
+            Some(tune) => tune(defaults),
+            None => defaults,
+        }
     }
 
     /// The arguments as a TOML table of this id's keys (`config`'s values).
-    pub fn table(&self, config: &EnvConfig) -> toml::Table {
+    pub fn table(&self, config: &ConfigOf<B>) -> toml::Table {
         let keys = self.keys();
         match toml::Value::try_from(config) {
             Ok(toml::Value::Table(mut t)) => {
@@ -383,7 +389,7 @@ impl<B: Body> EnvId<B> {
     /// Parses the arguments from a TOML table (keys as the field names) onto the defaults;
     /// a key the task does not take is an [`EnvError::UnknownArgument`] naming it and the
     /// keys it takes.
-    pub fn config(&self, table: toml::Table, vehicle: Config) -> Result<EnvConfig, EnvError> {
+    pub fn config(&self, table: toml::Table, vehicle: B::Config) -> Result<ConfigOf<B>, EnvError> {
         let keys = self.keys();
         if let Some(bad) = table.keys().find(|k| !keys.contains(&k.as_str())) {
             return Err(EnvError::UnknownArgument {
@@ -398,7 +404,7 @@ impl<B: Body> EnvId<B> {
             _ => toml::Table::new(),
         };
         merged.extend(table);
-        let mut config: EnvConfig = serde_path_to_error::deserialize(toml::Value::Table(merged))
+        let mut config: ConfigOf<B> = serde_path_to_error::deserialize(toml::Value::Table(merged))
             .map_err(|e| {
                 let field = e.path().to_string();
                 ConfigError::Parse {
@@ -412,13 +418,13 @@ impl<B: Body> EnvId<B> {
     }
 
     /// Checks every argument: the shared ones, then the task's.
-    pub fn validate(&self, config: &EnvConfig) -> Result<(), ConfigError> {
+    pub fn validate(&self, config: &ConfigOf<B>) -> Result<(), ConfigError> {
         config.validate_common()?;
         self.task.validate(config)
     }
 
     /// Length of the action vector for `config`.
-    pub fn action_dim(&self, config: &EnvConfig) -> usize {
+    pub fn action_dim(&self, config: &ConfigOf<B>) -> usize {
         self.task.actions(config).len()
     }
 }
@@ -427,7 +433,7 @@ impl<B: Body> EnvId<B> {
 pub(crate) type StartNoise = (f64, f64, [f64; 2]);
 
 /// The start noise, drawn in this order: height (m), yaw (rad), the two joint angles (rad).
-pub(crate) fn start_noise(rng: &mut Stream, c: &EnvConfig) -> StartNoise {
+pub(crate) fn start_noise<V: VehicleConfig>(rng: &mut Stream, c: &EnvConfig<V>) -> StartNoise {
     let dz = rng.uniform(-1.0, 1.0) * c.start_noise_z_m;
     let dyaw = rng.uniform(-1.0, 1.0) * c.start_noise_yaw_deg.to_radians();
     let joint_noise = c.start_noise_joint_deg.to_radians();
@@ -439,6 +445,7 @@ pub(crate) fn start_noise(rng: &mut Stream, c: &EnvConfig) -> StartNoise {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use waveglider_sim::Config;
 
     #[test]
     fn defaults_validate_and_give_125_substeps() {

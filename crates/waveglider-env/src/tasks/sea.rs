@@ -15,11 +15,11 @@ use waveglider_sim::params::{
 use waveglider_sim::{Command, ConfigError, Simulator};
 
 use crate::action::{self, ActionEntry};
-use crate::body::Body;
+use crate::body::{Body, ConfigOf};
 use crate::config::{
     CURRENT_DIRECTION_VALID_DEG, CURRENT_SPEED_VALID_M_S, EnvConfig, PEAK_PERIOD_VALID_S,
-    RudderMode, SIGNIFICANT_HEIGHT_VALID_M, SPREADING_VALID, WAVE_DIRECTION_VALID_DEG, check,
-    check_interval, out_of_range,
+    RudderMode, SIGNIFICANT_HEIGHT_VALID_M, SPREADING_VALID, VehicleConfig,
+    WAVE_DIRECTION_VALID_DEG, check, check_interval, out_of_range,
 };
 use crate::core::{EnvCore, StepStart};
 use crate::draw::Episode;
@@ -41,10 +41,10 @@ pub trait SeaTask<B: Body = Simulator>: Send + Sync + 'static {
     fn own_arguments(&self) -> &'static [&'static str];
 
     /// Its defaults on top of the shared ones.
-    fn defaults(&self, base: EnvConfig) -> EnvConfig;
+    fn defaults<V: VehicleConfig>(&self, base: EnvConfig<V>) -> EnvConfig<V>;
 
     /// Checks its own arguments (after [`validate`]).
-    fn validate_own(&self, config: &EnvConfig) -> Result<(), ConfigError>;
+    fn validate_own<V: VehicleConfig>(&self, config: &EnvConfig<V>) -> Result<(), ConfigError>;
 
     /// Whether it has a goal point (waypoints or a station).
     fn has_goal(&self) -> bool;
@@ -89,26 +89,26 @@ impl<B: Body, T: SeaTask<B>> Task<B> for T {
         "stabilised"
     }
 
-    fn defaults(&self, base: EnvConfig) -> EnvConfig {
+    fn defaults(&self, base: ConfigOf<B>) -> ConfigOf<B> {
         SeaTask::<B>::defaults(self, base)
     }
 
-    fn validate(&self, config: &EnvConfig) -> Result<(), ConfigError> {
+    fn validate(&self, config: &ConfigOf<B>) -> Result<(), ConfigError> {
         validate(config)?;
         self.validate_own(config)
     }
 
-    fn check_model(&self, config: &EnvConfig, sim: &mut B) -> Result<(), ConfigError> {
+    fn check_model(&self, config: &ConfigOf<B>, sim: &mut B) -> Result<(), ConfigError> {
         check_model(config, sim)
     }
 
-    fn actions(&self, config: &EnvConfig) -> Vec<ActionEntry> {
+    fn actions(&self, config: &ConfigOf<B>) -> Vec<ActionEntry> {
         let mut a = action::stops_and_thrust(config);
         a.extend(action::steering(config, self.has_goal()));
         a
     }
 
-    fn sensed_layout(&self, config: &EnvConfig) -> Vec<SensedEntry> {
+    fn sensed_layout(&self, config: &ConfigOf<B>) -> Vec<SensedEntry> {
         sensed::layout(config, self.has_goal(), self.counts_waypoints())
     }
 
@@ -145,7 +145,7 @@ impl<B: Body, T: SeaTask<B>> Task<B> for T {
         info
     }
 
-    fn privileged_fields(&self, config: &EnvConfig) -> &'static [InfoField] {
+    fn privileged_fields(&self, config: &ConfigOf<B>) -> &'static [InfoField] {
         if config.privileged_info {
             &PRIVILEGED
         } else {
@@ -167,7 +167,7 @@ impl<B: Body, T: SeaTask<B>> Task<B> for T {
 
     fn install(
         &self,
-        config: &EnvConfig,
+        config: &ConfigOf<B>,
         sim: &mut B,
         _sea: &crate::draw::SeaState,
         episode: &Episode,
@@ -260,7 +260,7 @@ fn max_height(g: f64, tp: f64) -> f64 {
 }
 
 /// Checks the shared arguments.
-pub fn validate(c: &EnvConfig) -> Result<(), ConfigError> {
+pub fn validate<V: VehicleConfig>(c: &EnvConfig<V>) -> Result<(), ConfigError> {
     if c.rudder == RudderMode::None {
         return Err(ConfigError::OutOfRange {
             field: "rudder".into(),
@@ -268,7 +268,7 @@ pub fn validate(c: &EnvConfig) -> Result<(), ConfigError> {
             range: "\"autopilot\" or \"action\" (\"none\" only on the v0 ids)".into(),
         });
     }
-    if !c.vehicle.rudder.enabled {
+    if !c.vehicle.has_rudder() {
         return Err(ConfigError::Parse {
             message: "field `rudder`: this task steers with the rudder, but the vehicle \
                       has none (set `rudder.enabled = true` or use the `stabilised` preset)"
@@ -288,7 +288,7 @@ pub fn validate(c: &EnvConfig) -> Result<(), ConfigError> {
         PEAK_PERIOD_VALID_S,
     )?;
     // The steepest sea a draw can give: the largest H_s at the shortest T_p.
-    let g = c.vehicle.sea.gravity_m_s2;
+    let g = c.vehicle.water().gravity_m_s2;
     let tp = c.peak_period_range_s[0];
     let steepness = 2.0 * PI * c.significant_height_range_m[1] / (g * tp * tp);
     if steepness > MAX_STEEPNESS {
@@ -344,7 +344,7 @@ pub fn validate(c: &EnvConfig) -> Result<(), ConfigError> {
 
 /// Every draw of the randomisation must give a stable model: its extremes are checked (each
 /// factor's effect on the stiffest mode is monotonic); the model is left unperturbed.
-pub fn check_model<B: Body>(config: &EnvConfig, sim: &mut B) -> Result<(), ConfigError> {
+pub fn check_model<B: Body>(config: &ConfigOf<B>, sim: &mut B) -> Result<(), ConfigError> {
     for high in [false, true] {
         sim.perturb(&config.perturbation_extreme(high))
             .map_err(|e| ConfigError::Parse {
@@ -377,7 +377,7 @@ pub fn draw_sea<B: Body>(
         unreachable!("one value per option")
     };
     let c = &*core.config;
-    let g = c.vehicle.sea.gravity_m_s2;
+    let g = c.vehicle.water().gravity_m_s2;
     let rng = &mut core.rng;
     let [h0, h1] = c.significant_height_range_m;
     let [t0, t1] = c.peak_period_range_s;
@@ -446,11 +446,7 @@ pub fn start<B: Body>(
     core.sim.set_sea(sea_of(c, &e), current_of(&e))?;
     core.sim.perturb(&e.perturbation)?;
     core.sim
-        .start(
-            Vector3::new(0.0, 0.0, 0.05 + dz),
-            [0.0, 0.0, heading + dyaw],
-            [q1, q2],
-        )
+        .start([0.0, 0.0], dz, [0.0, 0.0, heading + dyaw], [q1, q2])
         .map_err(|e| EnvError::InvalidState(e.to_string()))?;
     core.episode = e;
     core.noise = Stream::new(noise_seed);
@@ -459,7 +455,7 @@ pub fn start<B: Body>(
 
 /// Installs an episode's sea, current and model factors.
 pub fn install<B: Body>(
-    config: &EnvConfig,
+    config: &ConfigOf<B>,
     sim: &mut B,
     episode: &Episode,
 ) -> Result<(), ConfigError> {
@@ -469,7 +465,7 @@ pub fn install<B: Body>(
 
 /// The irregular sea of an episode: JONSWAP with the episode's H_s, T_p, direction,
 /// spreading and seed, the task's γ and component count, the vehicle's water.
-fn sea_of(config: &EnvConfig, e: &Episode) -> SeaParams {
+fn sea_of<V: VehicleConfig>(config: &EnvConfig<V>, e: &Episode) -> SeaParams {
     SeaParams {
         kind: SeaKind::Jonswap,
         significant_height_m: e.significant_height_m,
@@ -479,7 +475,7 @@ fn sea_of(config: &EnvConfig, e: &Episode) -> SeaParams {
         spreading_s: Spreading::CosTwoS(e.spreading_s),
         direction_deg: e.direction_deg,
         seed: e.sea_seed,
-        ..config.vehicle.sea
+        ..config.vehicle.water()
     }
 }
 
@@ -501,7 +497,6 @@ pub fn command<B: Body>(core: &EnvCore<B>, action: &[f32]) -> Command {
     let mut command = action::to_command(&actuation, action, c.propeller);
     let steer = action.get(2 + usize::from(c.propeller)).copied();
     let position = core.sim.position();
-    let yaw = core.sim.rpy()[2];
     let max_rudder = actuation.rudder_max;
     command.rudder = match c.rudder {
         RudderMode::Action => f64::from(steer.unwrap_or(0.0)).clamp(-1.0, 1.0) * max_rudder,
@@ -513,8 +508,8 @@ pub fn command<B: Body>(core: &EnvCore<B>, action: &[f32]) -> Command {
                 }
                 None => PI,
             };
-            core.autopilot
-                .rudder(yaw, core.sim.yaw_rate(), target, max_rudder)
+            let [yaw, yaw_rate] = core.sim.steering();
+            core.autopilot.rudder(yaw, yaw_rate, target, max_rudder)
         }
         RudderMode::None => 0.0,
     };

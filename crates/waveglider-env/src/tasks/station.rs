@@ -8,7 +8,7 @@
 use waveglider_sim::ConfigError;
 
 use crate::body::Body;
-use crate::config::{EnvConfig, RudderMode, check};
+use crate::config::{EnvConfig, RudderMode, VehicleConfig, check};
 use crate::core::{EnvCore, StepStart};
 use crate::draw::Episode;
 use crate::episode::Termination;
@@ -43,7 +43,7 @@ impl<B: Body> SeaTask<B> for Station {
         &["station_radius_m"]
     }
 
-    fn defaults(&self, base: EnvConfig) -> EnvConfig {
+    fn defaults<V: VehicleConfig>(&self, base: EnvConfig<V>) -> EnvConfig<V> {
         EnvConfig {
             rudder: RudderMode::Action,
             max_episode_steps: 960,
@@ -52,7 +52,7 @@ impl<B: Body> SeaTask<B> for Station {
         }
     }
 
-    fn validate_own(&self, c: &EnvConfig) -> Result<(), ConfigError> {
+    fn validate_own<V: VehicleConfig>(&self, c: &EnvConfig<V>) -> Result<(), ConfigError> {
         check("station_radius_m", c.station_radius_m, 0.1, 1e4)
     }
 

@@ -8,7 +8,7 @@
 use waveglider_sim::ConfigError;
 
 use crate::body::Body;
-use crate::config::{EnvConfig, RudderMode};
+use crate::config::{EnvConfig, RudderMode, VehicleConfig};
 use crate::core::{EnvCore, StepStart};
 use crate::draw::Episode;
 use crate::episode::Termination;
@@ -43,14 +43,14 @@ impl<B: Body> SeaTask<B> for Transit {
         &[]
     }
 
-    fn defaults(&self, base: EnvConfig) -> EnvConfig {
+    fn defaults<V: VehicleConfig>(&self, base: EnvConfig<V>) -> EnvConfig<V> {
         EnvConfig {
             rudder: RudderMode::Autopilot,
             ..base
         }
     }
 
-    fn validate_own(&self, _config: &EnvConfig) -> Result<(), ConfigError> {
+    fn validate_own<V: VehicleConfig>(&self, _config: &EnvConfig<V>) -> Result<(), ConfigError> {
         Ok(())
     }
 

@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 use waveglider_sim::ConfigError;
 
 use crate::body::Body;
-use crate::config::{EnvConfig, MAX_WAYPOINTS, RudderMode, check, check_interval};
+use crate::config::{EnvConfig, MAX_WAYPOINTS, RudderMode, VehicleConfig, check, check_interval};
 use crate::core::{EnvCore, StepStart};
 use crate::draw::Episode;
 use crate::episode::Termination;
@@ -51,7 +51,7 @@ impl<B: Body> SeaTask<B> for Waypoint {
         ]
     }
 
-    fn defaults(&self, base: EnvConfig) -> EnvConfig {
+    fn defaults<V: VehicleConfig>(&self, base: EnvConfig<V>) -> EnvConfig<V> {
         match self.release {
             Release::First => EnvConfig {
                 rudder: RudderMode::Action,
@@ -73,7 +73,7 @@ impl<B: Body> SeaTask<B> for Waypoint {
         }
     }
 
-    fn validate_own(&self, c: &EnvConfig) -> Result<(), ConfigError> {
+    fn validate_own<V: VehicleConfig>(&self, c: &EnvConfig<V>) -> Result<(), ConfigError> {
         check(
             "waypoint_count",
             c.waypoint_count as f64,

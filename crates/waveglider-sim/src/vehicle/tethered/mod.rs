@@ -343,6 +343,175 @@ impl TetheredSimulator {
         y
     }
 
+    /// Replaces the sea and the current (the water's density and gravity must be the
+    /// vehicle's own, `water.density_kg_m3` and `water.gravity_m_s2` of its table); a
+    /// Wheeler-stretched sea is refused while the water is read [`WaterSampling::Local`].
+    pub fn set_sea(&mut self, sea: SeaParams, current: CurrentParams) -> Result<(), ConfigError> {
+        let p = &self.physics.params;
+        for (field, value, own) in [
+            ("sea.density_kg_m3", sea.density_kg_m3, p.water_density),
+            ("sea.gravity_m_s2", sea.gravity_m_s2, p.gravity),
+        ] {
+            if value != own {
+                return Err(ConfigError::OutOfRange {
+                    field: field.to_string(),
+                    value,
+                    range: format!("{own} (the tethered glider's own water)"),
+                });
+            }
+        }
+        if self.physics.water == WaterSampling::Local
+            && sea.stretching == crate::params::Stretching::Wheeler
+        {
+            return Err(ConfigError::Parse {
+                message: "field `sea.stretching`: expected \"clamp\" while the water is read \
+                          \"local\", got \"wheeler\""
+                    .to_string(),
+            });
+        }
+        self.sea.set(&sea, &current)
+    }
+
+    /// Starts over at rest in calm-water equilibrium: the float at `xy` (m, NED) and at its
+    /// rest height plus `dz` (m, down), with roll, pitch and yaw `rpy` (rad); the sub hanging
+    /// straight below its attachment with the float's heading, as deep as at rest; the fore
+    /// and the aft stop groups' wing pairs at `wings` (rad), at rest; the stops at the
+    /// preset's angle, no thrust, no rudder, the thruster's energy and the time zero.
+    pub fn start(
+        &mut self,
+        xy: [f64; 2],
+        dz: f64,
+        rpy: [f64; 3],
+        wings: [f64; 2],
+    ) -> Result<(), SimError> {
+        let ph = &self.physics;
+        let rest = Self::rest(ph);
+        let mut y = Coordinates::zeros();
+        let float = Vector3::new(xy[0], xy[1], rest[FLOAT_POSITION + 2] + dz);
+        let qf = nalgebra::UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+        let qs = nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, rpy[2]);
+        // The umbilical as long as at rest: the sub's attachment straight below the float's.
+        let length = rest[SUB_POSITION + 2] + ph.sub_attachment.z
+            - (rest[FLOAT_POSITION + 2] + ph.float_attachment.z);
+        let attached = float + qf * ph.float_attachment;
+        let sub = attached + Vector3::new(0.0, 0.0, length) - qs * ph.sub_attachment;
+        for (at, v) in [(FLOAT_POSITION, float), (SUB_POSITION, sub)] {
+            for k in 0..3 {
+                y[at + k] = v[k];
+            }
+        }
+        for (at, q) in [(FLOAT_ATTITUDE, qf), (SUB_ATTITUDE, qs)] {
+            let q = q.into_inner();
+            y[at] = q.w;
+            y[at + 1] = q.i;
+            y[at + 2] = q.j;
+            y[at + 3] = q.k;
+        }
+        for i in 0..ph.pairs {
+            y[WING_ANGLES + i] = wings[ph.group(i)];
+        }
+        let limit = ph.params.wing_limit;
+        let next = Carried {
+            y,
+            time: 0.0,
+            limits: [limit; 2],
+            rudder: 0.0,
+        };
+        self.set_state(next)?;
+        self.command = Command {
+            limits: [limit; 2],
+            thrust: 0.0,
+            rudder: 0.0,
+        };
+        Ok(())
+    }
+
+    /// What a saved glider keeps besides its command: the coordinates, the time, the stops
+    /// and the rudder.
+    pub fn state(&self) -> Carried {
+        self.state
+    }
+
+    /// Checks a caller's state: every entry finite, unit attitudes (to 10⁻⁹), the stops in
+    /// [0, `wing.limit_max_rad`], the rudder within ±`rudder.max_rad`, the time and the
+    /// thruster's energy not negative, the wing pairs this preset lacks at zero, the
+    /// thrust in [0, `thruster.max_n`] and the state inside the [`envelope`]. The error
+    /// names the entry, the range and the value.
+    pub fn check_state(&self, state: &Carried) -> Result<(), SimError> {
+        let p = &self.physics.params;
+        let y = &state.y;
+        if let Some(k) = (0..y.len()).find(|&k| !y[k].is_finite()) {
+            return Err(SimError::NotFinite {
+                name: format!("coordinates[{k}]"),
+                value: y[k],
+            });
+        }
+        let range = |name: &str, v: f64, lo: f64, hi: f64| {
+            if !v.is_finite() {
+                return Err(SimError::NotFinite {
+                    name: name.to_string(),
+                    value: v,
+                });
+            }
+            if !(lo..=hi).contains(&v) {
+                return Err(SimError::OutOfRange {
+                    name: name.to_string(),
+                    value: v,
+                    range: format!("[{lo}, {hi}]"),
+                });
+            }
+            Ok(())
+        };
+        range("time", state.time, 0.0, f64::MAX)?;
+        range("limits[0]", state.limits[0], 0.0, p.wing_limit_max)?;
+        range("limits[1]", state.limits[1], 0.0, p.wing_limit_max)?;
+        range("rudder", state.rudder, -p.rudder_max, p.rudder_max)?;
+        range("thruster_energy", y[THRUSTER_ENERGY], 0.0, f64::MAX)?;
+        range("thrust", y[THRUST], 0.0, p.thrust_max)?;
+        for (name, at) in [
+            ("float_attitude", FLOAT_ATTITUDE),
+            ("sub_attitude", SUB_ATTITUDE),
+        ] {
+            let n = (y[at] * y[at]
+                + y[at + 1] * y[at + 1]
+                + y[at + 2] * y[at + 2]
+                + y[at + 3] * y[at + 3])
+                .sqrt();
+            range(&format!("|{name}|"), n, 1.0 - 1e-9, 1.0 + 1e-9)?;
+        }
+        for i in self.physics.pairs..MAX_PAIRS {
+            range(
+                &format!("coordinates[{}]", WING_ANGLES + i),
+                y[WING_ANGLES + i],
+                0.0,
+                0.0,
+            )?;
+            range(
+                &format!("coordinates[{}]", WING_RATES + i),
+                y[WING_RATES + i],
+                0.0,
+                0.0,
+            )?;
+        }
+        let mut bounds = Bounds::of(&self.physics, self.dt);
+        bounds.reach = f64::INFINITY;
+        if !physical(&state.y, state, &bounds) {
+            return Err(SimError::Diverged {
+                time: state.time,
+                envelope: envelope::WHAT,
+            });
+        }
+        Ok(())
+    }
+
+    /// Puts back a saved state (checked with [`TetheredSimulator::check_state`]); the
+    /// command is kept.
+    pub fn set_state(&mut self, state: Carried) -> Result<(), SimError> {
+        self.check_state(&state)?;
+        self.state = state;
+        Ok(())
+    }
+
     /// Reads the water as `water` says from now on ([`WaterSampling`]); `Local` needs the
     /// sea's clamp attenuation (a Wheeler-stretched sea is refused, naming the field).
     pub fn set_water(&mut self, water: WaterSampling) -> Result<(), ConfigError> {
@@ -411,6 +580,12 @@ impl TetheredSimulator {
         r[(1, 0)].atan2(r[(0, 0)])
     }
 
+    /// The sub's heading (rad, from north toward east).
+    pub fn sub_heading(&self) -> f64 {
+        let r = rotation(&self.state.y, SUB_ATTITUDE);
+        r[(1, 0)].atan2(r[(0, 0)])
+    }
+
     /// The wing pairs' angles (rad).
     pub fn wing_angles(&self) -> [f64; MAX_PAIRS] {
         std::array::from_fn(|i| self.state.y[WING_ANGLES + i])
@@ -434,6 +609,13 @@ impl TetheredSimulator {
             rudder: self.state.rudder,
         };
         physics::derivative(&self.physics, &self.sea, self.state.time, &self.state.y, &a).2
+    }
+
+    /// The thruster's largest electrical power (W): its ideal power T^1.5 / √(2ρA) at
+    /// the largest thrust (the thrust lags toward a command within [0, T_max]).
+    pub fn max_thruster_power(&self) -> f64 {
+        let p = &self.physics.params;
+        p.thrust_max.powf(1.5) / (2.0 * p.water_density * p.thrust_disk_area).sqrt()
     }
 
     /// The umbilical's tension now (N).

@@ -409,12 +409,15 @@ pub fn derivative<W: Water<f64>>(
             - p.wing_spring * theta;
     }
 
-    // The rudder: a vertical plate behind the sub, deflected by δ about z.
+    // The rudder: a vertical plate behind the sub, its chord turned by −δ about z (a
+    // positive δ puts its trailing edge to starboard: the water pushes the stern to port
+    // and the sub's nose turns to starboard, as the paper's rudder and the autopilot's
+    // sign have it).
     if p.rudder_area > 0.0 {
         let at = Vector3::new(-p.rudder_arm, 0.0, 0.0);
         let water = rs.transpose() * water_on_sub(&at);
         let onto_body = water - (vs + ws.cross(&at));
-        let (s, c) = a.rudder.sin_cos();
+        let (s, c) = (-a.rudder).sin_cos();
         // Body to rudder axes (about z by δ), then the plate's chord plane x–y as the
         // foil's x–z.
         let local = Vector3::new(

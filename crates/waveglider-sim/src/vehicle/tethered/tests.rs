@@ -271,3 +271,115 @@ fn an_impossible_state_is_refused_naming_the_tethered_envelope() {
         "{err}"
     );
 }
+
+#[test]
+fn a_positive_rudder_turns_the_sub_and_the_float_to_starboard() {
+    // The SV3-like glider under thrust in calm water: with +δ the sub's heading rises, with
+    // −δ it falls, by the same amount (the vehicle is symmetric).
+    let turned = |rudder: f64| {
+        let mut sim = TetheredSimulator::new(
+            TetheredParams::sv3(),
+            calm(),
+            CurrentParams::default(),
+            0.01,
+        )
+        .unwrap();
+        sim.set_command(Command {
+            limits: [0.35; 2],
+            thrust: 20.0,
+            rudder,
+        })
+        .unwrap();
+        sim.step(1000).unwrap();
+        sim.sub_heading()
+    };
+    let (right, left, straight) = (turned(0.3), turned(-0.3), turned(0.0));
+    assert!(straight.abs() < 1e-9, "{straight}");
+    assert!(right > 0.2, "+δ turned it to {right} rad");
+    assert!((right + left).abs() < 1e-6 * right.abs(), "{right} {left}");
+}
+
+#[test]
+fn a_start_is_at_rest_at_its_pose_and_a_saved_state_continues_bitwise() {
+    let mut sim = TetheredSimulator::new(
+        TetheredParams::sv3(),
+        jonswap(1.0, 6.0),
+        CurrentParams::default(),
+        0.01,
+    )
+    .unwrap();
+    sim.start([3.0, -2.0], 0.02, [0.0, 0.0, 2.0], [0.1, -0.1])
+        .unwrap();
+    let rest = TetheredSimulator::rest(sim.physics());
+    assert_eq!(sim.time(), 0.0);
+    assert!((sim.heading() - 2.0).abs() < 1e-12);
+    let f = sim.float_position();
+    assert!(
+        (f - nalgebra::Vector3::new(3.0, -2.0, rest[2] + 0.02)).norm() < 1e-12,
+        "{f}"
+    );
+    // The umbilical as taut as at rest: the same tension as the origin's rest.
+    let mut at_rest = TetheredSimulator::new(
+        TetheredParams::sv3(),
+        calm(),
+        CurrentParams::default(),
+        0.01,
+    )
+    .unwrap();
+    at_rest
+        .start([3.0, -2.0], 0.0, [0.0, 0.0, 2.0], [0.0, 0.0])
+        .unwrap();
+    let origin = TetheredSimulator::new(
+        TetheredParams::sv3(),
+        calm(),
+        CurrentParams::default(),
+        0.01,
+    )
+    .unwrap();
+    assert!((at_rest.tension() - origin.tension()).abs() < 1e-6 * origin.tension());
+    assert!(sim.wing_angles()[..3].iter().all(|&w| w == 0.1));
+    assert!(sim.wing_angles()[3..].iter().all(|&w| w == -0.1));
+    sim.step(200).unwrap();
+    let saved = sim.state();
+    let command = sim.command();
+    sim.step(300).unwrap();
+    let after = *sim.coordinates();
+    let mut other = sim.clone();
+    other.start([0.0, 0.0], 0.0, [0.0; 3], [0.0; 2]).unwrap();
+    other.set_state(saved).unwrap();
+    other.set_command(command).unwrap();
+    other.step(300).unwrap();
+    assert_eq!(*other.coordinates(), after);
+    // A state it cannot be in is refused, naming the entry.
+    let mut bad = saved;
+    bad.limits[1] = 2.0;
+    let e = other.set_state(bad).unwrap_err().to_string();
+    assert!(e.contains("limits[1]"), "{e}");
+    let mut bad = saved;
+    bad.y[crate::vehicle::tethered::physics::FLOAT_ATTITUDE] = 3.0;
+    let e = other.set_state(bad).unwrap_err().to_string();
+    assert!(e.contains("float_attitude"), "{e}");
+}
+
+#[test]
+fn a_sea_in_other_water_is_refused_naming_the_field() {
+    let mut sim = TetheredSimulator::new(
+        TetheredParams::sv3(),
+        calm(),
+        CurrentParams::default(),
+        0.01,
+    )
+    .unwrap();
+    let other = SeaParams {
+        gravity_m_s2: 9.78,
+        ..jonswap(1.0, 6.0)
+    };
+    let e = sim
+        .set_sea(other, CurrentParams::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("sea.gravity_m_s2"), "{e}");
+    sim.set_sea(jonswap(1.0, 6.0), CurrentParams::default())
+        .unwrap();
+    assert_eq!(sim.sea().params().significant_height_m, 1.0);
+}
