@@ -233,8 +233,8 @@ def test_committed_guidance_gains_are_in_their_search_space():
     tuned = json.loads(path.read_text())
     assert set(tuned) == set(evaluate.TASK_IDS)
     for env_id, entry in tuned.items():
-        if env_id in guidance.FAST:
-            plain, wave, episodes = guidance.FAST[env_id]
+        if env_id in guidance.FAST or env_id in guidance.TETHERED:
+            plain, wave, episodes = {**guidance.FAST, **guidance.TETHERED}[env_id]
             assert (
                 entry["evaluations"] == plain + wave
                 and entry["episodes_per_evaluation"] == episodes

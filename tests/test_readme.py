@@ -163,7 +163,14 @@ def test_every_speed_number_of_the_readme_is_measured_in_the_docs():
 
 
 WORDS = ("zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten")
+WORDS += ("eleven", "twelve", "thirteen", "fourteen", "fifteen")
 NUMBERS = {w: i for i, w in enumerate(WORDS)}
+
+
+def _core_ids() -> list[str]:
+    from waveglider import _core
+
+    return list(_core.env_ids())
 
 
 def learned_run(name: str) -> dict | None:
@@ -205,7 +212,7 @@ def test_the_readme_says_which_ids_have_committed_agents_as_the_summary_does():
     count = re.search(r"for (?:all|the) (\w+)(?: first)? ids", bullet)
     assert count and NUMBERS[count.group(1)] == len(with_agents), bullet
     if "for all" in bullet:
-        assert with_agents == set(summary["envs"]) and len(with_agents) == 10
+        assert with_agents == set(summary["envs"]) and len(with_agents) == len(_core_ids())
     from train.guidance import FAST
 
     fast_with_agents = set(FAST) & with_agents

@@ -107,8 +107,11 @@ def test_the_printed_comparison_lines_are_the_readmes():
         assert len(ceiling) == ("planner" in env), env_id
         if "planner" in env:
             c = env["planner"]
-            assert f"{100 * c['paired_vs_classical']['relative_gain']:+.1f} %" in ceiling[0]
-            assert f"{100 * c['learned_share']:.0f} % (`{env['best_learned']}`)" in ceiling[0]
+            gain = f"{100 * c['paired_vs_classical']['relative_gain']:+.1f} %"
+            assert gain.replace("-", "−") in ceiling[0]
+            # No share where the ceiling is below the best law (no headroom shown).
+            share = "n/a" if c["learned_share"] is None else f"{100 * c['learned_share']:.0f} %"
+            assert f"{share} (`{env['best_learned']}`)" in ceiling[0]
             assert c["n"] == c["paired_vs_classical"]["n"] == len(c["metric_per_episode"])
     assert "vs best fixed limit" not in v0_table
 

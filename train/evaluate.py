@@ -87,12 +87,20 @@ FAST_IDS = (
 )
 """The fast ids (main metric: the episode return)."""
 
+TETHERED_IDS = (
+    "WaveGliderTethered-v0",
+    "WaveGliderTetheredWaypoint-v0",
+    "WaveGliderTetheredStation-v0",
+)
+"""The tethered glider's ids (main metric: the episode return)."""
+
 TASK_IDS = (
     "WaveGliderWings-v1",
     "WaveGlider-v1",
     "WaveGliderWaypoint-v0",
     "WaveGliderStation-v0",
     *FAST_IDS,
+    *TETHERED_IDS,
 )
 """The ids evaluated one by one against the tuned controllers of :mod:`train.guidance`."""
 
@@ -101,12 +109,16 @@ SUBSET = {
     "WaveGlider-v2": 64,
     "WaveGliderWaypoint-v1": 16,
     "WaveGliderStation-v1": 16,
+    "WaveGliderTethered-v0": 64,
+    "WaveGliderTetheredWaypoint-v0": 16,
+    "WaveGliderTetheredStation-v0": 16,
 }
 """The held-out episodes the main job plays on the fast ids (``--subset``: the first of each
 set; the full sets are ``train.harness.HELD_OUT``'s, the committed summary's)."""
 
 FIXED_LIMITS_DEG = tuple(range(0, 71, 10))
-"""The grid of the transit ids' fixed-limit baseline (deg, no thrust)."""
+"""The grid of the transit ids' fixed-limit baseline (deg, no thrust; up to each id's largest
+stop)."""
 
 
 def run_env_kwargs(run_dir: Path) -> dict[str, Any]:
@@ -257,6 +269,7 @@ def evaluate_task(
                 f"{env_id} fixed {limit}°", controllers.fixed_policy(env_id, limit), env_id, n
             )
             for limit in FIXED_LIMITS_DEG
+            if limit <= controllers.action_table(env_id)[0][2]
         }
         speeds = {k: harness.summarize(v)["metric"] for k, v in grid.items()}
         best = max(speeds, key=speeds.__getitem__)

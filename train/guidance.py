@@ -67,10 +67,16 @@ FAST_SPACES = {
 TETHERED_STOPS = [("base_deg", 5.0, 40.0), ("heave_deg_per_m_s", -40.0, 40.0)]
 TETHERED_STOPS += [("pitch_rate_deg_per_rad_s", -40.0, 40.0)]
 TETHERED_THRUST = [("thrust_n", 0.0, 20.0), ("thrust_per_speed_n_s_m", 0.0, 40.0)]
+# Its goal tasks steer on the autopilot: the law sets only the heading offset's crab weight.
 TETHERED_SPACES = {
     "Transit": TETHERED_STOPS,
-    "Waypoint": TETHERED_STOPS + FAST_STEERING,
-    "Station": TETHERED_STOPS + FAST_STEERING + [("dead_band_m", 0.0, 8.0), ("ramp_m", 0.2, 25.0)],
+    "Waypoint": [*TETHERED_STOPS, ("crab", 0.0, 1.0)],
+    "Station": [
+        *TETHERED_STOPS,
+        ("crab", 0.0, 1.0),
+        ("dead_band_m", 0.0, 8.0),
+        ("ramp_m", 0.2, 25.0),
+    ],
 }
 WAVE = [("heave_accel_deg_per_m_s2", -12.0, 12.0), ("pitch_accel_deg_per_rad_s2", -25.0, 25.0)]
 """The wave-aware law's own gains. The second stage searches them with the stop schedule's
@@ -140,12 +146,13 @@ FAST = {
 
 TETHERED = {
     # id: (plain-law evaluations, wave-aware evaluations, tuning episodes per evaluation)
-    "WaveGliderTethered-v0": (40, 20, 32),
-    "WaveGliderTetheredWaypoint-v0": (24, 8, 8),
-    "WaveGliderTetheredStation-v0": (30, 12, 16),
+    "WaveGliderTethered-v0": (80, 40, 64),
+    "WaveGliderTetheredWaypoint-v0": (30, 10, 16),
+    "WaveGliderTetheredStation-v0": (60, 30, 32),
 }
-"""The tethered glider's ids, tuned in the fast ids' two stages with smaller budgets (its
-physics step costs about 1.7× theirs; transit 120 s, waypoints 1200 s, station 240 s)."""
+"""The tethered glider's ids, tuned in the fast ids' two stages: transit and station with
+their budgets, waypoints with 40 evaluations on half the episodes (1200 s each at about 1.7×
+the fast ids' cost per step; its space is smaller, the autopilot steering)."""
 
 START = {
     "Transit": Gains(base_deg=30.0),

@@ -123,6 +123,10 @@ HELD_OUT: dict[str, HeldOut] = {
     "WaveGlider-v2": HeldOut(256),
     "WaveGliderWaypoint-v1": HeldOut(64),
     "WaveGliderStation-v1": HeldOut(64),
+    # The tethered glider's ids, as large (its episodes cost about 1.7× per step).
+    "WaveGliderTethered-v0": HeldOut(256),
+    "WaveGliderTetheredWaypoint-v0": HeldOut(64),
+    "WaveGliderTetheredStation-v0": HeldOut(64),
 }
 """The held-out set of each id."""
 

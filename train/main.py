@@ -4,11 +4,11 @@ every id's held-out set, train a short budget on one id, print the tables.
     python -m train.main [--out DIR] [--train-env ID] [--timesteps N] [--long]
 
 Default (about 10 minutes on a 2-core machine): ``train.evaluate --subset`` of the committed
-``train/results`` on all ten ids into ``DIR`` (default ``train-out``: ``summary.json``, the
-plots, and the tables as ``summary.md``) — the first ids on their whole held-out sets, the
-fast ids on the first episodes of theirs (``train.evaluate.SUBSET``: 64 transit, 16 waypoint
-and 16 station episodes; ``python -m train.evaluate --out DIR`` plays the whole sets, as the
-committed summary has them) — then PPO on ``WaveGliderWings-v2`` for 200 000 steps (its
+``train/results`` on all thirteen ids into ``DIR`` (default ``train-out``: ``summary.json``,
+the plots, and the tables as ``summary.md``) — the first ids on their whole held-out sets, the
+fast ids and the tethered glider's on the first episodes of theirs (``train.evaluate.SUBSET``:
+64 transit, 16 waypoint and 16 station episodes; ``python -m train.evaluate --out DIR`` plays
+the whole sets, as the committed summary has them) — then PPO on ``WaveGliderWings-v2`` for 200 000 steps (its
 hyperparameter entry, 64 envs) into ``DIR/<run>``, scored on the same held-out episodes beside
 the committed models of that id (``DIR/short_run.json``, and a line of ``DIR/summary.md``),
 and the planner that knows the sea (the ceiling, ``train.planner``) on the first

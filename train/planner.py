@@ -56,12 +56,24 @@ def plans(env_id: str) -> dict[str, Any]:
     - Waypoints: the same stop grid and the tuned law itself as candidates, planned 1 s ahead
       in closed loop (the law steering and setting the thrust at every step of every
       candidate, as it would).
+    - The tethered glider's transit (``WaveGliderTethered-v0``): as ``WaveGlider-v2``'s over
+      10°, 15°, …, 40° (its largest stop is 40.1°).
     - Station: both stops offset from the tuned law's by −0.8, −0.6, …, +0.8 (action units)
       for 1 s, then the law alone for the rest of a 20 s horizon (the rollout algorithm: a
       shorter look sees the approach and not the overshoot, and at 1 s the plans score 2–5×
       worse than the law on the first 4 episodes).
     """
     limits = range(10, 61, 5)
+    if env_id == "WaveGliderTethered-v0":
+        # The tethered glider's transit as WaveGlider-v2's: both stops at 10°, 15°, …, 40°
+        # (its largest is 40.1°) held for 1 s, the thrust the tuned law's.
+        return {
+            "parameterisation": "grid",
+            "grid": stop_grid(env_id, range(10, 41, 5)),
+            "horizon": 4,
+            "base": True,
+            "from_base": [2],
+        }
     if env_id == "WaveGliderWings-v2":
         return {"parameterisation": "grid", "grid": stop_grid(env_id, limits), "horizon": 4}
     if env_id == "WaveGlider-v2":
@@ -101,10 +113,16 @@ def plans(env_id: str) -> dict[str, Any]:
     }
 
 
-PLANS = ("WaveGliderWings-v2", "WaveGlider-v2", "WaveGliderWaypoint-v1", "WaveGliderStation-v1")
+PLANS = (
+    "WaveGliderWings-v2",
+    "WaveGlider-v2",
+    "WaveGliderWaypoint-v1",
+    "WaveGliderStation-v1",
+    "WaveGliderTethered-v0",
+)
 """The ids with a planner ceiling."""
 
-EPISODES = {"WaveGliderWaypoint-v1": 16, "WaveGliderStation-v1": 32}
+EPISODES = {"WaveGliderWaypoint-v1": 16, "WaveGliderStation-v1": 32, "WaveGliderTethered-v0": 32}
 """Ids played on fewer than their full held-out set (the waypoint episodes are 4800 steps; the
 station planner rolls each candidate 80 steps ahead)."""
 

@@ -31,6 +31,9 @@ ORDER = (
     "WaveGlider-v2",
     "WaveGliderWaypoint-v1",
     "WaveGliderStation-v1",
+    "WaveGliderTethered-v0",
+    "WaveGliderTetheredWaypoint-v0",
+    "WaveGliderTetheredStation-v0",
 )
 
 

@@ -58,6 +58,10 @@ def policy_of(env_id: str, name: str, summary: dict[str, Any], models: Path) -> 
         path = "fixed" if run_network(run) is not None else "torch"
         return (lambda: harness.load_policy(models / name)), run.env_kwargs, path
     entry = summary["envs"][env_id]["policies"][name]
+    if "limit_deg" in entry and "gains" not in entry:
+        # The transit ids' best fixed stop (no thrust), where it is the best classical.
+        limit = float(entry["limit_deg"])
+        return (lambda: controllers.fixed_policy(env_id, limit)), {}, "fixed"
     gains = entry.get("gains") or summary.get("policies", {}).get(name, {}).get("gains")
     if gains is None:
         raise ValueError(f"{env_id} {name}: neither a saved run nor recorded gains")

@@ -53,7 +53,14 @@ def __getattr__(name: str):
         from waveglider.vector import WaveGliderVectorEnv
 
         return WaveGliderVectorEnv
-    if name in ("WaveGliderTransitEnv", "WaveGliderWaypointEnv", "WaveGliderStationEnv"):
+    if name in (
+        "WaveGliderTransitEnv",
+        "WaveGliderWaypointEnv",
+        "WaveGliderStationEnv",
+        "WaveGliderTetheredTransitEnv",
+        "WaveGliderTetheredWaypointEnv",
+        "WaveGliderTetheredStationEnv",
+    ):
         from waveglider import tasks
 
         return getattr(tasks, name)
@@ -98,6 +105,9 @@ __all__ = [
     "WaveGliderEnv",
     "WaveGliderError",
     "WaveGliderStationEnv",
+    "WaveGliderTetheredStationEnv",
+    "WaveGliderTetheredTransitEnv",
+    "WaveGliderTetheredWaypointEnv",
     "WaveGliderTransitEnv",
     "WaveGliderVectorEnv",
     "WaveGliderWaypointEnv",

@@ -320,13 +320,28 @@ def station(obs: np.ndarray, g: GuidanceGains, env_id: str = "WaveGliderStation-
     return steered(obs, g, env_id, drive)
 
 
+def heading_offset_deg(o: np.ndarray, ix: Mapping[str, int], g: GuidanceGains) -> np.ndarray:
+    """On an id whose autopilot steers toward the goal (``rudder="autopilot"``: the action is
+    the heading it holds relative to the goal's bearing): the offset that puts the course
+    over ground, not the heading, onto the bearing (minus ``crab`` × the crab angle, deg)."""
+    forward, starboard = o[:, ix["ground_forward"]], o[:, ix["ground_starboard"]]
+    moving = portable.hypot(forward, starboard) > 0.05
+    crab = np.where(moving, portable.atan2(starboard, np.maximum(forward, 1e-3)), 0.0)
+    return -g.crab * np.degrees(crab)
+
+
 def steered(obs: np.ndarray, g: GuidanceGains, env_id: str, drive: Any) -> np.ndarray:
-    """The rudder on the line of sight, the scheduled stops and thrust scaled by ``drive``."""
+    """The rudder on the line of sight (or, where the autopilot steers toward the goal, its
+    heading offset: :func:`heading_offset_deg`), the scheduled stops and thrust scaled by
+    ``drive``."""
     obs = np.asarray(obs, dtype=np.float64)
     ix = layout_of(env_id, obs.shape[1])
     limit, thrust = stops_and_thrust(obs, ix, g, drive, control_dt(env_id))
-    rudder = rudder_deg(obs, ix, g)
-    commands = {"limit1": limit, "limit2": limit, "thrust": thrust, "rudder": rudder}
+    commands = {"limit1": limit, "limit2": limit, "thrust": thrust}
+    if any(name == "heading_offset" for name, _, _ in action_table(env_id)):
+        commands["heading_offset"] = heading_offset_deg(obs, ix, g)
+    else:
+        commands["rudder"] = rudder_deg(obs, ix, g)
     return to_actions(env_id, commands, obs.shape[0])
 
 

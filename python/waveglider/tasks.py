@@ -357,13 +357,15 @@ _TETHERED_WAYPOINT = (
     ## Description
 
     ``WaveGliderWaypoint-v1``'s task (eight legs of 40–100 m, bonus on each arrival) for the
-    SV3-like tethered glider; the agent steers the sub's rudder (``rudder="action"``) or,
-    with ``rudder="autopilot"``, the heading the autopilot holds relative to the bearing of
-    the active waypoint.
+    SV3-like tethered glider. As a deployed glider navigates, the autopilot steers the sub
+    toward the active waypoint (``rudder="autopilot"``, the default here): the agent's last
+    action is the heading it holds relative to the waypoint's bearing (0: straight at it).
+    ``rudder="action"`` gives the agent the sub's rudder instead (the float's observation
+    does not hold the sub's heading: a rudder law steered from it did badly, docs/tasks.md).
 
     ## Action Space
 
-    ``Box(-1, 1, (n,), float32)``, mapped linearly (positive rudder turns to starboard).
+    ``Box(-1, 1, (n,), float32)``, mapped linearly (positive heading offset to starboard).
 
 {action_table}
 
@@ -389,11 +391,12 @@ _TETHERED_STATION = (
     ## Description
 
     ``WaveGliderStation-v1``'s task (currents up to 0.25 m/s) for the SV3-like tethered
-    glider; the agent steers the sub's rudder (``rudder="action"``).
+    glider, on the autopilot as ``WaveGliderTetheredWaypoint-v0``: the agent's last action
+    is the heading it holds relative to the station's bearing.
 
     ## Action Space
 
-    ``Box(-1, 1, (n,), float32)``, mapped linearly (positive rudder turns to starboard).
+    ``Box(-1, 1, (n,), float32)``, mapped linearly (positive heading offset to starboard).
 
 {action_table}
 

@@ -126,3 +126,49 @@ WaveGliderStation-v1:
   clip_range: 0.1
   ent_coef: 0.01
   policy_kwargs: {net_arch: [256, 256], log_std_init: 0.0}
+
+# The tethered glider's ids: their paper-vehicle counterparts' searched settings
+# (WaveGlider-v2, WaveGliderWaypoint-v1, WaveGliderStation-v1), not searched again, on a
+# budget of 1.5M steps (transit) and 1M (waypoint, station): its physics step costs about
+# 1.7× the fast ids'.
+WaveGliderTethered-v0:
+  <<: *fast
+  env_kwargs: {motion_history: 1}
+  n_timesteps: 1500000
+  n_steps: 256
+  batch_size: 4096
+  n_epochs: 5
+  learning_rate: 0.0015569469780931286
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.1
+  ent_coef: 0.01
+  policy_kwargs: {net_arch: [128, 128], log_std_init: -1.0}
+
+WaveGliderTetheredWaypoint-v0:
+  <<: *fast
+  env_kwargs: {motion_history: 1}
+  n_timesteps: 1000000
+  n_steps: 256
+  batch_size: 4096
+  n_epochs: 10
+  learning_rate: 0.0006184249844308965
+  gamma: 0.999
+  gae_lambda: 0.95
+  clip_range: 0.1
+  ent_coef: 0.01
+  policy_kwargs: {net_arch: [128, 128], log_std_init: 0.0}
+
+WaveGliderTetheredStation-v0:
+  <<: *fast
+  env_kwargs: {motion_history: 1}
+  n_timesteps: 1000000
+  n_steps: 256
+  batch_size: 4096
+  n_epochs: 10
+  learning_rate: 0.0009123632624304086
+  gamma: 0.99
+  gae_lambda: 0.9
+  clip_range: 0.1
+  ent_coef: 0.01
+  policy_kwargs: {net_arch: [256, 256], log_std_init: 0.0}

@@ -20,7 +20,7 @@ use waveglider_sim::vehicle::tethered::{
 use waveglider_sim::{Command, ConfigError, SimError};
 
 use crate::body::{Actuation, Body, ConfigOf, Reading};
-use crate::config::{EnvConfig, VehicleConfig};
+use crate::config::{EnvConfig, RudderMode, VehicleConfig};
 use crate::tasks::{EnvId, Registered, station, transit, waypoint};
 
 /// The tethered glider's parameters as an env holds them: its table and where it reads
@@ -327,6 +327,18 @@ fn open_sea(c: ConfigOf<TetheredSimulator>) -> ConfigOf<TetheredSimulator> {
     }
 }
 
+/// The goal tasks on the autopilot: the agent commands the heading it holds relative to the
+/// goal's bearing. The float's observation does not hold the sub's heading, and a rudder
+/// steered from it does badly: on 16 held-out waypoint episodes a fixed 30° stop with the
+/// autopilot aimed at the goal returned 81.4 where the tuned line-of-sight rudder law
+/// returned 6.9 (and at station −145.8 against −201.5).
+fn goal_defaults(c: ConfigOf<TetheredSimulator>) -> ConfigOf<TetheredSimulator> {
+    EnvConfig {
+        rudder: RudderMode::Autopilot,
+        ..open_sea(c)
+    }
+}
+
 /// Two minutes an episode on the transit.
 fn transit_defaults(c: ConfigOf<TetheredSimulator>) -> ConfigOf<TetheredSimulator> {
     EnvConfig {
@@ -351,11 +363,16 @@ const fn id(
 }
 
 /// The tethered glider's ids: transit, waypoints and station keeping with the fast ids'
-/// reward and metric, on the SV3-like preset at its 10 ms physics step.
+/// reward and metric, on the SV3-like preset at its 10 ms physics step, every one on the
+/// autopilot (on the goal tasks the agent's last action is the heading offset).
 pub const TETHERED_IDS: [EnvId<TetheredSimulator>; 3] = [
     id("WaveGliderTethered-v0", &transit::V2, transit_defaults),
-    id("WaveGliderTetheredWaypoint-v0", &waypoint::V1, open_sea),
-    id("WaveGliderTetheredStation-v0", &station::V1, open_sea),
+    id(
+        "WaveGliderTetheredWaypoint-v0",
+        &waypoint::V1,
+        goal_defaults,
+    ),
+    id("WaveGliderTetheredStation-v0", &station::V1, goal_defaults),
 ];
 
 /// The tethered glider's ids: [`TETHERED_IDS`].
@@ -453,6 +470,8 @@ mod tests {
     #[test]
     fn a_saved_env_continues_bitwise_and_a_batch_is_bitwise_across_threads_and_kernels() {
         let mut a = env("WaveGliderTetheredWaypoint-v0");
+        assert_eq!(a.config().rudder, RudderMode::Autopilot);
+        assert_eq!(a.actions()[3].name, "heading_offset");
         let mut obs = vec![0.0f32; a.obs_dim()];
         a.reset(Some(7), &ResetOptions::default(), &mut obs)
             .unwrap();
