@@ -84,6 +84,9 @@ def test_a_saved_state_continues_bitwise_and_a_batch_equals_its_single_envs(env_
         assert np.array_equal(obs, np.stack([s[0] for s in stepped]))
         assert np.array_equal(rewards, [s[1] for s in stepped])
     batch.close()
+    # No lane kernel: "auto" runs the scalar path, and says so.
+    core = waveglider._core.Batch(2, env_id=env_id, kernel="auto")
+    assert core.kernel == "auto" and core.kernel_resolved == "scalar"
 
 
 def test_the_autopilot_holds_the_sub_s_course_against_the_waves():

@@ -282,10 +282,15 @@ def course_error(o: np.ndarray, ix: Mapping[str, int], g: GuidanceGains) -> np.n
     """Bearing of the goal minus the course over ground, both relative to the heading (rad,
     positive: the goal lies to starboard of the track)."""
     bearing = portable.atan2(o[:, ix["goal_starboard"]], o[:, ix["goal_forward"]])
+    return wrap(bearing - g.crab * crab_angle(o, ix))
+
+
+def crab_angle(o: np.ndarray, ix: Mapping[str, int]) -> np.ndarray:
+    """The course over ground relative to the heading (rad, positive: the track lies to
+    starboard of the heading); 0 below 0.05 m/s over ground."""
     forward, starboard = o[:, ix["ground_forward"]], o[:, ix["ground_starboard"]]
     moving = portable.hypot(forward, starboard) > 0.05
-    crab = np.where(moving, portable.atan2(starboard, np.maximum(forward, 1e-3)), 0.0)
-    return wrap(bearing - g.crab * crab)
+    return np.where(moving, portable.atan2(starboard, np.maximum(forward, 1e-3)), 0.0)
 
 
 def rudder_deg(o: np.ndarray, ix: Mapping[str, int], g: GuidanceGains) -> np.ndarray:
@@ -324,10 +329,7 @@ def heading_offset_deg(o: np.ndarray, ix: Mapping[str, int], g: GuidanceGains) -
     """On an id whose autopilot steers toward the goal (``rudder="autopilot"``: the action is
     the heading it holds relative to the goal's bearing): the offset that puts the course
     over ground, not the heading, onto the bearing (minus ``crab`` × the crab angle, deg)."""
-    forward, starboard = o[:, ix["ground_forward"]], o[:, ix["ground_starboard"]]
-    moving = portable.hypot(forward, starboard) > 0.05
-    crab = np.where(moving, portable.atan2(starboard, np.maximum(forward, 1e-3)), 0.0)
-    return -g.crab * np.degrees(crab)
+    return -g.crab * np.degrees(crab_angle(o, ix))
 
 
 def steered(obs: np.ndarray, g: GuidanceGains, env_id: str, drive: Any) -> np.ndarray:

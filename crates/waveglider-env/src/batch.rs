@@ -247,6 +247,16 @@ impl<B: Registered> Batch<B> {
         self.kernel
     }
 
+    /// What the kernel runs on this machine for this vehicle: [`Kernel::resolved`], or
+    /// `"scalar"` for a vehicle without a lane kernel ([`Body::LANE_KERNEL`]).
+    pub fn kernel_resolved(&self) -> String {
+        if B::LANE_KERNEL {
+            self.kernel.resolved()
+        } else {
+            Kernel::Scalar.resolved()
+        }
+    }
+
     /// Chooses the kernel (results are the same bits on either).
     pub fn set_kernel(&mut self, kernel: Kernel) {
         self.kernel = kernel;

@@ -55,6 +55,22 @@ pub struct Actuation {
     pub rudder_max: f64,
 }
 
+/// A simulator's error about its `dt` as the env argument it comes from, `physics_dt`.
+pub(crate) fn as_physics_dt(e: ConfigError) -> ConfigError {
+    match e {
+        ConfigError::OutOfRange {
+            field,
+            value,
+            range,
+        } if field == "dt" => ConfigError::OutOfRange {
+            field: "physics_dt".into(),
+            value,
+            range,
+        },
+        other => other,
+    }
+}
+
 /// The env arguments of vehicle `B`'s envs.
 pub type ConfigOf<B> = EnvConfig<<B as Body>::Config>;
 
@@ -62,6 +78,9 @@ pub type ConfigOf<B> = EnvConfig<<B as Body>::Config>;
 pub trait Body: Clone + std::fmt::Debug + Send + Sync + Sized + 'static {
     /// What a saved env keeps of the simulator (with its [`Command`]).
     type State: Copy + std::fmt::Debug + PartialEq + Send + Sync;
+    /// Whether [`Body::step_pack`] is a lane kernel (false: the default, one env after
+    /// another, whichever kernel a batch asks for).
+    const LANE_KERNEL: bool = false;
     /// Its parameters as an env holds them (the `vehicle` argument).
     type Config: VehicleConfig;
 
@@ -138,22 +157,12 @@ pub const START_Z_M: f64 = 0.05;
 impl Body for Simulator {
     type State = State;
     type Config = waveglider_sim::Config;
+    const LANE_KERNEL: bool = true;
 
     fn build(config: &EnvConfig) -> Result<Self, ConfigError> {
         // The simulator checks the physics step against the vehicle's stiffest mode; here
         // the step is the task's `physics_dt`.
-        Simulator::new(config.vehicle.clone(), config.physics_dt).map_err(|e| match e {
-            ConfigError::OutOfRange {
-                field,
-                value,
-                range,
-            } if field == "dt" => ConfigError::OutOfRange {
-                field: "physics_dt".into(),
-                value,
-                range,
-            },
-            other => other,
-        })
+        Simulator::new(config.vehicle.clone(), config.physics_dt).map_err(as_physics_dt)
     }
     #[inline]
     fn reading(&self) -> Reading {

@@ -19,7 +19,7 @@ use waveglider_sim::vehicle::tethered::{
 };
 use waveglider_sim::{Command, ConfigError, SimError};
 
-use crate::body::{Actuation, Body, ConfigOf, Reading};
+use crate::body::{Actuation, Body, ConfigOf, Reading, as_physics_dt};
 use crate::config::{EnvConfig, RudderMode, VehicleConfig};
 use crate::tasks::{EnvId, Registered, station, transit, waypoint};
 
@@ -181,18 +181,7 @@ impl Body for TetheredSimulator {
             CurrentParams::default(),
             config.physics_dt,
         )
-        .map_err(|e| match e {
-            ConfigError::OutOfRange {
-                field,
-                value,
-                range,
-            } if field == "dt" => ConfigError::OutOfRange {
-                field: "physics_dt".into(),
-                value,
-                range,
-            },
-            other => other,
-        })?;
+        .map_err(as_physics_dt)?;
         sim.set_water(v.water)?;
         Ok(sim)
     }

@@ -396,12 +396,7 @@ fn snapshot_dict<'py>(
     d.set_item("frequency", wave.frequency)?;
     d.set_item("wavenumber", wave.wavenumber)?;
     d.set_item("phase", wave.phase)?;
-    let surface: Vec<f64> = surface_x
-        .unwrap_or_default()
-        .iter()
-        .map(|&x| sea.height(x, s.position.y, s.time))
-        .collect();
-    d.set_item("surface", surface)?;
+    d.set_item("surface", surface(sea, surface_x, s.position.y, s.time))?;
     d.set_item(
         "semi_axes",
         m.physics.hull.semi_axes.iter().copied().collect::<Vec<_>>(),
@@ -412,6 +407,20 @@ fn snapshot_dict<'py>(
     )?;
     d.set_item("chord", m.config.wing.chord_m)?;
     d.set_item("hinge_chord_fraction", m.config.wing.hinge_chord_fraction)?;
+    episode_items(&d, env)?;
+    Ok(d)
+}
+
+/// The sea's surface height at `xs` (None: no points) along y, at time `t`.
+fn surface(sea: &waveglider_sim::sea::Sea, xs: Option<Vec<f64>>, y: f64, t: f64) -> Vec<f64> {
+    xs.unwrap_or_default()
+        .iter()
+        .map(|&x| sea.height(x, y, t))
+        .collect()
+}
+
+/// A snapshot's episode entries: the steps, the goals, the active one and the current.
+fn episode_items<B: Registered>(d: &Bound<'_, PyDict>, env: &Env<B>) -> PyResult<()> {
     d.set_item("elapsed_steps", env.elapsed_steps())?;
     let e = env.episode();
     let goals: Vec<(f64, f64)> = e.waypoints[..e.waypoint_count as usize]
@@ -420,9 +429,8 @@ fn snapshot_dict<'py>(
         .collect();
     d.set_item("waypoints", goals)?;
     d.set_item("active_waypoint", e.active)?;
-    let current = sea.current_params();
-    d.set_item("current", (current.speed_m_s, current.direction_deg))?;
-    Ok(d)
+    let current = env.simulator().sea().current_params();
+    d.set_item("current", (current.speed_m_s, current.direction_deg))
 }
 
 /// The float's pose, the sub's and the sea, for rendering the tethered glider.
@@ -456,23 +464,9 @@ fn tethered_snapshot<'py>(
         ],
     )?;
     d.set_item("sub_length", p.sub_length)?;
-    let sea = sim.sea();
-    let surface: Vec<f64> = surface_x
-        .unwrap_or_default()
-        .iter()
-        .map(|&x| sea.height(x, r.position.y, r.time))
-        .collect();
+    let surface = surface(Body::sea(sim), surface_x, r.position.y, r.time);
     d.set_item("surface", surface)?;
-    d.set_item("elapsed_steps", env.elapsed_steps())?;
-    let e = env.episode();
-    let goals: Vec<(f64, f64)> = e.waypoints[..e.waypoint_count as usize]
-        .iter()
-        .map(|w| (w[0], w[1]))
-        .collect();
-    d.set_item("waypoints", goals)?;
-    d.set_item("active_waypoint", e.active)?;
-    let current = sea.current_params();
-    d.set_item("current", (current.speed_m_s, current.direction_deg))?;
+    episode_items(&d, env)?;
     Ok(d)
 }
 
@@ -971,11 +965,7 @@ impl PyBatch {
     /// What the kernel runs on this machine (`"scalar"`, `"avx2 x4"`, `"portable x4"`).
     #[getter]
     fn kernel_resolved(&self) -> String {
-        match &self.inner {
-            AnyBatch::Paper(b) => b.kernel().resolved(),
-            // No lane kernel: every env steps one at a time, whichever kernel is asked.
-            AnyBatch::Tethered(_) => Kernel::Scalar.resolved(),
-        }
+        each_batch!(&self.inner, b => b.kernel_resolved())
     }
 
     #[getter]

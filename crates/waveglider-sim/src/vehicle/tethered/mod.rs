@@ -446,22 +446,7 @@ impl TetheredSimulator {
                 value: y[k],
             });
         }
-        let range = |name: &str, v: f64, lo: f64, hi: f64| {
-            if !v.is_finite() {
-                return Err(SimError::NotFinite {
-                    name: name.to_string(),
-                    value: v,
-                });
-            }
-            if !(lo..=hi).contains(&v) {
-                return Err(SimError::OutOfRange {
-                    name: name.to_string(),
-                    value: v,
-                    range: format!("[{lo}, {hi}]"),
-                });
-            }
-            Ok(())
-        };
+        let range = crate::checks::check_range;
         range("time", state.time, 0.0, f64::MAX)?;
         range("limits[0]", state.limits[0], 0.0, p.wing_limit_max)?;
         range("limits[1]", state.limits[1], 0.0, p.wing_limit_max)?;
@@ -650,22 +635,7 @@ impl TetheredSimulator {
     /// The command held from now on, or an error naming the value out of its range.
     pub fn set_command(&mut self, command: Command) -> Result<(), SimError> {
         let p = &self.physics.params;
-        let check = |name: &str, v: f64, lo: f64, hi: f64| {
-            if !v.is_finite() {
-                return Err(SimError::NotFinite {
-                    name: name.to_string(),
-                    value: v,
-                });
-            }
-            if !(lo..=hi).contains(&v) {
-                return Err(SimError::OutOfRange {
-                    name: name.to_string(),
-                    value: v,
-                    range: format!("[{lo}, {hi}]"),
-                });
-            }
-            Ok(())
-        };
+        let check = crate::checks::check_range;
         check("limits[0]", command.limits[0], 0.0, p.wing_limit_max)?;
         check("limits[1]", command.limits[1], 0.0, p.wing_limit_max)?;
         check("thrust", command.thrust, 0.0, p.thrust_max)?;

@@ -272,18 +272,17 @@ fn an_impossible_state_is_refused_naming_the_tethered_envelope() {
     );
 }
 
+/// The SV3-like glider at rest in `sea`, at the default 10 ms step.
+fn sv3(sea: SeaParams) -> TetheredSimulator {
+    TetheredSimulator::new(TetheredParams::sv3(), sea, CurrentParams::default(), 0.01).unwrap()
+}
+
 #[test]
 fn a_positive_rudder_turns_the_sub_and_the_float_to_starboard() {
     // The SV3-like glider under thrust in calm water: with +δ the sub's heading rises, with
     // −δ it falls, by the same amount (the vehicle is symmetric).
     let turned = |rudder: f64| {
-        let mut sim = TetheredSimulator::new(
-            TetheredParams::sv3(),
-            calm(),
-            CurrentParams::default(),
-            0.01,
-        )
-        .unwrap();
+        let mut sim = sv3(calm());
         sim.set_command(Command {
             limits: [0.35; 2],
             thrust: 20.0,
@@ -301,13 +300,7 @@ fn a_positive_rudder_turns_the_sub_and_the_float_to_starboard() {
 
 #[test]
 fn a_start_is_at_rest_at_its_pose_and_a_saved_state_continues_bitwise() {
-    let mut sim = TetheredSimulator::new(
-        TetheredParams::sv3(),
-        jonswap(1.0, 6.0),
-        CurrentParams::default(),
-        0.01,
-    )
-    .unwrap();
+    let mut sim = sv3(jonswap(1.0, 6.0));
     sim.start([3.0, -2.0], 0.02, [0.0, 0.0, 2.0], [0.1, -0.1])
         .unwrap();
     let rest = TetheredSimulator::rest(sim.physics());
@@ -319,23 +312,11 @@ fn a_start_is_at_rest_at_its_pose_and_a_saved_state_continues_bitwise() {
         "{f}"
     );
     // The umbilical as taut as at rest: the same tension as the origin's rest.
-    let mut at_rest = TetheredSimulator::new(
-        TetheredParams::sv3(),
-        calm(),
-        CurrentParams::default(),
-        0.01,
-    )
-    .unwrap();
+    let mut at_rest = sv3(calm());
     at_rest
         .start([3.0, -2.0], 0.0, [0.0, 0.0, 2.0], [0.0, 0.0])
         .unwrap();
-    let origin = TetheredSimulator::new(
-        TetheredParams::sv3(),
-        calm(),
-        CurrentParams::default(),
-        0.01,
-    )
-    .unwrap();
+    let origin = sv3(calm());
     assert!((at_rest.tension() - origin.tension()).abs() < 1e-6 * origin.tension());
     assert!(sim.wing_angles()[..3].iter().all(|&w| w == 0.1));
     assert!(sim.wing_angles()[3..].iter().all(|&w| w == -0.1));
@@ -363,13 +344,7 @@ fn a_start_is_at_rest_at_its_pose_and_a_saved_state_continues_bitwise() {
 
 #[test]
 fn a_sea_in_other_water_is_refused_naming_the_field() {
-    let mut sim = TetheredSimulator::new(
-        TetheredParams::sv3(),
-        calm(),
-        CurrentParams::default(),
-        0.01,
-    )
-    .unwrap();
+    let mut sim = sv3(calm());
     let other = SeaParams {
         gravity_m_s2: 9.78,
         ..jonswap(1.0, 6.0)
