@@ -261,3 +261,153 @@ fn the_fast_ids_are_bitwise_the_same_across_kernels_and_threads() {
         assert_eq!(run(Kernel::Scalar, 2), reference, "{}", id.id);
     }
 }
+
+/// A rollout of tethered id `index` from `seed` (sensor noise on, 120-step episodes, a
+/// state saved at step 100 and put back at step 150) hashed as [`id_hash`] hashes one.
+fn tethered_hash(index: usize, seed: u64) -> u64 {
+    use waveglider_env::tethered::TETHERED_IDS;
+    let mut config = TETHERED_IDS[index].defaults();
+    config.sensor_noise = 1.0;
+    config.max_episode_steps = 120;
+    let mut env: Env<waveglider_sim::vehicle::tethered::TetheredSimulator> =
+        Env::build(Arc::new(config)).unwrap();
+    let mut obs = [0.0f32; 64];
+    let n = env.obs_dim();
+    let a = env.action_dim();
+    env.reset(Some(seed), &ResetOptions::default(), &mut obs[..n])
+        .unwrap();
+    let mut hash = 0xcbf2_9ce4_8422_2325;
+    let mut saved = None;
+    for t in 0..260usize {
+        if t == 100 {
+            saved = Some(env.state());
+        }
+        if t == 150 {
+            env.set_state(saved.as_ref().unwrap()).unwrap();
+            env.observe(&mut obs[..n]);
+        }
+        let x = (t * 13 + seed as usize * 7) as f32;
+        let action: Vec<f32> = (0..a)
+            .map(|k| (x * (0.31 + 0.07 * k as f32)).sin())
+            .collect();
+        let info = env.step(&action, &mut obs[..n]).unwrap();
+        for v in &obs[..n] {
+            fnv(&mut hash, u64::from(v.to_bits()));
+        }
+        for v in [info.reward, info.progress_m, info.energy_j, info.distance_m] {
+            fnv(&mut hash, v.to_bits());
+        }
+        for v in info.terms {
+            fnv(&mut hash, v.to_bits());
+        }
+        fnv(&mut hash, u64::from(info.waypoint));
+        fnv(&mut hash, u64::from(info.termination.code()));
+        fnv(&mut hash, u64::from(info.elapsed_steps));
+        if info.terminated || info.truncated {
+            env.reset(None, &ResetOptions::default(), &mut obs[..n])
+                .unwrap();
+            for v in &obs[..n] {
+                fnv(&mut hash, u64::from(v.to_bits()));
+            }
+        }
+    }
+    hash
+}
+
+/// A hash of the platform's `f64::sin_cos` over the tethered wings' and rudder's angles and
+/// of `powf(1.5)` over its thrusts: the tethered glider's physics calls these (the paper
+/// vehicle's has its own trigonometry), so its bits are those of this platform's maths
+/// library.
+fn platform_maths() -> u64 {
+    let mut hash = 0xcbf2_9ce4_8422_2325;
+    for i in 0..4096 {
+        let (s, c) = (-1.6 + 3.2 * f64::from(i) / 4096.0).sin_cos();
+        fnv(&mut hash, s.to_bits());
+        fnv(&mut hash, c.to_bits());
+    }
+    for i in 0..1024 {
+        fnv(
+            &mut hash,
+            (20.0 * f64::from(i) / 1024.0).powf(1.5).to_bits(),
+        );
+    }
+    hash
+}
+
+/// The tethered ids' rollouts, pinned when they had landed (before their physics was
+/// written over the lane type): a change of one bit shows here and needs a new id. The
+/// hashes were recorded on x86-64 with glibc; where the platform's sin/cos or pow give other
+/// bits (`platform_maths`), so do the rollouts, and only the lane kernel's and the threads'
+/// equality below holds.
+#[test]
+fn the_tethered_ids_rollouts_are_pinned() {
+    let maths = platform_maths();
+    if maths != 0x300b_c615_cdc9_995a {
+        eprintln!(
+            "the platform's sin/cos and pow differ from the recording's ({maths:#x}): the \
+             tethered ids' pinned hashes do not apply here"
+        );
+        return;
+    }
+    let expected: [(&str, u64, u64); 3] = [
+        (
+            "WaveGliderTethered-v0",
+            0xfa22_da7e_76a5_f670,
+            0xd7ab_0bc4_4cde_536c,
+        ),
+        (
+            "WaveGliderTetheredWaypoint-v0",
+            0x81cf_a5c2_5485_8da9,
+            0x0e84_f22b_7c51_7063,
+        ),
+        (
+            "WaveGliderTetheredStation-v0",
+            0xe685_6396_c03c_8fdc,
+            0xc386_de7c_22e5_62ea,
+        ),
+    ];
+    let got: Vec<(&str, u64, u64)> = expected
+        .iter()
+        .enumerate()
+        .map(|(i, (id, _, _))| (*id, tethered_hash(i, 3), tethered_hash(i, 11)))
+        .collect();
+    for (e, g) in expected.iter().zip(&got) {
+        assert_eq!(e, g, "{got:#x?}");
+    }
+}
+
+/// The tethered ids step bitwise the same on the scalar and the lane kernel and on any
+/// thread count (their packs sum each lane's sea in lanes).
+#[test]
+fn the_tethered_ids_are_bitwise_the_same_across_kernels_and_threads() {
+    use waveglider_env::batch::{AutoresetMode, Batch, Kernel};
+    use waveglider_env::tethered::TETHERED_IDS;
+    use waveglider_sim::vehicle::tethered::TetheredSimulator;
+    for id in TETHERED_IDS.iter() {
+        let mut config = id.defaults();
+        config.sensor_noise = 1.0;
+        config.max_episode_steps = 25;
+        let run = |kernel: Kernel, threads: usize| {
+            let mut batch: Batch<TetheredSimulator> =
+                Batch::build(config.clone(), 7, threads, AutoresetMode::NextStep).unwrap();
+            batch.set_kernel(kernel);
+            batch
+                .reset(Some(4), &ResetOptions::default(), None)
+                .unwrap();
+            let a = batch.action_dim();
+            let mut trace = Vec::new();
+            for t in 0..40usize {
+                let actions: Vec<f32> = (0..7 * a)
+                    .map(|i| (((i * 13 + t * 7) % 29) as f32 / 14.0) - 1.0)
+                    .collect();
+                batch.step(&actions).unwrap();
+                trace.extend(batch.observations().iter().map(|v| v.to_bits()));
+            }
+            trace
+        };
+        let reference = run(Kernel::Scalar, 1);
+        assert_eq!(run(Kernel::Auto, 1), reference, "{}", id.id);
+        assert_eq!(run(Kernel::Auto, 2), reference, "{}", id.id);
+        assert_eq!(run(Kernel::Scalar, 2), reference, "{}", id.id);
+    }
+}
