@@ -84,9 +84,24 @@ def test_a_saved_state_continues_bitwise_and_a_batch_equals_its_single_envs(env_
         assert np.array_equal(obs, np.stack([s[0] for s in stepped]))
         assert np.array_equal(rewards, [s[1] for s in stepped])
     batch.close()
-    # No lane kernel: "auto" runs the scalar path, and says so.
+    # The lane kernel (the batch above ran it): "auto" resolves as the paper vehicle's does,
+    # and "scalar" steps one env after another, to the same bits.
     core = waveglider._core.Batch(2, env_id=env_id, kernel="auto")
-    assert core.kernel == "auto" and core.kernel_resolved == "scalar"
+    paper = waveglider._core.Batch(2, env_id="WaveGliderWings-v2", kernel="auto")
+    assert core.kernel == "auto" and core.kernel_resolved == paper.kernel_resolved
+    assert core.kernel_resolved.endswith(" x4")
+    scalar = WaveGliderVectorEnv(3, env_id=env_id, num_threads=1, kernel="scalar")
+    obs_scalar, _ = scalar.reset(seed=20)
+    assert np.array_equal(obs_scalar, np.stack(rows))
+    for a in actions[:8]:
+        obs_scalar, *_ = scalar.step(np.tile(a, (3, 1)))
+    lanes = WaveGliderVectorEnv(3, env_id=env_id, num_threads=1, kernel="auto")
+    lanes.reset(seed=20)
+    for a in actions[:8]:
+        obs_lanes, *_ = lanes.step(np.tile(a, (3, 1)))
+    assert np.array_equal(obs_scalar, obs_lanes)
+    scalar.close()
+    lanes.close()
 
 
 def test_the_autopilot_holds_the_sub_s_course_against_the_waves():

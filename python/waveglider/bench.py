@@ -321,22 +321,22 @@ def print_env_bench(results: dict[str, Any]) -> None:
         f"waveglider {waveglider.__version__}, {os.cpu_count()} cores; env steps/s (per core), "
         "physics steps/s per core, real-time factor per core"
     )
-    head = f"{'id':<24} {'N':>5} {'thr':>3} {'kernel':<6} {'env/s':>9} {'per core':>9} "
+    head = f"{'id':<29} {'N':>5} {'thr':>3} {'kernel':<6} {'env/s':>9} {'per core':>9} "
     print(head + f"{'phys/s/core':>12} {'RTF/core':>9}")
     for env_id, entry in results.items():
         for row in entry["runs"].values():
             print(
-                f"{env_id:<24} {row['num_envs']:>5} {row['threads']:>3} {row['kernel']:<6} "
+                f"{env_id:<29} {row['num_envs']:>5} {row['threads']:>3} {row['kernel']:<6} "
                 f"{row['env_steps_per_s']:>9,.0f} {row['env_steps_per_s_per_core']:>9,.0f} "
                 f"{row['physics_steps_per_s_per_core']:>12,.0f} "
                 f"{row['real_time_factor_per_core']:>9,.0f}"
             )
         for key, gain in entry["lane_gain"].items():
-            print(f"{env_id:<24} lane kernel / scalar at {key}: {gain:.2f}x")
+            print(f"{env_id:<29} lane kernel / scalar at {key}: {gain:.2f}x")
         if "ppo_env_share" in entry:
             share = entry["ppo_env_share"]
             text = "n/a" if share is None else f"{100 * share:.0f} %"
-            print(f"{env_id:<24} env share of SB3 PPO wall time (N=16, 2 threads): {text}")
+            print(f"{env_id:<29} env share of SB3 PPO wall time (N=16, 2 threads): {text}")
 
 
 def main(argv: list[str] | None = None) -> dict[str, Any]:

@@ -11,6 +11,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use waveglider_sim::model::Perturbation;
 use waveglider_sim::params::{CurrentParams, SeaParams};
 use waveglider_sim::sea::Sea;
+use waveglider_sim::simd::kernel::{self, LANES, PackResults};
 use waveglider_sim::vehicle::tethered::physics::{
     FLOAT_ATTITUDE, FLOAT_RATE, FLOAT_VELOCITY, SUB_RATE, THRUST, WING_ANGLES, WING_RATES,
 };
@@ -172,6 +173,7 @@ fn rpy(sim: &TetheredSimulator) -> [f64; 3] {
 impl Body for TetheredSimulator {
     type State = Carried;
     type Config = TetheredVehicle;
+    const LANE_KERNEL: bool = true;
 
     fn build(config: &ConfigOf<Self>) -> Result<Self, ConfigError> {
         let v = &config.vehicle;
@@ -302,6 +304,9 @@ impl Body for TetheredSimulator {
     }
     fn set_state(&mut self, state: Carried) -> Result<(), SimError> {
         TetheredSimulator::set_state(self, state)
+    }
+    fn step_pack(bodies: &mut [Option<&mut Self>; LANES], n: usize) -> PackResults {
+        kernel::step_tethered_pack(bodies, n)
     }
 }
 

@@ -1,7 +1,8 @@
 //! The hot path allocates nothing in the project's code, and the thread pool's queue only
 //! amortised blocks, counted by a global allocator on every thread:
-//! - `Simulator::step` and `Env::step` (through episode ends and their resets) run on the
-//!   test's own thread and make exactly zero allocations: that is deterministic;
+//! - `Simulator::step` and `Env::step` (through episode ends and their resets), and the
+//!   tethered glider's step, pack step and envs, run on the test's own thread and make
+//!   exactly zero allocations: that is deterministic;
 //! - a batch step hands its work to rayon, whose job queues are linked blocks that grow as
 //!   jobs are pushed (about one small block per 63 jobs injected into the pool) and whose
 //!   work-stealing depends on scheduling. What is asserted there cannot fail from scheduling
@@ -167,4 +168,56 @@ fn physics_env_and_batch_steps_do_not_allocate() {
             "Batch::step_into on {threads} thread(s): {count} allocations in {STEPS} steps"
         );
     }
+}
+
+/// The tethered glider's step, alone and in the lane kernel's packs (after the first pack
+/// step on this thread, which sizes its table of sea components), and its envs' steps
+/// through resets allocate nothing.
+#[test]
+fn the_tethered_gliders_steps_do_not_allocate() {
+    use waveglider_env::tethered::TETHERED_IDS;
+    use waveglider_sim::simd::kernel;
+    use waveglider_sim::vehicle::tethered::TetheredSimulator;
+    let mut envs: Vec<Env<TetheredSimulator>> = Vec::new();
+    for id in &TETHERED_IDS {
+        let mut config = id.defaults();
+        config.max_episode_steps = 4;
+        config.sensor_noise = 1.0;
+        let mut env: Env<TetheredSimulator> = Env::build(Arc::new(config)).unwrap();
+        let mut obs = [0.0f32; 32];
+        let n = env.obs_dim();
+        env.reset(Some(3), &ResetOptions::default(), &mut obs[..n])
+            .unwrap();
+        let action = vec![0.2f32; env.action_dim()];
+        env.step(&action, &mut obs[..n]).unwrap();
+        let count = allocations_here(|| {
+            for _ in 0..12 {
+                let info = env.step(&action, &mut obs[..n]).unwrap();
+                if info.terminated || info.truncated {
+                    env.reset(None, &ResetOptions::default(), &mut obs[..n])
+                        .unwrap();
+                }
+            }
+        });
+        assert_eq!(count, 0, "{} step and reset", id.id);
+        envs.push(env);
+    }
+    let mut sims: Vec<TetheredSimulator> = (0..4)
+        .map(|k| envs[k % envs.len()].simulator().clone())
+        .collect();
+    let count = allocations_here(|| sims[0].step(200).unwrap());
+    assert_eq!(count, 0, "TetheredSimulator::step");
+    let step_pack = |sims: &mut Vec<TetheredSimulator>, n: usize| {
+        let mut it = sims.iter_mut();
+        let mut pack: [Option<&mut TetheredSimulator>; 4] = std::array::from_fn(|_| it.next());
+        for r in kernel::step_tethered_pack(&mut pack, n)
+            .into_iter()
+            .flatten()
+        {
+            r.unwrap();
+        }
+    };
+    step_pack(&mut sims, 1);
+    let count = allocations_here(|| step_pack(&mut sims, 200));
+    assert_eq!(count, 0, "the tethered pack step");
 }

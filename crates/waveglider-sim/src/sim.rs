@@ -500,7 +500,7 @@ pub(crate) fn step_pack_with<L: Lane4>(
 
 thread_local! {
     /// The lane kernel's interleaved sea components ([`LaneTable`]), one per thread.
-    static LANE_TABLE: std::cell::RefCell<LaneTable> = std::cell::RefCell::new(LaneTable::default());
+    pub(crate) static LANE_TABLE: std::cell::RefCell<LaneTable> = std::cell::RefCell::new(LaneTable::default());
 }
 
 /// What the paper vehicle's physical envelope bounds, as a divergence names it.

@@ -256,38 +256,38 @@ pub struct LocalFlow<T: Lane = f64> {
     pub gradient: Matrix3<T>,
 }
 
-impl LocalFlow<f64> {
+impl<T: Lane> LocalFlow<T> {
     /// The surface height above `p + d` to second order (m): a float's columns a metre
     /// apart see waves a few metres long, which the slope alone would not average out.
     #[inline(always)]
-    pub fn height_at(&self, d: &Vector3<f64>) -> f64 {
+    pub fn height_at(&self, d: &Vector3<T>) -> T {
         let [cxx, cxy, cyy] = self.curvature;
         self.flow.height
             + self.slope[0] * d.x
             + self.slope[1] * d.y
-            + 0.5 * (cxx * d.x * d.x + cyy * d.y * d.y)
+            + T::splat(0.5) * (cxx * d.x * d.x + cyy * d.y * d.y)
             + cxy * d.x * d.y
     }
 
     /// The water's velocity at `p + d` to first order (m/s, current included).
     #[inline(always)]
-    pub fn velocity_at(&self, d: &Vector3<f64>) -> Vector3<f64> {
-        self.flow.velocity + self.gradient * d
+    pub fn velocity_at(&self, d: &Vector3<T>) -> Vector3<T> {
+        self.flow.velocity + crate::simd::mat_vec(&self.gradient, d)
     }
 
     /// The local flow at `p + d` and `τ` seconds later, from this one: the height to second
     /// order in d and τ, the velocity to first order in d and second in τ, the acceleration
     /// and the slope to first order in both; the curvature, the gradient and the rates held.
     #[inline(always)]
-    pub fn shifted(&self, d: &Vector3<f64>, tau: f64) -> LocalFlow {
+    pub fn shifted(&self, d: &Vector3<T>, tau: T) -> LocalFlow<T> {
         let [cxx, cxy, cyy] = self.curvature;
         let a = &self.flow.acceleration;
-        let half = 0.5 * tau * tau;
+        let half = T::splat(0.5) * tau * tau;
         LocalFlow {
             flow: FlowSample {
                 height: self.height_at(d) + self.rate * tau + self.rate2 * half,
-                velocity: self.velocity_at(d) + a * tau + self.jerk * half,
-                acceleration: a + self.jerk * tau,
+                velocity: self.velocity_at(d) + scaled(a, tau) + scaled(&self.jerk, half),
+                acceleration: a + scaled(&self.jerk, tau),
             },
             slope: [
                 self.slope[0] + cxx * d.x + cxy * d.y + self.slope_rate[0] * tau,
@@ -298,26 +298,77 @@ impl LocalFlow<f64> {
     }
 }
 
-/// The sums over the components that make a [`LocalFlow`], four components at a time in
-/// lanes (the lanes added in a fixed order at the end).
-#[derive(Debug, Clone, Copy)]
-struct LocalSums {
-    elevation: F64x4,
-    velocity: [F64x4; 3],
-    acceleration: [F64x4; 3],
-    slope: [F64x4; 2],
-    curvature: [F64x4; 3],
-    rate: F64x4,
-    rate2: F64x4,
-    slope_rate: [F64x4; 2],
-    jerk: [F64x4; 3],
-    /// ∂u_x/∂x, ∂u_x/∂y, ∂u_y/∂y, ∂u_z/∂x, ∂u_z/∂y.
-    gradient: [F64x4; 5],
+/// v s, component by component (nalgebra's `v * s`).
+#[inline(always)]
+fn scaled<T: Lane>(v: &Vector3<T>, s: T) -> Vector3<T> {
+    Vector3::new(v.x * s, v.y * s, v.z * s)
 }
 
-impl Default for LocalSums {
+/// A pair chosen per lane.
+#[inline(always)]
+fn pick2<T: Lane>(m: T::Mask, x: [T; 2], y: [T; 2]) -> [T; 2] {
+    [T::select(m, x[0], y[0]), T::select(m, x[1], y[1])]
+}
+
+impl<T: Lane> Select<T> for LocalFlow<T> {
+    #[inline(always)]
+    fn select(m: T::Mask, a: Self, b: Self) -> Self {
+        LocalFlow {
+            flow: Select::select(m, a.flow, b.flow),
+            slope: pick2(m, a.slope, b.slope),
+            curvature: [
+                T::select(m, a.curvature[0], b.curvature[0]),
+                T::select(m, a.curvature[1], b.curvature[1]),
+                T::select(m, a.curvature[2], b.curvature[2]),
+            ],
+            rate: T::select(m, a.rate, b.rate),
+            rate2: T::select(m, a.rate2, b.rate2),
+            slope_rate: pick2(m, a.slope_rate, b.slope_rate),
+            jerk: Select::select(m, a.jerk, b.jerk),
+            gradient: Select::select(m, a.gradient, b.gradient),
+        }
+    }
+}
+
+crate::simd::pack_fields!(FlowSample {
+    height,
+    velocity,
+    acceleration
+});
+
+crate::simd::pack_fields!(LocalFlow {
+    flow,
+    slope,
+    curvature,
+    rate,
+    rate2,
+    slope_rate,
+    jerk,
+    gradient
+});
+
+/// The sums over the components that make a [`LocalFlow`]: for one env four components at a
+/// time in lanes (`S` = [`F64x4`], the lanes added in a fixed order at the end), or for a pack
+/// of envs one accumulator per component residue j mod 4, each lane its own env's
+/// (`S` the pack's lane type, the four added in the same order).
+#[derive(Debug, Clone, Copy)]
+struct LocalSums<S: Lane> {
+    elevation: S,
+    velocity: [S; 3],
+    acceleration: [S; 3],
+    slope: [S; 2],
+    curvature: [S; 3],
+    rate: S,
+    rate2: S,
+    slope_rate: [S; 2],
+    jerk: [S; 3],
+    /// ∂u_x/∂x, ∂u_x/∂y, ∂u_y/∂y, ∂u_z/∂x, ∂u_z/∂y.
+    gradient: [S; 5],
+}
+
+impl<S: Lane> Default for LocalSums<S> {
     fn default() -> Self {
-        let z = F64x4::zero();
+        let z = S::zero();
         LocalSums {
             elevation: z,
             velocity: [z; 3],
@@ -333,24 +384,47 @@ impl Default for LocalSums {
     }
 }
 
-/// Four components (or one, the others zero): amplitude a, `speed` = a ω, ω, the wavenumber
-/// vector (k_x, k_y), the direction (cos β, sin β).
-#[derive(Debug, Clone, Copy)]
-struct Components4 {
-    amplitude: F64x4,
-    speed: F64x4,
-    omega: F64x4,
-    kx: F64x4,
-    ky: F64x4,
-    cos_dir: F64x4,
-    sin_dir: F64x4,
+impl<S: Lane> LocalSums<S> {
+    /// Every field of `self` and `o` through `f`, field by field.
+    #[inline(always)]
+    fn zip_with(&self, o: &Self, f: impl Fn(S, S) -> S) -> Self {
+        fn each<S: Copy, const N: usize>(a: [S; N], b: [S; N], f: &impl Fn(S, S) -> S) -> [S; N] {
+            std::array::from_fn(|i| f(a[i], b[i]))
+        }
+        LocalSums {
+            elevation: f(self.elevation, o.elevation),
+            velocity: each(self.velocity, o.velocity, &f),
+            acceleration: each(self.acceleration, o.acceleration, &f),
+            slope: each(self.slope, o.slope, &f),
+            curvature: each(self.curvature, o.curvature, &f),
+            rate: f(self.rate, o.rate),
+            rate2: f(self.rate2, o.rate2),
+            slope_rate: each(self.slope_rate, o.slope_rate, &f),
+            jerk: each(self.jerk, o.jerk, &f),
+            gradient: each(self.gradient, o.gradient, &f),
+        }
+    }
 }
 
-impl LocalSums {
+/// Four components (or one, the others zero) of one env, or one component of each env of a
+/// pack: amplitude a, `speed` = a ω, ω, the wavenumber vector (k_x, k_y), the direction
+/// (cos β, sin β).
+#[derive(Debug, Clone, Copy)]
+struct Components4<S: Lane> {
+    amplitude: S,
+    speed: S,
+    omega: S,
+    kx: S,
+    ky: S,
+    cos_dir: S,
+    sin_dir: S,
+}
+
+impl<S: Lane> LocalSums<S> {
     /// Four components' parts, with (sin θ, cos θ) of their phases and their attenuation at
     /// the point.
     #[inline(always)]
-    fn add(&mut self, c: &Components4, s: F64x4, cs: F64x4, decay: F64x4) {
+    fn add(&mut self, c: &Components4<S>, s: S, cs: S, decay: S) {
         let fall = c.amplitude * cs;
         self.elevation += fall;
         let rise = c.amplitude * s;
@@ -387,45 +461,110 @@ impl LocalSums {
         self.gradient[3] -= oc * c.kx;
         self.gradient[4] -= oc * c.ky;
     }
+}
 
-    /// The local flow these sums make; `below`: the point is below the mean level (there
-    /// ∂u/∂z = −k u per component, which closes G by symmetry and ∇·u = 0).
+impl LocalSums<F64x4> {
+    /// The local flow these sums make; `below`: the point is below the mean level.
     fn finish(&self, below: bool) -> LocalFlow {
-        let sum = |v: F64x4| (v.0[0] + v.0[1]) + (v.0[2] + v.0[3]);
-        let g = self.gradient.map(sum);
-        let [vx, vy, vz] = self.velocity.map(sum);
-        let [ax, ay, az] = self.acceleration.map(sum);
-        let gradient = if below {
-            Matrix3::new(
-                g[0],
-                g[1],
-                g[3],
-                g[1],
-                g[2],
-                g[4],
-                g[3],
-                g[4],
-                -(g[0] + g[2]),
-            )
-        } else {
-            Matrix3::new(g[0], g[1], 0.0, g[1], g[2], 0.0, g[3], g[4], 0.0)
-        };
-        LocalFlow {
-            flow: FlowSample {
-                height: -sum(self.elevation),
-                velocity: Vector3::new(vx, vy, vz),
-                acceleration: Vector3::new(ax, ay, az),
-            },
-            slope: self.slope.map(sum),
-            curvature: self.curvature.map(sum),
-            rate: sum(self.rate),
-            rate2: sum(self.rate2),
-            slope_rate: self.slope_rate.map(sum),
-            jerk: Vector3::from(self.jerk.map(sum)),
-            gradient,
-        }
+        flow_of(self, below, |v: F64x4| {
+            (v.0[0] + v.0[1]) + (v.0[2] + v.0[3])
+        })
     }
 }
+
+/// The local flow of summed `sums` (each field's total read by `total`); `below`: the point
+/// is below the mean level (there ∂u/∂z = −k u per component, which closes G by symmetry and
+/// ∇·u = 0).
+#[inline(always)]
+fn flow_of<S: Lane, T: Lane>(
+    sums: &LocalSums<S>,
+    below: T::Mask,
+    total: impl Fn(S) -> T,
+) -> LocalFlow<T> {
+    let g = sums.gradient.map(&total);
+    let [vx, vy, vz] = sums.velocity.map(&total);
+    let [ax, ay, az] = sums.acceleration.map(&total);
+    let z = T::zero();
+    let closed = Matrix3::new(
+        g[0],
+        g[1],
+        g[3],
+        g[1],
+        g[2],
+        g[4],
+        g[3],
+        g[4],
+        -(g[0] + g[2]),
+    );
+    let open = Matrix3::new(g[0], g[1], z, g[1], g[2], z, g[3], g[4], z);
+    LocalFlow {
+        flow: FlowSample {
+            height: -total(sums.elevation),
+            velocity: Vector3::new(vx, vy, vz),
+            acceleration: Vector3::new(ax, ay, az),
+        },
+        slope: sums.slope.map(&total),
+        curvature: sums.curvature.map(&total),
+        rate: total(sums.rate),
+        rate2: total(sums.rate2),
+        slope_rate: sums.slope_rate.map(&total),
+        jerk: Vector3::from(sums.jerk.map(&total)),
+        gradient: Select::select(below, closed, open),
+    }
+}
+
+/// The local flow at `p`, `t` in every lane of a pack whose seas are all spectral (`s`),
+/// current not included: each lane bitwise its own env's [`Sea::local_flow`] before the
+/// current (component j into accumulator j mod 4, the packs of four in turn, a lane's padded
+/// last pack added as its own sum adds it, a lane whose sea has fewer packs kept by a select,
+/// the four accumulators added as (s₀ + s₁) + (s₂ + s₃)).
+#[inline(always)]
+pub(crate) fn local_flow_lanes<L: Lane4>(
+    s: &super::lanes::SpectralPack<'_, L>,
+    p: &Vector3<L>,
+    t: L,
+) -> LocalFlow<L> {
+    use super::lanes::{exact_lanes, live_lanes, sin_cos_masked};
+    let exact = exact_lanes(s, p, t);
+    let any_exact = L::any(exact);
+    let depth = p.z.max(L::zero());
+    let mut acc = [LocalSums::<L>::default(); WIDTH_SUMS];
+    for g in 0..s.packs {
+        let live = live_lanes::<L>(&s.lane_packs, g);
+        let all = L::all(live);
+        let group = &s.table[g * WIDTH_SUMS..(g + 1) * WIDTH_SUMS];
+        for (a, c) in acc.iter_mut().zip(group) {
+            let v = L::from_array;
+            let theta = v(c.kx) * p.x + v(c.ky) * p.y - v(c.omega) * t + v(c.phase);
+            let (sin, cos) = sin_cos_masked(theta, exact, any_exact);
+            let four = Components4 {
+                amplitude: v(c.amplitude),
+                speed: v(c.speed),
+                omega: v(c.omega),
+                kx: v(c.kx),
+                ky: v(c.ky),
+                cos_dir: v(c.cos_dir),
+                sin_dir: v(c.sin_dir),
+            };
+            let decay = exp_neg(-v(c.k) * depth);
+            if all {
+                a.add(&four, sin, cos, decay);
+            } else {
+                let mut next = *a;
+                next.add(&four, sin, cos, decay);
+                *a = next.zip_with(a, |n, o| L::select(live, n, o));
+            }
+        }
+    }
+    let [a0, a1, a2, a3] = acc;
+    let total = a0
+        .zip_with(&a1, |x, y| x + y)
+        .zip_with(&a2.zip_with(&a3, |x, y| x + y), |x, y| x + y);
+    flow_of(&total, p.z.gt(L::zero()), |v| v)
+}
+
+/// Accumulators of a pack's local sum: one per component residue mod 4.
+const WIDTH_SUMS: usize = crate::simd::WIDTH;
 
 impl Sea {
     /// The water near `p` at `t` ([`LocalFlow`]): one pass over the components, each one's

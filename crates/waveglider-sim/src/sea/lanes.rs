@@ -79,6 +79,18 @@ impl LaneTable {
         (Self::fill_components(&mut self.components, seas), tracking)
     }
 
+    /// Fills the table with the components of `seas` (no allocation once it has held as
+    /// many) and returns its view when every one of them is spectral.
+    pub(crate) fn fill_spectral<'a, L: Lane4>(
+        &'a mut self,
+        seas: [&Sea; WIDTH],
+    ) -> Option<SpectralPack<'a, L>> {
+        if !seas.iter().all(|s| s.params.kind.is_spectral()) {
+            return None;
+        }
+        Self::fill_components(&mut self.components, seas)
+    }
+
     fn fill_components<'a, L: Lane4>(
         table: &'a mut Vec<LaneComponent>,
         seas: [&Sea; WIDTH],

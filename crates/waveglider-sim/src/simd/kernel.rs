@@ -1,5 +1,6 @@
-//! The lane kernel: [`step_pack`] steps up to four simulators at once, one env per lane,
-//! on the best instruction set this CPU has, picked once at run time:
+//! The lane kernel: [`step_pack`] steps up to four simulators at once, one env per lane
+//! ([`step_tethered_pack`] four tethered gliders), on the best instruction set this CPU has,
+//! picked once at run time:
 //!
 //! - [`Isa::Avx2`]: the generic physics on `avx2::Avx4`, a lane type whose operations are
 //!   the AVX instructions themselves (four lanes in one 256-bit register), with the pack step
@@ -18,8 +19,9 @@
 //! only after `is_x86_feature_detected!("avx2")` returned true in this process. They are
 //! inside `avx2`: the operations of `Avx4` (values of that type are created only inside
 //! the AVX2 pack step) and its `#[target_feature(enable = "avx2")]` functions. The only
-//! ways in, `avx2::run`, `avx2::step` and `avx2::split_step`, assert the CPU check before they call them, and the
-//! kernel selects them only when the check holds.
+//! ways in, `avx2::run`, `avx2::step`, `avx2::split_step`, `avx2::run_tethered` and
+//! `avx2::tethered_step`, assert the CPU check before they call them, and the kernel selects
+//! them only when the check holds.
 #![allow(unsafe_code)]
 
 use crate::integrator::rk4::rk4_lanes;
@@ -29,6 +31,8 @@ pub use crate::sim::PackResults;
 use crate::sim::{Simulator, step_pack_with};
 use crate::vehicle::paper::coords::Coordinates;
 use crate::vehicle::paper::stage::{Actuators, PackSteps, derivative_pack, rk4_split_pack};
+use crate::vehicle::tethered::water::{NearWaterPack, PackSeas};
+use crate::vehicle::tethered::{self, TetheredSimulator};
 
 use super::{F64x4, Mask4, WIDTH};
 
@@ -106,6 +110,68 @@ pub fn step_pack_on(
     }
 }
 
+/// Steps each present tethered glider `n` physics steps, packed in lanes, on [`selected`]'s
+/// instruction set. Each lane's result and final state are bitwise those of
+/// [`TetheredSimulator::step`]`(n)` on that glider alone.
+pub fn step_tethered_pack(
+    sims: &mut [Option<&mut TetheredSimulator>; WIDTH],
+    n: usize,
+) -> PackResults {
+    step_tethered_pack_on(selected(), sims, n).expect("the selected instruction set is available")
+}
+
+/// [`step_tethered_pack`] on a given instruction set; None when this CPU cannot run it.
+pub fn step_tethered_pack_on(
+    isa: Isa,
+    sims: &mut [Option<&mut TetheredSimulator>; WIDTH],
+    n: usize,
+) -> Option<PackResults> {
+    match isa {
+        Isa::Portable => Some(portable_run_tethered(sims, n)),
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 if avx2_detected() => Some(avx2::run_tethered(sims, n)),
+        Isa::Avx2 => None,
+    }
+}
+
+/// The baseline build of the tethered glider's pack step.
+#[inline(never)]
+fn portable_run_tethered(
+    sims: &mut [Option<&mut TetheredSimulator>; WIDTH],
+    n: usize,
+) -> PackResults {
+    tethered::step_pack_with::<F64x4>(sims, n, portable_tethered_step)
+}
+
+/// The baseline build of the tethered glider's physics step.
+#[inline(never)]
+fn portable_tethered_step(
+    ph: &tethered::physics::Physics,
+    seas: &PackSeas<'_, F64x4>,
+    t: F64x4,
+    y: &tethered::Coordinates<F64x4>,
+    h: F64x4,
+    a: &tethered::Actuators<F64x4>,
+) -> (tethered::Coordinates<F64x4>, Mask4) {
+    let near = NearWaterPack::new(seas, ph, t, y);
+    rk4_lanes(t, y, h, |t, y| {
+        portable_tethered_derivative(ph, &near, t, y, a)
+    })
+}
+
+/// The baseline build of the tethered glider's derivative.
+#[inline(never)]
+fn portable_tethered_derivative(
+    ph: &tethered::physics::Physics,
+    near: &NearWaterPack<'_, F64x4>,
+    t: F64x4,
+    y: &tethered::Coordinates<F64x4>,
+    a: &tethered::Actuators<F64x4>,
+) -> (tethered::Coordinates<F64x4>, Mask4) {
+    let (dy, ok, _) = tethered::physics::derivative(ph, near, t, y, a);
+    (dy, ok)
+}
+
 /// The baseline build of the pack step.
 #[inline(never)]
 fn portable_run(sims: &mut [Option<&mut Simulator>; WIDTH], n: usize) -> PackResults {
@@ -168,7 +234,10 @@ mod avx2 {
 
     use num_traits::{One, Zero};
 
-    use super::{Coordinates, PackResults, Simulator, avx2_detected, step_pack_with};
+    use super::{
+        Coordinates, NearWaterPack, PackResults, PackSeas, Simulator, TetheredSimulator,
+        avx2_detected, step_pack_with, tethered,
+    };
     use crate::integrator::rk4::rk4_lanes;
     use crate::model::Physics;
     use crate::sea::SeaPack;
@@ -517,6 +586,85 @@ mod avx2 {
         assert!(avx2_detected(), "the AVX2 kernel needs an AVX2 CPU");
         // SAFETY: the CPU supports AVX2 (asserted above).
         unsafe { step_avx2(model, sea, t, y, h, actuators) }
+    }
+
+    /// The tethered glider's physics step compiled with AVX2.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    unsafe fn tethered_step_avx2(
+        ph: &tethered::physics::Physics,
+        seas: &PackSeas<'_, Avx4>,
+        t: Avx4,
+        y: &tethered::Coordinates<Avx4>,
+        h: Avx4,
+        a: &tethered::Actuators<Avx4>,
+    ) -> (tethered::Coordinates<Avx4>, AvxMask) {
+        // Each lane's sea summed this step near its bodies, each stage shifted from it.
+        let near = NearWaterPack::new(seas, ph, t, y);
+        rk4_lanes(t, y, h, |t, y| {
+            // SAFETY: this runs inside `tethered_step_avx2`, whose caller guarantees AVX2.
+            unsafe { tethered_derivative(ph, &near, t, y, a) }
+        })
+    }
+
+    /// The tethered glider's derivative compiled with AVX2.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    unsafe fn tethered_derivative(
+        ph: &tethered::physics::Physics,
+        near: &NearWaterPack<'_, Avx4>,
+        t: Avx4,
+        y: &tethered::Coordinates<Avx4>,
+        a: &tethered::Actuators<Avx4>,
+    ) -> (tethered::Coordinates<Avx4>, AvxMask) {
+        let (dy, ok, _) = tethered::physics::derivative(ph, near, t, y, a);
+        (dy, ok)
+    }
+
+    /// [`tethered_step_avx2`] behind a safe signature, for the tethered pack step. The
+    /// kernel hands it out only after `avx2_detected()` (checked again here, once per call).
+    pub fn tethered_step(
+        ph: &tethered::physics::Physics,
+        seas: &PackSeas<'_, Avx4>,
+        t: Avx4,
+        y: &tethered::Coordinates<Avx4>,
+        h: Avx4,
+        a: &tethered::Actuators<Avx4>,
+    ) -> (tethered::Coordinates<Avx4>, AvxMask) {
+        assert!(avx2_detected(), "the AVX2 kernel needs an AVX2 CPU");
+        // SAFETY: the CPU supports AVX2 (asserted above).
+        unsafe { tethered_step_avx2(ph, seas, t, y, h, a) }
+    }
+
+    /// The tethered glider's pack step with AVX2 (its per-lane sums, packing and unpacking
+    /// compiled with AVX2 too).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    unsafe fn run_tethered_avx2(
+        sims: &mut [Option<&mut TetheredSimulator>; WIDTH],
+        n: usize,
+    ) -> PackResults {
+        tethered::step_pack_with::<Avx4>(sims, n, tethered_step)
+    }
+
+    /// [`run_tethered_avx2`] behind a safe signature, called by the kernel only after
+    /// `avx2_detected()` (and checked again here).
+    pub fn run_tethered(
+        sims: &mut [Option<&mut TetheredSimulator>; WIDTH],
+        n: usize,
+    ) -> PackResults {
+        assert!(avx2_detected(), "the AVX2 kernel needs an AVX2 CPU");
+        // SAFETY: the CPU supports AVX2 (asserted above).
+        unsafe { run_tethered_avx2(sims, n) }
     }
 
     /// [`split_step_avx2`] behind a safe signature, like [`step`].

@@ -5,9 +5,10 @@
 //! - [`params`]: its parameter table (symbol, unit, default, range, source), the SV2- and
 //!   SV3-like presets;
 //! - [`physics`]: the derived physics, the coordinates and the derivative;
-//! - this module: [`Tethered`] as the step's [`Vehicle`], and [`TetheredSimulator`], which
-//!   integrates it with RK4 through the same step as the paper's vehicle
-//!   ([`crate::step::run`], [`crate::vehicle::rk4`]) in the same [`Sea`].
+//! - this module: [`Tethered`] as the step's [`Vehicle`] (for one glider and for a pack in
+//!   lanes), and [`TetheredSimulator`], which integrates it with RK4 through the same step as
+//!   the paper's vehicle ([`crate::step::run`], [`crate::vehicle::rk4`]) in the same [`Sea`];
+//! - `pack`: its lane kernel, four gliders a pack ([`crate::simd::kernel::step_tethered_pack`]).
 //!
 //! ```
 //! use waveglider_sim::params::{CurrentParams, SeaParams};
@@ -18,9 +19,11 @@
 //! assert!(sim.tension() >= 0.0);
 //! ```
 
+mod pack;
+pub(crate) use pack::step_pack_with;
 pub mod params;
 pub mod physics;
-mod water;
+pub(crate) mod water;
 
 use nalgebra::Vector3;
 
@@ -38,7 +41,7 @@ use crate::sea::{Sea, Water};
 /// stops those of the fore and the aft wing pairs (rad, in [0, `wing.limit_max_rad`]), its
 /// thrust in [0, `thruster.max_n`] (N), its rudder in ±`rudder.max_rad` (rad).
 pub use crate::sim::Command;
-use crate::simd::Select;
+use crate::simd::{Lane, Select};
 use crate::step::{self, Stop};
 use crate::vehicle::Vehicle;
 
@@ -54,44 +57,70 @@ pub const RK4_BOUND: f64 = 2.5;
 #[derive(Debug, Clone, Copy)]
 pub struct Tethered;
 
-/// What one physics step carries to the next.
+/// What one physics step carries to the next (one glider's, or a pack's in lanes).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Carried {
+pub struct Carried<T: Lane = f64> {
     /// The integrated coordinates.
-    pub y: Coordinates,
+    pub y: Coordinates<T>,
     /// t (s).
-    pub time: f64,
+    pub time: T,
     /// The stop angles of the fore and the aft wing pairs (rad).
-    pub limits: [f64; 2],
+    pub limits: [T; 2],
     /// The rudder deflection (rad).
-    pub rudder: f64,
+    pub rudder: T,
 }
 
-impl Select<f64> for Carried {
+impl<T: Lane> Select<T> for Carried<T> {
     #[inline(always)]
-    fn select(mask: bool, a: Self, b: Self) -> Self {
-        if mask { a } else { b }
+    fn select(mask: T::Mask, a: Self, b: Self) -> Self {
+        Carried {
+            y: Select::select(mask, a.y, b.y),
+            time: T::select(mask, a.time, b.time),
+            limits: [
+                T::select(mask, a.limits[0], b.limits[0]),
+                T::select(mask, a.limits[1], b.limits[1]),
+            ],
+            rudder: T::select(mask, a.rudder, b.rudder),
+        }
     }
 }
 
+crate::simd::pack_fields!(Carried {
+    y,
+    time,
+    limits,
+    rudder
+});
+
 /// What holds through a call's physics steps.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Controls {
+pub struct Controls<T: Lane = f64> {
     /// The physics step (s).
-    pub dt: f64,
+    pub dt: T,
     /// The stop angle commands (rad).
-    pub limits: [f64; 2],
+    pub limits: [T; 2],
     /// The thrust command (N).
-    pub thrust: f64,
+    pub thrust: T,
     /// The rudder command (rad).
-    pub rudder: f64,
+    pub rudder: T,
     /// The stops' largest move in one step (rad).
-    pub stop_move: f64,
+    pub stop_move: T,
     /// The rudder's largest move in one step (rad).
-    pub rudder_move: f64,
-    /// What an accepted step may do.
+    pub rudder_move: T,
+    /// What an accepted step may do (the same for every lane of a pack: one physics).
     pub bounds: Bounds,
 }
+
+crate::simd::pack_fields!(Controls {
+    dt,
+    limits,
+    thrust,
+    rudder,
+    stop_move,
+    rudder_move
+} keep {
+    bounds
+});
 
 /// What an accepted state must be: the geometry the [`envelope`] is checked on.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -144,43 +173,57 @@ pub mod envelope {
 }
 
 #[inline(always)]
-fn toward(current: f64, command: f64, max_move: f64) -> f64 {
+fn toward<T: Lane>(current: T, command: T, max_move: T) -> T {
     current + (command - current).clamp(-max_move, max_move)
 }
 
-/// Physically possible: finite, inside [`envelope`], each body moved within its reach from
-/// `before`.
-fn physical(before: &Coordinates, x: &Carried, b: &Bounds) -> bool {
+/// Finite, per lane: v − v is 0 exactly for every finite v, NaN for NaN and ±∞.
+#[inline(always)]
+#[allow(clippy::eq_op)]
+fn finite<T: Lane>(v: T) -> T::Mask {
+    (v - v).eq_mask(T::zero())
+}
+
+/// Physically possible, per lane: finite, inside [`envelope`], each body moved within its
+/// reach from `before`.
+#[inline(always)]
+fn physical<T: Lane>(before: &Coordinates<T>, x: &Carried<T>, b: &Bounds) -> T::Mask {
     use envelope::*;
+    use physics::{norm, rotation_lanes, splat3, v3};
+    let c = T::splat;
     let y = &x.y;
-    if !(x.time.is_finite()
-        && y.iter().all(|v| v.is_finite())
-        && x.limits.iter().all(|v| v.is_finite())
-        && x.rudder.is_finite())
-    {
-        return false;
+    let mut ok = finite(x.time) & finite(x.limits[0]) & finite(x.limits[1]) & finite(x.rudder);
+    for k in 0..physics::COUNT {
+        ok = ok & finite(y[k]);
     }
-    let v3 = physics::v3;
-    let wings_ok = (0..b.pairs).all(|i| {
-        y[WING_ANGLES + i].abs() <= b.max_wing && y[WING_RATES + i].abs() <= MAX_WING_RATE_RAD_S
-    });
+    for i in 0..b.pairs {
+        ok = ok
+            & y[WING_ANGLES + i].abs().le(c(b.max_wing))
+            & y[WING_RATES + i].abs().le(c(MAX_WING_RATE_RAD_S));
+    }
     let (pf, ps) = (v3(y, FLOAT_POSITION), v3(y, SUB_POSITION));
-    let fa = pf + rotation(y, FLOAT_ATTITUDE) * b.attachments[0];
-    let sa = ps + rotation(y, SUB_ATTITUDE) * b.attachments[1];
-    let stretch = (sa - fa).norm() - b.tether_length;
-    let moved = (pf - v3(before, FLOAT_POSITION))
-        .norm()
-        .max((ps - v3(before, SUB_POSITION)).norm());
-    wings_ok
-        && v3(y, FLOAT_VELOCITY).norm() <= MAX_SPEED_M_S
-        && v3(y, SUB_VELOCITY).norm() <= MAX_SPEED_M_S
-        && v3(y, FLOAT_RATE).norm() <= MAX_RATE_RAD_S
-        && v3(y, SUB_RATE).norm() <= MAX_RATE_RAD_S
-        && pf.z.abs() <= MAX_FLOAT_HEAVE_M
-        && ps.z.abs() <= MAX_DEPTH_M
-        && stretch <= MAX_STRETCH_M
-        && moved <= b.reach
-        && y[THRUSTER_ENERGY] >= before[THRUSTER_ENERGY]
+    let fa = pf
+        + crate::simd::mat_vec(
+            &rotation_lanes(y, FLOAT_ATTITUDE).0,
+            &splat3(&b.attachments[0]),
+        );
+    let sa = ps
+        + crate::simd::mat_vec(
+            &rotation_lanes(y, SUB_ATTITUDE).0,
+            &splat3(&b.attachments[1]),
+        );
+    let stretch = norm(&(sa - fa)) - c(b.tether_length);
+    let moved =
+        norm(&(pf - v3(before, FLOAT_POSITION))).max(norm(&(ps - v3(before, SUB_POSITION))));
+    ok & norm(&v3(y, FLOAT_VELOCITY)).le(c(MAX_SPEED_M_S))
+        & norm(&v3(y, SUB_VELOCITY)).le(c(MAX_SPEED_M_S))
+        & norm(&v3(y, FLOAT_RATE)).le(c(MAX_RATE_RAD_S))
+        & norm(&v3(y, SUB_RATE)).le(c(MAX_RATE_RAD_S))
+        & pf.z.abs().le(c(MAX_FLOAT_HEAVE_M))
+        & ps.z.abs().le(c(MAX_DEPTH_M))
+        & stretch.le(c(MAX_STRETCH_M))
+        & moved.le(c(b.reach))
+        & y[THRUSTER_ENERGY].ge(before[THRUSTER_ENERGY])
 }
 
 fn rotation(y: &Coordinates, at: usize) -> nalgebra::Matrix3<f64> {
@@ -188,7 +231,8 @@ fn rotation(y: &Coordinates, at: usize) -> nalgebra::Matrix3<f64> {
 }
 
 /// The coordinates with both attitudes scaled back to unit quaternions.
-fn with_unit_attitudes(y: &Coordinates) -> Coordinates {
+#[inline(always)]
+fn with_unit_attitudes<T: Lane>(y: &Coordinates<T>) -> Coordinates<T> {
     let mut out = *y;
     for at in [FLOAT_ATTITUDE, SUB_ATTITUDE] {
         let n =
@@ -201,25 +245,29 @@ fn with_unit_attitudes(y: &Coordinates) -> Coordinates {
     out
 }
 
-/// The tethered glider as the step's vehicle, on one lane (`f64`; its physics is not written
-/// over the lane type yet, so it has no lane kernel).
-impl Vehicle<f64> for Tethered {
+/// The tethered glider as the step's vehicle, for one glider (`f64`) or a pack of them in
+/// lanes (the lane kernel, [`pack`]).
+impl<T: Lane> Vehicle<T> for Tethered {
     type Physics = Physics;
-    type Coordinates = Coordinates;
-    type Carried = Carried;
-    type Controls = Controls;
-    type Actuators = Actuators;
+    type Coordinates = Coordinates<T>;
+    type Carried = Carried<T>;
+    type Controls = Controls<T>;
+    type Actuators = Actuators<T>;
 
-    fn time(x: &Carried) -> f64 {
+    #[inline(always)]
+    fn time(x: &Carried<T>) -> T {
         x.time
     }
-    fn coordinates(x: &Carried) -> &Coordinates {
+    #[inline(always)]
+    fn coordinates(x: &Carried<T>) -> &Coordinates<T> {
         &x.y
     }
-    fn dt(c: &Controls) -> f64 {
+    #[inline(always)]
+    fn dt(c: &Controls<T>) -> T {
         c.dt
     }
-    fn actuate(x: &Carried, c: &Controls) -> Actuators {
+    #[inline(always)]
+    fn actuate(x: &Carried<T>, c: &Controls<T>) -> Actuators<T> {
         Actuators {
             limits: [
                 toward(x.limits[0], c.limits[0], c.stop_move),
@@ -229,7 +277,13 @@ impl Vehicle<f64> for Tethered {
             rudder: toward(x.rudder, c.rudder, c.rudder_move),
         }
     }
-    fn advance(x: &Carried, c: &Controls, a: &Actuators, y: &Coordinates) -> Carried {
+    #[inline(always)]
+    fn advance(
+        x: &Carried<T>,
+        c: &Controls<T>,
+        a: &Actuators<T>,
+        y: &Coordinates<T>,
+    ) -> Carried<T> {
         Carried {
             y: with_unit_attitudes(y),
             time: x.time + c.dt,
@@ -237,17 +291,19 @@ impl Vehicle<f64> for Tethered {
             rudder: a.rudder,
         }
     }
-    fn accepted(x: &Carried, next: &Carried, c: &Controls) -> bool {
+    #[inline(always)]
+    fn accepted(x: &Carried<T>, next: &Carried<T>, c: &Controls<T>) -> T::Mask {
         physical(&x.y, next, &c.bounds)
     }
-    fn derivative<W: Water<f64>>(
+    #[inline(always)]
+    fn derivative<W: Water<T>>(
         physics: &Physics,
         sea: &W,
-        t: f64,
-        y: &Coordinates,
-        a: &Actuators,
-    ) -> (Coordinates, bool) {
-        let (dy, ok, _) = physics::derivative(physics, sea, t, y, a);
+        t: T,
+        y: &Coordinates<T>,
+        a: &Actuators<T>,
+    ) -> (Coordinates<T>, T::Mask) {
+        let (dy, ok, _) = physics::derivative(physics, &physics::Through(sea), t, y, a);
         (dy, ok)
     }
 }
@@ -454,29 +510,24 @@ impl TetheredSimulator {
         range("thruster_energy", y[THRUSTER_ENERGY], 0.0, f64::MAX)?;
         range("thrust", y[THRUST], 0.0, p.thrust_max)?;
         for (name, at) in [
-            ("float_attitude", FLOAT_ATTITUDE),
-            ("sub_attitude", SUB_ATTITUDE),
+            ("|float_attitude|", FLOAT_ATTITUDE),
+            ("|sub_attitude|", SUB_ATTITUDE),
         ] {
             let n = (y[at] * y[at]
                 + y[at + 1] * y[at + 1]
                 + y[at + 2] * y[at + 2]
                 + y[at + 3] * y[at + 3])
                 .sqrt();
-            range(&format!("|{name}|"), n, 1.0 - 1e-9, 1.0 + 1e-9)?;
+            range(name, n, 1.0 - 1e-9, 1.0 + 1e-9)?;
         }
+        // The pairs this preset lacks (named only when one is not zero: a checked state
+        // allocates nothing).
         for i in self.physics.pairs..MAX_PAIRS {
-            range(
-                &format!("coordinates[{}]", WING_ANGLES + i),
-                y[WING_ANGLES + i],
-                0.0,
-                0.0,
-            )?;
-            range(
-                &format!("coordinates[{}]", WING_RATES + i),
-                y[WING_RATES + i],
-                0.0,
-                0.0,
-            )?;
+            for k in [WING_ANGLES + i, WING_RATES + i] {
+                if y[k] != 0.0 {
+                    range(&format!("coordinates[{k}]"), y[k], 0.0, 0.0)?;
+                }
+            }
         }
         let mut bounds = Bounds::of(&self.physics, self.dt);
         bounds.reach = f64::INFINITY;
@@ -593,7 +644,8 @@ impl TetheredSimulator {
             thrust_cmd: self.command.thrust,
             rudder: self.state.rudder,
         };
-        physics::derivative(&self.physics, &self.sea, self.state.time, &self.state.y, &a).2
+        let sea = physics::Through(&self.sea);
+        physics::derivative(&self.physics, &sea, self.state.time, &self.state.y, &a).2
     }
 
     /// The thruster's largest electrical power (W): its ideal power T^1.5 / √(2ρA) at
