@@ -90,6 +90,9 @@ def test_a_saved_state_continues_bitwise_and_a_batch_equals_its_single_envs(env_
     paper = waveglider._core.Batch(2, env_id="WaveGliderWings-v2", kernel="auto")
     assert core.kernel == "auto" and core.kernel_resolved == paper.kernel_resolved
     assert core.kernel_resolved.endswith(" x4")
+    # Gliders reading the water at every point do not pack, and the batch says so.
+    points = waveglider._core.Batch(2, env_id=env_id, kernel="auto", vehicle={"water": "points"})
+    assert points.kernel_resolved == "scalar"
     scalar = WaveGliderVectorEnv(3, env_id=env_id, num_threads=1, kernel="scalar")
     obs_scalar, _ = scalar.reset(seed=20)
     assert np.array_equal(obs_scalar, np.stack(rows))

@@ -247,10 +247,11 @@ impl<B: Registered> Batch<B> {
         self.kernel
     }
 
-    /// What the kernel runs on this machine for this vehicle: [`Kernel::resolved`], or
-    /// `"scalar"` for a vehicle without a lane kernel ([`Body::LANE_KERNEL`]).
+    /// What the kernel runs on this machine for these envs: [`Kernel::resolved`], or
+    /// `"scalar"` where their simulators do not step in packs ([`crate::body::Body::packs`]: a vehicle
+    /// without a lane kernel, a tethered glider reading the water at every point).
     pub fn kernel_resolved(&self) -> String {
-        if B::LANE_KERNEL {
+        if self.envs.first().is_some_and(|e| e.simulator().packs()) {
             self.kernel.resolved()
         } else {
             Kernel::Scalar.resolved()

@@ -147,6 +147,11 @@ pub trait Body: Clone + std::fmt::Debug + Send + Sync + Sized + 'static {
     fn step_pack(bodies: &mut [Option<&mut Self>; LANES], n: usize) -> PackResults {
         std::array::from_fn(|i| bodies[i].as_mut().map(|b| b.step(n)))
     }
+    /// Whether this simulator steps in the lane kernel's packs: its vehicle has one
+    /// ([`Body::LANE_KERNEL`]) and its configuration lets it (a batch's envs share theirs).
+    fn packs(&self) -> bool {
+        Self::LANE_KERNEL
+    }
 }
 
 /// The paper's hull's start height on the irregular-sea tasks (m, down): its centre 5 cm

@@ -308,6 +308,10 @@ impl Body for TetheredSimulator {
     fn step_pack(bodies: &mut [Option<&mut Self>; LANES], n: usize) -> PackResults {
         kernel::step_tethered_pack(bodies, n)
     }
+    /// Gliders reading the water `"local"` (the ids' default) pack; `"points"` does not.
+    fn packs(&self) -> bool {
+        self.water() == WaterSampling::Local
+    }
 }
 
 /// The seas of the tethered ids: H_s 0.5–2 m, the band its published speeds are for

@@ -217,6 +217,8 @@ fn the_tethered_gliders_steps_do_not_allocate() {
             r.unwrap();
         }
     };
+    // The four share a pack (the lane kernel's path, not one after another).
+    assert!(sims.iter().all(|s| sims[0].packable_with(s)));
     step_pack(&mut sims, 1);
     let count = allocations_here(|| step_pack(&mut sims, 200));
     assert_eq!(count, 0, "the tethered pack step");

@@ -314,16 +314,18 @@ fn tethered_hash(index: usize, seed: u64) -> u64 {
     hash
 }
 
-/// A hash of the platform's `f64::sin_cos` over the tethered wings' and rudder's angles and
-/// of `powf(1.5)` over its thrusts: the tethered glider's physics calls these (the paper
-/// vehicle's has its own trigonometry), so its bits are those of this platform's maths
-/// library.
+/// A hash of the platform's maths the tethered glider calls (the paper vehicle's has its
+/// own trigonometry): `f64::sin_cos` over its wings' and rudder's angles and its start
+/// attitudes, `powf(1.5)` over its thrusts, and the `atan2` and `asin` of its headings and
+/// roll–pitch–yaw; its bits are those of this platform's maths library.
 fn platform_maths() -> u64 {
     let mut hash = 0xcbf2_9ce4_8422_2325;
     for i in 0..4096 {
-        let (s, c) = (-1.6 + 3.2 * f64::from(i) / 4096.0).sin_cos();
-        fnv(&mut hash, s.to_bits());
-        fnv(&mut hash, c.to_bits());
+        let x = -3.2 + 6.4 * f64::from(i) / 4096.0;
+        let (s, c) = x.sin_cos();
+        for v in [s, c, s.atan2(c), (0.99 * s).asin()] {
+            fnv(&mut hash, v.to_bits());
+        }
     }
     for i in 0..1024 {
         fnv(
@@ -336,16 +338,16 @@ fn platform_maths() -> u64 {
 
 /// The tethered ids' rollouts, pinned when they had landed (before their physics was
 /// written over the lane type): a change of one bit shows here and needs a new id. The
-/// hashes were recorded on x86-64 with glibc; where the platform's sin/cos or pow give other
-/// bits (`platform_maths`), so do the rollouts, and only the lane kernel's and the threads'
+/// hashes were recorded on x86-64 with glibc; where the platform's maths give other bits
+/// (`platform_maths`), so do the rollouts, and only the lane kernel's and the threads'
 /// equality below holds.
 #[test]
 fn the_tethered_ids_rollouts_are_pinned() {
     let maths = platform_maths();
-    if maths != 0x300b_c615_cdc9_995a {
+    if maths != 0x3794_5a77_56b5_a0d9 {
         eprintln!(
-            "the platform's sin/cos and pow differ from the recording's ({maths:#x}): the \
-             tethered ids' pinned hashes do not apply here"
+            "the platform's sin/cos, atan2, asin or pow differ from the recording's \
+             ({maths:#x}): the tethered ids' pinned hashes do not apply here"
         );
         return;
     }

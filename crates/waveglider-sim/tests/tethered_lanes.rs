@@ -101,8 +101,9 @@ fn glider(d: &LaneDraw, water: WaterSampling, params: TetheredParams) -> Tethere
     .unwrap();
     let mut state = sim.state();
     if d.late {
-        // Far enough into a run that the sea's largest phases take the exact sin/cos.
-        state.time = 9000.0 + d.start[0];
+        // Far enough into a run (ω t above 2¹⁹ π/2 for every spectral sea drawn: ω_max is at
+        // least the peak's 0.57 rad/s) that its largest phases take the exact sin/cos.
+        state.time = 5.0e6 + d.start[0];
     }
     if d.kick {
         // Toward the envelope: some of these steps are refused.

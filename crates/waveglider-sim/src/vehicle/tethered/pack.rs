@@ -4,8 +4,10 @@
 //! physics step sums every lane's sea near its own bodies ([`NearWaterPack`]: the three sums
 //! of one glider, lane by lane) and each RK4 stage's water is shifted from them in lanes.
 //! Every lane's result and final state are bitwise those of its own
-//! [`TetheredSimulator::step`]. Gliders that cannot share a pack (different parameters or
-//! physics steps, or the water read at every point) are stepped one by one.
+//! [`TetheredSimulator::step`]. The sums run across the gliders' components when every one
+//! of the four seas is spectral, else lane by lane. A pack whose gliders cannot share it
+//! (different parameters or physics steps, or any of them reading the water at every point)
+//! is stepped one glider after another.
 //!
 //! [`crate::simd::kernel`] compiles [`step_pack_with`] once per instruction set.
 
@@ -35,8 +37,8 @@ impl TetheredSimulator {
     pub fn packable_with(&self, other: &TetheredSimulator) -> bool {
         self.physics.water == WaterSampling::Local
             && other.physics.water == WaterSampling::Local
-            && self.physics.params == other.physics.params
-            && self.dt == other.dt
+            && self.physics.params.same_bits(&other.physics.params)
+            && self.dt.to_bits() == other.dt.to_bits()
     }
 }
 

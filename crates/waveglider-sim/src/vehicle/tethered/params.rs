@@ -68,6 +68,12 @@ macro_rules! table {
                 match key { $( $key => Some(self.$field), )* _ => None }
             }
 
+            /// Whether every parameter has the same bits as `other`'s (so that −0 and +0, or
+            /// two NaN payloads, are not taken for the same physics).
+            pub fn same_bits(&self, other: &TetheredParams) -> bool {
+                true $( && self.$field.to_bits() == other.$field.to_bits() )*
+            }
+
             fn slot(&mut self, key: &str) -> Option<&mut f64> {
                 match key { $( $key => Some(&mut self.$field), )* _ => None }
             }

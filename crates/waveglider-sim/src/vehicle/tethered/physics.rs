@@ -430,6 +430,17 @@ fn water_on_sub<T: Lane, W: TetheredWater<T>>(
     }
 }
 
+/// A zero derivative and zero outputs (where a quaternion is degenerate).
+#[inline(always)]
+fn nothing<T: Lane>() -> (Coordinates<T>, Outputs<T>) {
+    let out = Outputs {
+        tension: T::zero(),
+        stretch: T::zero(),
+        wing_thrust: T::zero(),
+    };
+    (crate::simd::zeros::<T, COUNT, 1>(), out)
+}
+
 /// The hinge law in every lane.
 #[inline(always)]
 fn joint_lanes<T: Lane>(j: &JointModel) -> JointModel<T> {
@@ -446,7 +457,7 @@ fn joint_lanes<T: Lane>(j: &JointModel) -> JointModel<T> {
 
 /// ẏ at (t, y) with the actuators held, and the outputs, for one glider (`f64`) or a pack
 /// of them in lanes (every lane the bits of its own scalar derivative). Invalid (false, and
-/// ẏ zero) where a quaternion is degenerate.
+/// ẏ zero) where a quaternion is degenerate; when every lane's is, nothing else is computed.
 #[inline(always)]
 pub fn derivative<T: Lane, W: TetheredWater<T>>(
     ph: &Physics,
@@ -461,6 +472,10 @@ pub fn derivative<T: Lane, W: TetheredWater<T>>(
     let (rf, qf_norm) = rotation_lanes(y, FLOAT_ATTITUDE);
     let (rs, qs_norm) = rotation_lanes(y, SUB_ATTITUDE);
     let valid = qf_norm.gt(c(0.5)) & qs_norm.gt(c(0.5));
+    if !T::any(valid) {
+        let (dy, out) = nothing::<T>();
+        return (dy, valid, out);
+    }
     let (pf, vf, wf) = (
         v3(y, FLOAT_POSITION),
         v3(y, FLOAT_VELOCITY),
@@ -685,14 +700,9 @@ pub fn derivative<T: Lane, W: TetheredWater<T>>(
     if T::all(valid) {
         return (dy, valid, out);
     }
-    let none = crate::simd::zeros::<T, COUNT, 1>();
-    let no_out = Outputs {
-        tension: T::zero(),
-        stretch: T::zero(),
-        wing_thrust: T::zero(),
-    };
+    let (zero, no_out) = nothing::<T>();
     (
-        Select::select(valid, dy, none),
+        Select::select(valid, dy, zero),
         valid,
         Select::select(valid, out, no_out),
     )

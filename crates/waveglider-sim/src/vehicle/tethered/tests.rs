@@ -358,3 +358,174 @@ fn a_sea_in_other_water_is_refused_naming_the_field() {
         .unwrap();
     assert_eq!(sim.sea().params().significant_height_m, 1.0);
 }
+
+mod lanes {
+    //! The lane kernel's water and derivative, lane by lane against one glider's: the paths
+    //! the whole-step tests do not reach (a sample out of every sum's reach, a lane whose
+    //! quaternion is degenerate beside valid ones, every lane degenerate).
+
+    use super::*;
+    use crate::sea::lanes::LaneTable;
+    use crate::sea::{LocalFlow, Water};
+    use crate::simd::{F64x4, Lane4, Pack, lane_of};
+    use physics::{Actuators, Coordinates, FLOAT_ATTITUDE, Through};
+    use water::{NearWater, NearWaterPack, PackSeas};
+
+    /// Four gliders in different seas (component counts 32, 16, 45, 32; currents), a while
+    /// into their runs.
+    fn gliders() -> Vec<TetheredSimulator> {
+        (0..4)
+            .map(|l| {
+                let sea = SeaParams {
+                    seed: l as u64,
+                    components: [32, 16, 45, 32][l],
+                    direction_deg: 20.0 * l as f64,
+                    ..jonswap(1.0 + 0.2 * l as f64, 7.0)
+                };
+                let current = CurrentParams {
+                    speed_m_s: 0.1 * l as f64,
+                    direction_deg: 30.0,
+                };
+                let mut s =
+                    TetheredSimulator::new(TetheredParams::sv3(), sea, current, 0.01).unwrap();
+                s.set_water(WaterSampling::Local).unwrap();
+                s.start(
+                    [l as f64, -2.0 * l as f64],
+                    0.0,
+                    [0.0, 0.0, 0.3 * l as f64],
+                    [0.1, 0.0],
+                )
+                .unwrap();
+                s.step(37).unwrap();
+                s
+            })
+            .collect()
+    }
+
+    fn flow_lane(f: &LocalFlow<F64x4>, l: usize) -> LocalFlow {
+        let at = |v: F64x4| v.to_array()[l];
+        LocalFlow {
+            flow: crate::sea::FlowSample {
+                height: at(f.flow.height),
+                velocity: lane_of(&f.flow.velocity, l),
+                acceleration: lane_of(&f.flow.acceleration, l),
+            },
+            slope: f.slope.map(at),
+            curvature: f.curvature.map(at),
+            rate: at(f.rate),
+            rate2: at(f.rate2),
+            slope_rate: f.slope_rate.map(at),
+            jerk: lane_of(&f.jerk, l),
+            gradient: lane_of(&f.gradient, l),
+        }
+    }
+
+    fn bits<const N: usize>(v: &nalgebra::SVector<f64, N>) -> Vec<u64> {
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+
+    #[test]
+    fn a_packs_water_is_each_gliders_own_within_reach_and_beyond_it() {
+        let sims = gliders();
+        let mut table = LaneTable::default();
+        let seas: [&Sea; 4] = std::array::from_fn(|l| sims[l].sea());
+        let spectral = table.fill_spectral::<F64x4>(seas);
+        assert!(
+            spectral.is_some(),
+            "every sea is spectral: the sums run in lanes"
+        );
+        let pack_seas = PackSeas::new(seas, spectral);
+        let ys: [Coordinates; 4] = std::array::from_fn(|l| *sims[l].coordinates());
+        let times: [f64; 4] = std::array::from_fn(|l| sims[l].time());
+        let ph = sims[0].physics();
+        let near = NearWaterPack::new(
+            &pack_seas,
+            ph,
+            F64x4::from_array(times),
+            &Pack::pack(ys.each_ref()),
+        );
+        let alone: Vec<NearWater> = (0..4)
+            .map(|l| NearWater::new(seas[l], ph, times[l], &ys[l]))
+            .collect();
+        // Near the float (lanes 0, 2) and two metres from every sum (lanes 1, 3: summed
+        // there); then every lane near its sub; then every lane out of reach.
+        let offsets: [[Vector3<f64>; 4]; 3] = [
+            std::array::from_fn(|l| {
+                sims[l].float_position()
+                    + if l % 2 == 0 {
+                        Vector3::new(0.05, -0.02, 0.01)
+                    } else {
+                        Vector3::new(2.0, 0.0, 0.0)
+                    }
+            }),
+            std::array::from_fn(|l| sims[l].sub_position() + Vector3::new(0.1, 0.05, 0.0)),
+            std::array::from_fn(|l| sims[l].float_position() + Vector3::new(0.0, 3.0, 1.0)),
+        ];
+        for points in offsets {
+            let stage: [f64; 4] = times.map(|t| t + 0.005);
+            let got = physics::TetheredWater::local(
+                &near,
+                &Pack::pack(points.each_ref()),
+                F64x4::from_array(stage),
+            );
+            for l in 0..4 {
+                let want = Water::local_flow(&alone[l], &points[l], stage[l]);
+                assert_eq!(
+                    format!("{:?}", flow_lane(&got, l)),
+                    format!("{want:?}"),
+                    "lane {l}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_degenerate_lane_gives_a_zero_derivative_beside_valid_ones() {
+        let sims = gliders();
+        let mut table = LaneTable::default();
+        let seas: [&Sea; 4] = std::array::from_fn(|l| sims[l].sea());
+        let pack_seas = PackSeas::new(seas, table.fill_spectral::<F64x4>(seas));
+        let ph = sims[0].physics();
+        let times: [f64; 4] = std::array::from_fn(|l| sims[l].time());
+        let a = Actuators {
+            limits: [0.3, 0.4],
+            thrust_cmd: 2.0,
+            rudder: 0.1,
+        };
+        let a4 = Actuators {
+            limits: a.limits.map(F64x4::splat),
+            thrust_cmd: F64x4::splat(a.thrust_cmd),
+            rudder: F64x4::splat(a.rudder),
+        };
+        for degenerate in [[false, false, true, false], [true; 4]] {
+            let ys: [Coordinates; 4] = std::array::from_fn(|l| {
+                let mut y = *sims[l].coordinates();
+                if degenerate[l] {
+                    for k in 0..4 {
+                        y[FLOAT_ATTITUDE + k] = 0.0;
+                    }
+                }
+                y
+            });
+            let y4: Coordinates<F64x4> = Pack::pack(ys.each_ref());
+            let t4 = F64x4::from_array(times);
+            let near = NearWaterPack::new(&pack_seas, ph, t4, &y4);
+            let (dy, ok, out) = physics::derivative(ph, &near, t4, &y4, &a4);
+            let ok = F64x4::mask_to_array(ok);
+            for l in 0..4 {
+                let alone = NearWater::new(seas[l], ph, times[l], &ys[l]);
+                let (dy1, ok1, out1) =
+                    physics::derivative(ph, &Through(&alone), times[l], &ys[l], &a);
+                assert_eq!(ok[l], ok1, "lane {l}");
+                assert_eq!(ok1, !degenerate[l]);
+                assert_eq!(bits(&lane_of(&dy, l)), bits(&dy1), "lane {l}");
+                let o = |x: F64x4| x.to_array()[l].to_bits();
+                assert_eq!(
+                    [o(out.tension), o(out.stretch), o(out.wing_thrust)],
+                    [out1.tension, out1.stretch, out1.wing_thrust].map(f64::to_bits),
+                    "lane {l}"
+                );
+            }
+        }
+    }
+}
