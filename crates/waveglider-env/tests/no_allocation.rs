@@ -74,6 +74,26 @@ fn allocations(f: impl FnOnce()) -> u64 {
     ALLOCATIONS.load(Ordering::SeqCst) - before
 }
 
+/// Allocations on this thread over 12 steps of `env` through its 4-step episodes' resets
+/// (after a first reset and step, which size what they reuse).
+fn step_and_reset_allocations<B: waveglider_env::tasks::Registered>(env: &mut Env<B>) -> u64 {
+    let mut obs = [0.0f32; 32];
+    let n = env.obs_dim();
+    env.reset(Some(3), &ResetOptions::default(), &mut obs[..n])
+        .unwrap();
+    let action = vec![0.2f32; env.action_dim()];
+    env.step(&action, &mut obs[..n]).unwrap();
+    allocations_here(|| {
+        for _ in 0..12 {
+            let info = env.step(&action, &mut obs[..n]).unwrap();
+            if info.terminated || info.truncated {
+                env.reset(None, &ResetOptions::default(), &mut obs[..n])
+                    .unwrap();
+            }
+        }
+    })
+}
+
 #[test]
 fn physics_env_and_batch_steps_do_not_allocate() {
     let mut sim = Simulator::new(Config::default(), DEFAULT_DT).unwrap();
@@ -103,22 +123,12 @@ fn physics_env_and_batch_steps_do_not_allocate() {
         config.randomize.insert("foil_lift".into(), [0.8, 1.2]);
         config.randomize.insert("stop_stiffness".into(), [0.9, 1.1]);
         let mut env = Env::new(Arc::new(config)).unwrap();
-        let mut obs = [0.0f32; 32];
-        let n = env.obs_dim();
-        env.reset(Some(3), &ResetOptions::default(), &mut obs[..n])
-            .unwrap();
-        let action = vec![0.2f32; env.action_dim()];
-        env.step(&action, &mut obs[..n]).unwrap();
-        let count = allocations_here(|| {
-            for _ in 0..12 {
-                let info = env.step(&action, &mut obs[..n]).unwrap();
-                if info.terminated || info.truncated {
-                    env.reset(None, &ResetOptions::default(), &mut obs[..n])
-                        .unwrap();
-                }
-            }
-        });
-        assert_eq!(count, 0, "{} step and reset", id.id);
+        assert_eq!(
+            step_and_reset_allocations(&mut env),
+            0,
+            "{} step and reset",
+            id.id
+        );
     }
 
     // The env again through episode ends (3-step episodes and their resets).
@@ -184,22 +194,12 @@ fn the_tethered_gliders_steps_do_not_allocate() {
         config.max_episode_steps = 4;
         config.sensor_noise = 1.0;
         let mut env: Env<TetheredSimulator> = Env::build(Arc::new(config)).unwrap();
-        let mut obs = [0.0f32; 32];
-        let n = env.obs_dim();
-        env.reset(Some(3), &ResetOptions::default(), &mut obs[..n])
-            .unwrap();
-        let action = vec![0.2f32; env.action_dim()];
-        env.step(&action, &mut obs[..n]).unwrap();
-        let count = allocations_here(|| {
-            for _ in 0..12 {
-                let info = env.step(&action, &mut obs[..n]).unwrap();
-                if info.terminated || info.truncated {
-                    env.reset(None, &ResetOptions::default(), &mut obs[..n])
-                        .unwrap();
-                }
-            }
-        });
-        assert_eq!(count, 0, "{} step and reset", id.id);
+        assert_eq!(
+            step_and_reset_allocations(&mut env),
+            0,
+            "{} step and reset",
+            id.id
+        );
         envs.push(env);
     }
     let mut sims: Vec<TetheredSimulator> = (0..4)

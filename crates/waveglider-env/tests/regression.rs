@@ -105,6 +105,11 @@ fn id_hash(index: usize, seed: u64) -> u64 {
         .config();
     let config = id.config(table, vehicle).unwrap();
     let mut env = Env::new(Arc::new(config)).unwrap();
+    rollout_hash(&mut env, seed)
+}
+
+/// The rollout `id_hash` describes, of a built env of any vehicle.
+fn rollout_hash<B: waveglider_env::tasks::Registered>(env: &mut Env<B>, seed: u64) -> u64 {
     let mut obs = [0.0f32; 64];
     let n = env.obs_dim();
     let a = env.action_dim();
@@ -271,47 +276,7 @@ fn tethered_hash(index: usize, seed: u64) -> u64 {
     config.max_episode_steps = 120;
     let mut env: Env<waveglider_sim::vehicle::tethered::TetheredSimulator> =
         Env::build(Arc::new(config)).unwrap();
-    let mut obs = [0.0f32; 64];
-    let n = env.obs_dim();
-    let a = env.action_dim();
-    env.reset(Some(seed), &ResetOptions::default(), &mut obs[..n])
-        .unwrap();
-    let mut hash = 0xcbf2_9ce4_8422_2325;
-    let mut saved = None;
-    for t in 0..260usize {
-        if t == 100 {
-            saved = Some(env.state());
-        }
-        if t == 150 {
-            env.set_state(saved.as_ref().unwrap()).unwrap();
-            env.observe(&mut obs[..n]);
-        }
-        let x = (t * 13 + seed as usize * 7) as f32;
-        let action: Vec<f32> = (0..a)
-            .map(|k| (x * (0.31 + 0.07 * k as f32)).sin())
-            .collect();
-        let info = env.step(&action, &mut obs[..n]).unwrap();
-        for v in &obs[..n] {
-            fnv(&mut hash, u64::from(v.to_bits()));
-        }
-        for v in [info.reward, info.progress_m, info.energy_j, info.distance_m] {
-            fnv(&mut hash, v.to_bits());
-        }
-        for v in info.terms {
-            fnv(&mut hash, v.to_bits());
-        }
-        fnv(&mut hash, u64::from(info.waypoint));
-        fnv(&mut hash, u64::from(info.termination.code()));
-        fnv(&mut hash, u64::from(info.elapsed_steps));
-        if info.terminated || info.truncated {
-            env.reset(None, &ResetOptions::default(), &mut obs[..n])
-                .unwrap();
-            for v in &obs[..n] {
-                fnv(&mut hash, u64::from(v.to_bits()));
-            }
-        }
-    }
-    hash
+    rollout_hash(&mut env, seed)
 }
 
 /// A hash of the platform's maths the tethered glider calls (the paper vehicle's has its

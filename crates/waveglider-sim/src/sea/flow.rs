@@ -19,7 +19,7 @@ use nalgebra::{Matrix3, Vector3};
 use super::{Sea, SeaPack, lane3, packed3, spectral_sum};
 use crate::params::Stretching;
 use crate::sea::regular::Wave;
-use crate::simd::{F64x4, Lane, Lane4, Select, exp_neg, if_else, sin_cos_lanes};
+use crate::simd::{F64x4, Lane, Lane4, Select, exp_neg, if_else, scaled, sin_cos_lanes};
 use crate::trig::{BRANCHLESS_LIMIT, sin_cos};
 use num_traits::Zero;
 
@@ -296,12 +296,6 @@ impl<T: Lane> LocalFlow<T> {
             ..*self
         }
     }
-}
-
-/// v s, component by component (nalgebra's `v * s`).
-#[inline(always)]
-fn scaled<T: Lane>(v: &Vector3<T>, s: T) -> Vector3<T> {
-    Vector3::new(v.x * s, v.y * s, v.z * s)
 }
 
 /// A pair chosen per lane.

@@ -53,6 +53,12 @@ pub fn cross<T: Lane>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
     )
 }
 
+/// v s, component by component (nalgebra's `v * s`), written out for any lane type.
+#[inline(always)]
+pub fn scaled<T: Lane>(v: &Vector3<T>, s: T) -> Vector3<T> {
+    Vector3::new(v.x * s, v.y * s, v.z * s)
+}
+
 /// a · b for 3-vectors, as nalgebra computes it ((a₀b₀ + a₁b₁) + a₂b₂).
 #[inline(always)]
 pub fn dot<T: Lane>(a: &Vector3<T>, b: &Vector3<T>) -> T {

@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3};
 use crate::loads::joint_torque;
 use crate::model::JointModel;
 use crate::sea::{FlowSample, LocalFlow, Water};
-use crate::simd::{Lane, Select, cross, dot, mat_vec, tr_mul};
+use crate::simd::{Lane, Select, cross, dot, mat_vec, scaled, tr_mul};
 
 use super::params::TetheredParams;
 
@@ -295,12 +295,6 @@ fn put<T: Lane>(y: &mut Coordinates<T>, at: usize, v: &Vector3<T>) {
 #[inline(always)]
 pub(crate) fn splat3<T: Lane>(v: &Vector3<f64>) -> Vector3<T> {
     Vector3::new(T::splat(v.x), T::splat(v.y), T::splat(v.z))
-}
-
-/// v s, component by component (nalgebra's `v * s`).
-#[inline(always)]
-fn scaled<T: Lane>(v: &Vector3<T>, s: T) -> Vector3<T> {
-    Vector3::new(v.x * s, v.y * s, v.z * s)
 }
 
 /// |v|, as nalgebra's `norm` computes it (√(0 + ((x² + y²) + z²)); the zero adds nothing to a

@@ -11,7 +11,7 @@ use crate::hull::Hydrostatics;
 use crate::sea::flow::local_flow_lanes;
 use crate::sea::lanes::SpectralPack;
 use crate::sea::{Flow, FlowSample, LocalFlow, Sea, Water, WaveSample};
-use crate::simd::{Lane, Lane4, Pack, Select, WIDTH, dot, lane_of, mat_vec};
+use crate::simd::{Lane, Lane4, Pack, Select, WIDTH, dot, lane_of, mat_vec, scaled};
 
 use super::physics::{
     Coordinates, FLOAT_ATTITUDE, FLOAT_POSITION, Physics, SUB_ATTITUDE, SUB_POSITION,
@@ -46,13 +46,7 @@ fn centres<T: Lane>(ph: &Physics, y: &Coordinates<T>) -> [Vector3<T>; 3] {
             &rotation_lanes(y, SUB_ATTITUDE).0,
             &splat3(&ph.sub_attachment),
         );
-    let mid = fa + sa;
-    let half = T::splat(0.5);
-    [
-        pf,
-        Vector3::new(mid.x * half, mid.y * half, mid.z * half),
-        ps,
-    ]
+    [pf, scaled(&(fa + sa), T::splat(0.5)), ps]
 }
 
 /// The local flow at `p` and `t` shifted from the first of the `near` sums (taken at
