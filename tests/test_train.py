@@ -98,6 +98,43 @@ def test_short_training_on_an_irregular_sea_id_with_frame_stacking(tmp_path):
     np.testing.assert_allclose(total, [e.reward for e in first], rtol=1e-6)
 
 
+def test_a_linear_schedule_falls_to_zero_and_run_json_keeps_its_string(tmp_path):
+    # `learning_rate: lin_x`, as the RL Zoo writes it: x at the start, falling linearly; the
+    # model trains on the callable, run.json records the string.
+    from train.train import linear_schedule
+
+    schedule = linear_schedule("learning_rate", "lin_0.002")
+    assert schedule(1.0) == 0.002 and schedule(0.25) == 0.0005
+    assert linear_schedule("learning_rate", 3e-4) == 3e-4
+    for bad in ("lin_", "lin_-1", "lin_nan", "lin_inf", "lin_fast"):
+        with pytest.raises(ValueError, match=r"learning_rate must be .*" + bad):
+            linear_schedule("learning_rate", bad)
+    config = TrainConfig(
+        timesteps=512,
+        num_envs=4,
+        eval_freq=0,
+        checkpoint_freq=0,
+        out=str(tmp_path),
+        progress=False,
+        hyperparameters={
+            "n_steps": 64,
+            "batch_size": 128,
+            "n_epochs": 1,
+            "learning_rate": "lin_0.002",
+        },
+    )
+    run_dir = train(config)
+    run = json.loads((run_dir / "run.json").read_text())
+    assert run["hyperparameters"]["learning_rate"] == "lin_0.002"
+    from stable_baselines3 import PPO
+
+    model = PPO.load(run_dir / "model.zip", device="cpu")
+    # The model's schedule is the linear one; SB3 sets the rate from the progress left after
+    # each rollout, so the last of the two updates (512 steps of 256) ran at 0.
+    assert model.lr_schedule(0.5) == pytest.approx(0.001)
+    assert model.policy.optimizer.param_groups[0]["lr"] == 0.0
+
+
 def test_harness_equals_the_simulators_own_rollout():
     # One episode of a fixed 30° policy, without start noise: the harness's progress is the
     # simulator's displacement over the same 60 s in the same sea.

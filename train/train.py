@@ -17,6 +17,7 @@ import dataclasses
 import importlib.util
 import os
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -128,6 +129,34 @@ def hyperparameters(config: TrainConfig) -> dict:
     return {**defaults, **algorithm_kwargs(entry(config)), **config.hyperparameters}
 
 
+SCHEDULED = ("learning_rate", "clip_range")
+"""Keyword arguments that may be a linear schedule, written as the RL Zoo writes one."""
+
+
+def linear_schedule(name: str, value: Any) -> Any:
+    """``lin_<x>`` (the RL Zoo's notation) as the schedule SB3 calls with the progress left,
+    falling linearly from ``x`` at the start to 0 at the end; any other value as it is. A
+    malformed or non-positive ``x`` is refused, naming the argument."""
+    if not isinstance(value, str) or not value.startswith("lin_"):
+        return value
+    try:
+        start = float(value.removeprefix("lin_"))
+    except ValueError:
+        start = float("nan")
+    if not start > 0 or start == float("inf"):
+        raise ValueError(
+            f"{name} must be a positive number or lin_<positive number>, got {value!r}"
+        )
+    return lambda progress_remaining: progress_remaining * start
+
+
+def model_kwargs(config: TrainConfig) -> dict:
+    """:func:`hyperparameters` as the algorithm takes them: ``lin_<x>`` schedules of
+    :data:`SCHEDULED` made callables (``run.json`` keeps the string)."""
+    kwargs = hyperparameters(config)
+    return {k: linear_schedule(k, v) if k in SCHEDULED else v for k, v in kwargs.items()}
+
+
 def algorithm_class(algo: str):
     """The SB3 class of ``algo``: PPO, SAC, or sb3-contrib's RecurrentPPO (``ppo_lstm``)."""
     if algo == "ppo_lstm":
@@ -162,7 +191,7 @@ def build_model(config: TrainConfig, venv):
         device="cpu",
         tensorboard_log=tensorboard,
         verbose=0,
-        **hyperparameters(config),
+        **model_kwargs(config),
     )
 
 
