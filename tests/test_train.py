@@ -254,3 +254,37 @@ def test_the_one_harness_reproduces_the_committed_v0_numbers():
             assert fresh == {k: summary["policies"][name][k] for k in SEA_SUMMARY_KEYS}, name
     finally:
         torch.set_num_threads(threads)
+
+
+def test_checkpoint_selection_keeps_the_best_validation_return(tmp_path):
+    # Every checkpoint and the final model are played on the validation seeds; the selected
+    # folder is the best one's model, scoring what its record says.
+    from train import selection
+
+    config = TrainConfig(
+        env_id="WaveGliderStation-v1",
+        env_kwargs={"max_episode_steps": 24},
+        residual=0.25,
+        timesteps=1024,
+        num_envs=4,
+        eval_freq=0,
+        checkpoint_freq=256,
+        out=str(tmp_path),
+        progress=False,
+        hyperparameters={"n_steps": 64, "batch_size": 128, "n_epochs": 1, "learning_rate": 0.01},
+    )
+    run_dir = train(config)
+    found = selection.candidates(run_dir)
+    assert [steps for steps, _, _ in found] == [256, 512, 768, 1024, None]
+    record = selection.select(run_dir, tmp_path / "best", episodes=3)
+    scores = [c["validation_return"] for c in record["candidates"]]
+    assert len(set(scores)) > 1  # the candidates differ, so the choice means something
+    best = int(np.argmax(scores))
+    assert record["timesteps"] == found[best][0]
+    assert (tmp_path / "best" / "model.zip").read_bytes() == found[best][1].read_bytes()
+    assert selection.validation_return(tmp_path / "best", 3) == max(scores)
+    run = json.loads((tmp_path / "best" / "run.json").read_text())
+    assert run["selected"]["validation_seeds"] == [selection.VALIDATION_SEED, 600_002]
+    assert run["residual"] == 0.25 and (tmp_path / "best" / "network.npz").exists()
+    with pytest.raises(ValueError, match="--episodes must be at least 2, got 1"):
+        selection.select(run_dir, tmp_path / "other", episodes=1)

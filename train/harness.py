@@ -26,8 +26,9 @@ have the seeds ``EPISODE_SEED`` + 0 … n − 1 (900 000 …):
   goals per episode from its seed: 32 transit, 16 waypoint and 16 station episodes on the
   first ids, 256 transit, 64 waypoint and 64 station episodes on the fast ids.
 
-Tuning of the classical controllers uses episode seeds ``TUNING_SEED`` + 0 … (400 000 …);
-training uses the SB3 VecEnv seeded with the run's seed (0 …), whose later episodes continue
+Tuning of the classical controllers uses episode seeds ``TUNING_SEED`` + 0 … (400 000 …),
+the choice of a run's checkpoint (:mod:`train.selection`) ``VALIDATION_SEED`` + 0 …
+(600 000 …); training uses the SB3 VecEnv seeded with the run's seed (0 …), whose later episodes continue
 from those seeds' streams — far from both sets above.
 """
 
@@ -54,6 +55,9 @@ EPISODE_SEED = 900_000
 
 TUNING_SEED = 400_000
 """First seed of the episodes the classical controllers are tuned on."""
+
+VALIDATION_SEED = 600_000
+"""First seed of the episodes a run's checkpoint is chosen on (:mod:`train.selection`)."""
 
 SEA_STATE_SEED = 20_261_212
 """Seed of the v0 ids' held-out sea states (training draws its seas from the env's seeds)."""
