@@ -1,0 +1,33 @@
+algo: ppo
+checkpoint_freq: 250000
+curve_freq: 250000
+env_id: WaveGliderStation-v1
+env_kwargs: {}
+env_threads: 2
+eval_freq: 0
+frame_stack: 1
+hyperparameters:
+  learning_rate: lin_0.0009123632624304086
+name: ppo_station_v1_residual_selected
+num_envs: 64
+out: /work/long-out
+privileged: false
+progress: false
+propeller: false
+residual: 0.25
+residual_base_gains:
+  base_deg: 30.0
+  crab: 1.0
+  dead_band_m: 1.0
+  heave_accel_deg_per_m_s2: 0.0
+  heave_deg_per_m_s: 0.0
+  kd_s: 1.0
+  kp: 1.0
+  pitch_accel_deg_per_rad_s2: 0.0
+  pitch_rate_deg_per_rad_s: 0.0
+  ramp_m: 0.2
+  thrust_n: 1.0
+  thrust_per_speed_n_s_m: 0.0
+seed: 0
+timesteps: 5000000
+torch_threads: 1
