@@ -288,3 +288,52 @@ def test_checkpoint_selection_keeps_the_best_validation_return(tmp_path):
     assert run["residual"] == 0.25 and (tmp_path / "best" / "network.npz").exists()
     with pytest.raises(ValueError, match="--episodes must be at least 2, got 1"):
         selection.select(run_dir, tmp_path / "other", episodes=1)
+
+
+def test_residual_fine_tuning_on_a_saved_run_plays_it_as_the_base(tmp_path):
+    # --residual-base-run: the base is a saved policy (a distilled student, here a tiny PPO
+    # run); run.json names it by folder and the loader plays base + scale x network.
+    from waveglider.policy import read_run, residual_actions, run_network
+
+    short = {"max_episode_steps": 24, "motion_history": 1}
+    common = {
+        "env_id": "WaveGliderStation-v1",
+        "env_kwargs": short,
+        "timesteps": 256,
+        "num_envs": 4,
+        "eval_freq": 0,
+        "checkpoint_freq": 0,
+        "out": str(tmp_path),
+        "progress": False,
+        "hyperparameters": {"n_steps": 64, "batch_size": 128, "n_epochs": 1},
+    }
+    base_dir = train(TrainConfig(name="base", residual=0.25, **common))
+    fine = TrainConfig(name="fine", residual=0.25, residual_base_run=str(base_dir), **common)
+    run_dir = train(fine)
+    run = json.loads((run_dir / "run.json").read_text())
+    assert run["residual_base_run"] == "base" and run["residual_base_gains"] is None
+    policy = harness.load_policy(run_dir)
+    base = harness.load_policy(base_dir)
+    network = run_network(read_run(run_dir)).policy()
+    from waveglider.vector import WaveGliderVectorEnv
+
+    obs, _ = WaveGliderVectorEnv(5, env_id=fine.env_id, **short).reset(seed=7)
+    np.testing.assert_array_equal(policy(obs), residual_actions(base, 0.25, obs, network(obs)))
+    assert not np.array_equal(policy(obs), base(obs))
+    # A base elsewhere than --out, or playing other env arguments, is refused by name.
+    with pytest.raises(ValueError, match="--residual-base-run must be a run folder in --out"):
+        train(
+            TrainConfig(
+                **{**common, "out": str(tmp_path / "elsewhere")},
+                residual=0.25,
+                residual_base_run=str(base_dir),
+            )
+        )
+    with pytest.raises(ValueError, match=r"--residual-base-run .* plays WaveGliderStation-v1"):
+        train(
+            TrainConfig(
+                **{**common, "env_kwargs": {**short, "motion_history": 2}},
+                residual=0.25,
+                residual_base_run=str(base_dir),
+            )
+        )

@@ -34,6 +34,11 @@ class TrainConfig:
     """The gains of a residual run's base controller; None: the id's committed tuned gains
     (``train/results/guidance.json``). ``--long`` passes those a run's ``run.json`` recorded,
     so a later tuning does not change what it retrains."""
+    residual_base_run: str = ""
+    """When set (with ``residual`` > 0): the base is this saved run's policy (a distilled
+    student, ``train.distill``) instead of a law, so reinforcement learning fine-tunes the
+    student. The folder must be in ``out``, beside the run (``run.json`` names it), and the
+    run's env arguments must be the base's."""
     frame_stack: int = 1
     """Observations stacked into each policy input (SB3 ``VecFrameStack``; 1: none), the
     memory a feed-forward policy gets in irregular seas."""
@@ -232,6 +237,10 @@ def parser() -> argparse.ArgumentParser:
         help="PPO with an asymmetric actor-critic: the critic also reads the env's privileged "
         "channel (irregular-sea ids), the actor only the sensed observation",
     )
+    p.add_argument(
+        "--residual-base-run",
+        help="with --residual: a saved run (a distilled student) in --out as the base",
+    )
     p.add_argument("--num-envs", type=int)
     p.add_argument("--seed", type=int)
     p.add_argument("--env-threads", type=int)
@@ -294,6 +303,34 @@ def check_residual_history(config: TrainConfig) -> None:
         )
 
 
+def check_residual_base_run(config: TrainConfig) -> None:
+    """A saved run as the residual base: a residual run, in ``out`` (its ``run.json`` names
+    the base by folder), of the run's id and env arguments."""
+    from waveglider.errors import InvalidInputError
+    from waveglider.policy import read_run
+
+    base = Path(config.residual_base_run)
+    if config.residual <= 0 or config.residual_base_gains:
+        raise ValueError(
+            "--residual-base-run needs --residual > 0 and no residual_base_gains, got residual "
+            f"{config.residual} and gains {config.residual_base_gains}"
+        )
+    if not base.is_dir() or base.resolve().parent != Path(config.out).resolve():
+        raise ValueError(
+            f"--residual-base-run must be a run folder in --out ({config.out}), beside the "
+            f"run, got {config.residual_base_run!r}"
+        )
+    try:
+        run = read_run(base)
+    except InvalidInputError as e:
+        raise ValueError(f"--residual-base-run {config.residual_base_run!r}: {e}") from e
+    if run.env_id != config.env_id or run.env_kwargs != env_kwargs(config):
+        raise ValueError(
+            f"--residual-base-run {config.residual_base_run!r} plays {run.env_id} with "
+            f"{run.env_kwargs}; the run must too, got {config.env_id} with {env_kwargs(config)}"
+        )
+
+
 def check(config: TrainConfig) -> None:
     """Refuses a configuration that cannot train, with a ``ValueError`` naming the argument:
     an unknown ``--algo``, a learning curve without an id, or ``--privileged`` with another algorithm than PPO, without an
@@ -306,7 +343,9 @@ def check(config: TrainConfig) -> None:
             "--curve-freq must be 0 or positive, and a learning curve needs --env (the tuning "
             f"episodes of an id), got {config.curve_freq} with env {config.env_id!r}"
         )
-    if config.residual > 0 and config.env_id and not config.residual_base_gains:
+    if config.residual_base_run:
+        check_residual_base_run(config)
+    elif config.residual > 0 and config.env_id and not config.residual_base_gains:
         check_residual_history(config)
     if not config.privileged:
         return

@@ -34,7 +34,7 @@ from train.config import (
     zoo_policy,
 )
 from waveglider.controllers import classical_policy
-from waveglider.policy import residual_actions, write_network
+from waveglider.policy import load_policy, residual_actions, write_network
 
 
 def configure_threads(torch_threads: int) -> None:
@@ -64,7 +64,10 @@ def make_venv(config: TrainConfig, seed: int, num_envs: int):
         venv = WaveGliderVecEnv(
             num_envs, num_threads=config.env_threads, seed=seed, propeller=config.propeller
         )
-    if config.residual > 0:
+    if config.residual_base_run:
+        base = load_policy(config.residual_base_run)
+        venv = ResidualVecEnv(venv, base, config.residual)
+    elif config.residual > 0:
         base = base_controller(config.env_id, residual_gains(config))
         venv = ResidualVecEnv(venv, base, config.residual)
     if config.privileged:
@@ -314,7 +317,16 @@ def write_run_json(
         "num_envs": num_envs,
         "frame_stack": config.frame_stack,
         "residual": config.residual,
-        "residual_base_gains": residual_gains(config) if config.residual > 0 else None,
+        "residual_base_gains": (
+            residual_gains(config) if config.residual > 0 and not config.residual_base_run else None
+        ),
+        # The base run by folder name beside the run; a scratch copy in training (the
+        # learning curve's) by its absolute path.
+        **(
+            {"residual_base_run": base_run_record(config, directory)}
+            if config.residual_base_run
+            else {}
+        ),
         "privileged": config.privileged,
         "curve_freq": config.curve_freq,
         "seed": config.seed,
@@ -324,6 +336,14 @@ def write_run_json(
     }
     path = (directory or config.run_dir) / "run.json"
     path.write_text(json.dumps(run, indent=1, default=str) + "\n")
+
+
+def base_run_record(config: TrainConfig, directory: Path | None) -> str:
+    """How ``run.json`` names the base run: its folder's name where the run is saved beside
+    it, its absolute path elsewhere."""
+    base = Path(config.residual_base_run).resolve()
+    here = (directory or config.run_dir).resolve()
+    return base.name if here.parent == base.parent else str(base)
 
 
 def main(argv: list[str] | None = None) -> None:

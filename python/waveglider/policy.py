@@ -89,6 +89,9 @@ class RunInfo:
     frame_stack: int = 1
     residual: float = 0.0
     residual_base_gains: dict[str, Any] | None = None
+    residual_base_run: str | None = None
+    """A residual run learned on a saved policy (a distilled student) instead of a law: that
+    run's folder name, a sibling of this run's folder."""
     privileged: bool = False
     """An asymmetric actor-critic (its critic read the privileged channel in training)."""
 
@@ -132,6 +135,7 @@ def read_run(directory: str | Path) -> RunInfo:
         frame_stack=int(run.get("frame_stack", 1)),
         residual=float(run.get("residual", 0.0)),
         residual_base_gains=run.get("residual_base_gains"),
+        residual_base_run=run.get("residual_base_run"),
         privileged=bool(run.get("privileged", False)),
     )
 
@@ -141,12 +145,34 @@ def residual_actions(base: Policy, scale: float, obs: np.ndarray, actions: Any) 
     return np.clip(base(obs) + scale * np.asarray(actions), -1.0, 1.0).astype(np.float32)
 
 
+def base_run_policy(run: RunInfo) -> Policy:
+    """The saved policy a residual run learned a correction of (``residual_base_run``, a
+    sibling folder), checked to be of the same id and env arguments."""
+    name = str(run.residual_base_run)
+    # A bare name: a sibling folder (a finished run); an absolute path: a run in training.
+    base_dir = Path(name) if Path(name).is_absolute() else run.directory.parent / name
+    if not (Path(name).is_absolute() or Path(name).name == name) or not base_dir.is_dir():
+        raise InvalidInputError(
+            f"policy {str(run.directory)!r}: residual_base_run must name a run folder beside "
+            f"it, got {name!r} (no folder {str(base_dir)!r})"
+        )
+    base = read_run(base_dir)
+    if base.env_id != run.env_id or base.env_kwargs != run.env_kwargs:
+        raise InvalidInputError(
+            f"policy {str(run.directory)!r}: its base {name!r} plays {base.env_id} with "
+            f"{base.env_kwargs}, expected {run.env_id} with {run.env_kwargs}"
+        )
+    return load_policy(base_dir)
+
+
 def base_controller(run: RunInfo) -> Policy:
     """The classical controller a residual run learned a correction of: its id's controller
     (:func:`waveglider.controllers.classical_policy`) with the gains its ``run.json``
-    recorded."""
+    recorded; or the saved policy it names (:func:`base_run_policy`)."""
     from waveglider.controllers import classical_policy
 
+    if run.residual_base_run:
+        return base_run_policy(run)
     if run.env_id is None or not run.residual_base_gains:
         raise InvalidInputError(
             f"policy {str(run.directory)!r}: a residual run (residual {run.residual}) needs "
