@@ -316,12 +316,27 @@ def test_the_long_job_trains_every_committed_model_as_its_run_json_says():
 
     configs = long_configs("out", False)
     runs = sorted(p.parent.name for p in RESULTS.glob("*/run.json"))
-    assert sorted(c.name for c in configs) == runs
+    # A run chosen among checkpoints trains under the name it was chosen from.
+    selected = {
+        json.loads((RESULTS / r / "run.json").read_text())["selected"]["from"]: r
+        for r in runs
+        if "selected" in json.loads((RESULTS / r / "run.json").read_text())
+    }
+    assert selected  # the station run is one
+    assert sorted(selected.get(c.name, c.name) for c in configs) == runs
     for c in configs:
-        run = json.loads((RESULTS / c.name / "run.json").read_text())
+        run = json.loads((RESULTS / selected.get(c.name, c.name) / "run.json").read_text())
         assert c.resolved_env_id == run["env_id"]
         assert (c.timesteps, c.seed, c.algo) == (run["timesteps"], run["seed"], run["algorithm"])
         assert json.loads(json.dumps(hyperparameters(c))) == run["hyperparameters"], c.name
+        assert (c.residual, c.residual_base_gains) == (
+            run.get("residual", 0.0),
+            run.get("residual_base_gains"),
+        ), c.name
+        base = run.get("residual_base_run")
+        assert c.residual_base_run == (str(Path("out") / base) if base else ""), c.name
+        if c.name in selected:
+            assert c.checkpoint_freq > 0, c.name
 
 
 def test_the_readme_training_table_is_written_from_the_committed_summary():

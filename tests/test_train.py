@@ -13,7 +13,7 @@ import waveglider
 pytest.importorskip("stable_baselines3")
 
 from train import harness
-from train.config import TrainConfig, load
+from train.config import TrainConfig, check, load
 from train.harness import (
     constant_policy,
     held_out_sea_states,
@@ -101,7 +101,7 @@ def test_short_training_on_an_irregular_sea_id_with_frame_stacking(tmp_path):
 def test_a_linear_schedule_falls_to_zero_and_run_json_keeps_its_string(tmp_path):
     # `learning_rate: lin_x`, as the RL Zoo writes it: x at the start, falling linearly; the
     # model trains on the callable, run.json records the string.
-    from train.train import linear_schedule
+    from train.config import linear_schedule
 
     schedule = linear_schedule("learning_rate", "lin_0.002")
     assert schedule(1.0) == 0.002 and schedule(0.25) == 0.0005
@@ -109,6 +109,10 @@ def test_a_linear_schedule_falls_to_zero_and_run_json_keeps_its_string(tmp_path)
     for bad in ("lin_", "lin_-1", "lin_nan", "lin_inf", "lin_fast"):
         with pytest.raises(ValueError, match=r"learning_rate must be .*" + bad):
             linear_schedule("learning_rate", bad)
+    # Refused before anything is built, as are other strings (YAML reads 1e-3 as one).
+    for bad in ("lin_fast", "1e-3"):
+        with pytest.raises(ValueError, match=r"learning_rate must be .*" + bad):
+            check(TrainConfig(hyperparameters={"learning_rate": bad}))
     config = TrainConfig(
         timesteps=512,
         num_envs=4,
@@ -282,6 +286,7 @@ def test_checkpoint_selection_keeps_the_best_validation_return(tmp_path):
     best = int(np.argmax(scores))
     assert record["timesteps"] == found[best][0]
     assert (tmp_path / "best" / "model.zip").read_bytes() == found[best][1].read_bytes()
+    assert (tmp_path / "best" / "vecnormalize.pkl").read_bytes() == found[best][2].read_bytes()
     assert selection.validation_return(tmp_path / "best", 3) == max(scores)
     run = json.loads((tmp_path / "best" / "run.json").read_text())
     assert run["selected"]["validation_seeds"] == [selection.VALIDATION_SEED, 600_002]
@@ -308,10 +313,15 @@ def test_residual_fine_tuning_on_a_saved_run_plays_it_as_the_base(tmp_path):
         "hyperparameters": {"n_steps": 64, "batch_size": 128, "n_epochs": 1},
     }
     base_dir = train(TrainConfig(name="base", residual=0.25, **common))
-    fine = TrainConfig(name="fine", residual=0.25, residual_base_run=str(base_dir), **common)
-    run_dir = train(fine)
+    fine = TrainConfig(residual=0.25, residual_base_run=str(base_dir), curve_freq=128, **common)
+    assert fine.run_name == "ppo_station_v1_residual_on_base"
+    run_dir = train(fine)  # its learning curve plays a scratch copy on the base run
+    assert json.loads((run_dir / "curve.json").read_text())["points"]
     run = json.loads((run_dir / "run.json").read_text())
     assert run["residual_base_run"] == "base" and run["residual_base_gains"] is None
+    from waveglider.policy import run_digest
+
+    assert run["residual_base_sha256"] == run_digest(base_dir)
     policy = harness.load_policy(run_dir)
     base = harness.load_policy(base_dir)
     network = run_network(read_run(run_dir)).policy()
@@ -320,7 +330,23 @@ def test_residual_fine_tuning_on_a_saved_run_plays_it_as_the_base(tmp_path):
     obs, _ = WaveGliderVectorEnv(5, env_id=fine.env_id, **short).reset(seed=7)
     np.testing.assert_array_equal(policy(obs), residual_actions(base, 0.25, obs, network(obs)))
     assert not np.array_equal(policy(obs), base(obs))
-    # A base elsewhere than --out, or playing other env arguments, is refused by name.
+    # A base that changed since is refused when the run is loaded.
+    changed = tmp_path / "changed"
+    changed.mkdir()
+    (changed / "run.json").write_text(
+        json.dumps({**run, "residual_base_sha256": "0" * 64}), encoding="utf-8"
+    )
+    for name in ("model.zip", "vecnormalize.pkl", "network.npz"):
+        (changed / name).write_bytes((run_dir / name).read_bytes())
+    with pytest.raises(ValueError, match="is not the one it was trained on"):
+        harness.load_policy(changed)
+    # A base elsewhere than --out, playing other env arguments, the run itself or a stacked
+    # policy is refused by name.
+    with pytest.raises(ValueError, match="must be another run than the one trained"):
+        train(TrainConfig(name="base", residual=0.25, residual_base_run=str(base_dir), **common))
+    stacked = train(TrainConfig(name="stacked", frame_stack=2, **common))
+    with pytest.raises(ValueError, match=r"must be a stateless policy .* frame stack 2"):
+        train(TrainConfig(residual=0.25, residual_base_run=str(stacked), **common))
     with pytest.raises(ValueError, match="--residual-base-run must be a run folder in --out"):
         train(
             TrainConfig(

@@ -88,6 +88,8 @@ class TrainConfig:
             return f"{self.algo}_{'propeller' if self.propeller else 'wings'}"
         stack = f"_stack{self.frame_stack}" if self.frame_stack > 1 else ""
         residual = "_residual" if self.residual > 0 else ""
+        if self.residual_base_run:
+            residual += f"_on_{Path(self.residual_base_run).name}"
         privileged = "_privileged" if self.privileged else ""
         return f"{self.algo}_{run_suffix(self.env_id)}{residual}{privileged}{stack}"
 
@@ -303,6 +305,42 @@ def check_residual_history(config: TrainConfig) -> None:
         )
 
 
+SCHEDULED = ("learning_rate", "clip_range", "clip_range_vf")
+"""Keyword arguments that may be a linear schedule, written as the RL Zoo writes one."""
+
+
+def linear_schedule(name: str, value: Any) -> Any:
+    """``lin_<x>`` (the RL Zoo's notation) as the schedule SB3 calls with the progress left,
+    falling linearly from ``x`` at the start to 0 at the end; any other value as it is. A
+    malformed or non-positive ``x`` is refused, naming the argument."""
+    if not isinstance(value, str) or not value.startswith("lin_"):
+        return value
+    try:
+        start = float(value.removeprefix("lin_"))
+    except ValueError:
+        start = float("nan")
+    if not start > 0 or start == float("inf"):
+        raise ValueError(
+            f"{name} must be a positive number or lin_<positive number>, got {value!r}"
+        )
+    return lambda progress_remaining: progress_remaining * start
+
+
+def check_schedules(config: TrainConfig) -> None:
+    """A ``lin_<x>`` schedule among the run's hyperparameters names a positive ``x``; other
+    strings there are refused (YAML reads ``1e-3`` as one), naming the argument."""
+    kwargs = {
+        **ALGORITHM_DEFAULTS[config.algo],
+        **algorithm_kwargs(entry(config)),
+        **config.hyperparameters,
+    }
+    for key, value in kwargs.items():
+        if key in SCHEDULED and isinstance(value, str):
+            if not value.startswith("lin_"):
+                raise ValueError(f"{key} must be a number or lin_<positive number>, got {value!r}")
+            linear_schedule(key, value)
+
+
 def check_residual_base_run(config: TrainConfig) -> None:
     """A saved run as the residual base: a residual run, in ``out`` (its ``run.json`` names
     the base by folder), of the run's id and env arguments."""
@@ -320,10 +358,21 @@ def check_residual_base_run(config: TrainConfig) -> None:
             f"--residual-base-run must be a run folder in --out ({config.out}), beside the "
             f"run, got {config.residual_base_run!r}"
         )
+    if base.resolve() == config.run_dir.resolve():
+        raise ValueError(
+            f"--residual-base-run must be another run than the one trained, got "
+            f"{config.residual_base_run!r} for both (--name {config.run_name!r})"
+        )
     try:
         run = read_run(base)
     except InvalidInputError as e:
         raise ValueError(f"--residual-base-run {config.residual_base_run!r}: {e}") from e
+    if run.frame_stack > 1 or run.algorithm == "ppo_lstm" or run.residual_base_run:
+        raise ValueError(
+            f"--residual-base-run {config.residual_base_run!r} must be a stateless policy on "
+            "a law or on nothing (a student, a plain run), got frame stack "
+            f"{run.frame_stack}, algorithm {run.algorithm!r}, base run {run.residual_base_run!r}"
+        )
     if run.env_id != config.env_id or run.env_kwargs != env_kwargs(config):
         raise ValueError(
             f"--residual-base-run {config.residual_base_run!r} plays {run.env_id} with "
@@ -343,6 +392,7 @@ def check(config: TrainConfig) -> None:
             "--curve-freq must be 0 or positive, and a learning curve needs --env (the tuning "
             f"episodes of an id), got {config.curve_freq} with env {config.env_id!r}"
         )
+    check_schedules(config)
     if config.residual_base_run:
         check_residual_base_run(config)
     elif config.residual > 0 and config.env_id and not config.residual_base_gains:

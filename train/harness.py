@@ -29,7 +29,7 @@ have the seeds ``EPISODE_SEED`` + 0 … n − 1 (900 000 …):
 Tuning of the classical controllers uses episode seeds ``TUNING_SEED`` + 0 … (400 000 …),
 the choice of a run's checkpoint (:mod:`train.selection`) ``VALIDATION_SEED`` + 0 …
 (600 000 …); training uses the SB3 VecEnv seeded with the run's seed (0 …), whose later episodes continue
-from those seeds' streams — far from both sets above.
+from those seeds' streams — far from the three sets above.
 """
 
 from __future__ import annotations

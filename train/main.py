@@ -19,7 +19,8 @@ It prints what it is doing as it goes, a progress bar of each held-out run on a 
 
 ``--long`` instead trains every committed model again from its ``run.json`` (id, env
 arguments, algorithm, budget, seed, hyperparameters, frame stack, residual scale on the
-committed controller gains, privileged critic, learning-curve period) into ``DIR`` and
+committed controller gains or on the committed student it names, privileged critic,
+learning-curve period; a run chosen among its checkpoints is chosen again) into ``DIR`` and
 evaluates those on the whole held-out sets (about three hours on 2 cores). Training is
 deterministic for a given seed and torch version (the ``train`` extra pins it), so ``--long``
 reproduces the committed models. The committed ``train/results`` are never written unless
@@ -30,8 +31,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import time
 from pathlib import Path
+
+import yaml
 
 from train import evaluate, harness, report
 from train.config import TrainConfig
@@ -48,11 +52,18 @@ SHORT_TIMESTEPS = 200_000
 
 
 def long_configs(out: str, progress: bool, results: Path = COMMITTED) -> list[TrainConfig]:
-    """The configuration of every committed model, from its ``run.json``."""
+    """The configuration of every committed model, from its ``run.json``: a run chosen among
+    its checkpoints (``selected``) is trained under the name it was selected from, with the
+    checkpoints of its ``config.yaml``; a run on a base run names that base in ``out``."""
     configs = []
     for run_json in sorted(results.glob("*/run.json")):
         run = json.loads(run_json.read_text())
         legacy = run_json.parent.name in evaluate.LEARNED_RUNS  # trained before env ids
+        recorded = run_json.parent / "config.yaml"
+        checkpoints = TrainConfig.checkpoint_freq
+        if "selected" in run and recorded.exists():
+            checkpoints = int(yaml.safe_load(recorded.read_text()).get("checkpoint_freq", 0))
+        base = run.get("residual_base_run")
         configs.append(
             TrainConfig(
                 algo=run["algorithm"],
@@ -65,16 +76,36 @@ def long_configs(out: str, progress: bool, results: Path = COMMITTED) -> list[Tr
                 frame_stack=int(run.get("frame_stack", 1)),
                 residual=float(run.get("residual", 0.0)),
                 residual_base_gains=run.get("residual_base_gains"),
+                residual_base_run=str(Path(out) / base) if base else "",
                 privileged=bool(run.get("privileged", False)),
                 curve_freq=int(run.get("curve_freq", 0)),
+                checkpoint_freq=checkpoints,
                 hyperparameters=run["hyperparameters"],
                 env_threads=1 if not legacy else 2,
                 out=out,
-                name=run_json.parent.name,
+                name=run["selected"]["from"] if "selected" in run else run_json.parent.name,
                 progress=progress,
             )
         )
     return configs
+
+
+def train_long(config: TrainConfig, results: Path = COMMITTED) -> None:
+    """Trains one of :func:`long_configs`: a base run it needs is the committed one, copied
+    into ``out`` (the distilled students are not trained again here); a committed run chosen
+    among checkpoints is chosen again (``train.selection``) into its committed name."""
+    from train import selection
+
+    if config.residual_base_run:
+        base = Path(config.residual_base_run)
+        if not base.exists():
+            shutil.copytree(results / base.name, base)
+    run_dir = train(config)
+    for run_json in results.glob("*/run.json"):
+        run = json.loads(run_json.read_text())
+        if run.get("selected", {}).get("from") == config.run_name:
+            episodes = run["selected"]["validation_seeds"][1] - selection.VALIDATION_SEED + 1
+            selection.select(run_dir, Path(config.out) / run_json.parent.name, episodes)
 
 
 def short_run(args: argparse.Namespace) -> dict:
@@ -170,7 +201,7 @@ def main(argv: list[str] | None = None) -> None:
     if args.long:
         for config in long_configs(args.out, args.progress):
             print(f"training {config.run_name}: {config.timesteps:,} steps", flush=True)
-            train(config)
+            train_long(config)
         evaluate.main(["--out", args.out, "--models", args.out, *progress])
         return
     summary = evaluate.main(["--out", args.out, "--subset", *progress])

@@ -57,13 +57,20 @@ def candidates(run_dir: Path) -> list[tuple[int | None, Path, Path]]:
 
 
 def assemble(run_dir: Path, model: Path, stats: Path, out: Path) -> None:
-    """A run folder at ``out`` of ``run_dir``'s record with ``model`` and ``stats``."""
+    """A run folder at ``out`` of ``run_dir``'s record (its ``run.json``, ``config.yaml`` and
+    the whole run's ``curve.json``) with ``model`` and ``stats``. A base run named beside
+    ``run_dir`` is named by its absolute path where ``out`` is not beside it too."""
     out.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(model, out / "model.zip")
     shutil.copyfile(stats, out / "vecnormalize.pkl")
-    for name in ("run.json", "config.yaml", "curve.json"):
+    for name in ("config.yaml", "curve.json"):
         if (run_dir / name).exists():
             shutil.copyfile(run_dir / name, out / name)
+    run = json.loads((run_dir / "run.json").read_text())
+    base = run.get("residual_base_run")
+    if base and not Path(base).is_absolute() and out.resolve().parent != run_dir.resolve().parent:
+        run["residual_base_run"] = str((run_dir.parent / base).resolve())
+    (out / "run.json").write_text(json.dumps(run, indent=1) + "\n")
     (out / "network.npz").unlink(missing_ok=True)
 
 
@@ -92,9 +99,14 @@ def select(run_dir: Path, out: Path, episodes: int = VALIDATION_EPISODES) -> dic
         raise ValueError(f"--episodes must be at least 2, got {episodes}")
     if not (run_dir / "run.json").exists():
         raise FileNotFoundError(f"--run: {run_dir} has no run.json (not a finished run)")
+    if out.resolve() == run_dir.resolve():
+        raise ValueError(f"--out must be another folder than --run, got {str(out)!r} for both")
+    found = candidates(run_dir)
+    if len(found) == 1:
+        print(f"note: {run_dir} has no checkpoints; its final model is the only candidate")
     scores = []
     with tempfile.TemporaryDirectory() as scratch:
-        for steps, model, stats in candidates(run_dir):
+        for steps, model, stats in found:
             here = Path(scratch) / f"{steps}"
             assemble(run_dir, model, stats, here)
             score = validation_return(here, episodes)
@@ -102,7 +114,7 @@ def select(run_dir: Path, out: Path, episodes: int = VALIDATION_EPISODES) -> dic
             label = "final" if steps is None else f"{steps} steps"
             print(f"  {label}: {score:.4f}", flush=True)
     best = max(range(len(scores)), key=lambda i: scores[i]["validation_return"])
-    steps, model, stats = candidates(run_dir)[best]
+    steps, model, stats = found[best]
     assemble(run_dir, model, stats, out)
     record = {
         "from": run_dir.name,

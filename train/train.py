@@ -17,24 +17,25 @@ import dataclasses
 import importlib.util
 import os
 from pathlib import Path
-from typing import Any
 
 import yaml
 
 from train.committed import base_gains
 from train.config import (
     ALGORITHM_DEFAULTS,
+    SCHEDULED,
     TrainConfig,
     algorithm_kwargs,
     check,
     entry,
     env_kwargs,
+    linear_schedule,
     load,
     zoo_normalize,
     zoo_policy,
 )
 from waveglider.controllers import classical_policy
-from waveglider.policy import load_policy, residual_actions, write_network
+from waveglider.policy import load_policy, residual_actions, run_digest, write_network
 
 
 def configure_threads(torch_threads: int) -> None:
@@ -130,27 +131,6 @@ def hyperparameters(config: TrainConfig) -> dict:
     then the run's overrides."""
     defaults = ALGORITHM_DEFAULTS[config.algo]
     return {**defaults, **algorithm_kwargs(entry(config)), **config.hyperparameters}
-
-
-SCHEDULED = ("learning_rate", "clip_range")
-"""Keyword arguments that may be a linear schedule, written as the RL Zoo writes one."""
-
-
-def linear_schedule(name: str, value: Any) -> Any:
-    """``lin_<x>`` (the RL Zoo's notation) as the schedule SB3 calls with the progress left,
-    falling linearly from ``x`` at the start to 0 at the end; any other value as it is. A
-    malformed or non-positive ``x`` is refused, naming the argument."""
-    if not isinstance(value, str) or not value.startswith("lin_"):
-        return value
-    try:
-        start = float(value.removeprefix("lin_"))
-    except ValueError:
-        start = float("nan")
-    if not start > 0 or start == float("inf"):
-        raise ValueError(
-            f"{name} must be a positive number or lin_<positive number>, got {value!r}"
-        )
-    return lambda progress_remaining: progress_remaining * start
 
 
 def model_kwargs(config: TrainConfig) -> dict:
@@ -323,12 +303,16 @@ def write_run_json(
         # The base run by folder name beside the run; a scratch copy in training (the
         # learning curve's) by its absolute path.
         **(
-            {"residual_base_run": base_run_record(config, directory)}
+            {
+                "residual_base_run": base_run_record(config, directory),
+                "residual_base_sha256": run_digest(config.residual_base_run),
+            }
             if config.residual_base_run
             else {}
         ),
         "privileged": config.privileged,
         "curve_freq": config.curve_freq,
+        "checkpoint_freq": config.checkpoint_freq,
         "seed": config.seed,
         "hyperparameters": hyperparameters(config),
         "commit": source,

@@ -91,7 +91,10 @@ class RunInfo:
     residual_base_gains: dict[str, Any] | None = None
     residual_base_run: str | None = None
     """A residual run learned on a saved policy (a distilled student) instead of a law: that
-    run's folder name, a sibling of this run's folder."""
+    run's folder name, a sibling of this run's folder (an absolute path for a copy saved
+    elsewhere, such as a learning curve's scratch copy in training)."""
+    residual_base_sha256: str | None = None
+    """The digest of that base's network (:func:`run_digest`) when it was trained on."""
     privileged: bool = False
     """An asymmetric actor-critic (its critic read the privileged channel in training)."""
 
@@ -136,6 +139,7 @@ def read_run(directory: str | Path) -> RunInfo:
         residual=float(run.get("residual", 0.0)),
         residual_base_gains=run.get("residual_base_gains"),
         residual_base_run=run.get("residual_base_run"),
+        residual_base_sha256=run.get("residual_base_sha256"),
         privileged=bool(run.get("privileged", False)),
     )
 
@@ -145,9 +149,22 @@ def residual_actions(base: Policy, scale: float, obs: np.ndarray, actions: Any) 
     return np.clip(base(obs) + scale * np.asarray(actions), -1.0, 1.0).astype(np.float32)
 
 
+def run_digest(directory: str | Path) -> str:
+    """SHA-256 of a saved run's network: its ``network.npz`` where it has one, else its
+    ``model.zip`` (what a residual run on it records, so a changed base is caught)."""
+    import hashlib
+
+    directory = Path(directory)
+    path = directory / NETWORK_FILE
+    if not path.exists():
+        path = directory / "model.zip"
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
 def base_run_policy(run: RunInfo) -> Policy:
     """The saved policy a residual run learned a correction of (``residual_base_run``, a
-    sibling folder), checked to be of the same id and env arguments."""
+    sibling folder), checked to be of the same id and env arguments and, where the run
+    recorded it, the same network it was trained on."""
     name = str(run.residual_base_run)
     # A bare name: a sibling folder (a finished run); an absolute path: a run in training.
     base_dir = Path(name) if Path(name).is_absolute() else run.directory.parent / name
@@ -161,6 +178,12 @@ def base_run_policy(run: RunInfo) -> Policy:
         raise InvalidInputError(
             f"policy {str(run.directory)!r}: its base {name!r} plays {base.env_id} with "
             f"{base.env_kwargs}, expected {run.env_id} with {run.env_kwargs}"
+        )
+    digest = run_digest(base_dir)
+    if run.residual_base_sha256 and digest != run.residual_base_sha256:
+        raise InvalidInputError(
+            f"policy {str(run.directory)!r}: its base {name!r} is not the one it was trained "
+            f"on (network sha256 {digest}, expected {run.residual_base_sha256})"
         )
     return load_policy(base_dir)
 

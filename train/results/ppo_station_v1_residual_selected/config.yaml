@@ -8,7 +8,7 @@ eval_freq: 0
 frame_stack: 1
 hyperparameters:
   learning_rate: lin_0.0009123632624304086
-name: ppo_station_v1_residual_selected
+name: ppo_station_v1_residual_plain_lin
 num_envs: 64
 out: /work/long-out
 privileged: false
