@@ -35,6 +35,16 @@ needs_sigint = pytest.mark.skipif(
 )
 
 
+@pytest.fixture(autouse=True)
+def python_handles_ctrl_c():
+    """Python's own Ctrl-C handler for each test, whatever the process inherited: a shell's
+    background job starts with SIGINT ignored, Python then installs no handler, and a test
+    that waits for a KeyboardInterrupt would run its 25-minute step to the end."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 def send_sigint_after(seconds: float) -> threading.Timer:
     """A real SIGINT to this process after ``seconds`` (handled by the main thread)."""
     timer = threading.Timer(seconds, os.kill, (os.getpid(), signal.SIGINT))
